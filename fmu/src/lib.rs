@@ -1,0 +1,1 @@
+//! hotpress-fmu: FMI 2.0 / 3.0 co-simulation export.

@@ -1,0 +1,12 @@
+//! hotpress: static equilibrium and steady heat conduction of granular beds
+//! that are pressed and heated at once (Hertz contacts, contact conductance,
+//! thermal expansion of every particle), solved by Newton; the same bed as a
+//! 1D thermoelastic continuum; analysis of force and heat chains.
+//!
+//! The physics is in `physics.md`; equation numbers are the dissertation's.
+
+pub mod error;
+pub mod material;
+
+pub use error::{Error, Result};
+pub use material::Material;
