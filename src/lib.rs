@@ -10,3 +10,13 @@ pub mod material;
 
 pub use error::{Error, Result};
 pub use material::Material;
+pub mod assembly;
+pub mod chain;
+pub mod contact;
+pub mod geometry;
+pub mod laws;
+pub mod linear;
+pub mod load_path;
+pub mod newton;
+pub mod system;
+pub mod validity;

@@ -1,0 +1,251 @@
+//! Residual and Jacobian of the whole system (eqs. 2.1, 2.2): the sum of
+//! contact and wall forces and heat flows on every free particle, written
+//! once for any dimension and any [`LinearSystem`].
+//!
+//! Unknowns per particle i: displacement components at rows i(D+1)..i(D+1)+D-1
+//! (increments from the geometry's base), temperature at row i(D+1)+D.
+//! Residual rows: force on the particle (N) and net heat into it (W).
+
+use crate::contact::{self, PairState, PairTerms, WallState, WallTerms};
+use crate::geometry::Geometry;
+use crate::linear::LinearSystem;
+use crate::system::{ParticleSystem, Vector, WallLoad};
+
+/// What a residual evaluation learned about the scales of the state.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Scales {
+    /// Largest contact force (N).
+    pub max_force: f64,
+    /// Largest contact heat flow (W).
+    pub max_heat: f64,
+    /// Largest normal contact stiffness dF/dg (N/m).
+    pub max_stiffness: f64,
+    /// Largest contact conductance (W/K).
+    pub max_conductance: f64,
+}
+
+#[inline]
+pub fn pair_state<const D: usize>(
+    sys: &ParticleSystem<D>,
+    geom: &Geometry<D>,
+    k: usize,
+    du: Option<&[Vector<D>]>,
+    temps: &[f64],
+) -> PairState<D> {
+    let p = &sys.pairs[k];
+    let (vector, length, gap) = match du {
+        Some(du) => geom.moved_pair(k, &du[p.m], &du[p.n]),
+        None => (geom.pair_vector[k], geom.pair_length[k], geom.pair_gap[k]),
+    };
+    PairState {
+        vector,
+        length,
+        gap,
+        radius_ref: [sys.particles[p.m].radius_ref, sys.particles[p.n].radius_ref],
+        radius_change: [sys.radius_change(p.m, temps[p.m]), sys.radius_change(p.n, temps[p.n])],
+        temperature: [temps[p.m], temps[p.n]],
+        e_star: p.e_star,
+        k_star: p.k_star,
+        c: sys.laws.conductance.factor(),
+    }
+}
+
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn wall_state<const D: usize>(
+    sys: &ParticleSystem<D>,
+    geom: &Geometry<D>,
+    w: usize,
+    c: usize,
+    du: Option<&[Vector<D>]>,
+    temps: &[f64],
+    loads: &[WallLoad],
+) -> WallState<D> {
+    let wall = &sys.walls[w];
+    let i = wall.candidates[c];
+    let mut gap = geom.wall_gap[w][c] + (loads[w].displacement_m - geom.wall_displacement[w]);
+    if let Some(du) = du {
+        gap -= wall.normal.dot(&du[i]);
+    }
+    let mat = sys.material_of(i);
+    WallState {
+        normal: wall.normal,
+        gap,
+        radius_ref: sys.particles[i].radius_ref,
+        radius_change: sys.radius_change(i, temps[i]),
+        temperature: temps[i],
+        wall_temperature: loads[w].temperature_k,
+        plane_modulus: mat.plane_modulus(),
+        conductivity: mat.conductivity_w_per_mk,
+        thermal: wall.thermal,
+        c: sys.laws.conductance.factor(),
+    }
+}
+
+/// Evaluates the residual (and, if `jac` is given, the Jacobian) at the base
+/// geometry moved by `du`. Rows of fixed unknowns (`free[row] == false`) get
+/// a zero residual and an identity row; their columns are dropped, since
+/// their increments are zero.
+#[allow(clippy::too_many_arguments)]
+pub fn assemble<const D: usize, M: LinearSystem>(
+    sys: &ParticleSystem<D>,
+    geom: &Geometry<D>,
+    du: Option<&[Vector<D>]>,
+    temps: &[f64],
+    loads: &[WallLoad],
+    free: &[bool],
+    residual: &mut [f64],
+    mut jac: Option<&mut M>,
+) -> Scales {
+    let b = D + 1;
+    residual.fill(0.0);
+    if let Some(j) = jac.as_deref_mut() {
+        j.reset(sys.n_unknowns());
+    }
+    let mut scales = Scales::default();
+
+    for k in 0..sys.pairs.len() {
+        let t: PairTerms<D> = contact::pair(&pair_state(sys, geom, k, du, temps));
+        if t.overlap <= 0.0 {
+            continue;
+        }
+        scales.max_force = scales.max_force.max(t.force);
+        scales.max_heat = scales.max_heat.max(t.heat.abs());
+        scales.max_stiffness = scales.max_stiffness.max(-t.k_uu.trace());
+        scales.max_conductance = scales.max_conductance.max(t.dq_dt[0].abs());
+        let (m, n) = (sys.pairs[k].m, sys.pairs[k].n);
+        let (um, un, tm, tn) = (m * b, n * b, m * b + D, n * b + D);
+        for c in 0..D {
+            residual[un + c] += t.force * t.normal[c];
+            residual[um + c] -= t.force * t.normal[c];
+        }
+        residual[tn] += t.heat;
+        residual[tm] -= t.heat;
+        if let Some(j) = jac.as_deref_mut() {
+            let mut put = |r: usize, c: usize, v: f64| {
+                if free[r] && free[c] {
+                    j.add(r, c, v);
+                }
+            };
+            for r in 0..D {
+                for c in 0..D {
+                    let v = t.k_uu[(r, c)];
+                    put(un + r, un + c, v);
+                    put(un + r, um + c, -v);
+                    put(um + r, un + c, -v);
+                    put(um + r, um + c, v);
+                }
+                let (fm, fnn) = (t.normal[r] * t.df_dt[0], t.normal[r] * t.df_dt[1]);
+                put(un + r, tm, fm);
+                put(un + r, tn, fnn);
+                put(um + r, tm, -fm);
+                put(um + r, tn, -fnn);
+                // heat rows: Q(m->n) enters n, leaves m
+                put(tn, un + r, t.dq_du[r]);
+                put(tn, um + r, -t.dq_du[r]);
+                put(tm, un + r, -t.dq_du[r]);
+                put(tm, um + r, t.dq_du[r]);
+            }
+            put(tn, tm, t.dq_dt[0]);
+            put(tn, tn, t.dq_dt[1]);
+            put(tm, tm, -t.dq_dt[0]);
+            put(tm, tn, -t.dq_dt[1]);
+        }
+    }
+
+    for w in 0..sys.walls.len() {
+        for c in 0..sys.walls[w].candidates.len() {
+            let s = wall_state(sys, geom, w, c, du, temps, loads);
+            let t: WallTerms<D> = contact::wall(&s);
+            if t.overlap <= 0.0 {
+                continue;
+            }
+            scales.max_force = scales.max_force.max(t.force);
+            scales.max_heat = scales.max_heat.max(t.heat.abs());
+            scales.max_stiffness = scales.max_stiffness.max(-t.k_uu.trace());
+            scales.max_conductance = scales.max_conductance.max(t.dq_dt.abs());
+            let i = sys.walls[w].candidates[c];
+            let (ui, ti) = (i * b, i * b + D);
+            for r in 0..D {
+                residual[ui + r] += t.force * s.normal[r];
+            }
+            residual[ti] -= t.heat;
+            if let Some(j) = jac.as_deref_mut() {
+                let mut put = |r: usize, c: usize, v: f64| {
+                    if free[r] && free[c] {
+                        j.add(r, c, v);
+                    }
+                };
+                for r in 0..D {
+                    for cc in 0..D {
+                        put(ui + r, ui + cc, t.k_uu[(r, cc)]);
+                    }
+                    put(ui + r, ti, s.normal[r] * t.df_dt);
+                    put(ti, ui + r, -t.dq_du[r]);
+                }
+                put(ti, ti, -t.dq_dt);
+            }
+        }
+    }
+
+    for (r, f) in free.iter().enumerate() {
+        if !f {
+            residual[r] = 0.0;
+            if let Some(j) = jac.as_deref_mut() {
+                j.add(r, r, 1.0);
+            }
+        }
+    }
+    scales
+}
+
+/// One contact of a solved state, for results and analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactRecord {
+    pub kind: ContactKind,
+    /// Overlap: g for a pair, delta for a wall (m). Negative when open.
+    pub overlap_m: f64,
+    pub force_n: f64,
+    pub contact_radius_m: f64,
+    /// Heat m -> n for a pair, particle -> wall for a wall (W).
+    pub heat_w: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactKind {
+    Pair { m: usize, n: usize },
+    Wall { wall: usize, particle: usize },
+}
+
+/// Every candidate contact at the base geometry (open ones included, with zero force).
+pub fn contacts<const D: usize>(
+    sys: &ParticleSystem<D>,
+    geom: &Geometry<D>,
+    temps: &[f64],
+    loads: &[WallLoad],
+) -> Vec<ContactRecord> {
+    let mut out = Vec::with_capacity(sys.pairs.len() + 2);
+    for k in 0..sys.pairs.len() {
+        let t = contact::pair(&pair_state(sys, geom, k, None, temps));
+        out.push(ContactRecord {
+            kind: ContactKind::Pair { m: sys.pairs[k].m, n: sys.pairs[k].n },
+            overlap_m: t.overlap,
+            force_n: t.force,
+            contact_radius_m: t.contact_radius,
+            heat_w: t.heat,
+        });
+    }
+    for w in 0..sys.walls.len() {
+        for c in 0..sys.walls[w].candidates.len() {
+            let t = contact::wall(&wall_state(sys, geom, w, c, None, temps, loads));
+            out.push(ContactRecord {
+                kind: ContactKind::Wall { wall: w, particle: sys.walls[w].candidates[c] },
+                overlap_m: t.overlap,
+                force_n: t.force,
+                contact_radius_m: t.contact_radius,
+                heat_w: t.heat,
+            });
+        }
+    }
+    out
+}

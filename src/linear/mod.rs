@@ -1,0 +1,24 @@
+//! The linear-solver seam of Newton's method. The assembly adds entries to
+//! any [`LinearSystem`]; chains use the O(N) block-tridiagonal kernel, beds a
+//! sparse LU, tests a dense LU.
+
+pub mod block_tridiagonal;
+pub mod dense;
+
+pub use block_tridiagonal::BlockTridiagonal;
+pub use dense::DenseSystem;
+
+/// A square system J dx = b assembled entry by entry, factorised once and
+/// solved for one or more right-hand sides (Newton steps, and the
+/// sensitivities the FMU's directional derivatives need).
+pub trait LinearSystem {
+    /// Zeroes every value and sets the dimension (keeping allocations and,
+    /// where the sparsity pattern is unchanged, the symbolic analysis).
+    fn reset(&mut self, n: usize);
+    /// J[row, col] += value. Entries outside the system's pattern are a bug of the caller.
+    fn add(&mut self, row: usize, col: usize, value: f64);
+    /// Factorises J. On a singular pivot returns the row where it was met.
+    fn factorize(&mut self) -> Result<(), usize>;
+    /// Overwrites b with J^-1 b, using the last factorisation.
+    fn solve(&self, b: &mut [f64]);
+}
