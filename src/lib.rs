@@ -20,3 +20,5 @@ pub mod load_path;
 pub mod newton;
 pub mod system;
 pub mod validity;
+pub mod plot;
+pub mod report;
