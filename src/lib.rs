@@ -11,6 +11,7 @@ pub mod material;
 pub use error::{Error, Result};
 pub use material::Material;
 pub mod assembly;
+pub mod atomic_write;
 pub mod chain;
 pub mod contact;
 pub mod geometry;
