@@ -1,0 +1,225 @@
+//! A loaded FMU: its unpacked folder, model description and binary.
+
+use std::collections::HashMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use libloading::Library;
+use tempfile::TempDir;
+
+use crate::error::Error;
+use crate::ffi2::Fmi2Api;
+use crate::ffi3::Fmi3Api;
+use crate::model_description::{self, FmiVersion, ModelDescription, Variable};
+use crate::zip_unpack::{self, UnpackLimits};
+
+/// How an FMU is imported.
+#[derive(Debug, Clone, Default)]
+pub struct ImportOptions {
+    pub limits: UnpackLimits,
+    /// Shared libraries to load with `RTLD_NOW | RTLD_GLOBAL` before the FMU
+    /// binary, so that its undefined symbols resolve against them.
+    ///
+    /// pythonfmu's binary calls into libpython without linking it (it
+    /// expects to be loaded by a Python process, as in fmpy); a Rust host
+    /// must therefore preload libpython (`sysconfig`'s LIBDIR/LDLIBRARY).
+    /// Preloaded libraries stay loaded for the life of the process: the
+    /// FMU's code may have registered callbacks into them (Python's atexit,
+    /// threads), and unloading them under it would crash.
+    pub preload: Vec<PathBuf>,
+}
+
+pub(crate) enum Api {
+    V2(Fmi2Api),
+    V3(Fmi3Api),
+}
+
+pub struct Fmu {
+    pub md: ModelDescription,
+    pub(crate) api: Api,
+    by_name: HashMap<String, usize>,
+    /// The binary; its function pointers in `api` are valid while it lives.
+    /// Declared before `dir` so it is unloaded before the folder goes.
+    _lib: Library,
+    dir: TempDir,
+    source: PathBuf,
+}
+
+/// The binaries/ subfolder name for this platform.
+pub fn platform_folder(version: FmiVersion) -> &'static str {
+    match (version, std::env::consts::ARCH) {
+        (FmiVersion::V2, "x86_64") => "linux64",
+        (FmiVersion::V2, "x86") => "linux32",
+        (FmiVersion::V2, _) => "linux64",
+        (FmiVersion::V3, "aarch64") => "aarch64-linux",
+        (FmiVersion::V3, _) => "x86_64-linux",
+    }
+}
+
+fn preload(path: &Path) -> Result<(), Error> {
+    use libloading::os::unix::{Library as UnixLibrary, RTLD_GLOBAL, RTLD_NOW};
+    // SAFETY: loading a library runs its initialisers; the caller chose it.
+    let lib =
+        unsafe { UnixLibrary::open(Some(path), RTLD_NOW | RTLD_GLOBAL) }.map_err(|source| {
+            Error::Preload {
+                path: path.to_path_buf(),
+                source,
+            }
+        })?;
+    // Kept loaded for the process lifetime (see ImportOptions::preload).
+    std::mem::forget(lib);
+    Ok(())
+}
+
+impl Fmu {
+    /// Unpacks, parses and loads `path`.
+    pub fn load(path: &Path, options: &ImportOptions) -> Result<Arc<Fmu>, Error> {
+        let dir = zip_unpack::unpack(path, options.limits)?;
+        let md_path = dir.path().join("modelDescription.xml");
+        if !md_path.is_file() {
+            return Err(Error::NoModelDescription);
+        }
+        let size = fs::metadata(&md_path)
+            .map_err(|source| Error::Io {
+                path: md_path.clone(),
+                source,
+            })?
+            .len();
+        if size > model_description::MAX_XML_BYTES as u64 {
+            return Err(model_description::ParseError::TooLarge {
+                size: size as usize,
+                limit: model_description::MAX_XML_BYTES,
+            }
+            .into());
+        }
+        let text = fs::read(&md_path).map_err(|source| Error::Io {
+            path: md_path.clone(),
+            source,
+        })?;
+        let text = String::from_utf8(text).map_err(|e| model_description::ParseError::Xml {
+            line: 1,
+            message: format!("not UTF-8: {e}"),
+        })?;
+        let md = model_description::parse(&text)?;
+        let cs = md
+            .co_simulation
+            .as_ref()
+            .ok_or_else(|| Error::NotCoSimulation {
+                model: md.model_name.clone(),
+            })?;
+        let folder = platform_folder(md.fmi_version);
+        let binary = dir
+            .path()
+            .join("binaries")
+            .join(folder)
+            .join(format!("{}.so", cs.model_identifier));
+        if !binary.is_file() {
+            let found = fs::read_dir(dir.path().join("binaries"))
+                .map(|entries| {
+                    let mut names: Vec<String> = entries
+                        .filter_map(|e| e.ok())
+                        .map(|e| e.file_name().to_string_lossy().into_owned())
+                        .collect();
+                    names.sort();
+                    names.join(", ")
+                })
+                .unwrap_or_default();
+            return Err(Error::MissingBinary {
+                expected: PathBuf::from("binaries")
+                    .join(folder)
+                    .join(format!("{}.so", cs.model_identifier)),
+                found: if found.is_empty() {
+                    "none".into()
+                } else {
+                    found
+                },
+            });
+        }
+        for p in &options.preload {
+            preload(p)?;
+        }
+        // SAFETY: loading runs the FMU's initialisers: trusting the FMU's
+        // code is inherent to importing it.
+        let lib = unsafe { Library::new(&binary) }.map_err(|source| Error::Load {
+            path: binary.clone(),
+            source,
+        })?;
+        let api = match md.fmi_version {
+            FmiVersion::V2 => Api::V2(Fmi2Api::load(&lib)?),
+            FmiVersion::V3 => Api::V3(Fmi3Api::load(&lib)?),
+        };
+        let by_name = md
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
+        Ok(Arc::new(Fmu {
+            md,
+            api,
+            by_name,
+            _lib: lib,
+            dir,
+            source: path.to_path_buf(),
+        }))
+    }
+
+    /// The unpacked folder (removed when the `Fmu` drops).
+    pub fn dir(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// The .fmu file this was loaded from.
+    pub fn source(&self) -> &Path {
+        &self.source
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&Variable, Error> {
+        self.by_name
+            .get(name)
+            .map(|&i| &self.md.variables[i])
+            .ok_or_else(|| Error::UnknownVariable(name.to_string()))
+    }
+
+    pub fn model_identifier(&self) -> &str {
+        self.md
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.as_str())
+            .unwrap_or_default()
+    }
+
+    pub fn capabilities(&self) -> &model_description::CoSimulation {
+        // load() refuses FMUs without a CoSimulation element.
+        self.md.co_simulation.as_ref().expect("checked in load")
+    }
+}
+
+/// `file://` URI of a folder, as FMI 2.0's fmuResourceLocation wants;
+/// bytes outside the URI's unreserved set are percent-encoded.
+pub fn file_uri(path: &Path) -> String {
+    use std::os::unix::ffi::OsStrExt;
+    let mut s = String::from("file://");
+    for &b in path.as_os_str().as_bytes() {
+        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
+            s.push(b as char);
+        } else {
+            s.push_str(&format!("%{b:02X}"));
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_uri_is_encoded() {
+        assert_eq!(
+            file_uri(Path::new("/tmp/a b/résources")),
+            "file:///tmp/a%20b/r%C3%A9sources"
+        );
+    }
+}

@@ -1,0 +1,127 @@
+//! Host-side logging: the callbacks an FMU calls with its messages. Each
+//! instance owns a `LogSink` whose address is the FMU's component /
+//! instance environment; messages go to the `log` crate and into a bounded
+//! buffer that is attached to errors.
+
+use std::collections::VecDeque;
+use std::ffi::{c_char, c_int, c_void, CStr};
+use std::sync::Mutex;
+
+/// How many recent messages are kept per instance.
+const KEEP: usize = 200;
+
+pub struct LogSink {
+    pub instance_name: String,
+    records: Mutex<VecDeque<String>>,
+}
+
+impl LogSink {
+    pub fn new(instance_name: &str) -> LogSink {
+        LogSink {
+            instance_name: instance_name.to_string(),
+            records: Mutex::new(VecDeque::new()),
+        }
+    }
+
+    pub fn push(&self, status: c_int, category: &str, message: &str) {
+        let level = match status {
+            0 => log::Level::Debug,
+            1 => log::Level::Warn,
+            _ => log::Level::Error,
+        };
+        log::log!(target: "fmu", level, "[{}] {category}: {message}", self.instance_name);
+        let label = match status {
+            0 => "OK",
+            1 => "Warning",
+            2 => "Discard",
+            3 => "Error",
+            4 => "Fatal",
+            _ => "?",
+        };
+        let line = if category.is_empty() {
+            format!("[{label}] {message}")
+        } else {
+            format!("[{label}] {category}: {message}")
+        };
+        let mut r = self.records.lock().unwrap_or_else(|p| p.into_inner());
+        if r.len() == KEEP {
+            r.pop_front();
+        }
+        r.push_back(line);
+    }
+
+    /// A copy of the kept messages, oldest first.
+    pub fn snapshot(&self) -> Vec<String> {
+        let r = self.records.lock().unwrap_or_else(|p| p.into_inner());
+        r.iter().cloned().collect()
+    }
+}
+
+/// # Safety
+/// `p` is null or a NUL-terminated string valid for the call.
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: per the FMI contract the FMU passes C strings.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// FMI 2.0 logger (see `ffi2::fmi2CallbackLogger` for why it has five
+/// parameters). No panic may unwind into C, hence `catch_unwind`.
+pub unsafe extern "C" fn fmi2_logger(
+    env: *mut c_void,
+    _instance_name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        if env.is_null() {
+            return;
+        }
+        // SAFETY: env is the `LogSink` the instance registered and keeps
+        // alive until after fmi2FreeInstance.
+        let sink = unsafe { &*(env as *const LogSink) };
+        sink.push(status, &unsafe { text(category) }, &unsafe {
+            text(message)
+        });
+    });
+}
+
+/// FMI 3.0 logMessage callback.
+pub unsafe extern "C" fn fmi3_log_message(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        if env.is_null() {
+            return;
+        }
+        // SAFETY: as for fmi2_logger.
+        let sink = unsafe { &*(env as *const LogSink) };
+        sink.push(status, &unsafe { text(category) }, &unsafe {
+            text(message)
+        });
+    });
+}
+
+extern "C" {
+    fn calloc(n: usize, size: usize) -> *mut c_void;
+    fn free(p: *mut c_void);
+}
+
+/// FMI 2.0 allocateMemory: the standard asks for calloc semantics.
+pub unsafe extern "C" fn fmi2_allocate(n: usize, size: usize) -> *mut c_void {
+    // SAFETY: plain libc calloc.
+    unsafe { calloc(n, size) }
+}
+
+/// FMI 2.0 freeMemory.
+pub unsafe extern "C" fn fmi2_free(p: *mut c_void) {
+    // SAFETY: p came from fmi2_allocate (or is null).
+    unsafe { free(p) }
+}
