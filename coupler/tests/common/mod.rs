@@ -102,7 +102,16 @@ pub fn pack(name: &str, entries: &[(&str, Vec<u8>)]) -> PathBuf {
     path
 }
 
+/// The trivial FMU packed for FMI `version` (2 or 3), built once per
+/// process (tests run in parallel threads).
 pub fn trivial_fmu(version: u8) -> PathBuf {
+    static V2: OnceLock<PathBuf> = OnceLock::new();
+    static V3: OnceLock<PathBuf> = OnceLock::new();
+    let cell = if version == 2 { &V2 } else { &V3 };
+    cell.get_or_init(|| build_trivial_fmu(version)).clone()
+}
+
+fn build_trivial_fmu(version: u8) -> PathBuf {
     let so = std::fs::read(trivial_so()).unwrap();
     match version {
         2 => pack(
