@@ -12,12 +12,17 @@ pub mod error;
 pub mod ffi2;
 pub mod ffi3;
 pub mod fmu;
+pub mod input_csv;
 pub mod instance;
 pub mod logger;
 pub mod model_description;
+pub mod output_csv;
+pub mod simulate;
 pub mod zip_unpack;
 
 pub use error::{Error, Status};
 pub use fmu::{Fmu, ImportOptions};
 pub use instance::{FmuState, Instance, StepOutcome};
 pub use model_description::{FmiVersion, ModelDescription, VarType, Variable};
+pub use output_csv::Table;
+pub use simulate::{simulate, SimFailure, SimOptions};

@@ -1,0 +1,248 @@
+//! One FMU on a fixed communication step, like `fmpy.simulate_fmu` for a
+//! co-simulation FMU: same call order, same time grid, same input
+//! interpolation, same output columns, so the two agree to rounding.
+
+use std::sync::Arc;
+
+use crate::error::Error;
+use crate::fmu::Fmu;
+use crate::input_csv::{isclose, InputTable};
+use crate::instance::Instance;
+use crate::model_description::{Causality, FmiVersion, VarType, Variability, Variable};
+use crate::output_csv::Table;
+
+#[derive(Debug, Clone, Default)]
+pub struct SimOptions {
+    pub start_time: f64,
+    pub stop_time: f64,
+    /// Communication step (fmpy's output_interval).
+    pub step: f64,
+    /// (variable name, value as text), applied before initialisation.
+    pub start_values: Vec<(String, String)>,
+    pub input: Option<InputTable>,
+    /// Call fmiSetDebugLogging-style verbose logging at instantiation.
+    pub logging_on: bool,
+}
+
+/// A run that failed part-way: the samples taken before the failure and
+/// the error.
+#[derive(Debug, thiserror::Error)]
+#[error("{error} (simulation stopped at t = {time}, {} samples kept)", partial.rows.len())]
+pub struct SimFailure {
+    pub partial: Table,
+    pub time: f64,
+    #[source]
+    pub error: Error,
+}
+
+/// The output variables fmpy records by default, in fmpy's column order:
+/// grouped by type (FMI 2.0: Real, Integer, Boolean; FMI 3.0: Float32,
+/// Float64, Int8 ... UInt64, Boolean), modelDescription order within a
+/// type; String outputs and a variable named `time` are left out.
+pub fn output_variables(fmu: &Fmu) -> Result<Vec<&Variable>, Error> {
+    let order: &[VarType] = match fmu.md.fmi_version {
+        FmiVersion::V2 => &[VarType::Real, VarType::Integer, VarType::Boolean],
+        FmiVersion::V3 => &[
+            VarType::Float32,
+            VarType::Float64,
+            VarType::Int8,
+            VarType::UInt8,
+            VarType::Int16,
+            VarType::UInt16,
+            VarType::Int32,
+            VarType::UInt32,
+            VarType::Int64,
+            VarType::UInt64,
+            VarType::Boolean,
+        ],
+    };
+    let group = |v: &Variable| {
+        let t = match (v.var_type, fmu.md.fmi_version) {
+            (VarType::Enumeration, FmiVersion::V2) => VarType::Integer,
+            (VarType::Enumeration, FmiVersion::V3) => VarType::Int64,
+            (t, _) => t,
+        };
+        order.iter().position(|&o| o == t)
+    };
+    let mut outs: Vec<(usize, usize, &Variable)> = Vec::new();
+    for (i, v) in fmu.md.variables.iter().enumerate() {
+        if v.causality != Causality::Output || v.name == "time" {
+            continue;
+        }
+        if v.dimensions > 0 {
+            return Err(Error::Usage(format!(
+                "output {:?} is an array; array outputs are not supported",
+                v.name
+            )));
+        }
+        if let Some(g) = group(v) {
+            outs.push((g, i, v));
+        }
+    }
+    outs.sort_by_key(|&(g, i, _)| (g, i));
+    Ok(outs.into_iter().map(|(_, _, v)| v).collect())
+}
+
+/// The inputs fed from the table: (variable, column, discrete?). As in
+/// fmpy: inputs and tunable parameters whose name is a column; float
+/// variables that are not discrete/tunable are interpolated.
+fn input_bindings<'a>(fmu: &'a Fmu, table: &InputTable) -> Vec<(&'a Variable, usize, bool)> {
+    let mut out = Vec::new();
+    for v in &fmu.md.variables {
+        if v.causality != Causality::Input && v.variability != Variability::Tunable {
+            continue;
+        }
+        let Some(j) = table.column(&v.name) else {
+            if v.causality == Causality::Input {
+                log::warn!("missing input for variable {:?}", v.name);
+            }
+            continue;
+        };
+        let discrete = !v.var_type.is_float()
+            || matches!(v.variability, Variability::Discrete | Variability::Tunable);
+        out.push((v, j, discrete));
+    }
+    out
+}
+
+fn apply_inputs(
+    inst: &mut Instance,
+    table: &InputTable,
+    bindings: &[(&Variable, usize, bool)],
+    time: f64,
+    after_event: bool,
+) -> Result<(), Error> {
+    for &(v, j, discrete) in bindings {
+        inst.set_f64(v, table.value(j, time, discrete, after_event))?;
+    }
+    Ok(())
+}
+
+fn sample(
+    inst: &mut Instance,
+    outs: &[&Variable],
+    time: f64,
+    table: &mut Table,
+) -> Result<(), Error> {
+    let mut row = Vec::with_capacity(outs.len() + 1);
+    row.push(time);
+    for v in outs {
+        row.push(inst.get_as_f64(v)?);
+    }
+    table.rows.push(row);
+    Ok(())
+}
+
+fn validate(o: &SimOptions) -> Result<(), Error> {
+    if !(o.step.is_finite() && o.step > 0.0) {
+        return Err(Error::Usage(format!(
+            "--step must be a positive number, got {}",
+            o.step
+        )));
+    }
+    if !(o.stop_time.is_finite() && o.stop_time >= o.start_time) {
+        return Err(Error::Usage(format!(
+            "--stop-time must be a number >= the start time {}, got {}",
+            o.start_time, o.stop_time
+        )));
+    }
+    Ok(())
+}
+
+/// Runs `fmu` from start to stop. On failure the samples already taken are
+/// returned with the error.
+pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, SimFailure> {
+    let fail = |partial: Table, time: f64, error: Error| SimFailure {
+        partial,
+        time,
+        error,
+    };
+    if let Err(e) = validate(o) {
+        return Err(fail(Table::default(), o.start_time, e));
+    }
+    let outs = match output_variables(fmu) {
+        Ok(v) => v,
+        Err(e) => return Err(fail(Table::default(), o.start_time, e)),
+    };
+    let mut table = Table::new(outs.iter().map(|v| v.name.clone()).collect());
+    let mut time = o.start_time;
+    let result = run(fmu, o, &outs, &mut table, &mut time);
+    match result {
+        Ok(()) => Ok(table),
+        Err(e) => Err(fail(table, time, e)),
+    }
+}
+
+fn run(
+    fmu: &Arc<Fmu>,
+    o: &SimOptions,
+    outs: &[&Variable],
+    table: &mut Table,
+    time: &mut f64,
+) -> Result<(), Error> {
+    let mut inst = Instance::new(fmu, fmu.model_identifier(), o.logging_on)?;
+    let empty = InputTable {
+        names: vec![],
+        time: vec![0.0],
+        columns: vec![],
+    };
+    let input = o.input.as_ref().unwrap_or(&empty);
+    let bindings = input_bindings(fmu, input);
+    let discrete_cols: Vec<usize> = bindings.iter().filter(|b| b.2).map(|b| b.1).collect();
+    let events = if o.input.is_some() {
+        input.events(&discrete_cols)
+    } else {
+        vec![f64::INFINITY]
+    };
+
+    inst.setup_experiment(o.start_time, Some(o.stop_time), None)?;
+    for (name, value) in &o.start_values {
+        let v = fmu.variable(name)?;
+        inst.set_from_str(v, value)?;
+    }
+    inst.enter_initialization_mode()?;
+    apply_inputs(&mut inst, input, &bindings, *time, false)?;
+    inst.exit_initialization_mode()?;
+    sample(&mut inst, outs, *time, table)?;
+
+    let variable_step = fmu
+        .capabilities()
+        .can_handle_variable_communication_step_size;
+    let mut n_steps: u64 = 0;
+    loop {
+        if *time > o.stop_time || isclose(*time, o.stop_time) {
+            break;
+        }
+        // The regular grid is start + n*step, not an accumulated sum, so no
+        // drift over long runs (and the same points as fmpy).
+        let next_regular = o.start_time + (n_steps + 1) as f64 * o.step;
+        let mut next = next_regular;
+        let next_event = InputTable::next_event(&events, *time);
+        if variable_step && next > next_event && !isclose(next, next_event) {
+            next = next_event;
+        }
+        if next > o.stop_time && !isclose(next, o.stop_time) {
+            if variable_step {
+                next = o.stop_time;
+            } else {
+                break;
+            }
+        }
+        apply_inputs(&mut inst, input, &bindings, *time, true)?;
+        let outcome = inst.do_step(*time, next - *time)?;
+        *time = match outcome.last_successful_time {
+            Some(t) if outcome.early_return && t < next => t,
+            _ => next,
+        };
+        sample(&mut inst, outs, *time, table)?;
+        if outcome.terminate_requested {
+            log::info!("the FMU requested to terminate at t = {}", *time);
+            break;
+        }
+        if isclose(*time, next_regular) {
+            n_steps += 1;
+        }
+    }
+    inst.terminate()?;
+    Ok(())
+}
