@@ -7,9 +7,9 @@
 //! Residual rows: force on the particle (N) and net heat into it (W).
 
 use crate::contact::{self, PairState, PairTerms, WallState, WallTerms};
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, Increment};
 use crate::linear::LinearSystem;
-use crate::system::{ParticleSystem, Vector, WallLoad};
+use crate::system::{ParticleSystem, WallLoad};
 
 /// What a residual evaluation learned about the scales of the state.
 #[derive(Debug, Clone, Copy, Default)]
@@ -29,21 +29,22 @@ pub fn pair_state<const D: usize>(
     sys: &ParticleSystem<D>,
     geom: &Geometry<D>,
     k: usize,
-    du: Option<&[Vector<D>]>,
+    inc: Option<Increment<D>>,
     temps: &[f64],
 ) -> PairState<D> {
     let p = &sys.pairs[k];
-    let (vector, length, gap) = match du {
-        Some(du) => geom.moved_pair(k, &du[p.m], &du[p.n]),
+    let (vector, length, gap) = match inc {
+        Some(i) => geom.moved_pair(k, &i.du[p.m], &i.du[p.n]),
         None => (geom.pair_vector[k], geom.pair_length[k], geom.pair_gap[k]),
     };
+    let t = |i: usize| temps[i] + inc.map_or(0.0, |x| x.dtheta[i]);
     PairState {
         vector,
         length,
         gap,
         radius_ref: [sys.particles[p.m].radius_ref, sys.particles[p.n].radius_ref],
-        radius_change: [sys.radius_change(p.m, temps[p.m]), sys.radius_change(p.n, temps[p.n])],
-        temperature: [temps[p.m], temps[p.n]],
+        radius_change: [sys.radius_change(p.m, t(p.m)), sys.radius_change(p.n, t(p.n))],
+        temperature_difference: geom.pair_dt(sys, k, inc.map(|x| x.dtheta)),
         e_star: p.e_star,
         k_star: p.k_star,
         c: sys.laws.conductance.factor(),
@@ -57,24 +58,27 @@ pub fn wall_state<const D: usize>(
     geom: &Geometry<D>,
     w: usize,
     c: usize,
-    du: Option<&[Vector<D>]>,
+    inc: Option<Increment<D>>,
     temps: &[f64],
     loads: &[WallLoad],
 ) -> WallState<D> {
     let wall = &sys.walls[w];
     let i = wall.candidates[c];
     let mut gap = geom.wall_gap[w][c] + (loads[w].displacement_m - geom.wall_displacement[w]);
-    if let Some(du) = du {
-        gap -= wall.normal.dot(&du[i]);
+    let mut dt = geom.wall_dt[w][c] - (loads[w].temperature_k - geom.wall_temperature[w]);
+    let mut t = temps[i];
+    if let Some(inc) = inc {
+        gap -= wall.normal.dot(&inc.du[i]);
+        dt += inc.dtheta[i];
+        t += inc.dtheta[i];
     }
     let mat = sys.material_of(i);
     WallState {
         normal: wall.normal,
         gap,
         radius_ref: sys.particles[i].radius_ref,
-        radius_change: sys.radius_change(i, temps[i]),
-        temperature: temps[i],
-        wall_temperature: loads[w].temperature_k,
+        radius_change: sys.radius_change(i, t),
+        temperature_difference: dt,
         plane_modulus: mat.plane_modulus(),
         conductivity: mat.conductivity_w_per_mk,
         thermal: wall.thermal,
@@ -83,14 +87,14 @@ pub fn wall_state<const D: usize>(
 }
 
 /// Evaluates the residual (and, if `jac` is given, the Jacobian) at the base
-/// geometry moved by `du`. Rows of fixed unknowns (`free[row] == false`) get
+/// (temperatures `temps`) moved by the increments `inc`. Rows of fixed unknowns (`free[row] == false`) get
 /// a zero residual and an identity row; their columns are dropped, since
 /// their increments are zero.
 #[allow(clippy::too_many_arguments)]
 pub fn assemble<const D: usize, M: LinearSystem>(
     sys: &ParticleSystem<D>,
     geom: &Geometry<D>,
-    du: Option<&[Vector<D>]>,
+    inc: Option<Increment<D>>,
     temps: &[f64],
     loads: &[WallLoad],
     free: &[bool],
@@ -105,7 +109,7 @@ pub fn assemble<const D: usize, M: LinearSystem>(
     let mut scales = Scales::default();
 
     for k in 0..sys.pairs.len() {
-        let t: PairTerms<D> = contact::pair(&pair_state(sys, geom, k, du, temps));
+        let t: PairTerms<D> = contact::pair(&pair_state(sys, geom, k, inc, temps));
         if t.overlap <= 0.0 {
             continue;
         }
@@ -155,7 +159,7 @@ pub fn assemble<const D: usize, M: LinearSystem>(
 
     for w in 0..sys.walls.len() {
         for c in 0..sys.walls[w].candidates.len() {
-            let s = wall_state(sys, geom, w, c, du, temps, loads);
+            let s = wall_state(sys, geom, w, c, inc, temps, loads);
             let t: WallTerms<D> = contact::wall(&s);
             if t.overlap <= 0.0 {
                 continue;

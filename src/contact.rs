@@ -25,7 +25,8 @@ pub struct PairState<const D: usize> {
     pub radius_ref: [f64; 2],
     /// Radius change and dR/dT of m and n.
     pub radius_change: [(f64, f64); 2],
-    pub temperature: [f64; 2],
+    /// T_m - T_n, kept exact by the base (see geometry.rs).
+    pub temperature_difference: f64,
     pub e_star: f64,
     pub k_star: f64,
     /// Conductance model factor c.
@@ -82,7 +83,7 @@ pub fn pair<const D: usize>(s: &PairState<D>) -> PairTerms<D> {
     let a = hertz::contact_radius(r_star, overlap);
     let ck = s.c * 2.0 * s.k_star;
     let cond = ck * a;
-    let dt = s.temperature[0] - s.temperature[1];
+    let dt = s.temperature_difference;
     let a_safe = a.max(A_FLOOR_REL * r_star);
     let da_dg = r_star / (2.0 * a_safe);
     let da_dr = a / (2.0 * r_star);
@@ -108,8 +109,8 @@ pub struct WallState<const D: usize> {
     pub gap: f64,
     pub radius_ref: f64,
     pub radius_change: (f64, f64),
-    pub temperature: f64,
-    pub wall_temperature: f64,
+    /// T - T_wall.
+    pub temperature_difference: f64,
     /// E/(1 - nu^2) of the particle.
     pub plane_modulus: f64,
     pub conductivity: f64,
@@ -151,7 +152,7 @@ pub fn wall<const D: usize>(s: &WallState<D>) -> WallTerms<D> {
     let h = wall::force(s.plane_modulus, r, overlap);
     let a = wall::contact_radius(r, overlap);
     let (cond, dcond_da) = wall::conductance(s.c, s.conductivity, s.thermal.h_w(), a);
-    let dt = s.temperature - s.wall_temperature;
+    let dt = s.temperature_difference;
     let a_safe = a.max(A_FLOOR_REL * r);
     let da_dg = r / (2.0 * a_safe);
     let da_dr = a / (2.0 * r);

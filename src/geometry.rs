@@ -9,10 +9,14 @@
 //! step is folded into the base ("commit"). The increments shrink as Newton
 //! converges, so the committed geometry carries full relative precision
 //! whatever the size of the bed.
+//!
+//! Temperature differences across contacts get the same treatment: in a
+//! long chain neighbours differ by 1e-4 K at 600 K, so the base keeps T_m - T_n
+//! per pair and T - T_wall per wall contact, updated by increments.
 
 use crate::system::{ParticleSystem, Vector, WallLoad};
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Geometry<const D: usize> {
     /// Per pair: x_n - x_m at the base.
     pub pair_vector: Vec<Vector<D>>,
@@ -26,6 +30,19 @@ pub struct Geometry<const D: usize> {
     pub wall_displacement: Vec<f64>,
     /// Total displacement of every particle from its reference position (for output only).
     pub displacement: Vec<Vector<D>>,
+    /// Per pair: T_m - T_n at the base.
+    pub pair_dt: Vec<f64>,
+    /// Per wall, per candidate: T_particle - T_wall at the base.
+    pub wall_dt: Vec<Vec<f64>>,
+    /// Per wall: the wall temperature the base was computed for.
+    pub wall_temperature: Vec<f64>,
+}
+
+/// Increments from the base: displacements and temperatures of every particle.
+#[derive(Clone, Copy)]
+pub struct Increment<'a, const D: usize> {
+    pub du: &'a [Vector<D>],
+    pub dtheta: &'a [f64],
 }
 
 impl<const D: usize> Geometry<D> {
@@ -38,6 +55,9 @@ impl<const D: usize> Geometry<D> {
             wall_gap: Vec::with_capacity(sys.walls.len()),
             wall_displacement: vec![0.0; sys.walls.len()],
             displacement: vec![Vector::<D>::zeros(); sys.particles.len()],
+            pair_dt: vec![0.0; sys.pairs.len()],
+            wall_dt: sys.walls.iter().map(|w| vec![0.0; w.candidates.len()]).collect(),
+            wall_temperature: vec![sys.laws.t_ref_k; sys.walls.len()],
         };
         for p in &sys.pairs {
             let (a, b) = (&sys.particles[p.m], &sys.particles[p.n]);
@@ -78,20 +98,35 @@ impl<const D: usize> Geometry<D> {
         (nd, len, self.pair_gap[k] - dl)
     }
 
-    /// Folds increments `du` (per particle) and the walls' new displacements into the base.
-    pub fn commit(&mut self, sys: &ParticleSystem<D>, du: &[Vector<D>], loads: &[WallLoad]) {
+    /// The base temperature difference of pair k moved by the increments.
+    #[inline]
+    pub fn pair_dt(&self, sys: &ParticleSystem<D>, k: usize, dtheta: Option<&[f64]>) -> f64 {
+        let p = &sys.pairs[k];
+        match dtheta {
+            Some(t) => self.pair_dt[k] + (t[p.m] - t[p.n]),
+            None => self.pair_dt[k],
+        }
+    }
+
+    /// Folds increments (per particle) and the walls' new loads into the base.
+    pub fn commit(&mut self, sys: &ParticleSystem<D>, inc: Increment<D>, loads: &[WallLoad]) {
+        let (du, dt) = (inc.du, inc.dtheta);
         for (k, p) in sys.pairs.iter().enumerate() {
             let (nd, len, gap) = self.moved_pair(k, &du[p.m], &du[p.n]);
             self.pair_vector[k] = nd;
             self.pair_length[k] = len;
             self.pair_gap[k] = gap;
+            self.pair_dt[k] += dt[p.m] - dt[p.n];
         }
         for (w, wall) in sys.walls.iter().enumerate() {
             let dw = loads[w].displacement_m - self.wall_displacement[w];
+            let dtw = loads[w].temperature_k - self.wall_temperature[w];
             for (c, &i) in wall.candidates.iter().enumerate() {
                 self.wall_gap[w][c] += dw - wall.normal.dot(&du[i]);
+                self.wall_dt[w][c] += dt[i] - dtw;
             }
             self.wall_displacement[w] = loads[w].displacement_m;
+            self.wall_temperature[w] = loads[w].temperature_k;
         }
         for (u, d) in self.displacement.iter_mut().zip(du) {
             *u += d;

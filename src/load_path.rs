@@ -152,8 +152,10 @@ pub fn solve<const D: usize, M: LinearSystem>(
         } else if path != SolvePath::Coupled {
             temps.copy_from_slice(&state.temperatures_k);
         }
-        state.geometry.commit(sys, &du, &target);
-        state.temperatures_k.copy_from_slice(&temps);
+        for (t, s) in temps.iter_mut().zip(&state.temperatures_k) {
+            *t -= s; // absolute guess -> increment
+        }
+        state.commit(sys, &du, &temps, &target);
         let r: NewtonReport = newton::solve(sys, state, &target, &free, &opts.newton, jac, ws);
         report.force_residual = r.force_residual;
         report.heat_residual = r.heat_residual;

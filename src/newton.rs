@@ -5,7 +5,7 @@
 //! iteration, and a backtracking line search on the scaled residual.
 
 use crate::assembly::{self, Scales};
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, Increment};
 use crate::linear::LinearSystem;
 use crate::system::{ParticleSystem, Vector, WallLoad};
 
@@ -16,22 +16,35 @@ pub struct NewtonOptions {
     /// max |heat residual| / max contact heat flow are both below this.
     pub tolerance: f64,
     pub max_iterations: usize,
-    /// Levenberg shift relative to the largest contact stiffness (and conductance).
+    /// Levenberg shift, relative to the largest contact stiffness (and
+    /// conductance), added only to rows whose diagonal is below it: rows of
+    /// rattlers and touching contacts. A shift on every row would slow the
+    /// long-wavelength modes of long chains (eigenvalues ~ k / N^2).
     pub shift: f64,
 }
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        NewtonOptions { tolerance: 1e-10, max_iterations: 40, shift: 1e-12 }
+        NewtonOptions { tolerance: 1e-10, max_iterations: 40, shift: 1e-9 }
     }
 }
 
 /// The unknowns of a solve: the geometry (displacements folded into its base)
 /// and every particle's temperature.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct State<const D: usize> {
     pub geometry: Geometry<D>,
     pub temperatures_k: Vec<f64>,
+}
+
+impl<const D: usize> State<D> {
+    /// Applies increments of displacement and temperature at the given wall loads.
+    pub fn commit(&mut self, sys: &ParticleSystem<D>, du: &[Vector<D>], dtheta: &[f64], loads: &[WallLoad]) {
+        self.geometry.commit(sys, Increment { du, dtheta }, loads);
+        for (t, d) in self.temperatures_k.iter_mut().zip(dtheta) {
+            *t += d;
+        }
+    }
 }
 
 /// Residuals after a Newton solve, converged or not.
@@ -56,7 +69,7 @@ pub struct Workspace<const D: usize> {
     trial: Vec<f64>,
     step: Vec<f64>,
     du: Vec<Vector<D>>,
-    temps: Vec<f64>,
+    dtheta: Vec<f64>,
 }
 
 fn measure<const D: usize>(res: &[f64], free: &[bool], s: &Scales) -> (f64, f64, usize, f64) {
@@ -104,7 +117,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
     ws.trial.resize(n, 0.0);
     ws.step.resize(n, 0.0);
     ws.du.resize(sys.n_particles(), Vector::<D>::zeros());
-    ws.temps.resize(sys.n_particles(), 0.0);
+    ws.dtheta.resize(sys.n_particles(), 0.0);
     let mut report = NewtonReport::default();
 
     for it in 0..=opts.max_iterations {
@@ -119,17 +132,20 @@ pub fn solve<const D: usize, M: LinearSystem>(
             scales_max_force: scales.max_force,
             scales_max_heat: scales.max_heat,
         };
+        log::trace!("newton iteration {it}: force {rf:.3e} heat {rq:.3e} worst particle {worst}");
         if report.converged || it == opts.max_iterations {
             return report;
         }
-        // Levenberg shift: keeps rattlers and touching contacts (zero stiffness) solvable.
+        // Levenberg shift on near-empty rows: keeps rattlers and touching
+        // contacts (zero stiffness, physics.md section 1) solvable.
         let mu_u = opts.shift * scales.max_stiffness.max(f64::MIN_POSITIVE);
         let mu_t = opts.shift * scales.max_conductance.max(f64::MIN_POSITIVE);
         for i in 0..sys.n_particles() {
             for c in 0..b {
                 let r = i * b + c;
-                if free[r] {
-                    jac.add(r, r, if c < D { -mu_u } else { -mu_t });
+                let mu = if c < D { mu_u } else { mu_t };
+                if free[r] && jac.diagonal(r).abs() < mu {
+                    jac.add(r, r, -mu);
                 }
             }
         }
@@ -155,9 +171,10 @@ pub fn solve<const D: usize, M: LinearSystem>(
                 for c in 0..D {
                     ws.du[i][c] = tau * ws.step[i * b + c];
                 }
-                ws.temps[i] = state.temperatures_k[i] + tau * ws.step[i * b + D];
+                ws.dtheta[i] = tau * ws.step[i * b + D];
             }
-            assembly::assemble::<D, M>(sys, &state.geometry, Some(&ws.du), &ws.temps, loads, free, &mut ws.trial, None);
+            let inc = Increment { du: &ws.du, dtheta: &ws.dtheta };
+            assembly::assemble::<D, M>(sys, &state.geometry, Some(inc), &state.temperatures_k, loads, free, &mut ws.trial, None);
             let mut merit = 0.0;
             for (r, v) in ws.trial.iter().enumerate() {
                 if free[r] {
@@ -172,10 +189,10 @@ pub fn solve<const D: usize, M: LinearSystem>(
             tau *= 0.5;
         }
         if !accepted {
+            log::debug!("line search found no decrease at iteration {it}");
             return report;
         }
-        state.geometry.commit(sys, &ws.du, loads);
-        state.temperatures_k.copy_from_slice(&ws.temps);
+        state.commit(sys, &ws.du, &ws.dtheta, loads);
     }
     report
 }

@@ -2,7 +2,7 @@
 //! at random states of small systems in 1, 2 and 3 dimensions.
 
 use hotpress::assembly;
-use hotpress::geometry::Geometry;
+use hotpress::geometry::{Geometry, Increment};
 use hotpress::laws::{ConductanceModel, ExpansionLaw};
 use hotpress::linear::DenseSystem;
 use hotpress::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
@@ -60,8 +60,9 @@ fn check<const D: usize>(seed: u64, expansion: ExpansionLaw) {
     let du: Vec<Vector<D>> = (0..n)
         .map(|i| Vector::<D>::from_fn(|c, _| if c == 0 { 2e-6 - 1.5e-6 * i as f64 } else { 1e-7 * (rng.next() - 0.5) }))
         .collect();
-    geom.commit(&sys, &du, &loads);
     let temps: Vec<f64> = (0..n).map(|i| 300.0 + 60.0 * i as f64 + 5.0 * rng.next()).collect();
+    let dtheta: Vec<f64> = temps.iter().map(|t| t - 293.0).collect();
+    geom.commit(&sys, Increment { du: &du, dtheta: &dtheta }, &loads);
     let free = vec![true; sys.n_unknowns()];
     let nu = sys.n_unknowns();
     let mut res = vec![0.0; nu];
@@ -70,14 +71,15 @@ fn check<const D: usize>(seed: u64, expansion: ExpansionLaw) {
     let b = D + 1;
     let eval = |j: usize, h: f64| {
         let mut du = vec![Vector::<D>::zeros(); n];
-        let mut t = temps.clone();
+        let mut dt = vec![0.0; n];
         if j % b < D {
             du[j / b][j % b] = h;
         } else {
-            t[j / b] += h;
+            dt[j / b] = h;
         }
         let mut r = vec![0.0; nu];
-        assembly::assemble::<D, DenseSystem>(&sys, &geom, Some(&du), &t, &loads, &free, &mut r, None);
+        let inc = Increment { du: &du, dtheta: &dt };
+        assembly::assemble::<D, DenseSystem>(&sys, &geom, Some(inc), &temps, &loads, &free, &mut r, None);
         r
     };
     for j in 0..nu {

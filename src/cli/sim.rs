@@ -1,8 +1,84 @@
-//! `hotpress sim` (not built yet).
+//! `hotpress sim FMU`: simulate any co-simulation FMU (FMI 2.0 or 3.0)
+//! through the coupler's importer, like `fmpy simulate`; the CSV has a
+//! `time` column and one column per output, in fmpy's order.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hotpress_coupler::input_csv::InputTable;
+use hotpress_coupler::{simulate, Fmu, ImportOptions, SimOptions};
 
 #[derive(clap::Args)]
-pub struct SimArgs {}
+pub struct SimArgs {
+    /// The .fmu file.
+    pub fmu: PathBuf,
+    /// Stop time in s.
+    #[arg(long)]
+    pub stop_time: f64,
+    /// Communication step in s (fixed).
+    #[arg(long)]
+    pub step: f64,
+    /// Start time in s.
+    #[arg(long, default_value_t = 0.0)]
+    pub start_time: f64,
+    /// Start value NAME=VALUE (repeatable), set before initialisation.
+    #[arg(long = "start", value_name = "NAME=VALUE")]
+    pub start: Vec<String>,
+    /// Input signals: CSV with header `time,<input names>`, linearly
+    /// interpolated as fmpy does.
+    #[arg(long)]
+    pub input: Option<PathBuf>,
+    /// Output CSV (written atomically; a failed run writes what it computed).
+    #[arg(long)]
+    pub csv: PathBuf,
+    /// Shared library to load with global symbols before the FMU binary
+    /// (repeatable). pythonfmu FMUs need libpython this way.
+    #[arg(long, value_name = "LIB")]
+    pub preload: Vec<PathBuf>,
+    /// Ask the FMU for debug logging.
+    #[arg(long)]
+    pub log: bool,
+}
 
-pub fn run(_args: SimArgs) -> anyhow::Result<()> {
-    anyhow::bail!("hotpress sim is not implemented yet")
+pub fn run(args: SimArgs) -> anyhow::Result<()> {
+    let mut start_values = Vec::new();
+    for s in &args.start {
+        let (name, value) = s
+            .split_once('=')
+            .with_context(|| format!("--start {s:?}: expected NAME=VALUE"))?;
+        start_values.push((name.trim().to_string(), value.to_string()));
+    }
+    let input = match &args.input {
+        Some(p) => Some(InputTable::read(p)?),
+        None => None,
+    };
+    let options = ImportOptions {
+        preload: args.preload.clone(),
+        ..Default::default()
+    };
+    let fmu = Fmu::load(&args.fmu, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.fmu.display()))?;
+    let o = SimOptions {
+        start_time: args.start_time,
+        stop_time: args.stop_time,
+        step: args.step,
+        start_values,
+        input,
+        logging_on: args.log,
+    };
+    match simulate(&fmu, &o) {
+        Ok(table) => table
+            .write_csv_atomic(&args.csv)
+            .with_context(|| format!("cannot write {}", args.csv.display())),
+        Err(failure) => {
+            if !failure.partial.rows.is_empty() {
+                failure
+                    .partial
+                    .write_csv_atomic(&args.csv)
+                    .with_context(|| format!("cannot write {}", args.csv.display()))?;
+            }
+            // A plain message: the failure's text already includes its cause.
+            Err(anyhow::anyhow!("{}: {failure}", args.fmu.display()))
+        }
+    }
 }

@@ -49,6 +49,10 @@ impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
         }
     }
 
+    fn diagonal(&self, row: usize) -> f64 {
+        self.diag[row / B][(row % B, row % B)]
+    }
+
     fn factorize(&mut self) -> Result<(), usize> {
         for i in 0..self.diag.len() {
             if i > 0 {

@@ -17,6 +17,9 @@ impl LinearSystem for DenseSystem {
     fn add(&mut self, row: usize, col: usize, value: f64) {
         self.matrix[(row, col)] += value;
     }
+    fn diagonal(&self, row: usize) -> f64 {
+        self.matrix[(row, row)]
+    }
     fn factorize(&mut self) -> Result<(), usize> {
         let lu = self.matrix.clone().lu();
         let u = lu.u();

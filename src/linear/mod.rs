@@ -17,6 +17,8 @@ pub trait LinearSystem {
     fn reset(&mut self, n: usize);
     /// J[row, col] += value. Entries outside the system's pattern are a bug of the caller.
     fn add(&mut self, row: usize, col: usize, value: f64);
+    /// J[row, row] as assembled (before factorisation).
+    fn diagonal(&self, row: usize) -> f64;
     /// Factorises J. On a singular pivot returns the row where it was met.
     fn factorize(&mut self) -> Result<(), usize>;
     /// Overwrites b with J^-1 b, using the last factorisation.
