@@ -24,11 +24,15 @@ pub enum Error {
     #[error(
         "no convergence at load step {step} (load fraction {fraction:.6}) after {iterations} \
          iterations: force residual {force_residual:.3e}, heat residual {heat_residual:.3e} \
-         (scaled; tolerance {tolerance:.1e}), worst particle {worst_particle}"
+         (scaled; tolerance {tolerance:.1e}), worst particle {worst_particle}; \
+         state left at load fraction {reached:.6}"
     )]
     NoConvergence {
         step: usize,
+        /// The load fraction (0..1 of the requested move) that failed.
         fraction: f64,
+        /// The last converged load fraction, where the state was left.
+        reached: f64,
         iterations: usize,
         force_residual: f64,
         heat_residual: f64,

@@ -12,6 +12,7 @@ pub use error::{Error, Result};
 pub use material::Material;
 pub mod assembly;
 pub mod atomic_write;
+pub mod bench;
 pub mod chain;
 pub mod contact;
 pub mod geometry;

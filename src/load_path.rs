@@ -145,7 +145,11 @@ pub fn solve<const D: usize, M: LinearSystem>(
     while lam < 1.0 {
         let lam_try = if lam + dlam > 1.0 - 1e-12 { 1.0 } else { lam + dlam };
         let target = interp(lam_try);
-        let saved = state.clone();
+        // restore point for a cut; clone_from reuses the buffers of the last one
+        match ws.saved.as_mut() {
+            Some(s) => s.clone_from(state),
+            None => ws.saved = Some(state.clone()),
+        }
         predictor.predict(sys, state, &current, &target, &mut du, &mut temps);
         if let Some(t) = uniform {
             temps.fill(t);
@@ -167,13 +171,14 @@ pub fn solve<const D: usize, M: LinearSystem>(
             current = target;
             dlam = (dlam * 2.0).min(full);
         } else {
-            *state = saved;
+            state.clone_from(ws.saved.as_ref().expect("saved above"));
             report.cuts += 1;
             dlam *= 0.5;
             if report.cuts > opts.max_cuts {
                 return Err(Error::NoConvergence {
                     step: step_index + 1,
                     fraction: lam_try,
+                    reached: lam,
                     iterations: r.iterations,
                     force_residual: r.force_residual,
                     heat_residual: r.heat_residual,
@@ -192,6 +197,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
             return Err(Error::NoConvergence {
                 step: step_index + 1,
                 fraction: 1.0,
+                reached: 1.0,
                 iterations: r.iterations,
                 force_residual: r.force_residual,
                 heat_residual: r.heat_residual,

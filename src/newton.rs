@@ -70,6 +70,8 @@ pub struct Workspace<const D: usize> {
     step: Vec<f64>,
     du: Vec<Vector<D>>,
     dtheta: Vec<f64>,
+    /// The load path's restore point.
+    pub(crate) saved: Option<State<D>>,
 }
 
 fn measure<const D: usize>(res: &[f64], free: &[bool], s: &Scales) -> (f64, f64, usize, f64) {
@@ -119,9 +121,11 @@ pub fn solve<const D: usize, M: LinearSystem>(
     ws.du.resize(sys.n_particles(), Vector::<D>::zeros());
     ws.dtheta.resize(sys.n_particles(), 0.0);
     let mut report = NewtonReport::default();
+    // The residual and Jacobian of an accepted trial point are those of the
+    // next iterate: assemble once per iteration, not twice.
+    let mut scales = assembly::assemble(sys, &state.geometry, None, &state.temperatures_k, loads, free, &mut ws.residual, Some(&mut *jac));
 
     for it in 0..=opts.max_iterations {
-        let scales = assembly::assemble(sys, &state.geometry, None, &state.temperatures_k, loads, free, &mut ws.residual, Some(&mut *jac));
         let (rf, rq, worst, merit0) = measure::<D>(&ws.residual, free, &scales);
         report = NewtonReport {
             iterations: it,
@@ -165,7 +169,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
         // Backtracking on the scaled residual, scales frozen at this iterate.
         let fs = scales.max_force.max(f64::MIN_POSITIVE);
         let qs = scales.max_heat.max(f64::MIN_POSITIVE);
-        let mut accepted = false;
+        let mut accepted = None;
         for _ in 0..40 {
             for i in 0..sys.n_particles() {
                 for c in 0..D {
@@ -174,7 +178,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
                 ws.dtheta[i] = tau * ws.step[i * b + D];
             }
             let inc = Increment { du: &ws.du, dtheta: &ws.dtheta };
-            assembly::assemble::<D, M>(sys, &state.geometry, Some(inc), &state.temperatures_k, loads, free, &mut ws.trial, None);
+            let trial_scales = assembly::assemble(sys, &state.geometry, Some(inc), &state.temperatures_k, loads, free, &mut ws.trial, Some(&mut *jac));
             let mut merit = 0.0;
             for (r, v) in ws.trial.iter().enumerate() {
                 if free[r] {
@@ -183,16 +187,18 @@ pub fn solve<const D: usize, M: LinearSystem>(
                 }
             }
             if merit.is_finite() && merit <= (1.0 - 1e-4 * tau) * merit0 {
-                accepted = true;
+                accepted = Some(trial_scales);
                 break;
             }
             tau *= 0.5;
         }
-        if !accepted {
+        let Some(trial_scales) = accepted else {
             log::debug!("line search found no decrease at iteration {it}");
             return report;
-        }
+        };
         state.commit(sys, &ws.du, &ws.dtheta, loads);
+        std::mem::swap(&mut ws.residual, &mut ws.trial);
+        scales = trial_scales;
     }
     report
 }

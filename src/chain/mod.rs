@@ -191,21 +191,34 @@ impl Chain {
         &self.jac
     }
 
-    /// Moves the chain to `load` from its current state. On failure the state is left at the last converged load.
+    /// Moves the chain to `load` from its current state. On failure the
+    /// state and `load()` are left at the last converged fraction of the move
+    /// (the error says which); callers that need the start back keep a clone.
     pub fn solve(&mut self, load: ChainLoad, opts: &PathOptions) -> Result<PathReport> {
         load.validate()?;
         let from = self.load.walls();
         let to = load.walls();
-        let mut st = self.state.clone();
-        let r = load_path::solve(&self.system, &mut st, &from, &to, opts, &predictor::Affine, &mut self.jac, &mut self.ws);
+        let r = load_path::solve(&self.system, &mut self.state, &from, &to, opts, &predictor::Affine, &mut self.jac, &mut self.ws);
         match r {
             Ok(rep) => {
-                self.state = st;
                 self.load = load;
                 self.last = Some(rep);
                 Ok(rep)
             }
-            Err(e) => Err(e),
+            Err(e) => {
+                if let Error::NoConvergence { reached, .. } = e {
+                    let a = self.load;
+                    let f = |x: f64, y: f64| x + reached * (y - x);
+                    self.load = ChainLoad {
+                        left_displacement_m: f(a.left_displacement_m, load.left_displacement_m),
+                        right_displacement_m: f(a.right_displacement_m, load.right_displacement_m),
+                        t_left_k: f(a.t_left_k, load.t_left_k),
+                        t_right_k: f(a.t_right_k, load.t_right_k),
+                    };
+                }
+                self.last = None;
+                Err(e)
+            }
         }
     }
 

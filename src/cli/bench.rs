@@ -1,8 +1,63 @@
-//! `hotpress bench` (not built yet).
+//! `hotpress bench [CASE]`: runs the benchmarks and prints one table.
+
+use anyhow::Result;
+use hotpress::bench::{self, BenchRow};
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum BenchCase {
+    All,
+    Chain,
+}
 
 #[derive(clap::Args)]
-pub struct BenchArgs {}
+pub struct BenchArgs {
+    #[arg(value_enum, default_value_t = BenchCase::All)]
+    pub case: BenchCase,
+    /// Timed repeats per case (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    pub repeats: usize,
+    /// Largest chain (default 1e6).
+    #[arg(long, default_value_t = 1_000_000)]
+    pub max_n: usize,
+    /// Also write the rows as JSON.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
+}
 
-pub fn run(_args: BenchArgs) -> anyhow::Result<()> {
-    anyhow::bail!("hotpress bench is not implemented yet")
+pub fn run(a: BenchArgs) -> Result<()> {
+    let mut rows: Vec<BenchRow> = Vec::new();
+    if matches!(a.case, BenchCase::All | BenchCase::Chain) {
+        let sizes: Vec<usize> = [10, 1_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
+        let r = bench::chain::run(&sizes, a.repeats);
+        if let Some(b) = bench::chain::fitted_exponent(&r, 1000) {
+            eprintln!("chain: fitted exponent of time vs N over N >= 1e3: {b:.3}");
+        }
+        rows.extend(r);
+    }
+    print_table(&rows);
+    if let Some(p) = &a.json {
+        hotpress::atomic_write::write(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn print_table(rows: &[BenchRow]) {
+    println!("| case | size | median (s) | min (s) | max (s) | CPU median (s) | peak memory (MB) | iterations | compared with | ratio | note |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {} | {} | {} | {} | {} |",
+            r.case,
+            r.size,
+            r.median_s,
+            r.min_s,
+            r.max_s,
+            r.cpu_median_s,
+            r.peak_memory_bytes.map(|b| format!("{:.1}", b as f64 / 1e6)).unwrap_or_else(|| "-".into()),
+            r.iterations,
+            r.baseline,
+            r.ratio.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into()),
+            r.note
+        );
+    }
 }

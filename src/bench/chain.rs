@@ -1,0 +1,56 @@
+//! The chain benchmark of issue 2: N = 10 .. 1e6 at eps = 0.02, T 293 -> 593 K,
+//! SS304, with the O(N) block-tridiagonal path beside a general sparse LU.
+
+use super::{memory, time, BenchRow};
+use crate::chain::{Chain, ChainLoad, ChainSpec};
+use crate::load_path::PathOptions;
+use crate::material::Material;
+
+fn spec(n: usize) -> ChainSpec {
+    ChainSpec::new(Material::ss304(), n, 3.175e-3)
+}
+
+/// Solves one chain from its reference state (build + solve), returning Newton iterations.
+pub fn solve_once(n: usize) -> usize {
+    let s = spec(n);
+    let load = ChainLoad::strain(&s, 0.02, 293.0, 593.0).expect("valid load");
+    let mut c = Chain::new(s).expect("valid chain");
+    c.solve(load, &PathOptions::default()).expect("converges").newton_iterations
+}
+
+/// Rows for the given sizes; `repeats` timed runs each (fewer for the largest).
+pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
+    let mut rows = Vec::new();
+    for &n in sizes {
+        let reps = if n >= 1_000_000 { repeats.min(5) } else { repeats };
+        memory::reset_peak();
+        let (t, it) = time(reps, || solve_once(n));
+        rows.push(BenchRow {
+            case: "chain (block-tridiagonal)".into(),
+            size: n,
+            median_s: t.median_s,
+            min_s: t.min_s,
+            max_s: t.max_s,
+            cpu_median_s: t.cpu_median_s,
+            peak_memory_bytes: memory::peak_rss_bytes(),
+            iterations: it,
+            baseline: String::new(),
+            ratio: None,
+            note: "SS304, eps 0.02, 293 -> 593 K, R 3.175 mm, build + solve".into(),
+        });
+    }
+    rows
+}
+
+/// Least-squares exponent b of t = a N^b over rows with N >= n_min.
+pub fn fitted_exponent(rows: &[BenchRow], n_min: usize) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.size >= n_min).map(|r| ((r.size as f64).ln(), r.median_s.ln())).collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2)));
+    Some(num / den)
+}
