@@ -45,6 +45,17 @@ pub struct Increment<'a, const D: usize> {
     pub dtheta: &'a [f64],
 }
 
+/// A reference gap within round-off of zero (|gap| < 1e-12 of the size)
+/// is a touching contact: exactly zero, so that the touching state carries
+/// no force instead of round-off forces that no Newton step can balance.
+fn snap(gap: f64, size: f64) -> f64 {
+    if gap.abs() < 1e-12 * size {
+        0.0
+    } else {
+        gap
+    }
+}
+
 impl<const D: usize> Geometry<D> {
     /// The reference geometry (no displacement, walls at their reference planes).
     pub fn reference(sys: &ParticleSystem<D>) -> Self {
@@ -65,7 +76,7 @@ impl<const D: usize> Geometry<D> {
             let len = d.norm();
             g.pair_vector.push(d);
             g.pair_length.push(len);
-            g.pair_gap.push(a.radius_ref + b.radius_ref - len);
+            g.pair_gap.push(snap(a.radius_ref + b.radius_ref - len, a.radius_ref + b.radius_ref));
         }
         for w in &sys.walls {
             g.wall_gap.push(
@@ -73,7 +84,7 @@ impl<const D: usize> Geometry<D> {
                     .iter()
                     .map(|&i| {
                         let p = &sys.particles[i];
-                        p.radius_ref - (w.normal.dot(&p.position_ref) - w.offset_ref)
+                        snap(p.radius_ref - (w.normal.dot(&p.position_ref) - w.offset_ref), p.radius_ref)
                     })
                     .collect(),
             );

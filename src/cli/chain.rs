@@ -20,26 +20,26 @@ pub struct ChainFlags {
     #[arg(long, default_value_t = 10)]
     pub particles: usize,
     /// Reference radius R_ref (m).
-    #[arg(long, default_value_t = 3.175e-3)]
+    #[arg(long, default_value_t = 3.175e-3, allow_negative_numbers = true)]
     pub radius: f64,
     /// Compaction ratio eps: the right wall moves by eps L0 (negative pulls the walls apart).
     #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
     pub strain: f64,
     /// Left wall temperature (K).
-    #[arg(long, default_value_t = 293.0)]
+    #[arg(long, default_value_t = 293.0, allow_negative_numbers = true)]
     pub t_left: f64,
     /// Right wall temperature (K).
-    #[arg(long, default_value_t = 293.0)]
+    #[arg(long, default_value_t = 293.0, allow_negative_numbers = true)]
     pub t_right: f64,
     /// Wall surface conductance h_w (W/m2K), both walls; 0 insulates.
-    #[arg(long, default_value_t = 1e7)]
+    #[arg(long, default_value_t = 1e7, allow_negative_numbers = true)]
     pub h_wall: f64,
     #[arg(long, value_enum, default_value_t = ConductanceModel::BatchelorObrien)]
     pub conductance: ConductanceModel,
     #[arg(long, value_enum, default_value_t = ExpansionLaw::Linear)]
     pub expansion: ExpansionLaw,
     /// Reference temperature T_ref (K).
-    #[arg(long, default_value_t = 293.0)]
+    #[arg(long, default_value_t = 293.0, allow_negative_numbers = true)]
     pub t_ref: f64,
     /// Load steps from the touching state (cut automatically on failure).
     #[arg(long, default_value_t = 1)]
