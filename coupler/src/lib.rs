@@ -15,14 +15,18 @@ pub mod fmu;
 pub mod input_csv;
 pub mod instance;
 pub mod logger;
+pub mod master;
 pub mod model_description;
 pub mod output_csv;
 pub mod simulate;
+pub mod system;
 pub mod zip_unpack;
 
 pub use error::{Error, Status};
 pub use fmu::{Fmu, ImportOptions};
 pub use instance::{FmuState, Instance, StepOutcome};
+pub use master::{run as run_system, CosimFailure, CosimResult, StepReport};
 pub use model_description::{FmiVersion, ModelDescription, VarType, Variable};
 pub use output_csv::Table;
 pub use simulate::{simulate, SimFailure, SimOptions};
+pub use system::SystemSpec;
