@@ -26,7 +26,11 @@ fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
     );
     writeln!(f, "time,iterations,residual,converged")?;
     for r in reports {
-        writeln!(f, "{:?},{},{:e},{}", r.time, r.iterations, r.residual, r.converged)?;
+        writeln!(
+            f,
+            "{:?},{},{:e},{}",
+            r.time, r.iterations, r.residual, r.converged
+        )?;
     }
     Ok(())
 }
@@ -44,8 +48,17 @@ pub fn run(args: CosimArgs) -> anyhow::Result<()> {
             }
             let n = result.reports.len().max(1);
             let total: usize = result.reports.iter().map(|r| r.iterations).sum();
-            let max = result.reports.iter().map(|r| r.iterations).max().unwrap_or(0);
-            let worst = result.reports.iter().map(|r| r.residual).fold(0.0f64, f64::max);
+            let max = result
+                .reports
+                .iter()
+                .map(|r| r.iterations)
+                .max()
+                .unwrap_or(0);
+            let worst = result
+                .reports
+                .iter()
+                .map(|r| r.residual)
+                .fold(0.0f64, f64::max);
             println!(
                 "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:e}",
                 result.reports.len(),
