@@ -1,0 +1,109 @@
+//! Benchmarks of the rod and of the continuum-vs-particle grid, for
+//! `hotpress bench` (issue 3 targets: a rod of 1e4 cells in <= 5 ms; a
+//! 25 x 25 (eps, Delta T) grid of chain + both continua in <= 10 s).
+
+use super::comparison::{self, Setup};
+use super::{Rod, RodBoundary, RodSpec};
+use crate::chain::ChainSpec;
+use crate::effective::{AlphaForm, ExpansionModel, Packing};
+use crate::load_path::PathOptions;
+use crate::Material;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BenchRow {
+    pub case: String,
+    pub size: usize,
+    pub median_s: f64,
+    pub min_s: f64,
+    pub max_s: f64,
+    pub iterations: usize,
+    pub note: String,
+}
+
+fn time<F: FnMut()>(
+    case: &str,
+    size: usize,
+    iterations: usize,
+    note: String,
+    mut f: F,
+) -> BenchRow {
+    f(); // warm-up
+    let mut t: Vec<f64> = (0..iterations)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    BenchRow {
+        case: case.into(),
+        size,
+        median_s: t[t.len() / 2],
+        min_s: t[0],
+        max_s: t[t.len() - 1],
+        iterations,
+        note,
+    }
+}
+
+/// The chain the benchmarks and the report use: SS304, R_ref = 3.175 mm, N = 20.
+pub fn reference_chain() -> ChainSpec {
+    ChainSpec::new(Material::ss304(), 20, 3.175e-3)
+}
+
+/// A rod of `cells` cells, improved (5.26), eps = 0.02, Delta T = 600 K, solved from its reference state.
+pub fn rod_case(cells: usize) -> BenchRow {
+    let spec = RodSpec::for_chain(
+        &reference_chain(),
+        cells,
+        ExpansionModel::Improved(AlphaForm::Approx),
+    );
+    let bc = RodBoundary::strain(&spec, 0.02, 293.0, 893.0);
+    let mut iters = 0;
+    let reps = if cells <= 10_000 { 200 } else { 10 };
+    let mut row = time("rod", cells, reps, String::new(), || {
+        let r = Rod::new(spec.clone())
+            .and_then(|mut r| r.solve(&bc))
+            .expect("rod solves");
+        iters = r.newton_iterations;
+    });
+    row.note = format!("improved (5.26), eps 0.02, dT 600 K, {iters} Newton iterations; target <= 5 ms at 1e4 cells");
+    row
+}
+
+/// The 25 x 25 grid: eps 0.004..0.1, Delta T 0..1200 K, chain (N = 20) + conventional + improved rods.
+pub fn grid_case(n: usize, cells: usize) -> BenchRow {
+    let setup = Setup {
+        chain: reference_chain(),
+        models: vec![
+            ExpansionModel::Conventional,
+            ExpansionModel::Improved(AlphaForm::Approx),
+        ],
+        cells,
+        packing: Packing::default(),
+        path: PathOptions::default(),
+    };
+    let eps: Vec<f64> = (0..n)
+        .map(|i| 0.004 + 0.096 * i as f64 / (n - 1).max(1) as f64)
+        .collect();
+    let dts: Vec<f64> = (0..n)
+        .map(|i| 1200.0 * i as f64 / (n - 1).max(1) as f64)
+        .collect();
+    let threads = rayon::current_num_threads();
+    time("comparison grid", n * n, 3, format!("{n}x{n} points, chain N=20 + 2 rods of {cells} cells, {threads} rayon threads; target <= 10 s"), || {
+        comparison::grid(&setup, &eps, &dts).expect("grid solves");
+    })
+}
+
+/// All rows of this area.
+pub fn run() -> Vec<BenchRow> {
+    vec![
+        rod_case(100),
+        rod_case(10_000),
+        rod_case(1_000_000),
+        grid_case(25, 200),
+    ]
+}

@@ -1,0 +1,385 @@
+//! Newton on the rod: unknowns are the nodal temperatures T_0..T_M and the
+//! compliance strain s = c0 sigma^(2/3) (see `constitutive.rs`).
+//!
+//! Static equilibrium without body force makes the stress the same in every
+//! cell (4.1), so the M cell equilibria sigma_e = sigma_(e+1) are satisfied by
+//! one stress unknown, and the mechanical equation left is compatibility:
+//!     sum_e h (a(theta_e) - b(theta_e) s) = u_M - u_0 = -(d_left + d_right)
+//! (two displacements) or s = c0 (F/A)^(2/3) (a force at one end). Heat: at
+//! every inner node Q_(j-1) - Q_j = 0 with Q_e = G (T_e - T_(e+1)),
+//! G = k~(sigma) A / h (4.2, 4.34-4.36); an end takes T = T_given or the
+//! heat flow out of it. theta_e = (T_e + T_(e+1))/2 - T_ref (mid-point rule,
+//! second order). The Newton matrix is tridiagonal in T with one border row
+//! and column for s, solved by two Thomas sweeps and a Schur complement: O(M).
+//! Nodal displacements follow from the cell strains, u_(j+1) = u_j + h e_j.
+
+use super::constitutive::{CellLaw, LawConstants};
+use super::{Mechanical, RodBoundary, RodEnd, RodNode, RodOptions, RodSolution, RodSpec, Thermal};
+use crate::effective;
+use crate::error::{Error, Result};
+use crate::validity::{Warning, MAX_CONTACT_RATIO};
+
+pub(super) struct Solved {
+    s: f64,
+    contact: bool,
+    converged: bool,
+    pub iterations: usize,
+    heat_right_to_left: f64,
+    pub nodes: Vec<RodNode>,
+}
+
+/// Conductance G of one cell and dG/ds at compliance strain s (G ~ sigma^(1/3) ~ s^(1/2)).
+fn conductance(spec: &RodSpec, k: &LawConstants, s: f64) -> Result<(f64, f64)> {
+    let sigma = k.stress(s);
+    let kt = effective::conductivity(
+        spec.conductance,
+        spec.material.conductivity_w_per_mk,
+        k.c_n,
+        sigma,
+    )?;
+    let g = kt * spec.area_m2 * spec.cells as f64 / spec.length_m;
+    Ok((g, if s > 0.0 { g / (2.0 * s) } else { 0.0 }))
+}
+
+fn laws(k: &LawConstants, t: &[f64], t_ref: f64, out: &mut Vec<CellLaw>) -> Result<()> {
+    out.clear();
+    for w in t.windows(2) {
+        out.push(k.at(0.5 * (w[0] + w[1]) - t_ref)?);
+    }
+    Ok(())
+}
+
+/// Solves the tridiagonal system (sub l, diag d, super u) for rhs in place; d is overwritten.
+fn thomas(l: &[f64], d: &mut [f64], u: &[f64], rhs: &mut [f64]) -> Result<()> {
+    let n = d.len();
+    for i in 1..n {
+        if d[i - 1] == 0.0 || !d[i - 1].is_finite() {
+            return Err(Error::Singular {
+                particle: i - 1,
+                reason: "rod heat equations (zero pivot)".into(),
+            });
+        }
+        let m = l[i] / d[i - 1];
+        d[i] -= m * u[i - 1];
+        rhs[i] -= m * rhs[i - 1];
+    }
+    if d[n - 1] == 0.0 || !d[n - 1].is_finite() {
+        return Err(Error::Singular {
+            particle: n - 1,
+            reason: "rod heat equations (zero pivot)".into(),
+        });
+    }
+    rhs[n - 1] /= d[n - 1];
+    for i in (0..n - 1).rev() {
+        rhs[i] = (rhs[i] - u[i] * rhs[i + 1]) / d[i];
+    }
+    Ok(())
+}
+
+pub(super) fn solve(
+    spec: &RodSpec,
+    k: &LawConstants,
+    bc: &RodBoundary,
+    t: &mut Vec<f64>,
+    s_state: &mut Option<f64>,
+    opts: &RodOptions,
+) -> Result<Solved> {
+    let m = spec.cells;
+    let n = m + 1;
+    let h = spec.length_m / m as f64;
+    let t_ref = spec.t_ref_k;
+    let area = spec.area_m2;
+    t.resize(n, t_ref);
+    let force = match (bc.left.mechanical, bc.right.mechanical) {
+        (Mechanical::Force(f), _) | (_, Mechanical::Force(f)) => Some(f),
+        _ => None,
+    };
+    let shortening = match (bc.left.mechanical, bc.right.mechanical) {
+        (Mechanical::Displacement(a), Mechanical::Displacement(b)) => a + b,
+        _ => 0.0,
+    };
+    // Initial temperatures: linear between given end temperatures, or uniform at the one given,
+    // unless a previous state is there to start from.
+    let (tl, tr) = match (bc.left.thermal, bc.right.thermal) {
+        (Thermal::Temperature(a), Thermal::Temperature(b)) => (a, b),
+        (Thermal::Temperature(a), _) => (a, a),
+        (_, Thermal::Temperature(b)) => (b, b),
+        _ => unreachable!("validated"),
+    };
+    if s_state.is_none() {
+        for (j, tj) in t.iter_mut().enumerate() {
+            *tj = tl + (tr - tl) * j as f64 / m as f64;
+        }
+    }
+    let mut cl = Vec::with_capacity(m);
+    laws(k, t, t_ref, &mut cl)?;
+    // compatibility row: sum h (a - b s) + shortening
+    let s_from_compat = |cl: &[CellLaw]| {
+        let (sa, sb) = cl.iter().fold((0.0, 0.0), |(x, y), c| (x + c.a, y + c.b));
+        (sa * h + shortening) / (sb * h)
+    };
+    let s_target = force.map(|f| k.compliance(f / area));
+    let mut s = s_target.unwrap_or_else(|| match *s_state {
+        Some(s) if s > 0.0 => s,
+        _ => s_from_compat(&cl),
+    });
+    let mut contact = s > 0.0;
+    // Newton
+    let (mut lo, mut di, mut up, mut rt, mut ct) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+    );
+    let mut row = vec![0.0; n];
+    let mut iterations = 0;
+    let mut converged = false;
+    let t_scale = (tl - tr).abs().max(1e-3 * tl.abs().max(tr.abs())).max(1.0);
+    while contact {
+        let (g, dg) = conductance(spec, k, s)?;
+        // rows in T, each divided by G so that they are in kelvin
+        for j in 0..n {
+            lo[j] = 0.0;
+            up[j] = 0.0;
+            let (r, c);
+            if j == 0 {
+                match bc.left.thermal {
+                    Thermal::Temperature(tv) => {
+                        r = t[0] - tv;
+                        di[0] = 1.0;
+                        c = 0.0;
+                    }
+                    Thermal::HeatFlow(qo) => {
+                        // heat out through the left end is -Q_0; the row is (Q_0 + q)/G
+                        r = t[0] - t[1] + qo / g;
+                        di[0] = 1.0;
+                        up[0] = -1.0;
+                        c = -qo * dg / (g * g);
+                    }
+                }
+            } else if j == m {
+                match bc.right.thermal {
+                    Thermal::Temperature(tv) => {
+                        r = t[m] - tv;
+                        di[m] = 1.0;
+                        c = 0.0;
+                    }
+                    Thermal::HeatFlow(qo) => {
+                        r = t[m - 1] - t[m] - qo / g;
+                        lo[m] = 1.0;
+                        di[m] = -1.0;
+                        c = qo * dg / (g * g);
+                    }
+                }
+            } else {
+                // (Q_(j-1) - Q_j)/G: G is the same in every cell (k~ depends on sigma only)
+                r = t[j - 1] - 2.0 * t[j] + t[j + 1];
+                lo[j] = 1.0;
+                di[j] = -2.0;
+                up[j] = 1.0;
+                c = 0.0;
+            }
+            rt[j] = -r;
+            ct[j] = c;
+        }
+        // the compatibility (or force) row
+        let (rs, dss);
+        let mut rs_scale = 1.0;
+        row.iter_mut().for_each(|x| *x = 0.0);
+        if let Some(st) = s_target {
+            rs = s - st;
+            dss = 1.0;
+            rs_scale = st.max(1e-300);
+        } else {
+            let mut sum = shortening;
+            let mut sb = 0.0;
+            let mut amax = 0.0f64;
+            for (e, c) in cl.iter().enumerate() {
+                sum += h * (c.a - c.b * s);
+                sb += h * c.b;
+                amax = amax.max(c.a.abs());
+                let d = 0.5 * h * (c.da - c.db * s);
+                row[e] += d;
+                row[e + 1] += d;
+            }
+            rs = sum;
+            dss = -sb;
+            rs_scale = rs_scale
+                .min(spec.length_m * (s.abs() + amax) + shortening.abs())
+                .max(1e-300);
+        }
+        let t_res = rt.iter().map(|r| r.abs() / t_scale).fold(0.0, f64::max);
+        let res = t_res.max(rs.abs() / rs_scale);
+        // bordered solve: [A c; row d] [dT; ds] = [rt; -rs]
+        let mut d1 = di.clone();
+        thomas(&lo, &mut d1, &up, &mut rt)?;
+        let mut d2 = di.clone();
+        thomas(&lo, &mut d2, &up, &mut ct)?;
+        let schur = dss - row.iter().zip(&ct).map(|(a, b)| a * b).sum::<f64>();
+        if schur == 0.0 || !schur.is_finite() {
+            return Err(Error::Singular {
+                particle: 0,
+                reason: "rod compatibility equation (zero Schur complement)".into(),
+            });
+        }
+        let ds = (-rs - row.iter().zip(&rt).map(|(a, b)| a * b).sum::<f64>()) / schur;
+        let mut step = 0.0f64;
+        for j in 0..n {
+            let dt = rt[j] - ct[j] * ds;
+            t[j] += dt;
+            step = step.max(dt.abs() / t_scale);
+        }
+        step = step.max(ds.abs() / s.abs().max(1e-300));
+        // keep s > 0: sigma ~ s^(3/2) and G ~ s^(1/2) are defined only there
+        s = if s + ds > 0.0 { s + ds } else { 0.1 * s };
+        iterations += 1;
+        laws(k, t, t_ref, &mut cl)?;
+        if res <= opts.tolerance && step <= 1e3 * opts.tolerance {
+            converged = true;
+            break;
+        }
+        if iterations >= opts.max_iterations {
+            break;
+        }
+        if s_target.is_none() && s_from_compat(&cl) <= 0.0 && s < 1e-30 {
+            contact = false;
+        }
+    }
+    if !contact {
+        // Tension: the bed loses contact, carries no stress and no heat. The
+        // temperatures have no equation; they are left linear between the
+        // given ones (a placeholder, flagged) and a nonzero heat flow is refused.
+        for (side, e) in [("left", bc.left), ("right", bc.right)] {
+            if let Thermal::HeatFlow(qv) = e.thermal {
+                if qv != 0.0 {
+                    return Err(Error::invalid(
+                        &format!("{side}.heat_flow"),
+                        qv,
+                        "0 when the rod has lost contact (in tension it carries no heat)",
+                    ));
+                }
+            }
+        }
+        for (j, tj) in t.iter_mut().enumerate() {
+            *tj = tl + (tr - tl) * j as f64 / m as f64;
+        }
+        laws(k, t, t_ref, &mut cl)?;
+        s = 0.0;
+        converged = true;
+    }
+    if !converged {
+        return Err(Error::NoConvergence {
+            step: 1,
+            fraction: 1.0,
+            iterations,
+            force_residual: f64::NAN,
+            heat_residual: f64::NAN,
+            tolerance: opts.tolerance,
+            worst_particle: 0,
+        });
+    }
+    *s_state = Some(s);
+    let (g, _) = conductance(spec, k, s)?;
+    // nodal displacements from the cell strains
+    let mut u = vec![0.0; n];
+    for (e, c) in cl.iter().enumerate() {
+        u[e + 1] = u[e] + h * (c.a - c.b * s);
+    }
+    let offset = match (bc.left.mechanical, bc.right.mechanical) {
+        (Mechanical::Displacement(d), _) => d,
+        (_, Mechanical::Displacement(d)) => -d - u[m],
+        _ => unreachable!("validated"),
+    };
+    let nodes = (0..n)
+        .map(|j| RodNode {
+            x_m: h * j as f64,
+            displacement_m: u[j] + offset,
+            temperature_k: t[j],
+        })
+        .collect();
+    let q_lr = if contact { g * (t[0] - t[1]) } else { 0.0 };
+    Ok(Solved {
+        s,
+        contact,
+        converged,
+        iterations,
+        heat_right_to_left: -q_lr,
+        nodes,
+    })
+}
+
+impl Solved {
+    pub(super) fn into_solution(
+        self,
+        spec: &RodSpec,
+        k: &LawConstants,
+        phi_z: f64,
+        iterations: usize,
+    ) -> RodSolution {
+        let sigma = k.stress(self.s);
+        let f = sigma * spec.area_m2;
+        let (first, last) = (self.nodes[0], *self.nodes.last().expect("nodes"));
+        let mut warnings = Vec::new();
+        if !self.contact {
+            warnings.push(Warning {
+                kind: "no-contact".into(),
+                message: "the rod would be in tension: the bed has lost contact (sigma = 0, no heat flow; temperatures are a placeholder)".into(),
+            });
+        }
+        let ratio = effective::contact_ratio(k.c_n, sigma);
+        if ratio > MAX_CONTACT_RATIO {
+            warnings.push(Warning {
+                kind: "contact-radius".into(),
+                message: format!("a/R_ref = (6 sigma/C_n)^(1/3) = {ratio:.3} exceeds {MAX_CONTACT_RATIO}: Hertz and the conductance law assume a << R"),
+            });
+        }
+        let tmax = self
+            .nodes
+            .iter()
+            .map(|n| n.temperature_k)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if tmax > spec.material.max_temperature_k {
+            warnings.push(Warning {
+                kind: "temperature".into(),
+                message: format!(
+                    "rod at {tmax:.1} K is outside the range of {} (up to {} K)",
+                    spec.material.name, spec.material.max_temperature_k
+                ),
+            });
+        }
+        RodSolution {
+            model: spec.expansion.name(),
+            cells: spec.cells,
+            stress_pa: sigma,
+            heat_flow_w: self.heat_right_to_left,
+            strain: -(last.displacement_m - first.displacement_m) / spec.length_m,
+            contact: self.contact,
+            converged: self.converged,
+            newton_iterations: iterations,
+            conductivity_w_per_mk: effective::conductivity(
+                spec.conductance,
+                spec.material.conductivity_w_per_mk,
+                k.c_n,
+                sigma,
+            )
+            .unwrap_or(0.0),
+            p_wave_modulus_pa: effective::p_wave_modulus(k.c_n, phi_z, sigma).unwrap_or(0.0),
+            phi_z,
+            warnings,
+            left: RodEnd {
+                force_n: f,
+                heat_flow_w: self.heat_right_to_left,
+                displacement_m: first.displacement_m,
+                temperature_k: first.temperature_k,
+            },
+            right: RodEnd {
+                force_n: f,
+                heat_flow_w: -self.heat_right_to_left,
+                displacement_m: -last.displacement_m,
+                temperature_k: last.temperature_k,
+            },
+            nodes: self.nodes,
+        }
+    }
+}
