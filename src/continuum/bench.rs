@@ -74,6 +74,39 @@ pub fn rod_case(cells: usize) -> BenchRow {
     row
 }
 
+/// The same rod with a force on the right end and a heat flow out of the left
+/// end (the coupling's Neumann options): Newton iterates on T and s together.
+pub fn rod_mixed_case(cells: usize) -> BenchRow {
+    use super::{EndCondition, Mechanical, Thermal};
+    let spec = RodSpec::for_chain(
+        &reference_chain(),
+        cells,
+        ExpansionModel::Improved(AlphaForm::Approx),
+    );
+    let probe = Rod::new(spec.clone())
+        .and_then(|mut r| r.solve(&RodBoundary::strain(&spec, 0.02, 293.0, 893.0)))
+        .expect("rod solves");
+    let bc = RodBoundary {
+        left: EndCondition {
+            mechanical: Mechanical::Displacement(0.0),
+            thermal: Thermal::HeatFlow(probe.left.heat_flow_w),
+        },
+        right: EndCondition {
+            mechanical: Mechanical::Force(probe.right.force_n),
+            thermal: Thermal::Temperature(893.0),
+        },
+    };
+    let mut iters = 0;
+    let mut row = time("rod (force, heat flow)", cells, 100, String::new(), || {
+        let r = Rod::new(spec.clone())
+            .and_then(|mut r| r.solve(&bc))
+            .expect("rod solves");
+        iters = r.newton_iterations;
+    });
+    row.note = format!("left heat flow + right force given, {iters} Newton iterations");
+    row
+}
+
 /// The 25 x 25 grid: eps 0.004..0.1, Delta T 0..1200 K, chain (N = 20) + conventional + improved rods.
 pub fn grid_case(n: usize, cells: usize) -> BenchRow {
     let setup = Setup {
@@ -103,6 +136,7 @@ pub fn run() -> Vec<BenchRow> {
     vec![
         rod_case(100),
         rod_case(10_000),
+        rod_mixed_case(10_000),
         rod_case(1_000_000),
         grid_case(25, 200),
     ]
