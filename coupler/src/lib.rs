@@ -8,6 +8,7 @@
 //! `simulate` (one FMU, like `fmpy simulate`) and `system` + `master`
 //! (several FMUs connected).
 
+pub mod bench;
 pub mod error;
 pub mod ffi2;
 pub mod ffi3;
