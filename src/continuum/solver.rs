@@ -272,6 +272,7 @@ pub(super) fn solve(
         return Err(Error::NoConvergence {
             step: 1,
             fraction: 1.0,
+            reached: 0.0,
             iterations,
             force_residual: f64::NAN,
             heat_residual: f64::NAN,
