@@ -15,7 +15,7 @@ pub struct CosimArgs {
     /// Output CSV: `time` and one column per recorded `component.variable`.
     #[arg(long)]
     pub csv: PathBuf,
-    /// Per-step iteration report (CSV: time,iterations,residual,converged).
+    /// Per-step iteration report (CSV: time,iterations,residual,converged 0/1).
     #[arg(long)]
     pub iterations: Option<PathBuf>,
 }

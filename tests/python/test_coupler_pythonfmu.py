@@ -90,8 +90,10 @@ MODELS = {
                 self.positive = False
                 self.register_variable(Real("u", causality=Fmi2Causality.input))
                 self.register_variable(Real("x", causality=Fmi2Causality.output))
-                self.register_variable(Integer("steps", causality=Fmi2Causality.output))
-                self.register_variable(Boolean("positive", causality=Fmi2Causality.output))
+                self.register_variable(Integer("steps", causality=Fmi2Causality.output,
+                                               variability=Fmi2Variability.discrete))
+                self.register_variable(Boolean("positive", causality=Fmi2Causality.output,
+                                               variability=Fmi2Variability.discrete))
 
             def do_step(self, current_time, step_size):
                 self.x += self.u * step_size
@@ -146,9 +148,9 @@ def input_table(path, fn, t_end, n=7):
     ts[0] = 0.0
     with open(path, "w") as f:
         f.write("time,u\n")
-        for t in ts:
+        for t in map(float, ts):
             f.write(f"{t!r},{fn(t)!r}\n")
-    return np.array([(t, fn(t)) for t in ts], dtype=[("time", np.float64), ("u", np.float64)])
+    return np.array([(float(t), fn(float(t))) for t in ts], dtype=[("time", np.float64), ("u", np.float64)])
 
 
 def run_hotpress(fmu, out, stop, step, inp=None, starts=()):
@@ -211,3 +213,89 @@ def test_preload_is_needed_and_missing_input_file_is_one_clear_line(fmus, tmp_pa
                         "--input", str(tmp_path / "nope.csv"), "--csv", str(tmp_path / "y.csv"),
                         "--preload", str(libpython())], capture_output=True, text=True, env=host_env())
     assert p.returncode != 0 and "nope.csv" in p.stderr
+
+
+# ---------------------------------------------------------------------------
+# Systems: two pythonfmu lags in a loop, `hotpress cosim`.
+#
+#   T1 x1' = x2 - x1,  T2 x2' = x1 - x2,  x1(0) = 1, x2(0) = 0
+#
+# has the monolithic solution x1(t) = (b + a exp(-(a+b) t)) / (a+b) with
+# a = 1/T1, b = 1/T2. Each lag integrates exactly for a held input, so the
+# only error is the coupling's zero-order hold: first order in the step.
+
+T1, T2 = 0.5, 0.25
+
+
+def x1_exact(t):
+    a, b = 1 / T1, 1 / T2
+    return (b + a * math.exp(-(a + b) * t)) / (a + b)
+
+
+def run_cosim(fmus, tmp_path, algorithm, step, acceleration="aitken", stop=1.0):
+    lag = fmus["Lag"]
+    system = tmp_path / f"sys_{algorithm}_{acceleration}_{step}.toml"
+    system.write_text(textwrap.dedent(f"""
+        stop_time = {stop!r}
+        step = {step!r}
+        algorithm = "{algorithm}"
+        acceleration = "{acceleration}"
+        tolerance = 1e-13
+        max_iterations = 100
+        preload = ["{libpython()}"]
+        outputs = ["lag1.y", "lag2.y"]
+
+        [[components]]
+        name = "lag1"
+        fmu = "{lag}"
+        parameters = {{ T = {T1!r}, x0 = 1.0 }}
+
+        [[components]]
+        name = "lag2"
+        fmu = "{lag}"
+        parameters = {{ T = {T2!r}, x0 = 0.0 }}
+
+        [[connections]]
+        from = "lag2.y"
+        to = "lag1.u"
+
+        [[connections]]
+        from = "lag1.y"
+        to = "lag2.u"
+    """))
+    out = system.with_suffix(".csv")
+    its = system.with_suffix(".its.csv")
+    p = subprocess.run([hotpress_bin(), "cosim", str(system), "--csv", str(out), "--iterations", str(its)],
+                       capture_output=True, text=True, env=host_env(), timeout=600)
+    assert p.returncode == 0, p.stderr
+    return np.genfromtxt(out, delimiter=",", names=True), np.genfromtxt(its, delimiter=",", names=True)
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel", "iterative"])
+def test_two_lags_in_a_loop_converge_first_order(fmus, tmp_path, algorithm):
+    errors = []
+    for h in (0.1, 0.05, 0.025):
+        res, its = run_cosim(fmus, tmp_path, algorithm, h)
+        assert abs(res["time"][-1] - 1.0) < 1e-12
+        errors.append(abs(res["lag1y"][-1] - x1_exact(1.0)))
+        # The invariant x1 + x2 is kept only as well as the scheme allows;
+        # the iterative scheme conserves it (a T1-weighted sum) exactly.
+        if algorithm == "iterative":
+            assert np.all(its["converged"] == 1)
+            assert its["iterations"].max() > 1
+            assert its["residual"].max() <= 1e-13
+    # First order: halving the step halves the error (stated tolerance +-20 %).
+    for e0, e1 in zip(errors, errors[1:]):
+        assert 1.6 < e0 / e1 < 2.4, (algorithm, errors)
+    assert errors[-1] < 0.02, errors
+
+
+def test_iqn_ils_and_aitken_reach_the_same_fixed_point(fmus, tmp_path):
+    a, ia = run_cosim(fmus, tmp_path, "iterative", 0.05, "aitken")
+    q, iq = run_cosim(fmus, tmp_path, "iterative", 0.05, "iqn-ils")
+    n, iN = run_cosim(fmus, tmp_path, "iterative", 0.05, "none")
+    np.testing.assert_allclose(a["lag1y"], q["lag1y"], rtol=0, atol=1e-11)
+    np.testing.assert_allclose(a["lag1y"], n["lag1y"], rtol=0, atol=1e-11)
+    # Acceleration pays: fewer evaluations than plain fixed-point iteration.
+    assert iq["iterations"].sum() < iN["iterations"].sum()
+    assert ia["iterations"].sum() < iN["iterations"].sum()
