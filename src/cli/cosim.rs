@@ -29,7 +29,7 @@ fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
         writeln!(
             f,
             "{:?},{},{:e},{}",
-            r.time, r.iterations, r.residual, r.converged
+            r.time, r.iterations, r.residual, r.converged as u8
         )?;
     }
     Ok(())
