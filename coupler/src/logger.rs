@@ -70,6 +70,10 @@ unsafe fn text(p: *const c_char) -> String {
 
 /// FMI 2.0 logger (see `ffi2::fmi2CallbackLogger` for why it has five
 /// parameters). No panic may unwind into C, hence `catch_unwind`.
+///
+/// # Safety
+/// Called by the FMU: `env` is null or the instance's `LogSink`, the
+/// strings are null or NUL-terminated.
 pub unsafe extern "C" fn fmi2_logger(
     env: *mut c_void,
     _instance_name: *const c_char,
@@ -91,6 +95,9 @@ pub unsafe extern "C" fn fmi2_logger(
 }
 
 /// FMI 3.0 logMessage callback.
+///
+/// # Safety
+/// As for `fmi2_logger`.
 pub unsafe extern "C" fn fmi3_log_message(
     env: *mut c_void,
     status: c_int,
@@ -115,12 +122,18 @@ extern "C" {
 }
 
 /// FMI 2.0 allocateMemory: the standard asks for calloc semantics.
+///
+/// # Safety
+/// Plain calloc; the FMU frees the block with `fmi2_free`.
 pub unsafe extern "C" fn fmi2_allocate(n: usize, size: usize) -> *mut c_void {
     // SAFETY: plain libc calloc.
     unsafe { calloc(n, size) }
 }
 
 /// FMI 2.0 freeMemory.
+///
+/// # Safety
+/// `p` is null or came from `fmi2_allocate` and is freed once.
 pub unsafe extern "C" fn fmi2_free(p: *mut c_void) {
     // SAFETY: p came from fmi2_allocate (or is null).
     unsafe { free(p) }

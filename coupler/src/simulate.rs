@@ -151,11 +151,13 @@ fn validate(o: &SimOptions) -> Result<(), Error> {
 
 /// Runs `fmu` from start to stop. On failure the samples already taken are
 /// returned with the error.
-pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, SimFailure> {
-    let fail = |partial: Table, time: f64, error: Error| SimFailure {
-        partial,
-        time,
-        error,
+pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, Box<SimFailure>> {
+    let fail = |partial: Table, time: f64, error: Error| {
+        Box::new(SimFailure {
+            partial,
+            time,
+            error,
+        })
     };
     if let Err(e) = validate(o) {
         return Err(fail(Table::default(), o.start_time, e));

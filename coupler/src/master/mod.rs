@@ -178,12 +178,14 @@ impl Cosim {
 }
 
 /// Runs the system from start to stop with its algorithm.
-pub fn run(spec: &SystemSpec) -> Result<CosimResult, CosimFailure> {
-    let fail = |partial, reports, time, error| CosimFailure {
-        partial,
-        reports,
-        time,
-        error,
+pub fn run(spec: &SystemSpec) -> Result<CosimResult, Box<CosimFailure>> {
+    let fail = |partial, reports, time, error| {
+        Box::new(CosimFailure {
+            partial,
+            reports,
+            time,
+            error,
+        })
     };
     let mut cosim = match Cosim::new(spec) {
         Ok(c) => c,
