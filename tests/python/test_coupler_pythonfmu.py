@@ -299,3 +299,64 @@ def test_iqn_ils_and_aitken_reach_the_same_fixed_point(fmus, tmp_path):
     # Acceleration pays: fewer evaluations than plain fixed-point iteration.
     assert iq["iterations"].sum() < iN["iterations"].sum()
     assert ia["iterations"].sum() < iN["iterations"].sum()
+
+
+# ---------------------------------------------------------------------------
+# A container FMU made by fmu-manipulation-toolbox: a C implementation of
+# FMI 2.0 that itself imports the FMUs packed inside it.
+
+def build_container(tmp_path, fmus_by_name, spec):
+    import json
+    import shutil
+    fmucontainer = Path(sys.executable).parent / "fmucontainer"
+    if not fmucontainer.exists():
+        pytest.skip("fmu-manipulation-toolbox is not installed")
+    for name, path in fmus_by_name.items():
+        shutil.copy(path, tmp_path / name)
+    (tmp_path / "container.json").write_text(json.dumps(spec))
+    p = subprocess.run([str(fmucontainer), "-container", "container.json", "-fmu-directory", str(tmp_path)],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    out = tmp_path / spec["name"]
+    assert out.exists(), p.stdout + p.stderr
+    return out
+
+
+def test_container_of_pythonfmus_matches_fmpy(fmus, tmp_path):
+    container = build_container(tmp_path, {"Gain.fmu": fmus["Gain"], "Lag.fmu": fmus["Lag"]}, {
+        "name": "gain_lag_container.fmu", "step_size": 0.05,
+        "auto_link": False, "auto_input": False, "auto_output": False,
+        "fmu": ["Gain.fmu", "Lag.fmu"],
+        "input": [["u", "Gain.fmu", "u"]],
+        "link": [["Gain.fmu", "y", "Lag.fmu", "u"]],
+        "output": [["Lag.fmu", "y", "y"], ["Gain.fmu", "y", "gain_y"]],
+        "start": [["Gain.fmu", "k", "2.0"], ["Lag.fmu", "T", "0.3"]],
+    })
+    signals = input_table(tmp_path / "in.csv", lambda t: 1.3 * math.cos(2 * t), 1.0)
+    ours = run_hotpress(container, tmp_path / "out.csv", 1.0, 0.05, tmp_path / "in.csv")
+    ref = simulate_fmu(str(container), stop_time=1.0, output_interval=0.05, input=signals)
+    compare(ours, ref)
+    assert np.ptp(ours["y"]) > 0.1
+
+
+def test_container_around_our_chain_fmu(fmus, tmp_path):
+    fmu_dir = Path(os.environ.get("HOTPRESS_FMU_DIR", ROOT / "target/fmu"))
+    chain = fmu_dir / "fmi2/hotpress_chain.fmu"
+    if not chain.exists():
+        pytest.skip(f"{chain} not built (hotpress fmu --out target/fmu)")
+    container = build_container(tmp_path, {"Gain.fmu": fmus["Gain"], "hotpress_chain.fmu": chain}, {
+        "name": "chain_container.fmu", "step_size": 0.1,
+        "auto_link": False, "auto_input": False, "auto_output": False,
+        "fmu": ["Gain.fmu", "hotpress_chain.fmu"],
+        "input": [["u", "Gain.fmu", "u"]],
+        "link": [["Gain.fmu", "y", "hotpress_chain.fmu", "right.displacement"]],
+        "output": [["hotpress_chain.fmu", "stress", "stress"], ["hotpress_chain.fmu", "right.force", "force"]],
+        "start": [["Gain.fmu", "k", "1e-7"]],
+    })
+    signals = input_table(tmp_path / "in.csv", lambda t: 3.0 * t, 1.0)
+    ours = run_hotpress(container, tmp_path / "out.csv", 1.0, 0.1, tmp_path / "in.csv")
+    ref = simulate_fmu(str(container), stop_time=1.0, output_interval=0.1, input=signals)
+    assert list(ours.dtype.names) == list(ref.dtype.names)
+    for n in ref.dtype.names:
+        scale = max(1.0, float(np.max(np.abs(ref[n]))))
+        np.testing.assert_allclose(ours[n], ref[n], rtol=0, atol=1e-12 * scale, err_msg=n)
+    assert np.max(ours["stress"]) > 0, "the press must load the chain"
