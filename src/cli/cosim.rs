@@ -60,7 +60,7 @@ pub fn run(args: CosimArgs) -> anyhow::Result<()> {
                 .map(|r| r.residual)
                 .fold(0.0f64, f64::max);
             println!(
-                "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:e}",
+                "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:.2e}",
                 result.reports.len(),
                 total as f64 / n as f64
             );
