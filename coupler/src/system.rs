@@ -129,17 +129,28 @@ pub enum SystemError {
 }
 
 impl SystemSpec {
-    /// Reads a system file; FMU and preload paths become relative to it.
+    /// Reads a system file; relative FMU paths are taken from its folder.
     pub fn read(path: &Path) -> Result<SystemSpec, SystemError> {
         let text = std::fs::read_to_string(path).map_err(|source| SystemError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut spec: SystemSpec = toml::from_str(&text).map_err(|e| SystemError::Toml {
-            path: path.to_path_buf(),
+        let base = path.parent().unwrap_or(Path::new("."));
+        SystemSpec::parse(&text, base).map_err(|e| match e {
+            SystemError::Toml { message, .. } => SystemError::Toml {
+                path: path.to_path_buf(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses system TOML; relative FMU paths are taken from `base`.
+    pub fn parse(text: &str, base: &Path) -> Result<SystemSpec, SystemError> {
+        let mut spec: SystemSpec = toml::from_str(text).map_err(|e| SystemError::Toml {
+            path: PathBuf::from("<system>"),
             message: e.to_string().replace('\n', " "),
         })?;
-        let base = path.parent().unwrap_or(Path::new("."));
         for c in &mut spec.components {
             if c.fmu.is_relative() {
                 c.fmu = base.join(&c.fmu);

@@ -51,6 +51,7 @@ pub struct CosimFailure {
     pub error: Error,
 }
 
+#[derive(Debug)]
 pub struct CosimResult {
     pub table: Table,
     pub reports: Vec<StepReport>,
