@@ -705,6 +705,33 @@ impl Instance {
         }
     }
 
+    /// After an FMI 2.0 doStep returned Discard: whether the FMU asks to
+    /// end the simulation (fmi2GetBooleanStatus(fmi2Terminated)) and, if
+    /// so, its last successful time (fmi2GetRealStatus). `None` when the
+    /// FMU does not say (or for FMI 3.0, whose doStep reports it directly).
+    pub fn fmi2_terminated_at(&mut self) -> Option<f64> {
+        let Api::V2(api) = &self.fmu.api else {
+            return None;
+        };
+        let (Some(get_bool), Some(get_real)) = (api.fmi2GetBooleanStatus, api.fmi2GetRealStatus)
+        else {
+            return None;
+        };
+        let mut terminated = 0;
+        // SAFETY: out pointer to a local; raw is live.
+        if unsafe { get_bool(self.raw, ffi2::fmi2Terminated, &mut terminated) } != 0
+            || terminated == 0
+        {
+            return None;
+        }
+        let mut t = 0.0;
+        // SAFETY: as above.
+        if unsafe { get_real(self.raw, ffi2::fmi2LastSuccessfulTime, &mut t) } != 0 {
+            return None;
+        }
+        Some(t)
+    }
+
     fn require_state(&self) -> Result<(), Error> {
         if !self.fmu.capabilities().can_get_and_set_fmu_state {
             return Err(Error::Unsupported("FMU state get/set"));

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use crate::error::Error;
+use crate::error::{Error, Status};
 use crate::fmu::Fmu;
 use crate::input_csv::{isclose, InputTable};
 use crate::instance::Instance;
@@ -231,7 +231,21 @@ fn run(
             }
         }
         apply_inputs(&mut inst, input, &bindings, *time, true)?;
-        let outcome = inst.do_step(*time, next - *time)?;
+        let outcome = match inst.do_step(*time, next - *time) {
+            Ok(o) => o,
+            // As fmpy: an FMI 2.0 Discard with fmi2Terminated set ends the
+            // run normally at the FMU's last successful time.
+            Err(Error::Fmi {
+                status: Status::Discard,
+                ..
+            }) if inst.fmi2_terminated_at().is_some() => {
+                *time = inst.fmi2_terminated_at().unwrap_or(*time);
+                sample(&mut inst, outs, *time, table)?;
+                log::info!("the FMU terminated the simulation at t = {}", *time);
+                break;
+            }
+            Err(e) => return Err(e),
+        };
         *time = match outcome.last_successful_time {
             Some(t) if outcome.early_return && t < next => t,
             _ => next,

@@ -84,3 +84,22 @@ fn rejects_bad_options_and_unknown_start_values() {
         Error::InvalidValue { .. }
     ));
 }
+
+#[test]
+fn an_fmi2_discard_with_terminated_ends_the_run_normally_as_in_fmpy() {
+    let fmu = Fmu::load(&common::trivial_fmu(2), &ImportOptions::default()).unwrap();
+    let o = SimOptions {
+        start_time: 0.0,
+        stop_time: 1.0,
+        step: 0.1,
+        start_values: vec![("stop_at".into(), "0.35".into()), ("u".into(), "1".into())],
+        input: None,
+        logging_on: false,
+    };
+    let t = simulate(&fmu, &o).unwrap();
+    // Samples 0 ... 0.4, then the step from 0.4 ends the run at t = 0.4,
+    // sampled once more (fmpy's forced sample).
+    assert_eq!(t.rows.len(), 6);
+    assert_relative_eq!(t.rows[5][0], 0.4, epsilon = 1e-12);
+    assert_relative_eq!(t.column("y").unwrap()[5], 0.4, epsilon = 1e-12);
+}

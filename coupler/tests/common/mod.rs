@@ -22,6 +22,7 @@ pub const FMI2_MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="discard_at" valueReference="6" causality="parameter" variability="fixed"><Real start="1e300"/></ScalarVariable>
     <ScalarVariable name="n" valueReference="7" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <ScalarVariable name="flag" valueReference="8" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
+    <ScalarVariable name="stop_at" valueReference="9" causality="parameter" variability="fixed"><Real start="1e300"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure><Outputs><Unknown index="2"/><Unknown index="8"/></Outputs></ModelStructure>
 </fmiModelDescription>"#;
