@@ -5,7 +5,7 @@
 //! stop_time = 1.0
 //! step = 0.01
 //! algorithm = "iterative"        # jacobi | gauss-seidel | iterative
-//! acceleration = "aitken"        # none | aitken | iqn-ils (iterative only)
+//! acceleration = "aitken"        # none | aitken | iqn-ils | newton (iterative only)
 //! tolerance = 1e-10              # max |output - input guess| per connection
 //! max_iterations = 50
 //! preload = ["/usr/lib/libpython3.11.so"]
@@ -45,6 +45,8 @@ pub enum Acceleration {
     #[default]
     Aitken,
     IqnIls,
+    /// Newton with the FMUs' directional derivatives.
+    Newton,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -79,6 +79,7 @@ fn each_algorithm_reproduces_its_discrete_scheme_exactly() {
         ("iterative", "none"),
         ("iterative", "aitken"),
         ("iterative", "iqn-ils"),
+        ("iterative", "newton"),
     ] {
         let r = run_system(&with_start(system(alg, acc, ""))).unwrap();
         let last = r.table.rows.last().unwrap();
@@ -178,4 +179,34 @@ fn unit_mismatch_is_refused() {
         e.to_string().contains(r#"unit "m" does not match "K""#),
         "{e}"
     );
+}
+
+#[test]
+fn newton_with_directional_derivatives_solves_an_algebraic_loop_plain_iteration_cannot() {
+    // k = 0: each FMU is algebraic, y = x + d u, so its directional
+    // derivative d is the exact dG/dz. The loop z1 = x2 + d2 z2,
+    // z2 = x1 + d1 z1 with d1 d2 = -1.5 makes plain iteration diverge.
+    let spec = |acc: &str| {
+        let mut s = system("iterative", acc, "");
+        for (c, (d, x)) in s.components.iter_mut().zip([(1.5, 0.2), (-1.0, 1.0)]) {
+            use hotpress_coupler::system::ParamValue::Float;
+            c.parameters.insert("k".into(), Float(0.0));
+            c.parameters.insert("d".into(), Float(d));
+            c.parameters.insert("x".into(), Float(x));
+        }
+        s
+    };
+    let r = run_system(&spec("newton")).unwrap();
+    // z1 = 0.32, z2 = 0.68: a.y = 0.2 + 1.5 * 0.32, b.y = 1 - 0.68.
+    let last = r.table.rows.last().unwrap();
+    assert_relative_eq!(last[1], 0.68, epsilon = 1e-14);
+    assert_relative_eq!(last[2], 0.32, epsilon = 1e-14);
+    // One evaluation, one exact Newton update, one confirming evaluation.
+    assert!(
+        r.reports.iter().all(|s| s.iterations <= 2),
+        "{:?}",
+        r.reports
+    );
+    let f = run_system(&spec("none")).unwrap_err();
+    assert!(f.to_string().contains("did not converge"), "{f}");
 }

@@ -2,8 +2,8 @@
 //! saved at its start until the connection values z held over the step
 //! equal the outputs they produce at its end, z = G(z), to `tolerance`.
 //! The converged scheme is the implicit (end-of-step) zero-order hold, the
-//! same for any component order; Aitken relaxation or IQN-ILS speed up the
-//! fixed-point iteration.
+//! same for any component order; Aitken relaxation, IQN-ILS or Newton with
+//! the FMUs' directional derivatives speed up the fixed-point iteration.
 
 use super::aitken::Aitken;
 use super::iqn_ils::IqnIls;
@@ -64,6 +64,12 @@ fn iterate(
         }
         let g = cosim.read_connections()?;
         let r: Vec<f64> = g.iter().zip(&z).map(|(a, b)| a - b).collect();
+        // NaN must not pass for converged (f64::max would drop it).
+        if r.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Usage(format!(
+                "iterative coupling diverged in the step from t = {t} (non-finite interface values at iteration {k})"
+            )));
+        }
         residual = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         log::debug!("t = {t}: iteration {k}, residual {residual:e}");
         if residual <= tolerance {
@@ -81,6 +87,14 @@ fn iterate(
             Acceleration::None => z = g,
             Acceleration::Aitken => aitken.update(&mut z, &r),
             Acceleration::IqnIls => iqn.update(&mut z, &r, &g),
+            Acceleration::Newton => {
+                let jac = super::newton::jacobian(cosim)?;
+                if !super::newton::update(&mut z, &r, &jac) {
+                    return Err(Error::Usage(format!(
+                        "Newton coupling: I - dG/dz is singular in the step from t = {t}"
+                    )));
+                }
+            }
         }
     }
     Err(Error::Usage(format!(

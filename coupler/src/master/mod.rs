@@ -8,6 +8,7 @@ pub mod gauss_seidel;
 pub mod iqn_ils;
 pub mod iterative;
 pub mod jacobi;
+pub mod newton;
 
 use std::sync::Arc;
 
