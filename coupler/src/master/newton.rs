@@ -14,21 +14,20 @@ use crate::error::Error;
 
 /// dG/dz at the components' current (end-of-step) point.
 pub fn jacobian(cosim: &mut Cosim) -> Result<Vec<Vec<f64>>, Error> {
-    let n = cosim.connections.len();
+    let conns = cosim.connections.clone();
+    let n = conns.len();
     let mut jac = vec![vec![0.0; n]; n];
-    for j in 0..n {
-        let b = cosim.connections[j].to_component;
+    for (j, cj) in conns.iter().enumerate() {
+        let b = cj.to_component;
         let fmu = cosim.instances[b].fmu().clone();
-        let known = fmu.md.variables[cosim.connections[j].to_variable].value_reference;
-        let rows: Vec<usize> = (0..n)
-            .filter(|&i| cosim.connections[i].from_component == b)
-            .collect();
+        let known = fmu.md.variables[cj.to_variable].value_reference;
+        let rows: Vec<usize> = (0..n).filter(|&i| conns[i].from_component == b).collect();
         if rows.is_empty() {
             continue;
         }
         let unknowns: Vec<u32> = rows
             .iter()
-            .map(|&i| fmu.md.variables[cosim.connections[i].from_variable].value_reference)
+            .map(|&i| fmu.md.variables[conns[i].from_variable].value_reference)
             .collect();
         let col = cosim.instances[b].directional_derivative(&unknowns, &[known], &[1.0])?;
         for (&i, d) in rows.iter().zip(col) {
@@ -59,10 +58,12 @@ pub fn update(z: &mut [f64], r: &[f64], jac: &[Vec<f64>]) -> bool {
             return false;
         }
         a.swap(c, p);
-        for rr in c + 1..n {
-            let f = a[rr][c] / a[c][c];
-            for k in c..=n {
-                a[rr][k] -= f * a[c][k];
+        let (top, bottom) = a.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for row in bottom {
+            let f = row[c] / pivot[c];
+            for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
         }
     }
