@@ -24,7 +24,7 @@ pub struct Scales {
     pub max_conductance: f64,
 }
 
-#[inline]
+#[inline(always)]
 pub fn pair_state<const D: usize>(
     sys: &ParticleSystem<D>,
     geom: &Geometry<D>,
@@ -51,7 +51,7 @@ pub fn pair_state<const D: usize>(
     }
 }
 
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn wall_state<const D: usize>(
     sys: &ParticleSystem<D>,
@@ -126,34 +126,55 @@ pub fn assemble<const D: usize, M: LinearSystem>(
         residual[tn] += t.heat;
         residual[tm] -= t.heat;
         if let Some(j) = jac.as_deref_mut() {
-            let mut put = |r: usize, c: usize, v: f64| {
-                if free[r] && free[c] {
-                    j.add(r, c, v);
-                }
-            };
+            // d(r_n)/d(x_n) and d(r_n)/d(x_m), row-major (D+1)^2 blocks; the
+            // rows of m are their negatives (action and reaction).
+            let mut nn = [0.0; 16];
+            let mut nm = [0.0; 16];
             for r in 0..D {
                 for c in 0..D {
-                    let v = t.k_uu[(r, c)];
-                    put(un + r, un + c, v);
-                    put(un + r, um + c, -v);
-                    put(um + r, un + c, -v);
-                    put(um + r, um + c, v);
+                    nn[r * b + c] = t.k_uu[(r, c)];
+                    nm[r * b + c] = -t.k_uu[(r, c)];
                 }
-                let (fm, fnn) = (t.normal[r] * t.df_dt[0], t.normal[r] * t.df_dt[1]);
-                put(un + r, tm, fm);
-                put(un + r, tn, fnn);
-                put(um + r, tm, -fm);
-                put(um + r, tn, -fnn);
-                // heat rows: Q(m->n) enters n, leaves m
-                put(tn, un + r, t.dq_du[r]);
-                put(tn, um + r, -t.dq_du[r]);
-                put(tm, un + r, -t.dq_du[r]);
-                put(tm, um + r, t.dq_du[r]);
+                nn[r * b + D] = t.normal[r] * t.df_dt[1];
+                nm[r * b + D] = t.normal[r] * t.df_dt[0];
+                nn[D * b + r] = t.dq_du[r];
+                nm[D * b + r] = -t.dq_du[r];
             }
-            put(tn, tm, t.dq_dt[0]);
-            put(tn, tn, t.dq_dt[1]);
-            put(tm, tm, -t.dq_dt[0]);
-            put(tm, tn, -t.dq_dt[1]);
+            nn[D * b + D] = t.dq_dt[1];
+            nm[D * b + D] = t.dq_dt[0];
+            let mut mn = [0.0; 16];
+            let mut mm = [0.0; 16];
+            for x in 0..b * b {
+                mn[x] = -nn[x];
+                mm[x] = -nm[x];
+            }
+            let (fu_m, ft_m, fu_n, ft_n) = (free[um], free[tm], free[un], free[tn]);
+            if !(fu_m && ft_m && fu_n && ft_n) {
+                // fixed unknowns: drop their rows and columns
+                let fm = |x: usize| if x < D { fu_m } else { ft_m };
+                let fnn = |x: usize| if x < D { fu_n } else { ft_n };
+                for r in 0..b {
+                    for c in 0..b {
+                        let x = r * b + c;
+                        if !(fnn(r) && fnn(c)) {
+                            nn[x] = 0.0;
+                        }
+                        if !(fnn(r) && fm(c)) {
+                            nm[x] = 0.0;
+                        }
+                        if !(fm(r) && fnn(c)) {
+                            mn[x] = 0.0;
+                        }
+                        if !(fm(r) && fm(c)) {
+                            mm[x] = 0.0;
+                        }
+                    }
+                }
+            }
+            j.add_block(n, n, b, &nn[..b * b]);
+            j.add_block(n, m, b, &nm[..b * b]);
+            j.add_block(m, n, b, &mn[..b * b]);
+            j.add_block(m, m, b, &mm[..b * b]);
         }
     }
 

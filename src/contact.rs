@@ -51,7 +51,7 @@ pub struct PairTerms<const D: usize> {
     pub dq_dt: [f64; 2],
 }
 
-#[inline]
+#[inline(always)]
 pub fn pair<const D: usize>(s: &PairState<D>) -> PairTerms<D> {
     let [(dr_m, drt_m), (dr_n, drt_n)] = s.radius_change;
     let overlap = s.gap + dr_m + dr_n;

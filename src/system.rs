@@ -130,7 +130,7 @@ impl<const D: usize> ParticleSystem<D> {
     }
 
     /// Radius change R - R_ref and dR/dT of particle i at temperature t (K).
-    #[inline]
+    #[inline(always)]
     pub fn radius_change(&self, i: usize, t_k: f64) -> (f64, f64) {
         let p = &self.particles[i];
         let alpha = self.materials[p.material].expansion_per_k;

@@ -21,7 +21,7 @@ impl ExpansionLaw {
     /// exact (see `contact.rs`). Outside the volumetric law's domain
     /// (1 + 3 alpha theta <= 0) the radius change saturates at -R_ref and the
     /// derivative is zero; validity checks flag such states.
-    #[inline]
+    #[inline(always)]
     pub fn radius_change(self, r_ref: f64, alpha: f64, theta: f64) -> (f64, f64) {
         match self {
             ExpansionLaw::Linear => (r_ref * alpha * theta, r_ref * alpha),

@@ -49,6 +49,25 @@ impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
         }
     }
 
+    #[inline]
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        debug_assert_eq!(b, B);
+        let blk = if bi == bj {
+            &mut self.diag[bi]
+        } else if bj + 1 == bi {
+            &mut self.lower[bi]
+        } else if bi + 1 == bj {
+            &mut self.upper[bi]
+        } else {
+            panic!("block ({bi}, {bj}) outside the block-tridiagonal pattern");
+        };
+        for r in 0..B {
+            for c in 0..B {
+                blk[(r, c)] += values[r * B + c];
+            }
+        }
+    }
+
     fn diagonal(&self, row: usize) -> f64 {
         self.diag[row / B][(row % B, row % B)]
     }

@@ -17,6 +17,20 @@ pub trait LinearSystem {
     fn reset(&mut self, n: usize);
     /// J[row, col] += value. Entries outside the system's pattern are a bug of the caller.
     fn add(&mut self, row: usize, col: usize, value: f64);
+    /// Adds a b x b block (row-major `values`) at block row `bi`, block
+    /// column `bj` (scalar rows bi*b.., columns bj*b..). The assembly adds
+    /// whole contact blocks through this; override it where scalar `add`
+    /// would repeat the index arithmetic b^2 times.
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        for r in 0..b {
+            for c in 0..b {
+                let v = values[r * b + c];
+                if v != 0.0 {
+                    self.add(bi * b + r, bj * b + c, v);
+                }
+            }
+        }
+    }
     /// J[row, row] as assembled (before factorisation).
     fn diagonal(&self, row: usize) -> f64;
     /// Factorises J. On a singular pivot returns the row where it was met.
