@@ -1,0 +1,93 @@
+//! What the FMI glue needs from a model, and nothing FMI-specific: a
+//! variable table, initialisation from parameters, a step to the inputs'
+//! values, states that can be copied and serialised, and sensitivities of
+//! outputs to inputs. One small adapter per model implements it
+//! (`chain.rs`, `rod.rs`); the glue (`fmi2.rs`, `fmi3.rs`) knows no physics.
+
+use crate::logging::Logger;
+use crate::state_bytes::{Reader, Writer};
+use crate::variables::{Values, Variable};
+use std::any::Any;
+
+/// A model state the glue keeps for GetFMUstate (opaque to it).
+pub type Snapshot = Box<dyn Any + Send>;
+
+/// Why a model call failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// The solver did not converge: the step is discarded, the state is unchanged.
+    Discard(String),
+    /// Bad parameters or a call the model cannot serve.
+    Error(String),
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::Discard(m) | ModelError::Error(m) => f.write_str(m),
+        }
+    }
+}
+
+pub trait Model: Send {
+    /// Checks a parameter value beyond its declared range (e.g. a material name).
+    fn check(&self, vr: u32, values: &Values) -> Result<(), String> {
+        let _ = (vr, values);
+        Ok(())
+    }
+
+    /// Leaving initialisation: build the model from the parameters, solve at
+    /// the inputs, write the outputs.
+    fn initialize(&mut self, values: &mut Values, log: &Logger) -> Result<(), ModelError>;
+
+    /// One communication step [t, t + h]: the equilibrium at the inputs'
+    /// current values, from the state at t; writes the outputs.
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
+
+    /// A copy of the internal state (not the variable values, which the glue keeps).
+    fn snapshot(&self) -> Snapshot;
+    fn restore(&mut self, s: &Snapshot) -> Result<(), ModelError>;
+    fn write_snapshot(&self, s: &Snapshot, w: &mut Writer);
+    fn read_snapshot(&self, r: &mut Reader, values: &Values) -> Result<Snapshot, String>;
+
+    /// d(unknowns)/d(knowns) . seed at the current state (outputs w.r.t. inputs).
+    fn directional_derivative(
+        &mut self,
+        values: &Values,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError>;
+
+    /// Sizes of array variables (FMI 3), from the current structural parameters.
+    fn array_len(&self, var: &Variable, values: &Values) -> usize;
+}
+
+/// A model the library can instantiate.
+pub struct ModelInfo {
+    /// modelIdentifier and modelName.
+    pub name: &'static str,
+    pub description: &'static str,
+    pub variables: &'static [Variable],
+    pub create: fn() -> Box<dyn Model>,
+    /// Default experiment (start, stop, step) for modelDescription.xml.
+    pub default_experiment: (f64, f64, f64),
+}
+
+/// Every model this library exports.
+pub fn models() -> &'static [ModelInfo] {
+    &MODELS
+}
+
+static MODELS: [ModelInfo; 1] = [crate::chain::INFO];
+
+pub fn find(name: &str) -> Option<&'static ModelInfo> {
+    models().iter().find(|m| m.name == name)
+}
