@@ -378,16 +378,14 @@ fn real_outputs(sol: &ChainSolution) -> [(u32, f64); 20] {
     out
 }
 
-fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger) {
+fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool) {
     let sol = chain.solution();
     for (vr, x) in real_outputs(&sol) {
         values.put(vr, crate::variables::Value::Real(x));
     }
     values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged));
-    values.put(
-        VR_NEWTON_ITERATIONS,
-        crate::variables::Value::Int(sol.newton_iterations as i64),
-    );
+    let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
+    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
     if let Some(v) = values.reals_mut(VR_POSITIONS) {
         v.clear();
         v.extend(sol.particles.iter().map(|p| p.x_m));
@@ -414,6 +412,13 @@ fn solve_with_retries(
     log: &Logger,
     at: f64,
 ) -> Result<(), ModelError> {
+    if target == chain.load() {
+        // Already the equilibrium at these loads (a step with unchanged inputs,
+        // or the reference state at the reference load, which the library's
+        // load stepping cannot start from: every contact just touches).
+        log.solver(&format!("t = {at}: inputs unchanged, state kept"));
+        return Ok(());
+    }
     let mut last = String::new();
     for steps in ATTEMPTS {
         let opts = PathOptions {
@@ -439,7 +444,11 @@ fn solve_with_retries(
         }
     }
     Err(ModelError::Discard(format!(
-        "no equilibrium at t = {at} after {} attempts (down to {} increments): {last}",
+        "no equilibrium at t = {at} for wall displacements {:e} m (left), {:e} m (right) and temperatures {} K, {} K after {} attempts (down to {} increments): {last}",
+        target.left_displacement_m,
+        target.right_displacement_m,
+        target.t_left_k,
+        target.t_right_k,
         ATTEMPTS.len(),
         ATTEMPTS[ATTEMPTS.len() - 1]
     )))
@@ -673,9 +682,9 @@ impl Model for ChainModel {
         target
             .validate()
             .map_err(|e| ModelError::Error(e.to_string()))?;
-        solve_with_retries(&mut chain, target, log, 0.0)
-            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
-        write_outputs(&chain, values, log);
+        let solved = target != chain.load();
+        solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        write_outputs(&chain, values, log, solved);
         self.chain = Some(chain);
         Ok(())
     }
@@ -692,9 +701,10 @@ impl Model for ChainModel {
             .validate()
             .map_err(|e| ModelError::Error(e.to_string()))?;
         let chain = self.chain()?;
+        let solved = target != chain.load();
         solve_with_retries(chain, target, log, t + h)?;
         let chain = self.chain.as_ref().expect("initialised");
-        write_outputs(chain, values, log);
+        write_outputs(chain, values, log, solved);
         Ok(())
     }
 
