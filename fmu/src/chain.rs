@@ -383,7 +383,8 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool)
     for (vr, x) in real_outputs(&sol) {
         values.put(vr, crate::variables::Value::Real(x));
     }
-    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged));
+    // an unsolved step kept a converged state (or the exact reference state)
+    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged || !solved));
     let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
     values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
     if let Some(v) = values.reals_mut(VR_POSITIONS) {
