@@ -1,0 +1,148 @@
+//! The FMU's cost per communication step against the library called
+//! directly: a 100-particle ss304 chain driven through a 1000-step press
+//! stroke (strain 0 -> 2 %, right wall 293 -> 450 K). Prints one table.
+//!
+//!     cargo bench -p hotpress-fmu --bench fmu_stroke
+//!
+//! "library" = Chain::solve + Chain::solution per step (what a Rust user
+//! does); "FMI 2"/"FMI 3" = set two inputs, doStep, get the five design.md
+//! outputs through the C API. Median over the warm steps (the first 10 of
+//! each run skipped) of 5 runs.
+
+use hotpress::chain::{Chain, ChainLoad, ChainSpec};
+use hotpress::load_path::PathOptions;
+use hotpress::material::Material;
+use hotpress_fmu::chain::*;
+use hotpress_fmu::fmi2::*;
+use hotpress_fmu::fmi3::*;
+use hotpress_fmu::model;
+use hotpress_fmu::model_description::token;
+use std::ffi::CString;
+use std::time::Instant;
+
+const N: usize = 100;
+const R: f64 = 1e-3;
+const STEPS: usize = 1000;
+const RUNS: usize = 5;
+const WARMUP: usize = 10;
+
+fn load(i: usize) -> (f64, f64) {
+    let s = i as f64 / STEPS as f64;
+    (0.02 * s * 2.0 * N as f64 * R, 293.0 + 157.0 * s)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v[v.len() / 2]
+}
+
+fn library() -> (Vec<f64>, usize) {
+    let mut times = Vec::new();
+    let mut iterations = 0;
+    for _ in 0..RUNS {
+        let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
+        for i in 1..=STEPS {
+            let (d, t) = load(i);
+            let l = ChainLoad { left_displacement_m: 0.0, right_displacement_m: d, t_left_k: 293.0, t_right_k: t };
+            let t0 = Instant::now();
+            chain.solve(l, &PathOptions::default()).unwrap();
+            let sol = chain.solution();
+            std::hint::black_box(sol.stress_pa + sol.left_heat_flow_w);
+            if i > WARMUP {
+                times.push(t0.elapsed().as_secs_f64());
+            }
+            iterations += sol.newton_iterations;
+        }
+    }
+    (times, iterations)
+}
+
+const OUTS: [u32; 5] = [VR_LEFT_FORCE, VR_RIGHT_FORCE, VR_LEFT_HEAT_FLOW, VR_RIGHT_HEAT_FLOW, VR_STRESS];
+
+fn fmi2() -> Vec<f64> {
+    let info = model::find("hotpress_chain").unwrap();
+    let g = CString::new(token(info, 2)).unwrap();
+    let cb = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
+    let mut times = Vec::new();
+    unsafe {
+        for _ in 0..RUNS {
+            let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
+            let n = N as i32;
+            fmi2SetInteger(c, &VR_N, 1, &n);
+            fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+            fmi2EnterInitializationMode(c);
+            fmi2ExitInitializationMode(c);
+            let ins = [VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE];
+            let mut out = [0.0; 5];
+            for i in 1..=STEPS {
+                let (d, t) = load(i);
+                let t0 = Instant::now();
+                fmi2SetReal(c, ins.as_ptr(), 2, [d, t].as_ptr());
+                let s = fmi2DoStep(c, (i - 1) as f64 * 1e-3, 1e-3, 1);
+                fmi2GetReal(c, OUTS.as_ptr(), 5, out.as_mut_ptr());
+                std::hint::black_box(out);
+                assert_eq!(s, Fmi2Status::Ok);
+                if i > WARMUP {
+                    times.push(t0.elapsed().as_secs_f64());
+                }
+            }
+            fmi2FreeInstance(c);
+        }
+    }
+    times
+}
+
+fn fmi3() -> Vec<f64> {
+    let info = model::find("hotpress_chain").unwrap();
+    let g = CString::new(token(info, 3)).unwrap();
+    let mut times = Vec::new();
+    unsafe {
+        for _ in 0..RUNS {
+            let c = fmi3InstantiateCoSimulation(c"bench".as_ptr(), g.as_ptr(), std::ptr::null(), false, false, false, false, std::ptr::null(), 0, std::ptr::null_mut(), None, None);
+            let n = N as u64;
+            fmi3SetUInt64(c, &VR_N, 1, &n, 1);
+            fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0);
+            fmi3ExitInitializationMode(c);
+            let ins = [VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE];
+            let mut out = [0.0; 5];
+            let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
+            for i in 1..=STEPS {
+                let (d, t) = load(i);
+                let t0 = Instant::now();
+                fmi3SetFloat64(c, ins.as_ptr(), 2, [d, t].as_ptr(), 2);
+                let s = fmi3DoStep(c, (i - 1) as f64 * 1e-3, 1e-3, true, &mut a, &mut b, &mut e, &mut last);
+                fmi3GetFloat64(c, OUTS.as_ptr(), 5, out.as_mut_ptr(), 5);
+                std::hint::black_box(out);
+                assert_eq!(s, Fmi3Status::Ok);
+                if i > WARMUP {
+                    times.push(t0.elapsed().as_secs_f64());
+                }
+            }
+            fmi3FreeInstance(c);
+        }
+    }
+    times
+}
+
+fn main() {
+    // interleave to share whatever the machine is doing between the three
+    let (mut l, mut f2, mut f3) = (Vec::new(), Vec::new(), Vec::new());
+    let mut iterations = 0;
+    for _ in 0..2 {
+        let (t, it) = library();
+        l.extend(t);
+        iterations += it;
+        f2.extend(fmi2());
+        f3.extend(fmi3());
+    }
+    let (ml, m2, m3) = (median(l), median(f2), median(f3));
+    println!(
+        "chain N={N}, {STEPS}-step stroke, median warm step (us), {} runs, {:.2} Newton iterations per step",
+        2 * RUNS,
+        iterations as f64 / (2 * RUNS * STEPS) as f64
+    );
+    println!("{:<10} {:>10} {:>12}", "path", "us/step", "vs library");
+    println!("{:<10} {:>10.2} {:>12}", "library", ml * 1e6, "");
+    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 2", m2 * 1e6, (m2 / ml - 1.0) * 100.0);
+    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 3", m3 * 1e6, (m3 / ml - 1.0) * 100.0);
+}
