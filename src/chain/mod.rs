@@ -9,7 +9,7 @@ pub use solution::{ChainContact, ChainParticle, ChainSolution};
 
 use crate::error::{check_range, Error, Result};
 use crate::laws::{ConductanceModel, ExpansionLaw};
-use crate::linear::BlockTridiagonal;
+use crate::linear::{BlockTridiagonal, LinearSystem};
 use crate::load_path::{self, PathOptions, PathReport};
 use crate::material::Material;
 use crate::newton::{State, Workspace};
@@ -195,10 +195,18 @@ impl Chain {
     /// state and `load()` are left at the last converged fraction of the move
     /// (the error says which); callers that need the start back keep a clone.
     pub fn solve(&mut self, load: ChainLoad, opts: &PathOptions) -> Result<PathReport> {
+        let mut jac = std::mem::take(&mut self.jac);
+        let r = self.solve_with(load, opts, &mut jac);
+        self.jac = jac;
+        r
+    }
+
+    /// [`Chain::solve`] with another linear solver (the benchmark's general sparse LU).
+    pub fn solve_with<M: LinearSystem>(&mut self, load: ChainLoad, opts: &PathOptions, jac: &mut M) -> Result<PathReport> {
         load.validate()?;
         let from = self.load.walls();
         let to = load.walls();
-        let r = load_path::solve(&self.system, &mut self.state, &from, &to, opts, &predictor::Affine, &mut self.jac, &mut self.ws);
+        let r = load_path::solve(&self.system, &mut self.state, &from, &to, opts, &predictor::Affine, jac, &mut self.ws);
         match r {
             Ok(rep) => {
                 self.load = load;
