@@ -4,9 +4,11 @@
 
 pub mod block_tridiagonal;
 pub mod dense;
+pub mod sparse_lu;
 
 pub use block_tridiagonal::BlockTridiagonal;
 pub use dense::DenseSystem;
+pub use sparse_lu::SparseLu;
 
 /// A square system J dx = b assembled entry by entry, factorised once and
 /// solved for one or more right-hand sides (Newton steps, and the

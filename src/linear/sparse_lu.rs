@@ -1,0 +1,292 @@
+//! Sparse LU (faer 0.24, COLAMD ordering and partial pivoting) for beds.
+//!
+//! The matrix is stored directly in faer's compressed-column layout, with a
+//! block pattern of B x B blocks (B = D + 1 unknowns per particle): block
+//! (i, j) exists when i == j or particles i and j are a candidate pair.
+//! Every candidate pair is in the pattern whether its contact is open or
+//! closed, so the pattern, and with it the symbolic factorisation (ordering
+//! and elimination structure), stays the same across Newton iterations and
+//! load steps until the candidate list is rebuilt. `add` is a binary search
+//! in the block column (a handful of entries) and no allocation.
+//!
+//! An entry outside the pattern is not a bug here (the trait allows any
+//! square system): it is kept aside and merged at `factorize`, which then
+//! rebuilds the pattern and redoes the symbolic analysis.
+
+use super::LinearSystem;
+use faer::prelude::{Reborrow, Solve};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use std::collections::HashMap;
+
+#[derive(Debug, Clone)]
+pub struct SparseLu<const B: usize> {
+    /// Scalar dimension.
+    n: usize,
+    /// Block pattern, column by column: block rows (sorted) of block column j
+    /// are `block_rows[block_col_ptr[j]..block_col_ptr[j + 1]]`.
+    block_col_ptr: Vec<usize>,
+    block_rows: Vec<usize>,
+    symbolic: Option<SymbolicSparseColMat<usize>>,
+    values: Vec<f64>,
+    /// Scalar entries outside the pattern, merged at the next factorisation.
+    extra: HashMap<(usize, usize), f64>,
+    symbolic_lu: Option<SymbolicLu<usize>>,
+    lu: Option<Lu<usize, f64>>,
+    /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
+    pub symbolic_count: usize,
+    pub numeric_count: usize,
+}
+
+impl<const B: usize> Default for SparseLu<B> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const B: usize> SparseLu<B> {
+    pub fn new() -> Self {
+        SparseLu {
+            n: 0,
+            block_col_ptr: vec![0],
+            block_rows: Vec::new(),
+            symbolic: None,
+            values: Vec::new(),
+            extra: HashMap::new(),
+            symbolic_lu: None,
+            lu: None,
+            symbolic_count: 0,
+            numeric_count: 0,
+        }
+    }
+
+    /// Sets the block pattern: the diagonal blocks of `n_blocks` particles
+    /// and both off-diagonal blocks of every pair. Keeps the symbolic
+    /// factorisation if the pattern is the one already set.
+    pub fn set_pattern(&mut self, n_blocks: usize, pairs: impl IntoIterator<Item = (usize, usize)>) {
+        let mut cols: Vec<Vec<usize>> = (0..n_blocks).map(|j| vec![j]).collect();
+        for (m, n) in pairs {
+            cols[n].push(m);
+            cols[m].push(n);
+        }
+        self.set_block_columns(cols);
+    }
+
+    fn set_block_columns(&mut self, mut cols: Vec<Vec<usize>>) {
+        let mut ptr = Vec::with_capacity(cols.len() + 1);
+        let mut rows = Vec::new();
+        ptr.push(0);
+        for c in cols.iter_mut() {
+            c.sort_unstable();
+            c.dedup();
+            rows.extend_from_slice(c);
+            ptr.push(rows.len());
+        }
+        let same = self.n == cols.len() * B && ptr == self.block_col_ptr && rows == self.block_rows && self.symbolic.is_some();
+        if same {
+            return;
+        }
+        self.n = cols.len() * B;
+        self.block_col_ptr = ptr;
+        self.block_rows = rows;
+        // scalar CSC: every scalar column of block column j holds deg_j * B rows
+        let mut col_ptr = Vec::with_capacity(self.n + 1);
+        let mut row_idx = Vec::with_capacity(self.block_rows.len() * B * B);
+        col_ptr.push(0usize);
+        for j in 0..cols.len() {
+            let blk = &self.block_rows[self.block_col_ptr[j]..self.block_col_ptr[j + 1]];
+            for _cj in 0..B {
+                for &bi in blk {
+                    for ri in 0..B {
+                        row_idx.push(bi * B + ri);
+                    }
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        self.values = vec![0.0; row_idx.len()];
+        self.symbolic = Some(SymbolicSparseColMat::new_checked(self.n, self.n, col_ptr, None, row_idx));
+        self.symbolic_lu = None;
+        self.lu = None;
+    }
+
+    /// Stored entries (structural nonzeros of the matrix, not of the factors).
+    pub fn nnz(&self) -> usize {
+        self.values.len()
+    }
+
+    #[inline]
+    fn slot(&self, row: usize, col: usize) -> Option<usize> {
+        let (bi, ri) = (row / B, row % B);
+        let (bj, cj) = (col / B, col % B);
+        if bj + 1 >= self.block_col_ptr.len() {
+            return None;
+        }
+        let (s, e) = (self.block_col_ptr[bj], self.block_col_ptr[bj + 1]);
+        let k = self.block_rows[s..e].binary_search(&bi).ok()?;
+        let deg = e - s;
+        Some(s * B * B + cj * deg * B + k * B + ri)
+    }
+
+    /// Merges the entries met outside the pattern into it.
+    fn merge_extra(&mut self) {
+        let nb = self.n / B;
+        let mut cols: Vec<Vec<usize>> =
+            (0..nb).map(|j| self.block_rows[self.block_col_ptr[j]..self.block_col_ptr[j + 1]].to_vec()).collect();
+        for &(r, c) in self.extra.keys() {
+            cols[c / B].push(r / B);
+        }
+        // keep the current values through the rebuild
+        let old = (self.block_col_ptr.clone(), self.block_rows.clone(), std::mem::take(&mut self.values));
+        self.symbolic = None;
+        self.set_block_columns(cols);
+        for j in 0..nb {
+            let (s, e) = (old.0[j], old.0[j + 1]);
+            let deg = e - s;
+            for cj in 0..B {
+                for (k, &bi) in old.1[s..e].iter().enumerate() {
+                    for ri in 0..B {
+                        let v = old.2[s * B * B + cj * deg * B + k * B + ri];
+                        let slot = self.slot(bi * B + ri, j * B + cj).expect("merged pattern holds the old one");
+                        self.values[slot] = v;
+                    }
+                }
+            }
+        }
+        for ((r, c), v) in std::mem::take(&mut self.extra) {
+            let slot = self.slot(r, c).expect("merged pattern holds the extra entries");
+            self.values[slot] += v;
+        }
+    }
+}
+
+impl<const B: usize> LinearSystem for SparseLu<B> {
+    fn reset(&mut self, n: usize) {
+        assert!(n % B == 0, "dimension {n} is not a multiple of the block size {B}");
+        if n != self.n || self.symbolic.is_none() {
+            self.set_pattern(n / B, std::iter::empty());
+        }
+        self.values.fill(0.0);
+        self.extra.clear();
+        self.lu = None;
+    }
+
+    #[inline]
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        match self.slot(row, col) {
+            Some(s) => self.values[s] += value,
+            None => *self.extra.entry((row, col)).or_insert(0.0) += value,
+        }
+    }
+
+    fn factorize(&mut self) -> Result<(), usize> {
+        if !self.extra.is_empty() {
+            self.merge_extra();
+        }
+        let sym = self.symbolic.as_ref().expect("reset before factorize");
+        if self.symbolic_lu.is_none() {
+            let s = SymbolicLu::try_new(sym.rb()).map_err(|_| 0usize)?;
+            self.symbolic_lu = Some(s);
+            self.symbolic_count += 1;
+        }
+        let mat = SparseColMatRef::new(sym.rb(), &self.values);
+        let s = self.symbolic_lu.clone().expect("symbolic factorisation");
+        match Lu::try_new_with_symbolic(s, mat) {
+            Ok(lu) => {
+                self.numeric_count += 1;
+                self.lu = Some(lu);
+                Ok(())
+            }
+            Err(faer::sparse::linalg::LuError::SymbolicSingular { index }) => Err(index),
+            Err(_) => Err(0),
+        }
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        let lu = self.lu.as_ref().expect("factorize before solve");
+        let col = faer::ColMut::from_slice_mut(b);
+        lu.solve_in_place(col);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::DenseSystem;
+
+    fn rnd(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
+    #[test]
+    fn matches_dense_lu_and_reuses_the_symbolic_factorisation() {
+        let nb = 12;
+        let pairs: Vec<(usize, usize)> = vec![(0, 3), (1, 2), (2, 7), (3, 11), (4, 5), (5, 9), (6, 10), (8, 9), (0, 11)];
+        let mut sp = SparseLu::<3>::new();
+        sp.set_pattern(nb, pairs.iter().copied());
+        let mut seed = 7u64;
+        for round in 0..3 {
+            let mut de = DenseSystem::default();
+            sp.reset(3 * nb);
+            de.reset(3 * nb);
+            let mut put = |r: usize, c: usize, v: f64| {
+                sp.add(r, c, v);
+                de.add(r, c, v);
+            };
+            for i in 0..nb {
+                for a in 0..3 {
+                    for b in 0..3 {
+                        put(3 * i + a, 3 * i + b, if a == b { 6.0 } else { 0.0 } + rnd(&mut seed));
+                    }
+                }
+            }
+            for &(m, n) in &pairs {
+                for a in 0..3 {
+                    for b in 0..3 {
+                        put(3 * m + a, 3 * n + b, rnd(&mut seed));
+                        put(3 * n + a, 3 * m + b, rnd(&mut seed));
+                    }
+                }
+            }
+            if round == 2 {
+                // an entry outside the pattern: merged, pattern rebuilt
+                put(1, 3 * 6 + 2, 0.3);
+            }
+            sp.factorize().unwrap();
+            de.factorize().unwrap();
+            let b: Vec<f64> = (0..3 * nb).map(|i| (i as f64 * 0.7).cos()).collect();
+            let (mut x1, mut x2) = (b.clone(), b.clone());
+            sp.solve(&mut x1);
+            de.solve(&mut x2);
+            for (a, b) in x1.iter().zip(&x2) {
+                // diagonally dominant (condition ~ 10): both agree to round-off
+                assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+            }
+        }
+        // rounds 0 and 1 share one symbolic analysis; round 2 changed the pattern
+        assert_eq!(sp.symbolic_count, 2);
+        assert_eq!(sp.numeric_count, 3);
+    }
+
+    #[test]
+    fn structurally_singular_matrix_is_reported() {
+        let mut sp = SparseLu::<2>::new();
+        sp.set_pattern(2, std::iter::empty());
+        sp.reset(4);
+        sp.add(0, 0, 1.0);
+        sp.add(1, 1, 1.0);
+        sp.add(2, 2, 1.0);
+        // row/column 3 has structural entries (block pattern) but the LU may still
+        // see a zero pivot: faer reports structural singularity only; the zero
+        // pivot shows as a non-finite solution, which Newton checks.
+        match sp.factorize() {
+            Err(_) => {}
+            Ok(()) => {
+                let mut b = vec![1.0; 4];
+                sp.solve(&mut b);
+                assert!(b.iter().any(|v| !v.is_finite()));
+            }
+        }
+    }
+}
