@@ -22,3 +22,5 @@ pub mod system;
 pub mod validity;
 pub mod plot;
 pub mod report;
+pub mod neighbors;
+pub mod packing;

@@ -1,0 +1,444 @@
+//! Ballistic deposition with rolling (Visscher & Bolsterli 1972; the
+//! packings of Gioia et al. 2002 that chapter 6 uses): particles are dropped
+//! one at a time at a random horizontal position into a box open at the
+//! top, fall along -e_{D-1} until they touch the floor or a particle, then
+//! roll down over their supports until they rest on the floor, on a wall
+//! and a particle, or on enough particles to be stable under gravity.
+//!
+//! 2D is exact (event by event: the fall, then a roll about one support
+//! until the next contact, both solved in closed form), so every particle
+//! touches its supports to round-off. 3D settles each sphere by projected
+//! descent (a step down, then overlaps projected out, with the step halved
+//! when it stalls, down to 1e-12 R), which rests the sphere in its pocket
+//! touching its supports within 1e-12 R.
+
+use super::rng::Pcg32;
+use super::{assign_materials, Packing, SizeDistribution};
+use crate::error::{Error, Result};
+use crate::system::Vector;
+use serde::{Deserialize, Serialize};
+
+/// What to deposit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepositionSpec {
+    pub count: usize,
+    /// Box width along the horizontal axes (m): [x] in 2D, [x, y] in 3D.
+    pub width_m: Vec<f64>,
+    pub sizes: SizeDistribution,
+    /// Fractions of the scene's materials (one per material; empty: all the first).
+    #[serde(default)]
+    pub material_fractions: Vec<f64>,
+    pub seed: u64,
+}
+
+impl DepositionSpec {
+    pub fn validate(&self, d: usize) -> Result<()> {
+        if self.count == 0 || self.count > 10_000_000 {
+            return Err(Error::invalid("count", self.count, "1 to 1e7"));
+        }
+        if self.width_m.len() != d - 1 {
+            return Err(Error::invalid("width_m", format!("{:?}", self.width_m), &format!("{} horizontal widths in {d}D", d - 1)));
+        }
+        self.sizes.validate()?;
+        for &w in &self.width_m {
+            if !(w.is_finite() && w >= 2.0 * self.sizes.max_radius()) {
+                return Err(Error::invalid("width_m", w, "finite, at least one particle diameter"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Deposits the particles; the box height is the top of the highest particle
+/// (where a top wall touches the bed).
+pub fn deposit<const D: usize>(spec: &DepositionSpec) -> Result<Packing<D>> {
+    if !(D == 2 || D == 3) {
+        return Err(Error::invalid("dimension", D, "2 or 3"));
+    }
+    spec.validate(D)?;
+    let mut rng = Pcg32::new(spec.seed);
+    let radii = spec.sizes.draw(spec.count, &mut rng);
+    let materials = assign_materials(spec.count, &spec.material_fractions, &mut rng);
+    let positions = if D == 2 {
+        deposit_2d(&radii, spec.width_m[0], &mut rng)
+            .into_iter()
+            .map(|(x, y)| Vector::<D>::from_fn(|c, _| if c == 0 { x } else { y }))
+            .collect()
+    } else {
+        deposit_3d(&radii, [spec.width_m[0], spec.width_m[1]], &mut rng)
+            .into_iter()
+            .map(|p| Vector::<D>::from_fn(|c, _| p[c]))
+            .collect::<Vec<_>>()
+    };
+    let mut box_size = Vector::<D>::zeros();
+    for c in 0..D - 1 {
+        box_size[c] = spec.width_m[c];
+    }
+    box_size[D - 1] = positions.iter().zip(&radii).map(|(x, r): (&Vector<D>, &f64)| x[D - 1] + r).fold(0.0, f64::max);
+    let p = Packing { positions, radii, materials, box_size };
+    p.validate()?;
+    Ok(p)
+}
+
+/// Columns of placed particles binned along x, for the 2D searches.
+struct Bins {
+    width: f64,
+    bins: Vec<Vec<usize>>,
+}
+
+impl Bins {
+    fn new(box_w: f64, bin_w: f64) -> Self {
+        let nb = ((box_w / bin_w).ceil() as usize).max(1);
+        Bins { width: bin_w, bins: vec![Vec::new(); nb] }
+    }
+    fn insert(&mut self, i: usize, x: f64) {
+        let b = ((x / self.width) as usize).min(self.bins.len() - 1);
+        self.bins[b].push(i);
+    }
+    fn near(&self, lo: f64, hi: f64) -> impl Iterator<Item = usize> + '_ {
+        let b0 = ((lo.max(0.0) / self.width) as usize).min(self.bins.len() - 1);
+        let b1 = ((hi.max(0.0) / self.width) as usize).min(self.bins.len() - 1);
+        (b0..=b1).flat_map(move |b| self.bins[b].iter().copied())
+    }
+}
+
+fn deposit_2d(radii: &[f64], w: f64, rng: &mut Pcg32) -> Vec<(f64, f64)> {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let mut bins = Bins::new(w, 2.0 * r_max);
+    let mut placed: Vec<(f64, f64)> = Vec::with_capacity(radii.len());
+    for (i, &r) in radii.iter().enumerate() {
+        let x0 = r + (w - 2.0 * r) * rng.uniform();
+        let (x, y) = settle_2d(x0, r, w, &placed, radii, &bins, rng, r_max);
+        placed.push((x, y));
+        bins.insert(i, x);
+    }
+    placed
+}
+
+#[allow(clippy::too_many_arguments)]
+fn settle_2d(x0: f64, r: f64, w: f64, placed: &[(f64, f64)], radii: &[f64], bins: &Bins, rng: &mut Pcg32, r_max: f64) -> (f64, f64) {
+    let reach = r + r_max;
+    let (mut x, mut y) = (x0, f64::INFINITY);
+    // Some(j): rolling about support j
+    let mut support: Option<usize> = None;
+    for _event in 0..10_000 {
+        match support {
+            None => {
+                // fall: the highest contact below
+                let (mut best_y, mut best) = (r, None);
+                for j in bins.near(x - reach, x + reach) {
+                    let (xj, yj) = placed[j];
+                    let d = r + radii[j];
+                    let dx = x - xj;
+                    if dx.abs() >= d {
+                        continue;
+                    }
+                    let yc = yj + (d * d - dx * dx).sqrt();
+                    if yc <= y * (1.0 + 1e-14) + 1e-300 && yc > best_y {
+                        best_y = yc;
+                        best = Some(j);
+                    }
+                }
+                y = best_y;
+                match best {
+                    None => return (x, y),
+                    Some(j) => support = Some(j),
+                }
+            }
+            Some(j) => {
+                let (xj, yj) = placed[j];
+                let d = r + radii[j];
+                let dx = x - xj;
+                let s = if dx > 0.0 {
+                    1.0
+                } else if dx < 0.0 {
+                    -1.0
+                } else if rng.uniform() < 0.5 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                let phi0 = (s * dx).atan2(y - yj);
+                let half = std::f64::consts::FRAC_PI_2;
+                let mut best = (half, Event::Free);
+                // an event at phi0 itself counts when the roll moves into it
+                // (a fall can end exactly in a cradle of two particles)
+                let mut take = |phi: f64, e: Event| {
+                    if phi > phi0 - 1e-9 && phi < best.0 {
+                        best = (phi.max(phi0), e);
+                    }
+                };
+                // floor
+                let c = (r - yj) / d;
+                if (-1.0..=1.0).contains(&c) && c.acos() > phi0 + 1e-13 {
+                    take(c.acos(), Event::Rest);
+                }
+                // the wall ahead
+                let sw = if s > 0.0 { (w - r - xj) / d } else { (xj - r) / d };
+                if (0.0..=1.0).contains(&sw) && sw.asin() > phi0 + 1e-13 {
+                    take(sw.asin(), Event::Rest);
+                }
+                for k in bins.near(xj - d - reach, xj + d + reach) {
+                    if k == j {
+                        continue;
+                    }
+                    let (xk, yk) = placed[k];
+                    let dk = r + radii[k];
+                    for p in circle_intersections((xj, yj), d, (xk, yk), dk) {
+                        if s * (p.0 - xj) < -1e-15 * d {
+                            continue;
+                        }
+                        let phi = (s * (p.0 - xj)).atan2(p.1 - yj);
+                        // direction of motion at phi, and whether it heads into k
+                        let (tx, ty) = (s * phi.cos(), -phi.sin());
+                        if (xk - p.0) * tx + (yk - p.1) * ty <= 0.0 {
+                            continue;
+                        }
+                        take((s * (p.0 - xj)).atan2(p.1 - yj), Event::Touch(k));
+                    }
+                }
+                let (phi, ev) = best;
+                x = xj + s * d * phi.sin();
+                y = yj + d * phi.cos();
+                match ev {
+                    Event::Free => {
+                        // level with the support: leaves it and falls
+                        if phi >= half {
+                            x = xj + s * d;
+                            y = yj;
+                        }
+                        support = None;
+                    }
+                    Event::Rest => return (x, y.max(r)),
+                    Event::Touch(k) => {
+                        let xk = placed[k].0;
+                        if (xj - x) * (xk - x) <= 0.0 {
+                            return (x, y); // cradled between j and k
+                        }
+                        // both supports on one side: roll on over the nearer one
+                        support = Some(if (xk - x).abs() < (xj - x).abs() { k } else { j });
+                        if support == Some(j) {
+                            // cannot progress about j: rest (degenerate, measure zero)
+                            return (x, y);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (x, y)
+}
+
+#[derive(Clone, Copy)]
+enum Event {
+    Free,
+    Rest,
+    Touch(usize),
+}
+
+fn circle_intersections(a: (f64, f64), ra: f64, b: (f64, f64), rb: f64) -> Vec<(f64, f64)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let d2 = dx * dx + dy * dy;
+    let d = d2.sqrt();
+    if d == 0.0 || d > ra + rb || d < (ra - rb).abs() {
+        return Vec::new();
+    }
+    let l = (ra * ra - rb * rb + d2) / (2.0 * d);
+    let h = (ra * ra - l * l).max(0.0).sqrt();
+    let (ux, uy) = (dx / d, dy / d);
+    let (mx, my) = (a.0 + l * ux, a.1 + l * uy);
+    vec![(mx - h * uy, my + h * ux), (mx + h * uy, my - h * ux)]
+}
+
+fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let bw = 2.0 * r_max;
+    let (nx, ny) = (((w[0] / bw).ceil() as usize).max(1), ((w[1] / bw).ceil() as usize).max(1));
+    let mut cols: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
+    let bin = |x: f64, y: f64| (((x / bw) as usize).min(nx - 1), ((y / bw) as usize).min(ny - 1));
+    let mut placed: Vec<[f64; 3]> = Vec::with_capacity(radii.len());
+    let mut near: Vec<usize> = Vec::new();
+    for (i, &r) in radii.iter().enumerate() {
+        let mut p = [r + (w[0] - 2.0 * r) * rng.uniform(), r + (w[1] - 2.0 * r) * rng.uniform(), 0.0];
+        // start just above the highest particle of the column
+        near.clear();
+        let (bx, by) = bin(p[0], p[1]);
+        for ix in bx.saturating_sub(1)..=(bx + 1).min(nx - 1) {
+            for iy in by.saturating_sub(1)..=(by + 1).min(ny - 1) {
+                near.extend_from_slice(&cols[ix * ny + iy]);
+            }
+        }
+        p[2] = near.iter().map(|&j| placed[j][2] + radii[j] + r).fold(r, f64::max) + r;
+        let mut h = 0.5 * r;
+        for _it in 0..20_000 {
+            let before = p;
+            near.clear();
+            let (bx, by) = bin(p[0], p[1]);
+            for ix in bx.saturating_sub(1)..=(bx + 1).min(nx - 1) {
+                for iy in by.saturating_sub(1)..=(by + 1).min(ny - 1) {
+                    near.extend_from_slice(&cols[ix * ny + iy]);
+                }
+            }
+            // touching constraints: outward normals of supports and walls
+            let mut normals: Vec<[f64; 3]> = Vec::new();
+            for &j in &near {
+                let q = placed[j];
+                let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if len < (r + radii[j]) * (1.0 + 1e-9) {
+                    normals.push([d[0] / len, d[1] / len, d[2] / len]);
+                }
+            }
+            for (c, lo, hi) in [(0, r, w[0] - r), (1, r, w[1] - r)] {
+                if p[c] <= lo * (1.0 + 1e-12) {
+                    let mut n = [0.0; 3];
+                    n[c] = 1.0;
+                    normals.push(n);
+                }
+                if p[c] >= hi * (1.0 - 1e-12) {
+                    let mut n = [0.0; 3];
+                    n[c] = -1.0;
+                    normals.push(n);
+                }
+            }
+            if p[2] <= r * (1.0 + 1e-12) {
+                break; // on the floor
+            }
+            let dir = descent_direction(&normals);
+            let speed = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
+            if speed < 1e-9 {
+                break; // stable on its supports
+            }
+            for c in 0..3 {
+                p[c] += h * dir[c];
+            }
+            let mut clean = false;
+            for _sweep in 0..100 {
+                let mut moved = false;
+                for &j in &near {
+                    let q = placed[j];
+                    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let want = r + radii[j];
+                    if len < want && len > 0.0 {
+                        let f = want / len;
+                        for c in 0..3 {
+                            p[c] = q[c] + d[c] * f;
+                        }
+                        moved = true;
+                    }
+                }
+                let clamped = [p[0].clamp(r, w[0] - r), p[1].clamp(r, w[1] - r), p[2].max(r)];
+                if clamped != p {
+                    p = clamped;
+                    moved = true;
+                }
+                if !moved {
+                    clean = true;
+                    break;
+                }
+            }
+            if !clean {
+                // projections fight (sphere wedged against a wall): reject the step
+                p = before;
+                h *= 0.5;
+                if h < 1e-13 * r {
+                    break;
+                }
+                continue;
+            }
+            if before[2] - p[2] < 1e-3 * h * speed {
+                // the projection undid the step (a new contact ahead): shorter steps
+                h *= 0.5;
+                if h < 1e-13 * r {
+                    break;
+                }
+            } else {
+                h = (h * 1.5).min(0.5 * r);
+            }
+        }
+        placed.push(p);
+        let (bx, by) = bin(p[0], p[1]);
+        cols[bx * ny + by].push(i);
+    }
+    placed
+}
+
+/// The steepest descent under gravity (-z) that does not move into any of
+/// the touching constraints (outward normals n_i: d . n_i >= 0): the
+/// projection of -e_z onto the face of the constraint cone found by trying
+/// every active set of up to three constraints.
+fn descent_direction(normals: &[[f64; 3]]) -> [f64; 3] {
+    let g = [0.0, 0.0, -1.0];
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let feasible = |d: &[f64; 3]| normals.iter().all(|n| dot(d, n) >= -1e-12);
+    if feasible(&g) {
+        return g;
+    }
+    let mut best = [0.0; 3];
+    let mut best_v = 0.0;
+    let m = normals.len();
+    let mut consider = |d: [f64; 3]| {
+        let v = -d[2];
+        if v > best_v + 1e-15 && feasible(&d) {
+            best_v = v;
+            best = d;
+        }
+    };
+    for i in 0..m {
+        let n = normals[i];
+        let k = dot(&g, &n);
+        consider([g[0] - k * n[0], g[1] - k * n[1], g[2] - k * n[2]]);
+        for j in i + 1..m {
+            // along the line orthogonal to both normals
+            let l = [n[1] * normals[j][2] - n[2] * normals[j][1], n[2] * normals[j][0] - n[0] * normals[j][2], n[0] * normals[j][1] - n[1] * normals[j][0]];
+            let ll = dot(&l, &l);
+            if ll < 1e-20 {
+                continue;
+            }
+            let k = dot(&g, &l) / ll;
+            consider([k * l[0], k * l[1], k * l[2]]);
+        }
+    }
+    // three or more independent constraints leave no direction: stable (best stays 0)
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(n: usize, w: Vec<f64>, seed: u64) -> DepositionSpec {
+        DepositionSpec { count: n, width_m: w, sizes: SizeDistribution::Monodisperse { radius_m: 4e-3 }, material_fractions: vec![], seed }
+    }
+
+    #[test]
+    fn deposits_in_2d_touching_and_seeded() {
+        let a = deposit::<2>(&spec(400, vec![0.2], 5)).unwrap();
+        let b = deposit::<2>(&spec(400, vec![0.2], 5)).unwrap();
+        let c = deposit::<2>(&spec(400, vec![0.2], 6)).unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        let phi = a.packing_fraction();
+        // rolling deposition of discs: ~0.8 in the bulk, less near the walls and the rough top
+        assert!(phi > 0.6 && phi < 0.9, "{phi}");
+        // every particle rests on something: at least one touching neighbour or the floor
+        let pairs = crate::neighbors::candidate_pairs(&a.positions, &a.radii, 1e-9 * 4e-3);
+        let mut deg = vec![0; a.len()];
+        for (m, n) in pairs {
+            deg[m] += 1;
+            deg[n] += 1;
+        }
+        for i in 0..a.len() {
+            assert!(deg[i] > 0 || a.positions[i][1] - 4e-3 < 1e-12, "particle {i} floats");
+        }
+    }
+
+    #[test]
+    fn deposits_in_3d_without_overlap() {
+        let p = deposit::<3>(&spec(300, vec![0.06, 0.06], 1)).unwrap();
+        let phi = p.packing_fraction();
+        assert!(phi > 0.4 && phi < 0.7, "{phi}");
+    }
+}
