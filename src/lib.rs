@@ -24,3 +24,4 @@ pub mod plot;
 pub mod report;
 pub mod neighbors;
 pub mod packing;
+pub mod bed;

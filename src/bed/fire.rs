@@ -1,0 +1,181 @@
+//! FIRE (Bitzek et al. 2006) on the Hertz energy U = sum 8/15 E* sqrt(R*) g^(5/2)
+//! (physics.md section 1) with the radii fixed by the current temperatures:
+//! the globalisation of the mechanics for floppy, frictionless random beds
+//! (physics.md section 5). It rearranges the bed freely until it jams (or
+//! until every overlap has relaxed: an unjammed bed carries no load), then
+//! hands a near-equilibrium state to Newton. Positions are absolute here:
+//! FIRE only has to get close; Newton then works on the relative geometry.
+
+use crate::laws::{hertz, wall};
+use crate::neighbors::candidate_pairs;
+use crate::system::{ParticleSystem, Vector, WallLoad};
+
+#[derive(Debug, Clone, Copy)]
+pub struct FireOptions {
+    /// Stop when max |net force| <= this times the mean contact force (jammed).
+    pub force_tolerance: f64,
+    /// Stop when every overlap is below this times the particle radius (unjammed).
+    pub overlap_tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for FireOptions {
+    fn default() -> Self {
+        FireOptions { force_tolerance: 1e-3, overlap_tolerance: 1e-9, max_iterations: 200_000 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct FireReport {
+    pub iterations: usize,
+    /// max |net force| / mean contact force at the end.
+    pub force_residual: f64,
+    /// Largest overlap / radius at the end.
+    pub max_overlap_rel: f64,
+    pub jammed: bool,
+    pub converged: bool,
+}
+
+/// Relaxes `positions` (absolute, per particle) with walls at `loads`,
+/// radii `radii`; particles with `fixed[i]` do not move.
+pub fn relax<const D: usize>(
+    sys: &ParticleSystem<D>,
+    positions: &mut [Vector<D>],
+    radii: &[f64],
+    loads: &[WallLoad],
+    fixed: &[bool],
+    opts: &FireOptions,
+) -> FireReport {
+    let n = positions.len();
+    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let margin = 0.3 * r_min;
+    let mut anchor = positions.to_vec();
+    let mut pairs = candidate_pairs(positions, radii, margin);
+    let e_star: Vec<f64> = (0..n).map(|i| sys.material_of(i).plane_modulus()).collect();
+    let mut v = vec![Vector::<D>::zeros(); n];
+    let mut f = vec![Vector::<D>::zeros(); n];
+    let (f_inc, f_dec, alpha0, f_alpha, n_min) = (1.1, 0.5, 0.1, 0.99, 5usize);
+    let mut alpha = alpha0;
+    let mut since_neg = 0usize;
+    let mut report = FireReport::default();
+    let mut dt = 0.0;
+    let mut dt_max = 0.0;
+    let step_cap = 0.02 * r_min;
+    for it in 0..=opts.max_iterations {
+        // forces and the scales
+        for x in f.iter_mut() {
+            *x = Vector::<D>::zeros();
+        }
+        let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
+        for &(m, k) in &pairs {
+            let d = positions[k] - positions[m];
+            let len = d.norm();
+            let g = radii[m] + radii[k] - len;
+            if g <= 0.0 || len == 0.0 {
+                continue;
+            }
+            let rs = radii[m] * radii[k] / (radii[m] + radii[k]);
+            let es = crate::material::pair_modulus(sys.material_of(m), sys.material_of(k));
+            let h = hertz::force(es, rs, g);
+            let nrm = d / len;
+            f[k] += nrm * h.force;
+            f[m] -= nrm * h.force;
+            sum_f += h.force;
+            n_c += 1;
+            k_max = k_max.max(h.d_overlap);
+            max_ov = max_ov.max(g / radii[m].min(radii[k]));
+        }
+        for (w, wl) in sys.walls.iter().zip(loads) {
+            let plane = wl.displacement_m + w.offset_ref;
+            for i in 0..n {
+                let delta = radii[i] - (w.normal.dot(&positions[i]) - plane);
+                if delta <= 0.0 {
+                    continue;
+                }
+                let h = wall::force(e_star[i], radii[i], delta);
+                f[i] += w.normal * h.force;
+                sum_f += h.force;
+                n_c += 1;
+                k_max = k_max.max(h.d_overlap);
+                max_ov = max_ov.max(delta / radii[i]);
+            }
+        }
+        let mut f_max = 0.0f64;
+        for i in 0..n {
+            if fixed[i] {
+                f[i] = Vector::<D>::zeros();
+            }
+            f_max = f_max.max(f[i].norm());
+        }
+        let mean_f = if n_c > 0 { sum_f / n_c as f64 } else { 0.0 };
+        report.iterations = it;
+        report.max_overlap_rel = max_ov;
+        report.force_residual = if mean_f > 0.0 { f_max / mean_f } else { 0.0 };
+        if max_ov <= opts.overlap_tolerance {
+            report.jammed = false;
+            report.converged = true;
+            return report;
+        }
+        if report.force_residual <= opts.force_tolerance {
+            report.jammed = true;
+            report.converged = true;
+            return report;
+        }
+        if it == opts.max_iterations {
+            break;
+        }
+        // unit masses: the stable explicit step is ~ 2/sqrt(k_max)
+        let dt_stable = 0.3 / k_max.max(f64::MIN_POSITIVE).sqrt();
+        if dt == 0.0 {
+            dt = 0.2 * dt_stable;
+        }
+        dt_max = dt_stable.max(dt_max * 0.0 + dt_stable);
+        // FIRE mixing
+        let p: f64 = (0..n).map(|i| f[i].dot(&v[i])).sum();
+        let vn = v.iter().map(|x| x.norm_squared()).sum::<f64>().sqrt();
+        let fnorm = f.iter().map(|x| x.norm_squared()).sum::<f64>().sqrt();
+        if p > 0.0 {
+            if fnorm > 0.0 {
+                for i in 0..n {
+                    v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / fnorm);
+                }
+            }
+            since_neg += 1;
+            if since_neg > n_min {
+                dt = (dt * f_inc).min(dt_max);
+                alpha *= f_alpha;
+            }
+        } else {
+            since_neg = 0;
+            dt *= f_dec;
+            alpha = alpha0;
+            for x in v.iter_mut() {
+                *x = Vector::<D>::zeros();
+            }
+        }
+        dt = dt.min(dt_max);
+        // semi-implicit Euler, the step capped so no particle jumps a contact
+        let mut moved_far = false;
+        for i in 0..n {
+            if fixed[i] {
+                continue;
+            }
+            v[i] += f[i] * dt;
+            let mut dx = v[i] * dt;
+            let l = dx.norm();
+            if l > step_cap {
+                dx *= step_cap / l;
+                v[i] *= step_cap / l;
+            }
+            positions[i] += dx;
+            if (positions[i] - anchor[i]).norm_squared() > 0.25 * margin * margin {
+                moved_far = true;
+            }
+        }
+        if moved_far {
+            pairs = candidate_pairs(positions, radii, margin);
+            anchor.copy_from_slice(positions);
+        }
+    }
+    report
+}

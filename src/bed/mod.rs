@@ -1,0 +1,484 @@
+//! Random and regular beds in 2D (sphere centres in a plane) and 3D: the
+//! discrete system built from a packing in a box, and the load path solved
+//! with the globalisation physics.md section 5 asks for:
+//!
+//! 1. predictor: the walls' increments spread affinely through the box;
+//! 2. FIRE on the Hertz energy at fixed temperatures, until the bed is in
+//!    equilibrium (jammed) or every overlap has relaxed (unjammed: no load);
+//! 3. candidate pairs rebuilt from the current positions (cell list with a
+//!    margin) and a new relative [`Geometry`] built from them;
+//! 4. rattlers found (fewer than D + 1 load-bearing contacts, pruned
+//!    repeatedly) and taken out of the solve: their pairs are dropped and
+//!    their unknowns fixed;
+//! 5. Newton (heat and mechanics together when expansion couples them) on
+//!    the rest, to the tight tolerance of [`NewtonOptions`]; on failure more
+//!    FIRE and Newton again, then the increment is halved.
+//!
+//! Rattlers get the mean temperature of their non-rattler neighbours
+//! (`rattlers::assign_temperatures`).
+
+pub mod boundary;
+pub mod fire;
+pub mod rattlers;
+
+use crate::assembly::{self, ContactKind, ContactRecord};
+use crate::error::{Error, Result};
+use crate::geometry::Geometry;
+use crate::linear::{LinearSystem, SparseLu};
+use crate::load_path::{choose_path, SolvePath};
+use crate::material::Material;
+use crate::neighbors::candidate_pairs;
+use crate::newton::{self, NewtonOptions, State, Workspace};
+use crate::packing::Packing;
+use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
+use fire::{FireOptions, FireReport};
+use serde::Serialize;
+
+/// The sparse LU of a bed: blocks of D + 1 unknowns.
+#[derive(Debug, Clone)]
+pub enum BedLu {
+    D2(SparseLu<3>),
+    D3(SparseLu<4>),
+    Other(crate::linear::DenseSystem),
+}
+
+impl BedLu {
+    pub fn for_dimension(d: usize) -> Self {
+        match d {
+            2 => BedLu::D2(SparseLu::new()),
+            3 => BedLu::D3(SparseLu::new()),
+            _ => BedLu::Other(Default::default()),
+        }
+    }
+    fn set_pattern(&mut self, n: usize, pairs: &[(usize, usize)]) {
+        match self {
+            BedLu::D2(s) => s.set_pattern(n, pairs.iter().copied()),
+            BedLu::D3(s) => s.set_pattern(n, pairs.iter().copied()),
+            BedLu::Other(_) => {}
+        }
+    }
+    /// (symbolic, numeric) factorisations so far.
+    pub fn counts(&self) -> (usize, usize) {
+        match self {
+            BedLu::D2(s) => (s.symbolic_count, s.numeric_count),
+            BedLu::D3(s) => (s.symbolic_count, s.numeric_count),
+            BedLu::Other(_) => (0, 0),
+        }
+    }
+    pub fn nnz(&self) -> usize {
+        match self {
+            BedLu::D2(s) => s.nnz(),
+            BedLu::D3(s) => s.nnz(),
+            BedLu::Other(d) => d.matrix.len(),
+        }
+    }
+}
+
+impl LinearSystem for BedLu {
+    fn reset(&mut self, n: usize) {
+        match self {
+            BedLu::D2(s) => s.reset(n),
+            BedLu::D3(s) => s.reset(n),
+            BedLu::Other(s) => s.reset(n),
+        }
+    }
+    #[inline]
+    fn add(&mut self, r: usize, c: usize, v: f64) {
+        match self {
+            BedLu::D2(s) => s.add(r, c, v),
+            BedLu::D3(s) => s.add(r, c, v),
+            BedLu::Other(s) => s.add(r, c, v),
+        }
+    }
+    fn factorize(&mut self) -> std::result::Result<(), usize> {
+        match self {
+            BedLu::D2(s) => s.factorize(),
+            BedLu::D3(s) => s.factorize(),
+            BedLu::Other(s) => s.factorize(),
+        }
+    }
+    fn solve(&self, b: &mut [f64]) {
+        match self {
+            BedLu::D2(s) => s.solve(b),
+            BedLu::D3(s) => s.solve(b),
+            BedLu::Other(s) => s.solve(b),
+        }
+    }
+}
+
+/// The thermal condition of each box wall, in the order
+/// (axis 0 low, axis 0 high, axis 1 low, axis 1 high, ...).
+#[derive(Debug, Clone)]
+pub struct BedSetup<const D: usize> {
+    pub packing: Packing<D>,
+    pub materials: Vec<Material>,
+    pub wall_names: Vec<String>,
+    pub wall_thermal: Vec<WallThermal>,
+    pub laws: Laws,
+}
+
+/// Names of the box walls, low then high for each axis.
+pub fn wall_names(d: usize) -> Vec<String> {
+    let names: &[&str] = match d {
+        1 => &["left", "right"],
+        2 => &["left", "right", "bottom", "top"],
+        _ => &["left", "right", "front", "back", "bottom", "top"],
+    };
+    names.iter().map(|s| s.to_string()).collect()
+}
+
+/// How one load increment was solved.
+#[derive(Debug, Clone, Serialize)]
+pub struct IncrementReport {
+    pub fire: FireReport,
+    pub jammed: bool,
+    pub rattlers: usize,
+    pub newton_iterations: usize,
+    pub force_residual: f64,
+    pub heat_residual: f64,
+    pub path: Option<SolvePath>,
+    pub retries: usize,
+}
+
+/// A bed and its current solved state.
+#[derive(Debug, Clone)]
+pub struct Bed<const D: usize> {
+    pub system: ParticleSystem<D>,
+    pub state: State<D>,
+    pub loads: Vec<WallLoad>,
+    /// Rattler flags of the last solve.
+    pub rattler: Vec<bool>,
+    /// Rattlers that had no non-rattler neighbour and kept their temperature.
+    pub rattlers_without_neighbours: usize,
+    /// Neighbour margin relative to the smallest radius.
+    pub margin_rel: f64,
+    pub jac: BedLu,
+    ws: Workspace<D>,
+    pub newton: NewtonOptions,
+    pub fire: FireOptions,
+    /// Whether the last increment ended jammed (load-bearing).
+    pub jammed: bool,
+    /// Take rattlers out of the solve (default). Off for lattices, whose
+    /// particles carry load through two collinear contacts only.
+    pub remove_rattlers: bool,
+}
+
+impl<const D: usize> Bed<D> {
+    pub fn new(setup: BedSetup<D>) -> Result<Self> {
+        let p = &setup.packing;
+        p.validate()?;
+        if setup.materials.is_empty() {
+            return Err(Error::invalid("materials", 0, "at least one"));
+        }
+        for (i, &m) in p.materials.iter().enumerate() {
+            if m >= setup.materials.len() {
+                return Err(Error::invalid(&format!("particle {i} material"), m, &format!("0 to {}", setup.materials.len() - 1)));
+            }
+        }
+        for m in &setup.materials {
+            m.validate()?;
+        }
+        if setup.wall_thermal.len() != 2 * D || setup.wall_names.len() != 2 * D {
+            return Err(Error::invalid("walls", setup.wall_thermal.len(), &format!("{} box walls in {D}D", 2 * D)));
+        }
+        let particles: Vec<Particle<D>> = (0..p.len())
+            .map(|i| Particle { position_ref: p.positions[i], radius_ref: p.radii[i], material: p.materials[i] })
+            .collect();
+        let mut walls = Vec::with_capacity(2 * D);
+        for c in 0..D {
+            for high in [false, true] {
+                let w = 2 * c + high as usize;
+                let mut normal = Vector::<D>::zeros();
+                normal[c] = if high { -1.0 } else { 1.0 };
+                let offset_ref = if high { -p.box_size[c] } else { 0.0 };
+                walls.push(Wall { name: setup.wall_names[w].clone(), normal, offset_ref, thermal: setup.wall_thermal[w], candidates: Vec::new() });
+            }
+        }
+        let n = p.len();
+        let system = ParticleSystem::new(setup.materials.clone(), particles, walls, setup.laws);
+        let t_ref = setup.laws.t_ref_k;
+        let loads = vec![WallLoad { displacement_m: 0.0, temperature_k: t_ref }; 2 * D];
+        let state = State { geometry: Geometry::reference(&system), temperatures_k: vec![t_ref; n] };
+        let mut bed = Bed {
+            system,
+            state,
+            loads,
+            rattler: vec![false; n],
+            rattlers_without_neighbours: 0,
+            margin_rel: 0.1,
+            jac: BedLu::for_dimension(D),
+            ws: Workspace::default(),
+            newton: NewtonOptions { max_iterations: 60, ..Default::default() },
+            fire: FireOptions::default(),
+            jammed: false,
+            remove_rattlers: true,
+        };
+        let pos = bed.positions();
+        bed.rebuild(&pos, None);
+        Ok(bed)
+    }
+
+    pub fn n_particles(&self) -> usize {
+        self.system.n_particles()
+    }
+
+    /// Current absolute centres.
+    pub fn positions(&self) -> Vec<Vector<D>> {
+        (0..self.n_particles()).map(|i| self.state.geometry.position(&self.system, i)).collect()
+    }
+
+    /// Current radii (at the current temperatures).
+    pub fn radii(&self) -> Vec<f64> {
+        (0..self.n_particles())
+            .map(|i| self.system.particles[i].radius_ref + self.system.radius_change(i, self.state.temperatures_k[i]).0)
+            .collect()
+    }
+
+    /// The wall plane position along its axis (absolute coordinate) at a load.
+    pub fn wall_coordinate(&self, w: usize, load: &WallLoad) -> f64 {
+        let wall = &self.system.walls[w];
+        // normal . x = offset_ref + displacement, normal = +-e_c
+        let c = wall.normal.iamax();
+        (wall.offset_ref + load.displacement_m) / wall.normal[c]
+    }
+
+    /// Rebuilds candidate pairs and wall candidates at `positions` (absolute)
+    /// and the relative geometry from them; pairs touching an `excluded`
+    /// particle are left out.
+    fn rebuild(&mut self, positions: &[Vector<D>], excluded: Option<&[bool]>) {
+        let radii = self.radii();
+        let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+        let margin = self.margin_rel * r_min;
+        let all = candidate_pairs(positions, &radii, margin);
+        let keep = |i: usize| excluded.is_none_or(|e| !e[i]);
+        let pairs: Vec<(usize, usize)> = all.into_iter().filter(|&(m, n)| keep(m) && keep(n)).collect();
+        self.system.pairs.clear();
+        for &(m, n) in &pairs {
+            self.system.add_pair(m, n);
+        }
+        let sys = &mut self.system;
+        let mut wall_gap = Vec::with_capacity(sys.walls.len());
+        for (w, wall) in sys.walls.iter_mut().enumerate() {
+            let plane = wall.offset_ref + self.loads[w].displacement_m;
+            wall.candidates = (0..positions.len())
+                .filter(|&i| keep(i) && radii[i] - (wall.normal.dot(&positions[i]) - plane) > -margin)
+                .collect();
+            wall_gap.push(
+                wall.candidates
+                    .iter()
+                    .map(|&i| sys.particles[i].radius_ref - (wall.normal.dot(&positions[i]) - plane))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        let mut g = Geometry {
+            pair_vector: Vec::with_capacity(pairs.len()),
+            pair_length: Vec::with_capacity(pairs.len()),
+            pair_gap: Vec::with_capacity(pairs.len()),
+            wall_gap,
+            wall_displacement: self.loads.iter().map(|l| l.displacement_m).collect(),
+            displacement: positions.iter().zip(&sys.particles).map(|(x, p)| x - p.position_ref).collect(),
+        };
+        for &(m, n) in &pairs {
+            let d = positions[n] - positions[m];
+            let len = d.norm();
+            g.pair_vector.push(d);
+            g.pair_length.push(len);
+            g.pair_gap.push(sys.particles[m].radius_ref + sys.particles[n].radius_ref - len);
+        }
+        self.state.geometry = g;
+        self.jac.set_pattern(self.system.n_particles(), &pairs);
+    }
+
+    /// Affine predictor: every coordinate along axis c is mapped from the
+    /// current [low wall, high wall] interval to the target one.
+    fn predict(&self, to: &[WallLoad]) -> Vec<Vector<D>> {
+        let mut pos = self.positions();
+        for c in 0..D {
+            let (lo0, hi0) = (self.wall_coordinate(2 * c, &self.loads[2 * c]), self.wall_coordinate(2 * c + 1, &self.loads[2 * c + 1]));
+            let (lo1, hi1) = (self.wall_coordinate(2 * c, &to[2 * c]), self.wall_coordinate(2 * c + 1, &to[2 * c + 1]));
+            if lo0 == lo1 && hi0 == hi1 {
+                continue;
+            }
+            let s = (hi1 - lo1) / (hi0 - lo0);
+            for x in pos.iter_mut() {
+                x[c] = lo1 + (x[c] - lo0) * s;
+            }
+        }
+        pos
+    }
+
+    /// Moves the bed to `to` in `increments` equal steps (halved on failure,
+    /// up to `max_cuts` times). Returns one report per converged increment.
+    pub fn advance(&mut self, to: &[WallLoad], increments: usize, max_cuts: usize) -> Result<Vec<IncrementReport>> {
+        if to.len() != self.system.walls.len() {
+            return Err(Error::invalid("wall loads", to.len(), &format!("{} walls", self.system.walls.len())));
+        }
+        for (w, l) in to.iter().enumerate() {
+            if !l.displacement_m.is_finite() || !(l.temperature_k > 0.0 && l.temperature_k.is_finite()) {
+                return Err(Error::invalid(&format!("wall {} load", self.system.walls[w].name), format!("{l:?}"), "finite displacement, temperature > 0 K"));
+            }
+        }
+        let from = self.loads.clone();
+        let interp = |lam: f64| -> Vec<WallLoad> {
+            from.iter()
+                .zip(to)
+                .map(|(a, b)| WallLoad {
+                    displacement_m: a.displacement_m + lam * (b.displacement_m - a.displacement_m),
+                    temperature_k: a.temperature_k + lam * (b.temperature_k - a.temperature_k),
+                })
+                .collect()
+        };
+        let full = 1.0 / increments.max(1) as f64;
+        let (mut lam, mut dlam, mut cuts) = (0.0f64, full, 0usize);
+        let mut reports = Vec::new();
+        while lam < 1.0 - 1e-12 {
+            let lam_try = if lam + dlam > 1.0 - 1e-12 { 1.0 } else { lam + dlam };
+            let target = interp(lam_try);
+            let saved = (self.state.clone(), self.loads.clone(), self.system.clone(), self.rattler.clone());
+            match self.increment(&target) {
+                Ok(r) => {
+                    reports.push(r);
+                    lam = lam_try;
+                    dlam = (dlam * 2.0).min(full);
+                }
+                Err(e) => {
+                    self.state = saved.0;
+                    self.loads = saved.1;
+                    self.system = saved.2;
+                    self.rattler = saved.3;
+                    let pos = self.positions();
+                    let ex = self.rattler.clone();
+                    self.rebuild(&pos, Some(&ex));
+                    cuts += 1;
+                    dlam *= 0.5;
+                    if cuts > max_cuts {
+                        return Err(e);
+                    }
+                }
+            }
+        }
+        Ok(reports)
+    }
+
+    /// One increment to `target` (see the module comment).
+    fn increment(&mut self, target: &[WallLoad]) -> Result<IncrementReport> {
+        let n = self.n_particles();
+        let mut pos = self.predict(target);
+        self.loads = target.to_vec();
+        let (path, uniform) = choose_path(&self.system, target);
+        if let Some(t) = uniform {
+            self.state.temperatures_k.fill(t);
+        }
+        let radii = self.radii();
+        let fixed = vec![false; n];
+        let mut fire = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &self.fire);
+        let mut retries = 0;
+        loop {
+            // rattlers from the load-bearing contacts of the relaxed state
+            self.rebuild(&pos, None);
+            let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
+            let (pairs_on, walls_on) = load_bearing(&records, n);
+            let jammed = fire.jammed && !pairs_on.is_empty();
+            let rattler = if !jammed {
+                vec![true; n]
+            } else if self.remove_rattlers {
+                rattlers::find(n, D, &pairs_on, &walls_on)
+            } else {
+                vec![false; n]
+            };
+            // the solve system without rattlers (an unjammed bed keeps every
+            // touching contact for the heat)
+            if jammed {
+                self.rebuild(&pos, Some(&rattler));
+            }
+            let b = D + 1;
+            let heat_free = path != SolvePath::MechanicsOnly;
+            let mech: Vec<bool> = (0..n * b).map(|r| r % b < D && !rattler[r / b]).collect();
+            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && heat_free).collect();
+            let mut report = IncrementReport {
+                fire,
+                jammed,
+                rattlers: rattler.iter().filter(|&&r| r).count(),
+                newton_iterations: 0,
+                force_residual: 0.0,
+                heat_residual: 0.0,
+                path: Some(path),
+                retries,
+            };
+            let mut ok = true;
+            let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
+            let stages: Vec<&[bool]> = match (jammed, path) {
+                (true, SolvePath::Coupled) => vec![&both],
+                (true, _) => vec![&mech, &heat],
+                (false, _) => vec![&heat],
+            };
+            for free in stages {
+                if !free.iter().any(|&f| f) {
+                    continue;
+                }
+                let r = newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut self.jac, &mut self.ws);
+                report.newton_iterations += r.iterations;
+                if free.iter().enumerate().any(|(i, &f)| f && i % b < D) {
+                    report.force_residual = r.force_residual;
+                }
+                if free.iter().enumerate().any(|(i, &f)| f && i % b == D) {
+                    report.heat_residual = r.heat_residual;
+                }
+                if !r.converged {
+                    ok = false;
+                    if retries >= 2 {
+                        return Err(Error::NoConvergence {
+                            step: 0,
+                            fraction: 1.0,
+                            iterations: r.iterations,
+                            force_residual: r.force_residual,
+                            heat_residual: r.heat_residual,
+                            tolerance: self.newton.tolerance,
+                            worst_particle: r.worst_particle,
+                        });
+                    }
+                    break;
+                }
+            }
+            if ok {
+                if !jammed {
+                    report.force_residual = 0.0;
+                }
+                self.rattler = rattler;
+                let positions = self.positions();
+                let neigh = candidate_pairs(&positions, &self.radii(), self.margin_rel * 4.0 * radii.iter().copied().fold(f64::INFINITY, f64::min));
+                let mut temps = std::mem::take(&mut self.state.temperatures_k);
+                self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
+                self.state.temperatures_k = temps;
+                self.jammed = jammed;
+                return Ok(report);
+            }
+            // Newton failed: relax further from the FIRE state and try again
+            retries += 1;
+            let tighter = FireOptions { force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(retries as i32), ..self.fire };
+            let radii = self.radii();
+            fire = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &tighter);
+        }
+    }
+
+    /// Every candidate contact of the current state.
+    pub fn contacts(&self) -> Vec<ContactRecord> {
+        assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, &self.loads)
+    }
+}
+
+/// Load-bearing (overlapping) pair contacts and the count of wall contacts per particle.
+pub fn load_bearing(records: &[ContactRecord], n: usize) -> (Vec<(usize, usize)>, Vec<usize>) {
+    let mut pairs = Vec::new();
+    let mut walls = vec![0usize; n];
+    for r in records {
+        if r.force_n <= 0.0 {
+            continue;
+        }
+        match r.kind {
+            ContactKind::Pair { m, n } => pairs.push((m, n)),
+            ContactKind::Wall { particle, .. } => walls[particle] += 1,
+        }
+    }
+    (pairs, walls)
+}
