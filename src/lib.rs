@@ -25,3 +25,4 @@ pub mod report;
 pub mod neighbors;
 pub mod packing;
 pub mod bed;
+pub mod analysis;
