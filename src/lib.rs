@@ -26,3 +26,5 @@ pub mod neighbors;
 pub mod packing;
 pub mod bed;
 pub mod analysis;
+pub mod scene;
+pub mod vtk;

@@ -19,7 +19,9 @@
 
 pub mod boundary;
 pub mod fire;
+pub mod picture;
 pub mod rattlers;
+pub mod run;
 
 use crate::assembly::{self, ContactKind, ContactRecord};
 use crate::error::{Error, Result};

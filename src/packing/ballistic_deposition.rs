@@ -176,7 +176,7 @@ fn settle_2d(x0: f64, r: f64, w: f64, placed: &[(f64, f64)], radii: &[f64], bins
                 }
                 // the wall ahead
                 let sw = if s > 0.0 { (w - r - xj) / d } else { (xj - r) / d };
-                if (0.0..=1.0).contains(&sw) && sw.asin() > phi0 + 1e-13 {
+                if (0.0..=1.0).contains(&sw) && sw.asin() > phi0 - 1e-12 {
                     take(sw.asin(), Event::Rest);
                 }
                 for k in bins.near(xj - d - reach, xj + d + reach) {
