@@ -17,6 +17,7 @@
 //! Rattlers get the mean temperature of their non-rattler neighbours
 //! (`rattlers::assign_temperatures`).
 
+pub mod bench;
 pub mod boundary;
 pub mod fire;
 pub mod picture;
