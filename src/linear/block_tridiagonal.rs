@@ -26,7 +26,7 @@ impl<const B: usize> BlockTridiagonal<B> {
 
 impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
     fn reset(&mut self, n: usize) {
-        assert!(n % B == 0, "dimension {n} is not a multiple of the block size {B}");
+        assert!(n.is_multiple_of(B), "dimension {n} is not a multiple of the block size {B}");
         let nb = n / B;
         for v in [&mut self.lower, &mut self.diag, &mut self.upper] {
             v.clear();
