@@ -24,6 +24,16 @@ pub struct OutOfDomain {
     pub state: String,
 }
 
+/// x > 0, false for NaN (domain checks must refuse NaN).
+pub(crate) fn positive(x: f64) -> bool {
+    x > 0.0
+}
+
+/// x >= 0, false for NaN.
+pub(crate) fn non_negative(x: f64) -> bool {
+    x >= 0.0
+}
+
 fn out(formula: &'static str, condition: &'static str, state: String) -> OutOfDomain {
     OutOfDomain {
         formula,
@@ -160,7 +170,7 @@ pub fn emt_stress(
     theta_mean: f64,
 ) -> std::result::Result<f64, OutOfDomain> {
     let x = 0.6 * eps + alpha * theta_mean;
-    if !(x >= 0.0) {
+    if !non_negative(x) {
         return Err(out(
             "EMT stress (4.10)",
             "3/5 eps + alpha theta_mean >= 0 (compression)",
@@ -221,7 +231,7 @@ pub fn thermal_strain_tilde(
     match form {
         AlphaForm::FirstOrder => Ok(at),
         AlphaForm::Approx => {
-            if !(1.0 - at > 0.0) {
+            if !positive(1.0 - at) {
                 return Err(out(
                     "alpha~ (5.26)",
                     "1 - alpha (T - T_ref) > 0",
@@ -233,7 +243,7 @@ pub fn thermal_strain_tilde(
             Ok(at + comp * (-(-(-at).ln_1p() / 3.0).exp_m1()))
         }
         AlphaForm::Full => {
-            if !(1.0 + at > 0.0) {
+            if !positive(1.0 + at) {
                 return Err(out(
                     "alpha~ (5.25)",
                     "1 + alpha (T - T_ref) > 0",

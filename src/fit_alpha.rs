@@ -10,6 +10,7 @@
 //! parabola between the fixed ends u(0) = 0 and u(L0) = -eps L0.
 
 use crate::chain::ChainSolution;
+use crate::effective::positive;
 use crate::effective::THERMAL_STRAIN_FACTOR;
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -62,7 +63,7 @@ pub fn fit(
         spp += p * p;
         spr += p * (ui - q);
     }
-    if !(spp > 0.0) {
+    if !positive(spp) {
         return Err(Error::invalid(
             "positions",
             "all at the ends",

@@ -3,6 +3,7 @@
 //! u(L0) = -eps L0), theta = T - T_ref. They check the numerical rod; they are
 //! not the solver.
 
+use crate::effective::positive;
 use crate::effective::{self, OutOfDomain};
 use std::f64::consts::PI;
 
@@ -67,7 +68,7 @@ fn mean_cbrt_inv(alpha_c: f64, t0: f64, tn: f64) -> f64 {
 /// and its Delta T -> 0 limit.
 pub fn improved_approx_stress(l: &Loading) -> Result<f64, OutOfDomain> {
     for th in [l.theta_0, l.theta_n] {
-        if !(1.0 - l.alpha * th > 0.0) {
+        if !positive(1.0 - l.alpha * th) {
             return Err(OutOfDomain {
                 formula: "sigma (5.34)",
                 condition: "1 - alpha (T - T_ref) > 0",
@@ -99,7 +100,7 @@ pub fn improved_approx_displacement(l: &Loading, x: f64) -> Result<f64, OutOfDom
 /// It does not depend on phi Z: 5.25 replaces the EMT compliance by the pair law (5.19).
 pub fn improved_full_stress(l: &Loading) -> Result<f64, OutOfDomain> {
     for th in [l.theta_0, l.theta_n] {
-        if !(1.0 + l.alpha * th > 0.0) {
+        if !positive(1.0 + l.alpha * th) {
             return Err(OutOfDomain {
                 formula: "sigma (from 5.25)",
                 condition: "1 + alpha (T - T_ref) > 0",

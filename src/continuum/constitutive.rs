@@ -11,10 +11,12 @@
 //! - improved first order: a = alpha theta,         b = 1            (alpha~ = 3/5 alpha)
 //! - improved 5.26:        a = alpha theta,         b = (1 - alpha theta)^(-1/3)   (5.32)
 //! - improved 5.25:        a = alpha theta,         b = (6/C_n)^(2/3)/c0 (1 + alpha theta)^(-1/3)
-//! so sigma is explicit in the strain and dsigma/dstrain -> 0 at sigma = 0
+//!
+//! So sigma is explicit in the strain and dsigma/dstrain -> 0 at sigma = 0
 //! (the Hertz singularity) never enters the Newton matrix. The test
 //! `cell_law_matches_effective_formulas` checks these against `effective.rs`.
 
+use crate::effective::positive;
 use crate::effective::{AlphaForm, ExpansionModel, OutOfDomain, THERMAL_STRAIN_FACTOR};
 
 /// a, da/dtheta, b, db/dtheta at one cell.
@@ -49,7 +51,7 @@ impl LawConstants {
             ExpansionModel::Fitted(af) => lin(af, THERMAL_STRAIN_FACTOR),
             ExpansionModel::Improved(AlphaForm::FirstOrder) => lin(self.alpha, 1.0),
             ExpansionModel::Improved(AlphaForm::Approx) => {
-                if !(1.0 - at > 0.0) {
+                if !positive(1.0 - at) {
                     return Err(OutOfDomain {
                         formula: "alpha~ (5.26)",
                         condition: "1 - alpha (T - T_ref) > 0",
@@ -65,7 +67,7 @@ impl LawConstants {
                 }
             }
             ExpansionModel::Improved(AlphaForm::Full) => {
-                if !(1.0 + at > 0.0) {
+                if !positive(1.0 + at) {
                     return Err(OutOfDomain {
                         formula: "alpha~ (5.25)",
                         condition: "1 + alpha (T - T_ref) > 0",
