@@ -741,6 +741,27 @@ pub fn run(out: &Path) -> Result<()> {
         100.0 * worst(FULL, false)
     )?;
     writeln!(md, "| conventional, max abs. stress / heat difference | {:.1} % / {:.1} % | heat error 4x the improved one (5.15, 5.16) |", 100.0 * worst(CONV, true), 100.0 * worst(CONV, false))?;
+    let grid_c = comparison::grid(&comp, &ge, &gd)?;
+    let worst_c = |m: usize, stress: bool| {
+        grid_c
+            .iter()
+            .map(|p| {
+                if stress {
+                    p.rods[m].stress_rel.abs()
+                } else if p.delta_t_k == 0.0 {
+                    0.0
+                } else {
+                    p.rods[m].heat_rel.abs()
+                }
+            })
+            .fold(0.0, f64::max)
+    };
+    writeln!(
+        md,
+        "| improved (5.26) with phi = pi/(6(1 - eps)), max abs. stress / heat difference | {:.1} % / {:.1} % | within 10 % / 5 % |",
+        100.0 * worst_c(APPROX, true),
+        100.0 * worst_c(APPROX, false)
+    )?;
     writeln!(md, "| isothermal EMT / particle stress (any eps, phi = pi/6) | {:.4} | \"10 % deviation\" (section 5.4) |", 6.0 * (0.02025f64).sqrt())?;
     writeln!(
         md,
