@@ -11,6 +11,8 @@ pub mod material;
 pub use error::{Error, Result};
 pub use material::Material;
 pub mod assembly;
+pub mod atomic_write;
+pub mod bench;
 pub mod chain;
 pub mod contact;
 pub mod continuum;
