@@ -5,14 +5,21 @@
 #[test]
 #[ignore = "benchmark: run explicitly"]
 fn continuum_benchmarks() {
-    println!(
-        "{:<18} {:>9} {:>12} {:>12} {:>12} {:>5}  note",
-        "case", "size", "median_s", "min_s", "max_s", "iters"
-    );
+    println!("| case | size | median (s) | min (s) | max (s) | CPU median (s) | runs | vs target | note |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|");
     for r in hotpress::continuum::bench::run() {
+        let ratio = r.ratio.map_or("-".to_string(), |x| format!("{x:.3}"));
         println!(
-            "{:<18} {:>9} {:>12.3e} {:>12.3e} {:>12.3e} {:>5}  {}",
-            r.case, r.size, r.median_s, r.min_s, r.max_s, r.iterations, r.note
+            "| {} | {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {} | {} | {} |",
+            r.case,
+            r.size,
+            r.median_s,
+            r.min_s,
+            r.max_s,
+            r.cpu_median_s,
+            r.iterations,
+            ratio,
+            r.note
         );
     }
 }

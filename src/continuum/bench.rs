@@ -4,48 +4,34 @@
 
 use super::comparison::{self, Setup};
 use super::{Rod, RodBoundary, RodSpec};
+use crate::bench::{time, BenchRow};
 use crate::chain::ChainSpec;
 use crate::effective::{AlphaForm, ExpansionModel, Packing};
 use crate::load_path::PathOptions;
 use crate::Material;
-use serde::Serialize;
-use std::time::Instant;
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BenchRow {
-    pub case: String,
-    pub size: usize,
-    pub median_s: f64,
-    pub min_s: f64,
-    pub max_s: f64,
-    pub iterations: usize,
-    pub note: String,
-}
-
-fn time<F: FnMut()>(
+/// Times `f` (after one warm-up run) into a ledger row; `target_s` is the target, if any.
+fn row<F: FnMut()>(
     case: &str,
     size: usize,
-    iterations: usize,
-    note: String,
+    repeats: usize,
+    target_s: Option<f64>,
     mut f: F,
 ) -> BenchRow {
     f(); // warm-up
-    let mut t: Vec<f64> = (0..iterations)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
+    let (t, ()) = time(repeats, f);
     BenchRow {
         case: case.into(),
         size,
-        median_s: t[t.len() / 2],
-        min_s: t[0],
-        max_s: t[t.len() - 1],
-        iterations,
-        note,
+        median_s: t.median_s,
+        min_s: t.min_s,
+        max_s: t.max_s,
+        cpu_median_s: t.cpu_median_s,
+        peak_memory_bytes: None,
+        iterations: repeats,
+        baseline: target_s.map_or_else(|| "-".into(), |x| format!("target {x} s")),
+        ratio: target_s.map(|x| t.median_s / x),
+        note: String::new(),
     }
 }
 
@@ -64,13 +50,14 @@ pub fn rod_case(cells: usize) -> BenchRow {
     let bc = RodBoundary::strain(&spec, 0.02, 293.0, 893.0);
     let mut iters = 0;
     let reps = if cells <= 10_000 { 200 } else { 10 };
-    let mut row = time("rod", cells, reps, String::new(), || {
+    let target = (cells == 10_000).then_some(5e-3);
+    let mut row = row("rod", cells, reps, target, || {
         let r = Rod::new(spec.clone())
             .and_then(|mut r| r.solve(&bc))
             .expect("rod solves");
         iters = r.newton_iterations;
     });
-    row.note = format!("improved (5.26), eps 0.02, dT 600 K, {iters} Newton iterations; target <= 5 ms at 1e4 cells");
+    row.note = format!("improved (5.26), eps 0.02, dT 600 K, both ends displacement + temperature, {iters} Newton iteration(s), incl. Rod::new");
     row
 }
 
@@ -97,13 +84,14 @@ pub fn rod_mixed_case(cells: usize) -> BenchRow {
         },
     };
     let mut iters = 0;
-    let mut row = time("rod (force, heat flow)", cells, 100, String::new(), || {
+    let mut row = row("rod (force, heat flow)", cells, 100, Some(5e-3), || {
         let r = Rod::new(spec.clone())
             .and_then(|mut r| r.solve(&bc))
             .expect("rod solves");
         iters = r.newton_iterations;
     });
-    row.note = format!("left heat flow + right force given, {iters} Newton iterations");
+    row.note =
+        format!("left heat flow + right force given, {iters} Newton iterations, incl. Rod::new");
     row
 }
 
@@ -126,9 +114,11 @@ pub fn grid_case(n: usize, cells: usize) -> BenchRow {
         .map(|i| 1200.0 * i as f64 / (n - 1).max(1) as f64)
         .collect();
     let threads = rayon::current_num_threads();
-    time("comparison grid", n * n, 3, format!("{n}x{n} points, chain N=20 + 2 rods of {cells} cells, {threads} rayon threads; target <= 10 s"), || {
+    let mut r = row("comparison grid", n * n, 3, Some(10.0), || {
         comparison::grid(&setup, &eps, &dts).expect("grid solves");
-    })
+    });
+    r.note = format!("{n}x{n} points, chain N=20 + 2 rods of {cells} cells, rayon over points ({threads} threads; CPU is the calling thread's only)");
+    r
 }
 
 /// All rows of this area.
