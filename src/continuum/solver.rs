@@ -76,6 +76,144 @@ fn thomas(l: &[f64], d: &mut [f64], u: &[f64], rhs: &mut [f64]) -> Result<()> {
     Ok(())
 }
 
+/// One linearisation of the rod at (T, s), rows scaled: heat rows over G (in
+/// kelvin) as a tridiagonal (lo, di, up) with their s-column ct and residual
+/// rt = -r; the compatibility or force row as (row over T, dss over s) with
+/// residual rs and its scale.
+pub(super) struct Linearised {
+    pub lo: Vec<f64>,
+    pub di: Vec<f64>,
+    pub up: Vec<f64>,
+    pub rt: Vec<f64>,
+    pub ct: Vec<f64>,
+    pub row: Vec<f64>,
+    pub rs: f64,
+    pub dss: f64,
+    pub rs_scale: f64,
+}
+
+impl Linearised {
+    pub(super) fn new(n: usize) -> Self {
+        let z = || vec![0.0; n];
+        Linearised {
+            lo: z(),
+            di: z(),
+            up: z(),
+            rt: z(),
+            ct: z(),
+            row: z(),
+            rs: 0.0,
+            dss: 0.0,
+            rs_scale: 1.0,
+        }
+    }
+}
+
+/// What the residual needs besides the unknowns.
+pub(super) struct Problem<'a> {
+    pub spec: &'a RodSpec,
+    pub k: &'a LawConstants,
+    pub bc: &'a RodBoundary,
+    pub h: f64,
+    pub shortening: f64,
+    pub s_target: Option<f64>,
+}
+
+/// Residual and analytic Jacobian at (t, s); `cl` are the cell laws at t.
+pub(super) fn assemble(
+    p: &Problem,
+    t: &[f64],
+    s: f64,
+    cl: &[CellLaw],
+    lin: &mut Linearised,
+) -> Result<()> {
+    let (spec, bc, h) = (p.spec, p.bc, p.h);
+    let (t_n, m) = (t.len(), t.len() - 1);
+    let Linearised {
+        lo,
+        di,
+        up,
+        rt,
+        ct,
+        row,
+        rs,
+        dss,
+        rs_scale,
+    } = lin;
+    let (g, dg) = conductance(spec, p.k, s)?;
+    // rows in T, each divided by G so that they are in kelvin
+    for j in 0..t_n {
+        lo[j] = 0.0;
+        up[j] = 0.0;
+        let (r, c);
+        if j == 0 {
+            match bc.left.thermal {
+                Thermal::Temperature(tv) => {
+                    r = t[0] - tv;
+                    di[0] = 1.0;
+                    c = 0.0;
+                }
+                Thermal::HeatFlow(qo) => {
+                    // heat out through the left end is -Q_0; the row is (Q_0 + q)/G
+                    r = t[0] - t[1] + qo / g;
+                    di[0] = 1.0;
+                    up[0] = -1.0;
+                    c = -qo * dg / (g * g);
+                }
+            }
+        } else if j == m {
+            match bc.right.thermal {
+                Thermal::Temperature(tv) => {
+                    r = t[m] - tv;
+                    di[m] = 1.0;
+                    c = 0.0;
+                }
+                Thermal::HeatFlow(qo) => {
+                    r = t[m - 1] - t[m] - qo / g;
+                    lo[m] = 1.0;
+                    di[m] = -1.0;
+                    c = qo * dg / (g * g);
+                }
+            }
+        } else {
+            // (Q_(j-1) - Q_j)/G: G is the same in every cell (k~ depends on sigma only)
+            r = t[j - 1] - 2.0 * t[j] + t[j + 1];
+            lo[j] = 1.0;
+            di[j] = -2.0;
+            up[j] = 1.0;
+            c = 0.0;
+        }
+        rt[j] = -r;
+        ct[j] = c;
+    }
+    // the compatibility (or force) row
+    *rs_scale = 1.0;
+    row.iter_mut().for_each(|x| *x = 0.0);
+    if let Some(st) = p.s_target {
+        *rs = s - st;
+        *dss = 1.0;
+        *rs_scale = st.max(1e-300);
+    } else {
+        let mut sum = p.shortening;
+        let mut sb = 0.0;
+        let mut amax = 0.0f64;
+        for (e, c) in cl.iter().enumerate() {
+            sum += h * (c.a - c.b * s);
+            sb += h * c.b;
+            amax = amax.max(c.a.abs());
+            let d = 0.5 * h * (c.da - c.db * s);
+            row[e] += d;
+            row[e + 1] += d;
+        }
+        *rs = sum;
+        *dss = -sb;
+        *rs_scale = rs_scale
+            .min(spec.length_m * (s.abs() + amax) + p.shortening.abs())
+            .max(1e-300);
+    }
+    Ok(())
+}
+
 pub(super) fn solve(
     spec: &RodSpec,
     k: &LawConstants,
@@ -125,105 +263,47 @@ pub(super) fn solve(
     });
     let mut contact = s > 0.0;
     // Newton
-    let (mut lo, mut di, mut up, mut rt, mut ct) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
-    let mut row = vec![0.0; n];
+    let mut lin = Linearised::new(n);
     let mut iterations = 0;
     let mut converged = false;
     let t_scale = (tl - tr).abs().max(1e-3 * tl.abs().max(tr.abs())).max(1.0);
     while contact {
-        let (g, dg) = conductance(spec, k, s)?;
-        // rows in T, each divided by G so that they are in kelvin
-        for j in 0..n {
-            lo[j] = 0.0;
-            up[j] = 0.0;
-            let (r, c);
-            if j == 0 {
-                match bc.left.thermal {
-                    Thermal::Temperature(tv) => {
-                        r = t[0] - tv;
-                        di[0] = 1.0;
-                        c = 0.0;
-                    }
-                    Thermal::HeatFlow(qo) => {
-                        // heat out through the left end is -Q_0; the row is (Q_0 + q)/G
-                        r = t[0] - t[1] + qo / g;
-                        di[0] = 1.0;
-                        up[0] = -1.0;
-                        c = -qo * dg / (g * g);
-                    }
-                }
-            } else if j == m {
-                match bc.right.thermal {
-                    Thermal::Temperature(tv) => {
-                        r = t[m] - tv;
-                        di[m] = 1.0;
-                        c = 0.0;
-                    }
-                    Thermal::HeatFlow(qo) => {
-                        r = t[m - 1] - t[m] - qo / g;
-                        lo[m] = 1.0;
-                        di[m] = -1.0;
-                        c = qo * dg / (g * g);
-                    }
-                }
-            } else {
-                // (Q_(j-1) - Q_j)/G: G is the same in every cell (k~ depends on sigma only)
-                r = t[j - 1] - 2.0 * t[j] + t[j + 1];
-                lo[j] = 1.0;
-                di[j] = -2.0;
-                up[j] = 1.0;
-                c = 0.0;
-            }
-            rt[j] = -r;
-            ct[j] = c;
-        }
-        // the compatibility (or force) row
-        let (rs, dss);
-        let mut rs_scale = 1.0;
-        row.iter_mut().for_each(|x| *x = 0.0);
-        if let Some(st) = s_target {
-            rs = s - st;
-            dss = 1.0;
-            rs_scale = st.max(1e-300);
-        } else {
-            let mut sum = shortening;
-            let mut sb = 0.0;
-            let mut amax = 0.0f64;
-            for (e, c) in cl.iter().enumerate() {
-                sum += h * (c.a - c.b * s);
-                sb += h * c.b;
-                amax = amax.max(c.a.abs());
-                let d = 0.5 * h * (c.da - c.db * s);
-                row[e] += d;
-                row[e + 1] += d;
-            }
-            rs = sum;
-            dss = -sb;
-            rs_scale = rs_scale
-                .min(spec.length_m * (s.abs() + amax) + shortening.abs())
-                .max(1e-300);
-        }
+        let pb = Problem {
+            spec,
+            k,
+            bc,
+            h,
+            shortening,
+            s_target,
+        };
+        assemble(&pb, t, s, &cl, &mut lin)?;
+        let Linearised {
+            lo,
+            di,
+            up,
+            rt,
+            ct,
+            row,
+            rs,
+            dss,
+            rs_scale,
+        } = &mut lin;
+        let (rs, dss, rs_scale) = (*rs, *dss, *rs_scale);
         let t_res = rt.iter().map(|r| r.abs() / t_scale).fold(0.0, f64::max);
         let res = t_res.max(rs.abs() / rs_scale);
         // bordered solve: [A c; row d] [dT; ds] = [rt; -rs]
         let mut d1 = di.clone();
-        thomas(&lo, &mut d1, &up, &mut rt)?;
+        thomas(lo, &mut d1, up, rt)?;
         let mut d2 = di.clone();
-        thomas(&lo, &mut d2, &up, &mut ct)?;
-        let schur = dss - row.iter().zip(&ct).map(|(a, b)| a * b).sum::<f64>();
+        thomas(lo, &mut d2, up, ct)?;
+        let schur = dss - row.iter().zip(ct.iter()).map(|(a, b)| a * b).sum::<f64>();
         if schur == 0.0 || !schur.is_finite() {
             return Err(Error::Singular {
                 particle: 0,
                 reason: "rod compatibility equation (zero Schur complement)".into(),
             });
         }
-        let ds = (-rs - row.iter().zip(&rt).map(|(a, b)| a * b).sum::<f64>()) / schur;
+        let ds = (-rs - row.iter().zip(rt.iter()).map(|(a, b)| a * b).sum::<f64>()) / schur;
         let mut step = 0.0f64;
         for j in 0..n {
             let dt = rt[j] - ct[j] * ds;
@@ -381,6 +461,113 @@ impl Solved {
                 temperature_k: last.temperature_k,
             },
             nodes: self.nodes,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::ChainSpec;
+    use crate::continuum::{EndCondition, Mechanical, Thermal};
+    use crate::effective::{compliance_coefficient, AlphaForm, ExpansionModel};
+    use crate::Material;
+    use std::f64::consts::PI;
+
+    /// The scaled residual as one vector: heat rows then the s row.
+    fn residual(p: &Problem, t: &[f64], s: f64) -> Vec<f64> {
+        let mut cl = Vec::new();
+        laws(p.k, t, p.spec.t_ref_k, &mut cl).unwrap();
+        let mut lin = Linearised::new(t.len());
+        assemble(p, t, s, &cl, &mut lin).unwrap();
+        lin.rt
+            .iter()
+            .map(|r| -r)
+            .chain(std::iter::once(lin.rs))
+            .collect()
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let m = Material::teflon();
+        for model in [
+            ExpansionModel::Conventional,
+            ExpansionModel::Improved(AlphaForm::Approx),
+            ExpansionModel::Improved(AlphaForm::Full),
+        ] {
+            for force in [None, Some(50.0)] {
+                let spec = RodSpec::for_chain(&ChainSpec::new(m.clone(), 5, 3.175e-3), 6, model);
+                let k = LawConstants {
+                    model,
+                    alpha: m.expansion_per_k,
+                    c_n: m.c_n(),
+                    c0: compliance_coefficient(m.c_n(), PI),
+                };
+                let bc = RodBoundary {
+                    left: EndCondition {
+                        mechanical: Mechanical::Displacement(1e-4),
+                        thermal: Thermal::HeatFlow(-0.02),
+                    },
+                    right: EndCondition {
+                        mechanical: force.map_or(Mechanical::Displacement(2e-4), Mechanical::Force),
+                        thermal: Thermal::Temperature(500.0),
+                    },
+                };
+                let p = Problem {
+                    spec: &spec,
+                    k: &k,
+                    bc: &bc,
+                    h: spec.length_m / 6.0,
+                    shortening: if force.is_some() { 0.0 } else { 3e-4 },
+                    s_target: force.map(|f| k.compliance(f / spec.area_m2)),
+                };
+                // an arbitrary, non-solution state
+                let t: Vec<f64> = (0..7)
+                    .map(|j| 300.0 + 31.0 * j as f64 + 7.0 * ((j * j) % 3) as f64)
+                    .collect();
+                let s = 2.5e-3;
+                let mut cl = Vec::new();
+                laws(&k, &t, spec.t_ref_k, &mut cl).unwrap();
+                let mut lin = Linearised::new(7);
+                assemble(&p, &t, s, &cl, &mut lin).unwrap();
+                // dense analytic Jacobian: rows 0..6 heat, row 7 the s row; columns T_0..T_6, s
+                let mut jac = [[0.0; 8]; 8];
+                for i in 0..7 {
+                    if i > 0 {
+                        jac[i][i - 1] = lin.lo[i];
+                    }
+                    jac[i][i] = lin.di[i];
+                    if i < 6 {
+                        jac[i][i + 1] = lin.up[i];
+                    }
+                    jac[i][7] = lin.ct[i];
+                    jac[7][i] = lin.row[i];
+                }
+                jac[7][7] = lin.dss;
+                for col in 0..8 {
+                    let hstep = if col < 7 { 1e-3 } else { 1e-7 * s };
+                    let (mut tp, mut tm, mut sp, mut sm) = (t.clone(), t.clone(), s, s);
+                    if col < 7 {
+                        tp[col] += hstep;
+                        tm[col] -= hstep;
+                    } else {
+                        sp += hstep;
+                        sm -= hstep;
+                    }
+                    let (rp, rm) = (residual(&p, &tp, sp), residual(&p, &tm, sm));
+                    for (row, jr) in jac.iter().enumerate() {
+                        let fd = (rp[row] - rm[row]) / (2.0 * hstep);
+                        let scale = jr.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1e-30);
+                        // central differences: truncation ~ h^2 f''' and round-off ~ 1e-16 |r| / h;
+                        // 1e-6 of the row's largest entry bounds both here
+                        assert!(
+                            (fd - jr[col]).abs() <= 1e-6 * scale,
+                            "{model:?} {force:?}: J[{row}][{col}] = {} vs fd {fd}",
+                            jr[col]
+                        );
+                    }
+                }
+            }
         }
     }
 }
