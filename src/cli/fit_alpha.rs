@@ -26,6 +26,9 @@ pub fn run(a: FitAlphaArgs) -> Result<()> {
         ..PathOptions::default()
     };
     let sol = chain::solve(spec, a.chain.strain, a.chain.t_left, a.chain.t_right, &opts)?;
+    for w in &sol.warnings {
+        eprintln!("warning: {}", w.message);
+    }
     let fit = fit_alpha::fit_chain(&sol, l0, a.chain.t_right - a.chain.t_left, alpha)?;
     println!("alpha_opt {:.6e} 1/K", fit.alpha_opt);
     println!("alpha_opt/alpha {:.4}", fit.ratio);
