@@ -440,6 +440,32 @@ pub fn run(out: &Path) -> Result<()> {
             )?;
         }
     }
+    // Case 1 of section 4.6: alpha_opt (1e-6 1/K) at Delta T = 400, 800, 1200 K and eps = 0.02, 0.04, 0.06
+    let text_case1 = [
+        [11.2489, 11.3102, 11.3668],
+        [10.5720, 10.6396, 10.7115],
+        [10.5059, 10.5724, 10.6466],
+    ];
+    let c1 = alpha_table(
+        Material::ss304(),
+        R_REF,
+        &[400.0, 800.0, 1200.0],
+        &[0.02, 0.04, 0.06],
+    );
+    writeln!(md, "Case 1 of section 4.6, alpha_opt in 1e-6 1/K (SS304, R_ref = {R_REF} m), ours / text:\n\n| Delta T \\ eps | 0.02 | 0.04 | 0.06 |\n|---|---|---|---|")?;
+    for (i, dt) in [400, 800, 1200].iter().enumerate() {
+        let cells: Vec<String> = (0..3)
+            .map(|j| {
+                format!(
+                    "{} / {:.4}",
+                    c1[i][j].map_or("failed".into(), |v| format!("{:.4}", v * 17.3)),
+                    text_case1[i][j]
+                )
+            })
+            .collect();
+        writeln!(md, "| {dt} | {} |", cells.join(" | "))?;
+    }
+    writeln!(md)?;
     let teflon_dts = [60.0, 120.0, 240.0, 480.0, 1200.0];
     let t = alpha_table(Material::teflon(), R_REF, &teflon_dts, &eps5);
     writeln!(md, "Teflon, R_ref = {R_REF} m (figure 4.5 is lost; no text numbers; teflon melts near 600 K, so Delta T above about 300 K is outside its range and flagged by the chain):\n\n| Delta T \\ eps | 0.02 | 0.04 | 0.06 | 0.08 | 0.10 |\n|---|---|---|---|---|---|")?;
@@ -695,6 +721,93 @@ pub fn run(out: &Path) -> Result<()> {
         )?;
     }
     writeln!(md, "\n![](map_stress_conventional.png) ![](map_stress_improved.png) ![](map_heat_conventional.png) ![](map_heat_improved.png)\n")?;
+    // alpha_opt over the same grid (figs 4.4/4.5 as a map)
+    let gd_fit: Vec<f64> = gd.iter().copied().filter(|&d| d > 0.0).collect();
+    let z: Vec<f64> = grid
+        .iter()
+        .filter(|p| p.delta_t_k > 0.0)
+        .map(|p| p.fit.map_or(f64::NAN, |f| f.ratio - 0.6))
+        .collect();
+    heatmap(
+        &out.join("map_alpha_opt.png"),
+        "alpha_opt / alpha - 3/5, SS304, R = 3.175 mm",
+        &ge,
+        &gd_fit,
+        &z,
+        "eps",
+        "Delta T (K)",
+    )?;
+    let (lo, hi) = z
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    writeln!(md, "alpha_opt / alpha over the grid (Delta T > 0): {:.4} to {:.4} ([map](map_alpha_opt.png), shown as the difference to 3/5).\n", 0.6 + lo, 0.6 + hi)?;
+
+    // wall conductance: the rod has none; the chain's h_w = 1e7 against perfectly conducting walls
+    let mut inf = ss.chain.clone();
+    inf.h_wall_left = f64::INFINITY;
+    inf.h_wall_right = f64::INFINITY;
+    let q7 = chain::solve(
+        ss.chain.clone(),
+        0.005,
+        293.0,
+        1493.0,
+        &PathOptions::default(),
+    )?
+    .heat_flow_w;
+    let qi = chain::solve(inf, 0.005, 293.0, 1493.0, &PathOptions::default())?.heat_flow_w;
+    writeln!(md, "## Wall conductance\n\nThe rod has no wall resistance. At eps = 0.005, Delta T = 1200 K the chain's heat flow with h_w = 1e7 W/m2K is {:.5e} W, \
+        with perfectly conducting walls {:.5e} W: a difference of {:.3} % (estimate 4 k/(N h_w pi a) = 0.04 %), negligible beside the model differences above.\n",
+        q7, qi, 100.0 * (qi / q7 - 1.0))?;
+
+    // convergence of the rod under refinement
+    writeln!(md, "## Rod convergence under refinement\n\nTeflon, N = {N_PARTICLES}, eps = 0.01, Delta T = 300 K: relative stress error against the closed forms (5.34 sign-corrected; the 5.25 closed form of docs/continuum.md).\n")?;
+    writeln!(
+        md,
+        "| cells | 5.26 error | order | 5.25 error | order |\n|---|---|---|---|---|"
+    )?;
+    let tf = ChainSpec::new(Material::teflon(), N_PARTICLES, R_REF);
+    let mut prev: Option<(f64, f64)> = None;
+    for cells in [4usize, 8, 16, 32, 64, 128, 256] {
+        let mut errs = [0.0; 2];
+        for (i, form) in [AlphaForm::Approx, AlphaForm::Full].into_iter().enumerate() {
+            let spec = RodSpec::for_chain(&tf, cells, ExpansionModel::Improved(form));
+            let r =
+                Rod::new(spec.clone())?.solve(&RodBoundary::strain(&spec, 0.01, 293.0, 593.0))?;
+            let l = crate::continuum::closed_form::Loading {
+                c_n: spec.material.c_n(),
+                phi_z: std::f64::consts::PI,
+                alpha: spec.material.expansion_per_k,
+                eps: 0.01,
+                theta_0: 0.0,
+                theta_n: 300.0,
+                length_m: spec.length_m,
+            };
+            let want = if i == 0 {
+                crate::continuum::closed_form::improved_approx_stress(&l)?
+            } else {
+                crate::continuum::closed_form::improved_full_stress(&l)?
+            };
+            errs[i] = (r.stress_pa / want - 1.0).abs();
+        }
+        let ord = |e: f64, p: Option<f64>| {
+            p.map_or("-".to_string(), |p| format!("{:.3}", (p / e).log2()))
+        };
+        writeln!(
+            md,
+            "| {cells} | {:.3e} | {} | {:.3e} | {} |",
+            errs[0],
+            ord(errs[0], prev.map(|p| p.0)),
+            errs[1],
+            ord(errs[1], prev.map(|p| p.1))
+        )?;
+        prev = Some((errs[0], errs[1]));
+    }
+    writeln!(
+        md,
+        "\nThe report's rods use M = {CELLS} cells: error below 1e-8 of the stress.\n"
+    )?;
 
     // --- headline numbers
     let h = headline.expect("eps = 0.005 curve");
