@@ -133,6 +133,26 @@ fn warm_start_reaches_the_same_state() {
             .unwrap(),
         );
     }
+    // a saved state restores the same next solve
+    let saved = rod.state();
+    let a = rod
+        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
+        .unwrap();
+    let mut other = Rod::new(s.clone()).unwrap();
+    other.set_state(saved).unwrap();
+    let b = other
+        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
+        .unwrap();
+    assert_eq!(a.stress_pa, b.stress_pa);
+    assert_eq!(a.newton_iterations, b.newton_iterations);
+    let mut small = s.clone();
+    small.cells = 3;
+    assert!(Rod::new(small)
+        .unwrap()
+        .set_state(rod.state())
+        .unwrap_err()
+        .to_string()
+        .contains("state"));
     let cold = Rod::new(s.clone())
         .unwrap()
         .solve(&RodBoundary::strain(&s, 0.02, 293.0, 893.0))

@@ -233,6 +233,14 @@ pub struct RodSolution {
     pub nodes: Vec<RodNode>,
 }
 
+/// What a rod carries from one solve to the next: nodal temperatures and the
+/// compliance strain s = c0 sigma^(2/3) (None before the first solve).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RodState {
+    pub temperatures_k: Vec<f64>,
+    pub compliance: Option<f64>,
+}
+
 /// A rod with its last solved state; `solve` starts from it (what an FMU's doStep does).
 #[derive(Debug, Clone)]
 pub struct Rod {
@@ -262,6 +270,28 @@ impl Rod {
 
     pub fn spec(&self) -> &RodSpec {
         &self.spec
+    }
+
+    /// The state `solve` starts from (an FMU's GetFMUstate).
+    pub fn state(&self) -> RodState {
+        RodState {
+            temperatures_k: self.temperatures.clone(),
+            compliance: self.compliance,
+        }
+    }
+
+    /// Replaces the state (an FMU's SetFMUstate); it must come from a rod with as many cells.
+    pub fn set_state(&mut self, state: RodState) -> Result<()> {
+        if state.temperatures_k.len() != self.spec.cells + 1 {
+            return Err(Error::invalid(
+                "state",
+                format!("{} nodes", state.temperatures_k.len()),
+                &format!("{} nodes (cells + 1)", self.spec.cells + 1),
+            ));
+        }
+        self.temperatures = state.temperatures_k;
+        self.compliance = state.compliance;
+        Ok(())
     }
 
     /// Solves the rod under `bc`, warm-started from the last solution.
