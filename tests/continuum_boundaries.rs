@@ -252,6 +252,21 @@ fn out_of_domain_states_are_errors_or_flags_never_nan() {
             .all(|n| n.displacement_m.is_finite() && n.temperature_k.is_finite()));
         assert!(r.warnings.iter().any(|w| w.kind == "no-contact"));
     }
+    // a heat flow too large for the rod's conductance would need T < 0 K
+    let s = spec(Material::ss304(), ExpansionModel::Conventional);
+    let bc = RodBoundary {
+        left: end(Mechanical::Displacement(0.0), Thermal::HeatFlow(1e4)),
+        right: end(
+            Mechanical::Displacement(0.01 * s.length_m),
+            Thermal::Temperature(300.0),
+        ),
+    };
+    let e = Rod::new(s.clone())
+        .unwrap()
+        .solve(&bc)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("heat_flow") && e.contains("0 K"), "{e}");
     // a large compaction is computed and flagged as outside a << R
     let s = spec(Material::teflon(), ExpansionModel::Conventional);
     let r = Rod::new(s.clone())

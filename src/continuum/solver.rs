@@ -15,7 +15,7 @@
 
 use super::constitutive::{CellLaw, LawConstants};
 use super::{Mechanical, RodBoundary, RodEnd, RodNode, RodOptions, RodSolution, RodSpec, Thermal};
-use crate::effective;
+use crate::effective::{self, positive};
 use crate::error::{Error, Result};
 use crate::validity::{Warning, MAX_CONTACT_RATIO};
 
@@ -265,6 +265,7 @@ pub(super) fn solve(
     // Newton
     let mut lin = Linearised::new(n);
     let mut iterations = 0;
+    let mut last_res = (f64::NAN, f64::NAN);
     let mut converged = false;
     let t_scale = (tl - tr).abs().max(1e-3 * tl.abs().max(tr.abs())).max(1.0);
     while contact {
@@ -291,6 +292,7 @@ pub(super) fn solve(
         let (rs, dss, rs_scale) = (*rs, *dss, *rs_scale);
         let t_res = rt.iter().map(|r| r.abs() / t_scale).fold(0.0, f64::max);
         let res = t_res.max(rs.abs() / rs_scale);
+        last_res = (rs.abs() / rs_scale, t_res);
         // bordered solve: [A c; row d] [dT; ds] = [rt; -rs]
         let mut d1 = di.clone();
         thomas(lo, &mut d1, up, rt)?;
@@ -348,14 +350,26 @@ pub(super) fn solve(
         s = 0.0;
         converged = true;
     }
+    if let Some(j) = t.iter().position(|&x| !positive(x)) {
+        // only a prescribed heat flow can drive a node below 0 K
+        return Err(Error::invalid(
+            "heat_flow",
+            format!(
+                "{:?} / {:?} (node {j} at {} K)",
+                bc.left.thermal, bc.right.thermal, t[j]
+            ),
+            "a heat flow that keeps every temperature above 0 K",
+        ));
+    }
     if !converged {
+        // one stress: "force" is the compatibility (or force) row, "heat" the worst heat row
         return Err(Error::NoConvergence {
             step: 1,
             fraction: 1.0,
             reached: 0.0,
             iterations,
-            force_residual: f64::NAN,
-            heat_residual: f64::NAN,
+            force_residual: last_res.0,
+            heat_residual: last_res.1,
             tolerance: opts.tolerance,
             worst_particle: 0,
         });
