@@ -133,6 +133,26 @@ fn warm_start_reaches_the_same_state() {
             .unwrap(),
         );
     }
+    // a saved state restores the same next solve
+    let saved = rod.state();
+    let a = rod
+        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
+        .unwrap();
+    let mut other = Rod::new(s.clone()).unwrap();
+    other.set_state(saved).unwrap();
+    let b = other
+        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
+        .unwrap();
+    assert_eq!(a.stress_pa, b.stress_pa);
+    assert_eq!(a.newton_iterations, b.newton_iterations);
+    let mut small = s.clone();
+    small.cells = 3;
+    assert!(Rod::new(small)
+        .unwrap()
+        .set_state(rod.state())
+        .unwrap_err()
+        .to_string()
+        .contains("state"));
     let cold = Rod::new(s.clone())
         .unwrap()
         .solve(&RodBoundary::strain(&s, 0.02, 293.0, 893.0))
@@ -232,6 +252,21 @@ fn out_of_domain_states_are_errors_or_flags_never_nan() {
             .all(|n| n.displacement_m.is_finite() && n.temperature_k.is_finite()));
         assert!(r.warnings.iter().any(|w| w.kind == "no-contact"));
     }
+    // a heat flow too large for the rod's conductance would need T < 0 K
+    let s = spec(Material::ss304(), ExpansionModel::Conventional);
+    let bc = RodBoundary {
+        left: end(Mechanical::Displacement(0.0), Thermal::HeatFlow(1e4)),
+        right: end(
+            Mechanical::Displacement(0.01 * s.length_m),
+            Thermal::Temperature(300.0),
+        ),
+    };
+    let e = Rod::new(s.clone())
+        .unwrap()
+        .solve(&bc)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("heat_flow") && e.contains("0 K"), "{e}");
     // a large compaction is computed and flagged as outside a << R
     let s = spec(Material::teflon(), ExpansionModel::Conventional);
     let r = Rod::new(s.clone())
