@@ -4,6 +4,7 @@
 use super::{memory, time, BenchRow};
 use crate::chain::{Chain, ChainLoad, ChainSpec};
 use crate::load_path::PathOptions;
+use crate::linear::SparseLu;
 use crate::material::Material;
 
 fn spec(n: usize) -> ChainSpec {
@@ -16,6 +17,16 @@ pub fn solve_once(n: usize) -> usize {
     let load = ChainLoad::strain(&s, 0.02, 293.0, 593.0).expect("valid load");
     let mut c = Chain::new(s).expect("valid chain");
     c.solve(load, &PathOptions::default()).expect("converges").newton_iterations
+}
+
+/// The same solve with faer's general sparse LU instead of the block-tridiagonal kernel.
+pub fn solve_once_sparse(n: usize) -> usize {
+    let s = spec(n);
+    let load = ChainLoad::strain(&s, 0.02, 293.0, 593.0).expect("valid load");
+    let mut c = Chain::new(s).expect("valid chain");
+    let mut lu = SparseLu::<2>::new();
+    lu.set_pattern(n, (1..n).map(|i| (i - 1, i)));
+    c.solve_with(load, &PathOptions::default(), &mut lu).expect("converges").newton_iterations
 }
 
 /// Rows for the given sizes; `repeats` timed runs each (fewer for the largest).
@@ -38,13 +49,29 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
             ratio: None,
             note: "SS304, eps 0.02, 293 -> 593 K, R 3.175 mm, build + solve".into(),
         });
+        memory::reset_peak();
+        let (ts, it) = time(reps.min(3), || solve_once_sparse(n));
+        let ratio = ts.median_s / t.median_s;
+        rows.push(BenchRow {
+            case: "chain (faer sparse LU)".into(),
+            size: n,
+            median_s: ts.median_s,
+            min_s: ts.min_s,
+            max_s: ts.max_s,
+            cpu_median_s: ts.cpu_median_s,
+            peak_memory_bytes: memory::peak_rss_bytes(),
+            iterations: it,
+            baseline: "chain (block-tridiagonal)".into(),
+            ratio: Some(ratio),
+            note: "same system, general sparse LU; ratio = sparse / block-tridiagonal time".into(),
+        });
     }
     rows
 }
 
 /// Least-squares exponent b of t = a N^b over rows with N >= n_min.
-pub fn fitted_exponent(rows: &[BenchRow], n_min: usize) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.size >= n_min).map(|r| ((r.size as f64).ln(), r.median_s.ln())).collect();
+pub fn fitted_exponent(rows: &[BenchRow], case: &str, n_min: usize) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.size >= n_min && r.case == case).map(|r| ((r.size as f64).ln(), r.median_s.ln())).collect();
     if pts.len() < 2 {
         return None;
     }

@@ -7,6 +7,8 @@ use hotpress::bench::{self, BenchRow};
 pub enum BenchCase {
     All,
     Chain,
+    Continuum,
+    Bed,
 }
 
 #[derive(clap::Args)]
@@ -19,6 +21,9 @@ pub struct BenchArgs {
     /// Largest chain (default 1e6).
     #[arg(long, default_value_t = 1_000_000)]
     pub max_n: usize,
+    /// Largest 2D and 3D beds (default 1e4; the 1e5 rows take minutes).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_bed: usize,
     /// Also write the rows as JSON.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
@@ -29,10 +34,31 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if matches!(a.case, BenchCase::All | BenchCase::Chain) {
         let sizes: Vec<usize> = [10, 1_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
         let r = bench::chain::run(&sizes, a.repeats);
-        if let Some(b) = bench::chain::fitted_exponent(&r, 1000) {
-            eprintln!("chain: fitted exponent of time vs N over N >= 1e3: {b:.3}");
+        for case in ["chain (block-tridiagonal)", "chain (faer sparse LU)"] {
+            if let Some(b) = bench::chain::fitted_exponent(&r, case, 1000) {
+                eprintln!("{case}: fitted exponent of time vs N over N >= 1e3: {b:.3}");
+            }
         }
         rows.extend(r);
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Continuum) {
+        rows.extend(hotpress::continuum::bench::run());
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Bed) {
+        let sizes: Vec<usize> = [1_000, 10_000, 100_000].into_iter().filter(|&n| n <= a.max_bed).collect();
+        rows.extend(hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3)).into_iter().map(|r| BenchRow {
+            case: r.case,
+            size: r.size,
+            median_s: r.median_s,
+            min_s: r.min_s,
+            max_s: r.max_s,
+            cpu_median_s: f64::NAN,
+            peak_memory_bytes: r.peak_memory_bytes,
+            iterations: r.iterations,
+            baseline: String::new(),
+            ratio: None,
+            note: r.note,
+        }));
     }
     print_table(&rows);
     if let Some(p) = &a.json {
