@@ -38,3 +38,5 @@ def test_own_chain_fmu_matches_fmpy(tmp_path, version):
         r = np.asarray(ref[b], dtype=float)
         scale = max(1.0, float(np.max(np.abs(r))))
         np.testing.assert_allclose(ours[a], r, rtol=0, atol=1e-12 * scale, err_msg=b)
+    # Not trivially equal: the press loads the chain.
+    assert np.max(ours["stress"]) > 0
