@@ -164,3 +164,10 @@ fn volumetric_and_linear_expansion_differ_at_second_order() {
     assert!(rel > 1e-4 && rel < 0.2, "relative difference {rel}");
     assert!(vol.stress_pa < lin.stress_pa, "the volumetric law expands less");
 }
+
+#[test]
+fn the_same_inputs_give_bit_identical_results() {
+    let run = || chain::solve(spec(Material::teflon(), 50), 0.03, 293.0, 450.0, &PathOptions { steps: 3, ..PathOptions::default() }).unwrap();
+    let (a, b) = (run(), run());
+    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+}
