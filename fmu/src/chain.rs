@@ -479,11 +479,9 @@ impl ChainModel {
         };
         let mut st = chain.state().clone();
         let n = st.temperatures_k.len();
-        let inc: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
-        st.geometry.commit(chain.system(), &inc, &walls(&l));
-        for (i, t) in st.temperatures_k.iter_mut().enumerate() {
-            *t += eps * dx[2 * i + 1];
-        }
+        let du: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
+        let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
+        st.commit(chain.system(), &du, &dtheta, &walls(&l));
         c.set_state(st, l)
             .map_err(|e| ModelError::Error(e.to_string()))?;
         Ok(c.solution())
@@ -750,6 +748,12 @@ impl Model for ChainModel {
         }
         w.f64s(&g.wall_displacement);
         w.f64s(&g.displacement.iter().map(|v| v[0]).collect::<Vec<_>>());
+        w.f64s(&g.pair_dt);
+        w.u64(g.wall_dt.len() as u64);
+        for wd in &g.wall_dt {
+            w.f64s(wd);
+        }
+        w.f64s(&g.wall_temperature);
         w.f64s(&c.state().temperatures_k);
     }
 
@@ -770,6 +774,10 @@ impl Model for ChainModel {
         let wall_gap = (0..nw).map(|_| r.f64s()).collect::<Result<Vec<_>, _>>()?;
         let wall_displacement = r.f64s()?;
         let displacement: Vec<Vector<1>> = r.f64s()?.into_iter().map(Vector::<1>::new).collect();
+        let pair_dt = r.f64s()?;
+        let nwd = r.len(8)?;
+        let wall_dt = (0..nwd).map(|_| r.f64s()).collect::<Result<Vec<_>, _>>()?;
+        let wall_temperature = r.f64s()?;
         let temperatures_k = r.f64s()?;
         let spec = spec(values)?;
         let n = spec.n_particles;
@@ -778,6 +786,11 @@ impl Model for ChainModel {
             || nw != 2
             || wall_displacement.len() != 2
             || wall_gap.iter().any(|w| w.len() != 1)
+            || pair_dt.len() != pair_length.len()
+            || nwd != 2
+            || wall_dt.iter().any(|w| w.len() != 1)
+            || wall_temperature.len() != 2
+            || temperatures_k.len() != n
         {
             return Err(format!(
                 "FMU state sizes do not match a chain of {n} particles"
@@ -790,6 +803,9 @@ impl Model for ChainModel {
             wall_gap,
             wall_displacement,
             displacement,
+            pair_dt,
+            wall_dt,
+            wall_temperature,
         };
         let mut chain = Chain::new(spec).map_err(|e| e.to_string())?;
         chain

@@ -8,7 +8,7 @@
 
 const MAGIC: &[u8; 8] = b"HPFMUST\0";
 /// Bump when the payload layout changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// FNV-1a, 64 bit: enough to catch truncation and corruption (not an adversary).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
