@@ -4,7 +4,7 @@
 //!
 //! Layers: `variables` (the one table per model from which values are served
 //! and modelDescription.xml is written), `model` (the trait an adapter
-//! implements: no FMI in it), `chain` (the adapter of the particle chain),
+//! implements: no FMI in it), `chain` (the adapter of the particle chain), `rod` (the continuum rod),
 //! `instance` (version-independent instance core: values, checks, states),
 //! `fmi2` / `fmi3` (the C ABI and each standard's state machine),
 //! `model_description`, `state_bytes`, `logging`, `resources`.
@@ -23,6 +23,7 @@ pub mod logging;
 pub mod model;
 pub mod model_description;
 pub mod resources;
+pub mod rod;
 pub mod state_bytes;
 pub mod variables;
 
@@ -31,7 +32,7 @@ use std::os::raw::{c_char, c_int};
 /// Names of the exported models, separated by spaces, NUL-terminated (for the packer).
 #[no_mangle]
 pub extern "C" fn hotpress_fmu_models() -> *const c_char {
-    c"hotpress_chain".as_ptr()
+    c"hotpress_chain hotpress_rod".as_ptr()
 }
 
 /// Writes modelDescription.xml of `model` for FMI `fmi` (2 or 3) into

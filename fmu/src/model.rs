@@ -86,7 +86,7 @@ pub fn models() -> &'static [ModelInfo] {
     &MODELS
 }
 
-static MODELS: [ModelInfo; 1] = [crate::chain::INFO];
+static MODELS: [ModelInfo; 2] = [crate::chain::INFO, crate::rod::INFO];
 
 pub fn find(name: &str) -> Option<&'static ModelInfo> {
     models().iter().find(|m| m.name == name)
