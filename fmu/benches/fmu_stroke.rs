@@ -21,7 +21,7 @@ use std::ffi::CString;
 use std::time::Instant;
 
 const N: usize = 100;
-const R: f64 = 1e-3;
+const R: f64 = DEFAULT_RADIUS_M;
 const STEPS: usize = 1000;
 const RUNS: usize = 5;
 const WARMUP: usize = 10;

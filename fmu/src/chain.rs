@@ -18,6 +18,9 @@ use hotpress::material::{Material, PRESETS};
 use hotpress::newton::State;
 use hotpress::system::{Vector, WallLoad};
 
+/// Default particle radius: the 1/8 inch balls of `hotpress chain`.
+pub const DEFAULT_RADIUS_M: f64 = 3.175e-3;
+
 pub const VR_TIME: u32 = 0;
 pub const VR_N: u32 = 1;
 pub const VR_MATERIAL: u32 = 2;
@@ -77,7 +80,7 @@ pub static VARIABLES: [Variable; 35] = [
         .start(S::Str("ss304"))
         .describe("Particle material preset: ss304, aluminium or teflon (table 3.1)"),
     Variable::new("radius", VR_RADIUS, T::Real, C::Parameter, V::Fixed)
-        .start(S::Real(1.0e-3))
+        .start(S::Real(DEFAULT_RADIUS_M))
         .unit("m")
         .range(Some(1.0e-9), Some(10.0))
         .describe("Reference particle radius R_ref"),
@@ -870,7 +873,7 @@ mod tests {
 
     fn initialised(strain: f64, t_left: f64, t_right: f64) -> (ChainModel, Values) {
         let mut v = Values::new(&VARIABLES);
-        let l0 = 2.0 * 10.0 * 1e-3;
+        let l0 = 2.0 * 10.0 * DEFAULT_RADIUS_M;
         v.put(
             VR_RIGHT_DISPLACEMENT,
             crate::variables::Value::Real(strain * l0),
@@ -885,7 +888,7 @@ mod tests {
     #[test]
     fn outputs_are_the_library_solution_bit_for_bit() {
         let (_m, v) = initialised(0.01, 300.0, 400.0);
-        let spec = ChainSpec::new(Material::ss304(), 10, 1e-3);
+        let spec = ChainSpec::new(Material::ss304(), 10, DEFAULT_RADIUS_M);
         let sol =
             hotpress::chain::solve(spec, 0.01, 300.0, 400.0, &PathOptions::default()).unwrap();
         // same code path, same operations: identical to the last bit

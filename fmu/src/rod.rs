@@ -52,7 +52,7 @@ pub static VARIABLES: [Variable; 29] = [
         .start(S::Str("ss304"))
         .describe("Particle material preset: ss304, aluminium or teflon (table 3.1)"),
     Variable::new("radius", VR_RADIUS, T::Real, C::Parameter, V::Fixed)
-        .start(S::Real(1.0e-3))
+        .start(S::Real(crate::chain::DEFAULT_RADIUS_M))
         .unit("m")
         .range(Some(1.0e-9), Some(10.0))
         .describe("Reference particle radius R_ref: cross-section (2 R_ref)^2"),
@@ -331,11 +331,11 @@ mod tests {
     #[test]
     fn rod_outputs_are_the_library_solution() {
         let mut v = Values::new(&VARIABLES);
-        v.put(VR_RIGHT_DISPLACEMENT, Value::Real(0.01 * 0.02));
+        v.put(VR_RIGHT_DISPLACEMENT, Value::Real(0.01 * 20.0 * crate::chain::DEFAULT_RADIUS_M));
         v.put(VR_RIGHT_TEMPERATURE, Value::Real(400.0));
         let mut m = RodModel::default();
         m.initialize(&mut v, &Logger::silent()).unwrap();
-        let chain = ChainSpec::new(Material::ss304(), 10, 1e-3);
+        let chain = ChainSpec::new(Material::ss304(), 10, crate::chain::DEFAULT_RADIUS_M);
         let spec = RodSpec::for_chain(&chain, 50, ExpansionModel::Improved(AlphaForm::Approx));
         let sol = hotpress::continuum::solve(spec.clone(), &RodBoundary::strain(&spec, 0.01, 293.0, 400.0)).unwrap();
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);

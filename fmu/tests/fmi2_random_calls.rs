@@ -121,7 +121,7 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                             o = Oracle { phase: P::Instantiated, time: 0.0, disp: 0.0 };
                             (fmi2Reset(f.c), Fmi2Status::Ok)
                         } else {
-                            (f.set_real(VR_RADIUS, 1e-3), ok_if(matches!(o.phase, P::Instantiated | P::Init)))
+                            (f.set_real(VR_RADIUS, DEFAULT_RADIUS_M), ok_if(matches!(o.phase, P::Instantiated | P::Init)))
                         }
                     }
                     11 => {

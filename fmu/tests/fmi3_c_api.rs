@@ -34,7 +34,7 @@ fn structural_parameter_sizes_the_particle_arrays() {
         assert_eq!(f.set_real(VR_RADIUS, 1e-3), Fmi3Status::Error);
         assert_eq!(fmi3ExitConfigurationMode(f.c), Fmi3Status::Ok);
     }
-    assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, 0.01 * 50e-3), Fmi3Status::Ok);
+    assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, 0.01 * 50.0 * DEFAULT_RADIUS_M), Fmi3Status::Ok);
     assert_eq!(f.init(), Fmi3Status::Ok);
     unsafe {
         let mut x = vec![0.0; 25];

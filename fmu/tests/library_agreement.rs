@@ -14,7 +14,7 @@ use hotpress_fmu::fmi2::Fmi2Status;
 #[test]
 fn fmu_outputs_equal_the_library_for_three_materials() {
     for (mat, strain, tl, tr) in [("ss304", 0.01, 293.0, 293.0), ("aluminium", 0.005, 300.0, 450.0), ("teflon", 0.02, 350.0, 300.0)] {
-        let spec = ChainSpec::new(Material::preset(mat).unwrap(), 10, 1e-3);
+        let spec = ChainSpec::new(Material::preset(mat).unwrap(), 10, DEFAULT_RADIUS_M);
         let lib = solve(spec, strain, tl, tr, &PathOptions::default()).unwrap();
         // direct
         let f = Fmu2::new();

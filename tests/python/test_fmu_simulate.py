@@ -12,7 +12,7 @@ from fmpy.fmi3 import FMU3Slave
 
 from fmu_paths import fmu
 
-N, R = 10, 1e-3
+N, R = 10, 3.175e-3  # the FMU's default radius
 L0 = 2 * N * R
 
 
@@ -102,7 +102,7 @@ def test_fmi3_particle_arrays_follow_the_structural_parameter():
     s.setUInt64([vr["n_particles"]], [7])
     s.exitConfigurationMode()
     s.setFloat64([vr["right.temperature"]], [400.0])
-    s.setFloat64([vr["right.displacement"]], [0.01 * 14e-3])
+    s.setFloat64([vr["right.displacement"]], [0.01 * 14 * R])
     s.enterInitializationMode()
     s.exitInitializationMode()
     temps = s.getFloat64([vr["particle.temperature"]], nValues=7)

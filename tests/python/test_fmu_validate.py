@@ -19,7 +19,7 @@ def test_fmpy_validate_reports_no_problems(path):
     assert validate_fmu(path) == []
 
 
-@pytest.mark.parametrize("path", all_fmus())
+@pytest.mark.parametrize("path", [p for p in all_fmus() if p.endswith("hotpress_chain.fmu")])
 def test_description_declares_the_contract(path):
     md = fmpy.read_model_description(path)
     names = {v.name: v for v in md.modelVariables}

@@ -188,8 +188,8 @@ impl Drop for Fmu3 {
     }
 }
 
-/// Reference length of the default chain (10 particles of radius 1 mm).
-pub const L0: f64 = 2.0 * 10.0 * 1e-3;
+/// Reference length of the default chain (10 particles of the default radius).
+pub const L0: f64 = 2.0 * 10.0 * chain::DEFAULT_RADIUS_M;
 
 /// The real outputs of the chain (design.md's list plus the probes).
 pub fn real_outputs() -> Vec<u32> {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{43cc1325-f042-4315-7d1c-4a3ecac73193}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{2dc3df0d-b290-e714-bfaa-d33af1de495e}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_chain" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="K"><BaseUnit K="1"/></Unit>
@@ -30,7 +30,7 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="radius" valueReference="3" description="Reference particle radius R_ref" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.000000001" max="10" start="0.001"/>
+      <Real unit="m" min="0.000000001" max="10" start="0.003175"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="h_wall" valueReference="4" description="Surface conductance of both walls (0 insulates)" causality="parameter" variability="fixed" initial="exact">

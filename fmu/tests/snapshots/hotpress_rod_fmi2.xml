@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{8934c02c-8df5-7f60-ed63-f66cca52134a}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{8bae4a2d-c4ac-5f95-de4a-85fda994c52b}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_rod" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>
@@ -30,7 +30,7 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="radius" valueReference="3" description="Reference particle radius R_ref: cross-section (2 R_ref)^2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.000000001" max="10" start="0.001"/>
+      <Real unit="m" min="0.000000001" max="10" start="0.003175"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="cells" valueReference="4" description="Number of cells of the numerical rod" causality="parameter" variability="fixed" initial="exact">

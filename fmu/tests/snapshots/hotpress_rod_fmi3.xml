@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{a8dd9770-b6bd-1937-c831-da2a431f7e85}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{4ab544fc-e3d8-45d8-156a-aa8534cb3772}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="hotpress_rod" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>
@@ -26,7 +26,7 @@
     <String name="material" valueReference="2" description="Particle material preset: ss304, aluminium or teflon (table 3.1)" causality="parameter" variability="fixed" initial="exact">
       <Start value="ss304"/>
     </String>
-    <Float64 name="radius" valueReference="3" description="Reference particle radius R_ref: cross-section (2 R_ref)^2" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.000000001" max="10" start="0.001"/>
+    <Float64 name="radius" valueReference="3" description="Reference particle radius R_ref: cross-section (2 R_ref)^2" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.000000001" max="10" start="0.003175"/>
     <Int32 name="cells" valueReference="4" description="Number of cells of the numerical rod" causality="parameter" variability="fixed" initial="exact" min="1" max="10000000" start="50"/>
     <Float64 name="T_ref" valueReference="5" description="Reference temperature" causality="parameter" variability="fixed" initial="exact" unit="K" min="0.001" max="10000" start="293"/>
     <Float64 name="left.displacement" valueReference="6" description="Motion of the left end into the rod" causality="input" variability="continuous" unit="m" min="-1000" max="1000" start="0"/>
