@@ -43,7 +43,12 @@ fn library() -> (Vec<f64>, usize) {
         let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
         for i in 1..=STEPS {
             let (d, t) = load(i);
-            let l = ChainLoad { left_displacement_m: 0.0, right_displacement_m: d, t_left_k: 293.0, t_right_k: t };
+            let l = ChainLoad {
+                left_displacement_m: 0.0,
+                right_displacement_m: d,
+                t_left_k: 293.0,
+                t_right_k: t,
+            };
             let t0 = Instant::now();
             chain.solve(l, &PathOptions::default()).unwrap();
             let sol = chain.solution();
@@ -57,16 +62,36 @@ fn library() -> (Vec<f64>, usize) {
     (times, iterations)
 }
 
-const OUTS: [u32; 5] = [VR_LEFT_FORCE, VR_RIGHT_FORCE, VR_LEFT_HEAT_FLOW, VR_RIGHT_HEAT_FLOW, VR_STRESS];
+const OUTS: [u32; 5] = [
+    VR_LEFT_FORCE,
+    VR_RIGHT_FORCE,
+    VR_LEFT_HEAT_FLOW,
+    VR_RIGHT_HEAT_FLOW,
+    VR_STRESS,
+];
 
 fn fmi2() -> Vec<f64> {
     let info = model::find("hotpress_chain").unwrap();
     let g = CString::new(token(info, 2)).unwrap();
-    let cb = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
+    let cb = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
     let mut times = Vec::new();
     unsafe {
         for _ in 0..RUNS {
-            let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
+            let c = fmi2Instantiate(
+                c"bench".as_ptr(),
+                FMI2_COSIMULATION,
+                g.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            );
             let n = N as i32;
             fmi2SetInteger(c, &VR_N, 1, &n);
             fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
@@ -98,7 +123,20 @@ fn fmi3() -> Vec<f64> {
     let mut times = Vec::new();
     unsafe {
         for _ in 0..RUNS {
-            let c = fmi3InstantiateCoSimulation(c"bench".as_ptr(), g.as_ptr(), std::ptr::null(), false, false, false, false, std::ptr::null(), 0, std::ptr::null_mut(), None, None);
+            let c = fmi3InstantiateCoSimulation(
+                c"bench".as_ptr(),
+                g.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                None,
+                None,
+            );
             let n = N as u64;
             fmi3SetUInt64(c, &VR_N, 1, &n, 1);
             fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0);
@@ -110,7 +148,16 @@ fn fmi3() -> Vec<f64> {
                 let (d, t) = load(i);
                 let t0 = Instant::now();
                 fmi3SetFloat64(c, ins.as_ptr(), 2, [d, t].as_ptr(), 2);
-                let s = fmi3DoStep(c, (i - 1) as f64 * 1e-3, 1e-3, true, &mut a, &mut b, &mut e, &mut last);
+                let s = fmi3DoStep(
+                    c,
+                    (i - 1) as f64 * 1e-3,
+                    1e-3,
+                    true,
+                    &mut a,
+                    &mut b,
+                    &mut e,
+                    &mut last,
+                );
                 fmi3GetFloat64(c, OUTS.as_ptr(), 5, out.as_mut_ptr(), 5);
                 std::hint::black_box(out);
                 assert_eq!(s, Fmi3Status::Ok);
@@ -143,6 +190,16 @@ fn main() {
     );
     println!("{:<10} {:>10} {:>12}", "path", "us/step", "vs library");
     println!("{:<10} {:>10.2} {:>12}", "library", ml * 1e6, "");
-    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 2", m2 * 1e6, (m2 / ml - 1.0) * 100.0);
-    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 3", m3 * 1e6, (m3 / ml - 1.0) * 100.0);
+    println!(
+        "{:<10} {:>10.2} {:>+11.1}%",
+        "FMI 2",
+        m2 * 1e6,
+        (m2 / ml - 1.0) * 100.0
+    );
+    println!(
+        "{:<10} {:>10.2} {:>+11.1}%",
+        "FMI 3",
+        m3 * 1e6,
+        (m3 / ml - 1.0) * 100.0
+    );
 }

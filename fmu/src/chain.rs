@@ -387,9 +387,19 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool)
         values.put(vr, crate::variables::Value::Real(x));
     }
     // an unsolved step kept a converged state (or the exact reference state)
-    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged || !solved));
-    let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
-    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
+    values.put(
+        VR_CONVERGED,
+        crate::variables::Value::Bool(sol.converged || !solved),
+    );
+    let iterations = if solved {
+        sol.newton_iterations as i64
+    } else {
+        0
+    };
+    values.put(
+        VR_NEWTON_ITERATIONS,
+        crate::variables::Value::Int(iterations),
+    );
     if let Some(v) = values.reals_mut(VR_POSITIONS) {
         v.clear();
         v.extend(sol.particles.iter().map(|p| p.x_m));
@@ -685,7 +695,8 @@ impl Model for ChainModel {
             .validate()
             .map_err(|e| ModelError::Error(e.to_string()))?;
         let solved = target != chain.load();
-        solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        solve_with_retries(&mut chain, target, log, 0.0)
+            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&chain, values, log, solved);
         self.chain = Some(chain);
         Ok(())

@@ -6,7 +6,7 @@
 //! runs under `catch_unwind`; a caught panic is logged and puts the instance
 //! into the error state (fmi2Error; only Reset or FreeInstance help then).
 
-#![allow(non_snake_case, clippy::missing_safety_doc)]
+#![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
@@ -401,7 +401,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
         if !start.is_finite() {
             return error(format!("startTime {start} is not finite"));
         }
-        if stop_defined != FMI2_FALSE && !(stop >= start) {
+        if stop_defined != FMI2_FALSE && (stop.is_nan() || stop < start) {
             return error(format!("stopTime {stop} is before startTime {start}"));
         }
         let _ = (tol_defined, tol);

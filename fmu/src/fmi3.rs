@@ -412,7 +412,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
         if !start.is_finite() {
             return error(format!("startTime {start} is not finite"));
         }
-        if stop_defined && !(stop >= start) {
+        if stop_defined && (stop.is_nan() || stop < start) {
             return error(format!("stopTime {stop} is before startTime {start}"));
         }
         inst.core.time = start;

@@ -140,7 +140,9 @@ mod tests {
     use super::*;
     use std::sync::{Arc, Mutex};
 
-    fn capture(on: bool) -> (Logger, Arc<Mutex<Vec<(Level, String)>>>) {
+    type Captured = Arc<Mutex<Vec<(Level, String)>>>;
+
+    fn capture(on: bool) -> (Logger, Captured) {
         let got = Arc::new(Mutex::new(Vec::new()));
         let g = got.clone();
         let sink: Sink = Box::new(move |l, c, _m| g.lock().unwrap().push((l, c.to_string())));

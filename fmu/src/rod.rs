@@ -15,15 +15,20 @@
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
-use crate::variables::{Causality as C, Start as S, Value, Values, VarType as T, Variability as V, Variable};
+use crate::variables::{
+    Causality as C, Start as S, Value, Values, VarType as T, Variability as V, Variable,
+};
 use hotpress::chain::ChainSpec;
-use hotpress::continuum::{EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal};
+use hotpress::continuum::{
+    EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal,
+};
 use hotpress::effective::{AlphaForm, ExpansionModel};
 use hotpress::material::{Material, PRESETS};
 
 pub use crate::chain::{
-    VR_LEFT_DISPLACEMENT, VR_LEFT_FORCE, VR_LEFT_HEAT_FLOW, VR_LEFT_TEMPERATURE, VR_MATERIAL, VR_N, VR_NEWTON_ITERATIONS, VR_RADIUS,
-    VR_RIGHT_DISPLACEMENT, VR_RIGHT_FORCE, VR_RIGHT_HEAT_FLOW, VR_RIGHT_TEMPERATURE, VR_STRESS, VR_TIME, VR_T_REF, VR_CONVERGED, INPUTS,
+    INPUTS, VR_CONVERGED, VR_LEFT_DISPLACEMENT, VR_LEFT_FORCE, VR_LEFT_HEAT_FLOW,
+    VR_LEFT_TEMPERATURE, VR_MATERIAL, VR_N, VR_NEWTON_ITERATIONS, VR_RADIUS, VR_RIGHT_DISPLACEMENT,
+    VR_RIGHT_FORCE, VR_RIGHT_HEAT_FLOW, VR_RIGHT_TEMPERATURE, VR_STRESS, VR_TIME, VR_T_REF,
 };
 pub const VR_CELLS: u32 = 4;
 pub const VR_MODEL: u32 = 17;
@@ -36,7 +41,10 @@ pub const PROBE_FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 const MODELS: &str = "conventional, improved, improved-full, first-order, fitted";
 
 const fn output(name: &'static str, vr: u32, unit: &'static str, d: &'static str) -> Variable {
-    Variable::new(name, vr, T::Real, C::Output, V::Continuous).unit(unit).describe(d).depends(&INPUTS)
+    Variable::new(name, vr, T::Real, C::Output, V::Continuous)
+        .unit(unit)
+        .describe(d)
+        .depends(&INPUTS)
 }
 
 pub static VARIABLES: [Variable; 29] = [
@@ -145,7 +153,11 @@ fn spec(values: &Values) -> Result<RodSpec, String> {
     let n = values.int(VR_N).max(1) as usize;
     let mut chain = ChainSpec::new(material, n, values.real(VR_RADIUS));
     chain.t_ref_k = values.real(VR_T_REF);
-    let s = RodSpec::for_chain(&chain, values.int(VR_CELLS).max(1) as usize, expansion(values)?);
+    let s = RodSpec::for_chain(
+        &chain,
+        values.int(VR_CELLS).max(1) as usize,
+        expansion(values)?,
+    );
     s.validate().map_err(|e| e.to_string())?;
     Ok(s)
 }
@@ -155,7 +167,10 @@ fn boundary(values: &Values) -> RodBoundary {
         mechanical: Mechanical::Displacement(values.real(d)),
         thermal: Thermal::Temperature(values.real(t)),
     };
-    RodBoundary { left: end(VR_LEFT_DISPLACEMENT, VR_LEFT_TEMPERATURE), right: end(VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE) }
+    RodBoundary {
+        left: end(VR_LEFT_DISPLACEMENT, VR_LEFT_TEMPERATURE),
+        right: end(VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE),
+    }
 }
 
 fn real_outputs(sol: &RodSolution) -> [(u32, f64); 14] {
@@ -184,7 +199,10 @@ fn write_outputs(sol: &RodSolution, values: &mut Values, log: &Logger) {
     }
     values.put(VR_CONVERGED, Value::Bool(sol.converged));
     values.put(VR_CONTACT, Value::Bool(sol.contact));
-    values.put(VR_NEWTON_ITERATIONS, Value::Int(sol.newton_iterations as i64));
+    values.put(
+        VR_NEWTON_ITERATIONS,
+        Value::Int(sol.newton_iterations as i64),
+    );
     if log.enabled("logValidity") {
         for w in &sol.warnings {
             log.validity(&format!("{}: {}", w.kind, w.message));
@@ -192,15 +210,25 @@ fn write_outputs(sol: &RodSolution, values: &mut Values, log: &Logger) {
     }
 }
 
-fn solve(rod: &mut Rod, bc: &RodBoundary, log: &Logger, at: f64) -> Result<RodSolution, ModelError> {
+fn solve(
+    rod: &mut Rod,
+    bc: &RodBoundary,
+    log: &Logger,
+    at: f64,
+) -> Result<RodSolution, ModelError> {
     let mut trial = rod.clone();
     match trial.solve(bc) {
         Ok(sol) => {
-            log.solver(&format!("t = {at}: rod ({}) converged in {} Newton iterations", sol.model, sol.newton_iterations));
+            log.solver(&format!(
+                "t = {at}: rod ({}) converged in {} Newton iterations",
+                sol.model, sol.newton_iterations
+            ));
             *rod = trial;
             Ok(sol)
         }
-        Err(e) => Err(ModelError::Discard(format!("no rod equilibrium at t = {at}: {e}"))),
+        Err(e) => Err(ModelError::Discard(format!(
+            "no rod equilibrium at t = {at}: {e}"
+        ))),
     }
 }
 
@@ -209,7 +237,13 @@ impl Model for RodModel {
         match vr {
             VR_MATERIAL => Material::preset(values.string(VR_MATERIAL))
                 .map(|_| ())
-                .map_err(|_| format!("invalid material '{}' (allowed: {})", values.string(VR_MATERIAL), PRESETS.join(", "))),
+                .map_err(|_| {
+                    format!(
+                        "invalid material '{}' (allowed: {})",
+                        values.string(VR_MATERIAL),
+                        PRESETS.join(", ")
+                    )
+                }),
             VR_MODEL => expansion(values).map(|_| ()),
             _ => Ok(()),
         }
@@ -219,17 +253,29 @@ impl Model for RodModel {
         let spec = spec(values).map_err(ModelError::Error)?;
         let mut rod = Rod::new(spec).map_err(|e| ModelError::Error(e.to_string()))?;
         let bc = boundary(values);
-        bc.validate().map_err(|e| ModelError::Error(e.to_string()))?;
-        let sol = solve(&mut rod, &bc, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        bc.validate()
+            .map_err(|e| ModelError::Error(e.to_string()))?;
+        let sol = solve(&mut rod, &bc, log, 0.0)
+            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&sol, values, log);
         self.rod = Some((rod, bc));
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
+    fn do_step(
+        &mut self,
+        values: &mut Values,
+        t: f64,
+        h: f64,
+        log: &Logger,
+    ) -> Result<(), ModelError> {
         let bc = boundary(values);
-        bc.validate().map_err(|e| ModelError::Error(e.to_string()))?;
-        let (rod, last) = self.rod.as_mut().ok_or_else(|| ModelError::Error("the rod is not initialised yet".into()))?;
+        bc.validate()
+            .map_err(|e| ModelError::Error(e.to_string()))?;
+        let (rod, last) = self
+            .rod
+            .as_mut()
+            .ok_or_else(|| ModelError::Error("the rod is not initialised yet".into()))?;
         let sol = solve(rod, &bc, log, t + h)?;
         *last = bc;
         write_outputs(&sol, values, log);
@@ -269,25 +315,56 @@ impl Model for RodModel {
             return Ok(Box::new(None::<(Rod, RodBoundary)>));
         }
         let mut end = || -> Result<EndCondition, String> {
-            Ok(EndCondition { mechanical: Mechanical::Displacement(r.f64()?), thermal: Thermal::Temperature(r.f64()?) })
+            Ok(EndCondition {
+                mechanical: Mechanical::Displacement(r.f64()?),
+                thermal: Thermal::Temperature(r.f64()?),
+            })
         };
-        let bc = RodBoundary { left: end()?, right: end()? };
+        let bc = RodBoundary {
+            left: end()?,
+            right: end()?,
+        };
         let mut rod = Rod::new(spec(values)?).map_err(|e| e.to_string())?;
-        rod.solve(&bc).map_err(|e| format!("re-solving the rod of the FMU state: {e}"))?;
+        rod.solve(&bc)
+            .map_err(|e| format!("re-solving the rod of the FMU state: {e}"))?;
         Ok(Box::new(Some((rod, bc))))
     }
 
-    fn directional_derivative(&mut self, values: &Values, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Result<(), ModelError> {
-        let (rod, bc0) = self.rod.as_ref().ok_or_else(|| ModelError::Error("the rod is not initialised yet".into()))?;
+    fn directional_derivative(
+        &mut self,
+        values: &Values,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (rod, bc0) = self
+            .rod
+            .as_ref()
+            .ok_or_else(|| ModelError::Error("the rod is not initialised yet".into()))?;
         let _ = values;
-        let mut acc = real_outputs(&rod.clone().solve(bc0).map_err(|e| ModelError::Error(e.to_string()))?).map(|(v, _)| (v, 0.0));
+        let mut acc = real_outputs(
+            &rod.clone()
+                .solve(bc0)
+                .map_err(|e| ModelError::Error(e.to_string()))?,
+        )
+        .map(|(v, _)| (v, 0.0));
         let l0 = rod.spec().length_m;
         for (k, s) in knowns.iter().zip(seed) {
             if *s == 0.0 {
                 continue;
             }
-            let j = INPUTS.iter().position(|i| i == k).ok_or_else(|| ModelError::Error(format!("value reference {k} is not an input")))?;
-            let h = if j < 2 { 1e-6 * l0 } else { 1e-4 * values.real(VR_LEFT_TEMPERATURE).max(values.real(VR_RIGHT_TEMPERATURE)) };
+            let j = INPUTS
+                .iter()
+                .position(|i| i == k)
+                .ok_or_else(|| ModelError::Error(format!("value reference {k} is not an input")))?;
+            let h = if j < 2 {
+                1e-6 * l0
+            } else {
+                1e-4 * values
+                    .real(VR_LEFT_TEMPERATURE)
+                    .max(values.real(VR_RIGHT_TEMPERATURE))
+            };
             let at = |x: f64| -> Result<[(u32, f64); 14], ModelError> {
                 let mut bc = *bc0;
                 let add = |m: &mut Mechanical| {
@@ -306,7 +383,9 @@ impl Model for RodModel {
                     2 => addt(&mut bc.left.thermal),
                     _ => addt(&mut bc.right.thermal),
                 }
-                Ok(real_outputs(&rod.clone().solve(&bc).map_err(|e| ModelError::Error(format!("directional derivative: {e}")))?))
+                Ok(real_outputs(&rod.clone().solve(&bc).map_err(|e| {
+                    ModelError::Error(format!("directional derivative: {e}"))
+                })?))
             };
             let (p, m) = (at(h)?, at(-h)?);
             for (o, (a, b)) in acc.iter_mut().zip(p.iter().zip(&m)) {
@@ -314,7 +393,13 @@ impl Model for RodModel {
             }
         }
         for (o, u) in out.iter_mut().zip(unknowns) {
-            *o = acc.iter().find(|(v, _)| v == u).map(|x| x.1).ok_or_else(|| ModelError::Error(format!("value reference {u} is not a real output")))?;
+            *o = acc
+                .iter()
+                .find(|(v, _)| v == u)
+                .map(|x| x.1)
+                .ok_or_else(|| {
+                    ModelError::Error(format!("value reference {u} is not a real output"))
+                })?;
         }
         Ok(())
     }
@@ -331,13 +416,20 @@ mod tests {
     #[test]
     fn rod_outputs_are_the_library_solution() {
         let mut v = Values::new(&VARIABLES);
-        v.put(VR_RIGHT_DISPLACEMENT, Value::Real(0.01 * 20.0 * crate::chain::DEFAULT_RADIUS_M));
+        v.put(
+            VR_RIGHT_DISPLACEMENT,
+            Value::Real(0.01 * 20.0 * crate::chain::DEFAULT_RADIUS_M),
+        );
         v.put(VR_RIGHT_TEMPERATURE, Value::Real(400.0));
         let mut m = RodModel::default();
         m.initialize(&mut v, &Logger::silent()).unwrap();
         let chain = ChainSpec::new(Material::ss304(), 10, crate::chain::DEFAULT_RADIUS_M);
         let spec = RodSpec::for_chain(&chain, 50, ExpansionModel::Improved(AlphaForm::Approx));
-        let sol = hotpress::continuum::solve(spec.clone(), &RodBoundary::strain(&spec, 0.01, 293.0, 400.0)).unwrap();
+        let sol = hotpress::continuum::solve(
+            spec.clone(),
+            &RodBoundary::strain(&spec, 0.01, 293.0, 400.0),
+        )
+        .unwrap();
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);
         assert_eq!(v.real(VR_RIGHT_HEAT_FLOW), sol.right.heat_flow_w);
         assert!(sol.stress_pa > 0.0);

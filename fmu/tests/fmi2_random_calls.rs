@@ -51,7 +51,11 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
     for seed in 1..=12u64 {
         let f = Fmu2::new();
         let mut rng = Rng(seed * 0x9E37_79B9_7F4A_7C15);
-        let mut o = Oracle { phase: P::Instantiated, time: 0.0, disp: 0.0 };
+        let mut o = Oracle {
+            phase: P::Instantiated,
+            time: 0.0,
+            disp: 0.0,
+        };
         let mut saved: Option<(Fmi2FmuState, Oracle)> = None;
         let disps = [0.0, 0.004 * L0, 0.008 * L0, 1.5 * L0];
         for _ in 0..400 {
@@ -59,7 +63,10 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
             let k = rng.pick(16);
             let (got, want): (Fmi2Status, Fmi2Status) = unsafe {
                 match k {
-                    0 => (fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), ok_if(o.phase == P::Instantiated)),
+                    0 => (
+                        fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0),
+                        ok_if(o.phase == P::Instantiated),
+                    ),
                     1 => {
                         let w = ok_if(o.phase == P::Instantiated);
                         if o.phase == P::Instantiated {
@@ -68,10 +75,9 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                         (fmi2EnterInitializationMode(f.c), w)
                     }
                     2 => {
-                        let w = if o.phase != P::Init {
+                        // wrong state, or no initial equilibrium
+                        let w = if o.phase != P::Init || o.disp > L0 {
                             Fmi2Status::Error
-                        } else if o.disp > L0 {
-                            Fmi2Status::Error // no initial equilibrium
                         } else {
                             o.phase = P::Step;
                             Fmi2Status::Ok
@@ -91,7 +97,10 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                         let t = o.time - if w == Fmi2Status::Ok { 0.1 } else { 0.0 };
                         (fmi2DoStep(f.c, t, 0.1, 0), w)
                     }
-                    5 => (fmi2DoStep(f.c, o.time, -(rng.pick(3) as f64) * 0.1, 0), Fmi2Status::Error),
+                    5 => (
+                        fmi2DoStep(f.c, o.time, -(rng.pick(3) as f64) * 0.1, 0),
+                        Fmi2Status::Error,
+                    ),
                     6 => {
                         let d = disps[rng.pick(disps.len())];
                         let w = ok_if(matches!(o.phase, P::Instantiated | P::Init | P::Step));
@@ -102,12 +111,24 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     }
                     7 => {
                         let t = [293.0, 350.0, f64::NAN, -1.0][rng.pick(4)];
-                        let w = ok_if(matches!(o.phase, P::Instantiated | P::Init | P::Step) && t > 0.0);
-                        (f.set_real(VR_LEFT_TEMPERATURE, 293.0).max_ok(f.set_real(VR_RIGHT_TEMPERATURE, t)), w.max_ok(Fmi2Status::Ok))
+                        let w = ok_if(
+                            matches!(o.phase, P::Instantiated | P::Init | P::Step) && t > 0.0,
+                        );
+                        (
+                            f.set_real(VR_LEFT_TEMPERATURE, 293.0)
+                                .max_ok(f.set_real(VR_RIGHT_TEMPERATURE, t)),
+                            w.max_ok(Fmi2Status::Ok),
+                        )
                     }
                     8 => {
                         let mut v = 0.0;
-                        (fmi2GetReal(f.c, &VR_STRESS, 1, &mut v), ok_if(matches!(o.phase, P::Init | P::Step | P::Failed | P::Terminated)))
+                        (
+                            fmi2GetReal(f.c, &VR_STRESS, 1, &mut v),
+                            ok_if(matches!(
+                                o.phase,
+                                P::Init | P::Step | P::Failed | P::Terminated
+                            )),
+                        )
                     }
                     9 => {
                         let w = ok_if(matches!(o.phase, P::Step | P::Failed));
@@ -118,10 +139,17 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     }
                     10 => {
                         if rng.pick(4) == 0 {
-                            o = Oracle { phase: P::Instantiated, time: 0.0, disp: 0.0 };
+                            o = Oracle {
+                                phase: P::Instantiated,
+                                time: 0.0,
+                                disp: 0.0,
+                            };
                             (fmi2Reset(f.c), Fmi2Status::Ok)
                         } else {
-                            (f.set_real(VR_RADIUS, DEFAULT_RADIUS_M), ok_if(matches!(o.phase, P::Instantiated | P::Init)))
+                            (
+                                f.set_real(VR_RADIUS, DEFAULT_RADIUS_M),
+                                ok_if(matches!(o.phase, P::Instantiated | P::Init)),
+                            )
                         }
                     }
                     11 => {
@@ -139,7 +167,10 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     },
                     13 => {
                         let mut b = 0;
-                        (fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut b), ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)))
+                        (
+                            fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut b),
+                            ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)),
+                        )
                     }
                     14 => {
                         let mut v = 0.0;
@@ -148,12 +179,29 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     }
                     _ => {
                         let mut d = 0.0;
-                        let st = fmi2GetDirectionalDerivative(f.c, &VR_STRESS, 1, &VR_RIGHT_DISPLACEMENT, 1, &1.0, &mut d);
-                        (st, ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)))
+                        let st = fmi2GetDirectionalDerivative(
+                            f.c,
+                            &VR_STRESS,
+                            1,
+                            &VR_RIGHT_DISPLACEMENT,
+                            1,
+                            &1.0,
+                            &mut d,
+                        );
+                        (
+                            st,
+                            ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)),
+                        )
                     }
                 }
             };
-            assert_eq!(got, want, "seed {seed}, call kind {k}, oracle {:?}; log {:?}", o.phase, f.last_log());
+            assert_eq!(
+                got,
+                want,
+                "seed {seed}, call kind {k}, oracle {:?}; log {:?}",
+                o.phase,
+                f.last_log()
+            );
         }
         if let Some((mut s, _)) = saved {
             unsafe { assert_eq!(fmi2FreeFMUstate(f.c, &mut s), Fmi2Status::Ok) };

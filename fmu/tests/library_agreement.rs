@@ -13,7 +13,11 @@ use hotpress_fmu::fmi2::Fmi2Status;
 
 #[test]
 fn fmu_outputs_equal_the_library_for_three_materials() {
-    for (mat, strain, tl, tr) in [("ss304", 0.01, 293.0, 293.0), ("aluminium", 0.005, 300.0, 450.0), ("teflon", 0.02, 350.0, 300.0)] {
+    for (mat, strain, tl, tr) in [
+        ("ss304", 0.01, 293.0, 293.0),
+        ("aluminium", 0.005, 300.0, 450.0),
+        ("teflon", 0.02, 350.0, 300.0),
+    ] {
         let spec = ChainSpec::new(Material::preset(mat).unwrap(), 10, DEFAULT_RADIUS_M);
         let lib = solve(spec, strain, tl, tr, &PathOptions::default()).unwrap();
         // direct
@@ -23,7 +27,11 @@ fn fmu_outputs_equal_the_library_for_three_materials() {
         f.set_real(VR_LEFT_TEMPERATURE, tl);
         f.set_real(VR_RIGHT_TEMPERATURE, tr);
         assert_eq!(f.init(), Fmi2Status::Ok);
-        assert_eq!(f.real(VR_STRESS), lib.stress_pa, "{mat}: same computation, same bits");
+        assert_eq!(
+            f.real(VR_STRESS),
+            lib.stress_pa,
+            "{mat}: same computation, same bits"
+        );
         assert_eq!(f.real(VR_RIGHT_FORCE), lib.wall_force_n);
         assert_eq!(-f.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w);
         // stroke of 40 steps
@@ -38,9 +46,17 @@ fn fmu_outputs_equal_the_library_for_three_materials() {
             assert_eq!(g.step((i - 1) as f64 * 0.025, 0.025), Fmi2Status::Ok);
         }
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
-        assert!(rel(g.real(VR_STRESS), lib.stress_pa) < 1e-9, "{mat}: {} vs {}", g.real(VR_STRESS), lib.stress_pa);
+        assert!(
+            rel(g.real(VR_STRESS), lib.stress_pa) < 1e-9,
+            "{mat}: {} vs {}",
+            g.real(VR_STRESS),
+            lib.stress_pa
+        );
         if lib.heat_flow_w != 0.0 {
-            assert!(rel(-g.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w) < 1e-9, "{mat}");
+            assert!(
+                rel(-g.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w) < 1e-9,
+                "{mat}"
+            );
         }
     }
 }
