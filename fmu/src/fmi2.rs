@@ -1086,3 +1086,53 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> Fmi2Status {
     status(c, "fmi2GetStringStatus", kind, value, |_, _| None)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_inside_an_entry_is_caught_logged_and_leaves_the_error_state() {
+        let info = model::find("hotpress_chain").unwrap();
+        let guid = CString::new(model_description::token(info, 2)).unwrap();
+        let cb = Fmi2CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        };
+        unsafe {
+            let c = fmi2Instantiate(
+                c"p".as_ptr(),
+                FMI2_COSIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            );
+            let got = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+            let g = got.clone();
+            (*(c as *mut Instance)).core.log = Logger::new(
+                false,
+                Some(Box::new(move |l, _, m| {
+                    g.lock().unwrap().push((l, m.to_string()))
+                })),
+            );
+            let s = with(c, "fmi2Test", |_| -> Outcome<Fmi2Status> { panic!("boom") });
+            assert_eq!(s, Fmi2Status::Error);
+            assert_eq!((*(c as *mut Instance)).phase, Error);
+            assert!(got
+                .lock()
+                .unwrap()
+                .iter()
+                .any(|(l, m)| *l == Level::Error && m.contains("caught panic: boom")));
+            // only Reset (or FreeInstance) helps now
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Error);
+            assert_eq!(fmi2Reset(c), Fmi2Status::Ok);
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
+            fmi2FreeInstance(c);
+        }
+    }
+}

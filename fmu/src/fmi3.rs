@@ -1297,3 +1297,39 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
         Ok(Fmi3Status::Ok)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_inside_an_entry_is_caught_and_returns_error() {
+        let info = model::find("hotpress_chain").unwrap();
+        let token = CString::new(model_description::token(info, 3)).unwrap();
+        unsafe {
+            let c = fmi3InstantiateCoSimulation(
+                c"p".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                None,
+                None,
+            );
+            let s = with(c, "fmi3Test", |_| -> Outcome<Fmi3Status> { panic!("boom") });
+            assert_eq!(s, Fmi3Status::Error);
+            assert_eq!((*(c as *mut Instance)).phase, Error);
+            assert_eq!(
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                Fmi3Status::Error
+            );
+            assert_eq!(fmi3Reset(c), Fmi3Status::Ok);
+            fmi3FreeInstance(c);
+        }
+    }
+}
