@@ -163,6 +163,8 @@ pub enum Value {
 pub struct Values {
     vars: &'static [Variable],
     values: Vec<Value>,
+    /// Table position by value reference (u32::MAX where none): O(1) set/get.
+    by_vr: Vec<u32>,
 }
 
 impl Values {
@@ -182,7 +184,12 @@ impl Values {
                 (Start::None, VarType::String, _) => Value::Str(String::new()),
             })
             .collect();
-        Values { vars, values }
+        let max_vr = vars.iter().map(|v| v.vr as usize).max().unwrap_or(0);
+        let mut by_vr = vec![u32::MAX; max_vr + 1];
+        for (i, v) in vars.iter().enumerate() {
+            by_vr[v.vr as usize] = i as u32;
+        }
+        Values { vars, values, by_vr }
     }
 
     pub fn table(&self) -> &'static [Variable] {
@@ -191,11 +198,14 @@ impl Values {
 
     /// Position of a value reference in the table.
     pub fn index(&self, vr: u32) -> Option<usize> {
-        self.vars.iter().position(|v| v.vr == vr)
+        match self.by_vr.get(vr as usize) {
+            Some(&i) if i != u32::MAX => Some(i as usize),
+            _ => None,
+        }
     }
 
     pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
-        self.vars.iter().find(|v| v.vr == vr)
+        self.index(vr).map(|i| &self.vars[i])
     }
 
     pub fn get(&self, vr: u32) -> Option<&Value> {
