@@ -25,7 +25,7 @@ pub struct FmuArgs {
 
 #[derive(clap::Subcommand)]
 enum FmuCommand {
-    /// An FMU for one scene, exposing that scene's walls (needs the scene format of the beds work).
+    /// An FMU for one scene, exposing that scene's walls (not implemented yet).
     Build {
         scene: PathBuf,
         #[arg(long)]
@@ -151,7 +151,7 @@ pub fn run(args: FmuArgs) -> Result<()> {
     if let Some(FmuCommand::Build { scene, out, fmi }) = args.command {
         let _ = (out, fmi);
         bail!(
-            "scene FMUs are not available yet: `hotpress fmu build` needs the scene format of the beds work, which is not in this build ({})",
+            "scene FMUs are not implemented yet ({}): `hotpress fmu` builds the chain and rod FMUs; see docs/fmu.md, Limits",
             scene.display()
         );
     }
