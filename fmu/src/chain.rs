@@ -18,6 +18,9 @@ use hotpress::material::{Material, PRESETS};
 use hotpress::newton::State;
 use hotpress::system::{Vector, WallLoad};
 
+/// Default particle radius: the 1/8 inch balls of `hotpress chain`.
+pub const DEFAULT_RADIUS_M: f64 = 3.175e-3;
+
 pub const VR_TIME: u32 = 0;
 pub const VR_N: u32 = 1;
 pub const VR_MATERIAL: u32 = 2;
@@ -77,7 +80,7 @@ pub static VARIABLES: [Variable; 35] = [
         .start(S::Str("ss304"))
         .describe("Particle material preset: ss304, aluminium or teflon (table 3.1)"),
     Variable::new("radius", VR_RADIUS, T::Real, C::Parameter, V::Fixed)
-        .start(S::Real(1.0e-3))
+        .start(S::Real(DEFAULT_RADIUS_M))
         .unit("m")
         .range(Some(1.0e-9), Some(10.0))
         .describe("Reference particle radius R_ref"),
@@ -384,9 +387,19 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool)
         values.put(vr, crate::variables::Value::Real(x));
     }
     // an unsolved step kept a converged state (or the exact reference state)
-    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged || !solved));
-    let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
-    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
+    values.put(
+        VR_CONVERGED,
+        crate::variables::Value::Bool(sol.converged || !solved),
+    );
+    let iterations = if solved {
+        sol.newton_iterations as i64
+    } else {
+        0
+    };
+    values.put(
+        VR_NEWTON_ITERATIONS,
+        crate::variables::Value::Int(iterations),
+    );
     if let Some(v) = values.reals_mut(VR_POSITIONS) {
         v.clear();
         v.extend(sol.particles.iter().map(|p| p.x_m));
@@ -479,9 +492,9 @@ impl ChainModel {
         };
         let mut st = chain.state().clone();
         let n = st.temperatures_k.len();
-        let inc: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
+        let du: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
         let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
-        st.commit(chain.system(), &inc, &dtheta, &walls(&l));
+        st.commit(chain.system(), &du, &dtheta, &walls(&l));
         c.set_state(st, l)
             .map_err(|e| ModelError::Error(e.to_string()))?;
         Ok(c.solution())
@@ -682,7 +695,8 @@ impl Model for ChainModel {
             .validate()
             .map_err(|e| ModelError::Error(e.to_string()))?;
         let solved = target != chain.load();
-        solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        solve_with_retries(&mut chain, target, log, 0.0)
+            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&chain, values, log, solved);
         self.chain = Some(chain);
         Ok(())
@@ -748,12 +762,13 @@ impl Model for ChainModel {
         }
         w.f64s(&g.wall_displacement);
         w.f64s(&g.displacement.iter().map(|v| v[0]).collect::<Vec<_>>());
-        w.f64s(&c.state().temperatures_k);
         w.f64s(&g.pair_dt);
+        w.u64(g.wall_dt.len() as u64);
         for wd in &g.wall_dt {
             w.f64s(wd);
         }
         w.f64s(&g.wall_temperature);
+        w.f64s(&c.state().temperatures_k);
     }
 
     fn read_snapshot(&self, r: &mut Reader, values: &Values) -> Result<Snapshot, String> {
@@ -773,10 +788,11 @@ impl Model for ChainModel {
         let wall_gap = (0..nw).map(|_| r.f64s()).collect::<Result<Vec<_>, _>>()?;
         let wall_displacement = r.f64s()?;
         let displacement: Vec<Vector<1>> = r.f64s()?.into_iter().map(Vector::<1>::new).collect();
-        let temperatures_k = r.f64s()?;
         let pair_dt = r.f64s()?;
-        let wall_dt = (0..nw).map(|_| r.f64s()).collect::<Result<Vec<_>, _>>()?;
+        let nwd = r.len(8)?;
+        let wall_dt = (0..nwd).map(|_| r.f64s()).collect::<Result<Vec<_>, _>>()?;
         let wall_temperature = r.f64s()?;
+        let temperatures_k = r.f64s()?;
         let spec = spec(values)?;
         let n = spec.n_particles;
         if pair_length.len() + 1 != n.max(1)
@@ -785,8 +801,10 @@ impl Model for ChainModel {
             || wall_displacement.len() != 2
             || wall_gap.iter().any(|w| w.len() != 1)
             || pair_dt.len() != pair_length.len()
+            || nwd != 2
             || wall_dt.iter().any(|w| w.len() != 1)
             || wall_temperature.len() != 2
+            || temperatures_k.len() != n
         {
             return Err(format!(
                 "FMU state sizes do not match a chain of {n} particles"
@@ -866,7 +884,7 @@ mod tests {
 
     fn initialised(strain: f64, t_left: f64, t_right: f64) -> (ChainModel, Values) {
         let mut v = Values::new(&VARIABLES);
-        let l0 = 2.0 * 10.0 * 1e-3;
+        let l0 = 2.0 * 10.0 * DEFAULT_RADIUS_M;
         v.put(
             VR_RIGHT_DISPLACEMENT,
             crate::variables::Value::Real(strain * l0),
@@ -881,7 +899,7 @@ mod tests {
     #[test]
     fn outputs_are_the_library_solution_bit_for_bit() {
         let (_m, v) = initialised(0.01, 300.0, 400.0);
-        let spec = ChainSpec::new(Material::ss304(), 10, 1e-3);
+        let spec = ChainSpec::new(Material::ss304(), 10, DEFAULT_RADIUS_M);
         let sol =
             hotpress::chain::solve(spec, 0.01, 300.0, 400.0, &PathOptions::default()).unwrap();
         // same code path, same operations: identical to the last bit

@@ -412,7 +412,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
         if !start.is_finite() {
             return error(format!("startTime {start} is not finite"));
         }
-        if stop_defined && !(stop >= start) {
+        if stop_defined && (stop.is_nan() || stop < start) {
             return error(format!("stopTime {stop} is before startTime {start}"));
         }
         inst.core.time = start;
@@ -1296,4 +1296,40 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
         std::ptr::copy_nonoverlapping(out.as_ptr(), sensitivity, n_unknowns);
         Ok(Fmi3Status::Ok)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_inside_an_entry_is_caught_and_returns_error() {
+        let info = model::find("hotpress_chain").unwrap();
+        let token = CString::new(model_description::token(info, 3)).unwrap();
+        unsafe {
+            let c = fmi3InstantiateCoSimulation(
+                c"p".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                None,
+                None,
+            );
+            let s = with(c, "fmi3Test", |_| -> Outcome<Fmi3Status> { panic!("boom") });
+            assert_eq!(s, Fmi3Status::Error);
+            assert_eq!((*(c as *mut Instance)).phase, Error);
+            assert_eq!(
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                Fmi3Status::Error
+            );
+            assert_eq!(fmi3Reset(c), Fmi3Status::Ok);
+            fmi3FreeInstance(c);
+        }
+    }
 }
