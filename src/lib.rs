@@ -7,6 +7,7 @@
 
 pub mod error;
 pub mod material;
+pub mod multiscale;
 
 pub use error::{Error, Result};
 pub use material::Material;

@@ -18,6 +18,7 @@ pub mod instance;
 pub mod logger;
 pub mod master;
 pub mod model_description;
+pub mod multiscale;
 pub mod output_csv;
 pub mod simulate;
 pub mod system;

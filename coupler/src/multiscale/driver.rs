@@ -1,0 +1,451 @@
+//! The coupled column over its load path: zones built by a [`ZoneFactory`],
+//! the load ramped in steps, at every step the interface iterated to its
+//! tolerance from the step's saved states (rollback: each iterate restarts
+//! the components from there), and with `--zones auto` the zones grown while
+//! the indicator's error estimate exceeds the user's tolerance (the path is
+//! then restarted with the larger zones, so every answer comes from one
+//! consistent layout).
+
+use super::component::{InterfaceComponent, Port};
+use super::indicator::{self, ZoneDiscrepancy};
+pub use super::interface::WallLoads;
+use super::interface::{Interface, InterfaceProblem};
+use super::schemes::{self, Scheme, SchemeOptions};
+use super::{MultiscaleError, Result};
+use serde::Serialize;
+
+/// What a component stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ZoneKind {
+    /// Particles next to the left wall; their right wall is the interface.
+    Left,
+    /// Particles next to the right wall; their left wall is the interface.
+    Right,
+    /// Every particle, wall to wall (zones covering the column).
+    Full,
+}
+
+/// Builds the components of a layout.
+pub trait ZoneFactory {
+    fn total_particles(&self) -> usize;
+    /// Reference length of the column per particle (m).
+    fn pitch_m(&self) -> f64;
+    fn t_ref_k(&self) -> f64;
+    /// A particle zone of n particles.
+    fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>>;
+    /// The continuum standing for n particles.
+    fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>>;
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Zones {
+    Fixed(usize, usize),
+    /// Zones grown from `start` particles (each side, x4 per growth) until the estimate <= tolerance.
+    Auto {
+        tolerance: f64,
+        start: usize,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriverOptions {
+    pub scheme: Scheme,
+    /// Interface tolerance on the scaled unknowns.
+    pub interface_tolerance: f64,
+    pub max_iterations: usize,
+    pub steps: usize,
+    /// Heat flows below this are compared absolutely by the indicator (W).
+    pub heat_floor_w: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepRecord {
+    pub step: usize,
+    pub left_particles: usize,
+    pub right_particles: usize,
+    pub interface_iterations: usize,
+    pub residual: f64,
+    pub estimate: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoupledResult {
+    pub left_particles: usize,
+    pub right_particles: usize,
+    pub continuum_particles: usize,
+    /// Force on the right wall (N, compressive positive) and on the left.
+    pub right_force_n: f64,
+    pub left_force_n: f64,
+    /// Heat flow through the column from the right wall towards the left (W).
+    pub heat_flow_w: f64,
+    /// Interface iterations of the final layout, summed over the steps.
+    pub interface_iterations: usize,
+    /// All interface iterations spent, including layouts the indicator rejected.
+    pub total_iterations: usize,
+    pub evaluations: usize,
+    pub estimate: f64,
+    pub discrepancies: Vec<ZoneDiscrepancy>,
+    pub steps: Vec<StepRecord>,
+    /// (reference x from the left wall, displacement along x, temperature) of
+    /// the zones' particle centres and the rod's nodes, left to right.
+    pub field: Vec<[f64; 3]>,
+}
+
+pub struct Driver<'a, F: ZoneFactory> {
+    pub factory: &'a mut F,
+    pub options: DriverOptions,
+}
+
+enum Layout {
+    Full(Box<dyn InterfaceComponent>),
+    Coupled(InterfaceProblem),
+}
+
+impl<'a, F: ZoneFactory> Driver<'a, F> {
+    pub fn new(factory: &'a mut F, options: DriverOptions) -> Result<Self> {
+        if options.steps == 0 || options.steps > 100_000 {
+            return Err(MultiscaleError::Invalid {
+                field: "steps",
+                value: options.steps.to_string(),
+                allowed: "1 to 100000",
+            });
+        }
+        if !(options.interface_tolerance > 0.0 && options.interface_tolerance < 1.0) {
+            return Err(MultiscaleError::Invalid {
+                field: "interface tolerance",
+                value: options.interface_tolerance.to_string(),
+                allowed: "between 0 and 1 (exclusive)",
+            });
+        }
+        Ok(Driver { factory, options })
+    }
+
+    fn layout(&mut self, nl: usize, nr: usize, loads: &WallLoads) -> Result<Layout> {
+        let n = self.factory.total_particles();
+        if nl + nr >= n {
+            let mut full = self.factory.zone(ZoneKind::Full, n)?;
+            full.save()?;
+            return Ok(Layout::Full(full));
+        }
+        let m = n - nl - nr;
+        let pitch = self.factory.pitch_m();
+        let stroke = (loads.left_displacement_m + loads.right_displacement_m)
+            .abs()
+            .max(1e-12 * pitch * n as f64);
+        let dt = (loads.t_right_k - loads.t_left_k).abs().max(1.0);
+        let iface = |k: usize, x: f64| Interface {
+            x_ref_m: x,
+            // a change of s moves the zone's strain (and its temperature drop) by ~1/(N) of the total,
+            // so the scaled tolerance is a relative tolerance on the zone's force and heat flow
+            displacement_scale_m: stroke * k as f64 / n as f64,
+            temperature_scale_k: dt * k as f64 / n as f64,
+        };
+        let mut interfaces = Vec::new();
+        let left = if nl > 0 {
+            interfaces.push(iface(nl, nl as f64 * pitch));
+            Some(self.factory.zone(ZoneKind::Left, nl)?)
+        } else {
+            None
+        };
+        let right = if nr > 0 {
+            interfaces.push(iface(nr, (n - nr) as f64 * pitch));
+            Some(self.factory.zone(ZoneKind::Right, nr)?)
+        } else {
+            None
+        };
+        let rod = self.factory.rod(m)?;
+        let mut p = InterfaceProblem {
+            left,
+            rod,
+            right,
+            interfaces,
+            walls: *loads,
+            evaluations: 0,
+        };
+        p.save()?;
+        Ok(Layout::Coupled(p))
+    }
+
+    /// Solves the column under `loads` (ramped from the reference state in `options.steps` steps).
+    pub fn run(&mut self, loads: WallLoads, zones: Zones) -> Result<CoupledResult> {
+        let n = self.factory.total_particles();
+        let (mut nl, mut nr, auto) = match zones {
+            Zones::Fixed(l, r) => (l, r, None),
+            Zones::Auto { tolerance, start } => {
+                if !(tolerance > 0.0 && tolerance.is_finite()) {
+                    return Err(MultiscaleError::Invalid {
+                        field: "tolerance",
+                        value: tolerance.to_string(),
+                        allowed: "> 0",
+                    });
+                }
+                let s = start.clamp(1, (n / 4).max(1));
+                (s, s, Some(tolerance))
+            }
+        };
+        let mut spent = 0;
+        loop {
+            match self.path(nl, nr, &loads, auto)? {
+                Ok(mut r) => {
+                    r.total_iterations += spent;
+                    return Ok(r);
+                }
+                Err((iterations, d)) => {
+                    spent += iterations;
+                    // grow the zone(s) whose discrepancy is the larger, x4
+                    let worst = d.iter().map(|z| z.worst()).fold(0.0, f64::max);
+                    let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
+                        Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(1),
+                        _ => k,
+                    };
+                    let (dl, dr) = (
+                        d.iter().find(|z| z.particles == nl && nl > 0),
+                        d.iter().rev().find(|z| z.particles == nr && nr > 0),
+                    );
+                    let (gl, gr) = (grow(nl, dl), grow(nr, dr));
+                    if gl + gr >= n {
+                        nl = n;
+                        nr = 0;
+                    } else {
+                        nl = gl;
+                        nr = gr;
+                    }
+                }
+            }
+        }
+    }
+
+    /// One load path with a fixed layout. The inner Err carries the iterations
+    /// spent and the discrepancies when the indicator rejects the layout.
+    #[allow(clippy::type_complexity)]
+    fn path(
+        &mut self,
+        nl: usize,
+        nr: usize,
+        loads: &WallLoads,
+        auto: Option<f64>,
+    ) -> Result<std::result::Result<CoupledResult, (usize, Vec<ZoneDiscrepancy>)>> {
+        let n = self.factory.total_particles();
+        let t_ref = self.factory.t_ref_k();
+        let length = n as f64 * self.factory.pitch_m();
+        let mut layout = self.layout(nl, nr, loads)?;
+        let s = self.options.steps;
+        let mut records = Vec::with_capacity(s);
+        let mut iterations = 0;
+        let mut history: Vec<Vec<f64>> = Vec::new();
+        let mut last_d = Vec::new();
+        let mut estimate = 0.0;
+        for k in 1..=s {
+            let f = k as f64 / s as f64;
+            let step_loads = WallLoads {
+                left_displacement_m: f * loads.left_displacement_m,
+                right_displacement_m: f * loads.right_displacement_m,
+                t_left_k: t_ref + f * (loads.t_left_k - t_ref),
+                t_right_k: t_ref + f * (loads.t_right_k - t_ref),
+            };
+            match &mut layout {
+                Layout::Full(c) => {
+                    set_walls(c.as_mut(), &step_loads)?;
+                    c.step()?;
+                    c.save()?;
+                    records.push(StepRecord {
+                        step: k,
+                        left_particles: n,
+                        right_particles: 0,
+                        interface_iterations: 0,
+                        residual: 0.0,
+                        estimate: 0.0,
+                    });
+                }
+                Layout::Coupled(p) => {
+                    p.walls = step_loads;
+                    // guess: linear between the walls at the first step, extrapolated after
+                    // guess: linear between the walls, extrapolated from the last two steps after
+                    let mut x = match history.len() {
+                        0 | 1 => p.linear_guess(length),
+                        h => history[h - 1]
+                            .iter()
+                            .zip(&history[h - 2])
+                            .map(|(a, b)| 2.0 * a - b)
+                            .collect(),
+                    };
+                    let m = n - nl - nr;
+                    let nz = if nl > 0 && nr > 0 {
+                        nl.min(nr)
+                    } else {
+                        nl.max(nr)
+                    };
+                    let o = SchemeOptions {
+                        scheme: self.options.scheme,
+                        tolerance: self.options.interface_tolerance,
+                        max_iterations: self.options.max_iterations,
+                        omega_start: nz as f64 / (nz + m) as f64,
+                    };
+                    let rep = schemes::solve(p, &mut x, &o, k)?;
+                    iterations += rep.iterations;
+                    // the indicator, before the step is accepted
+                    let d = discrepancies(self.factory, p, &x, self.options.heat_floor_w)?;
+                    estimate = indicator::estimate(m, n, &d);
+                    records.push(StepRecord {
+                        step: k,
+                        left_particles: nl,
+                        right_particles: nr,
+                        interface_iterations: rep.iterations,
+                        residual: rep.residual,
+                        estimate,
+                    });
+                    last_d = d;
+                    if let Some(tol) = auto {
+                        if estimate > tol {
+                            return Ok(Err((iterations, last_d)));
+                        }
+                    }
+                    p.save()?;
+                    history.push(x);
+                }
+            }
+        }
+        // results from the final state
+        let (left_force_n, right_force_n, heat_flow_w, field, evaluations) = match &mut layout {
+            Layout::Full(c) => {
+                let field = offset_profile(c.as_mut(), 0.0)?;
+                (
+                    c.get(Port::LeftForce)?,
+                    c.get(Port::RightForce)?,
+                    -c.get(Port::RightHeatFlow)?,
+                    field,
+                    s,
+                )
+            }
+            Layout::Coupled(p) => {
+                let pitch = self.factory.pitch_m();
+                let mut field = Vec::new();
+                if let Some(z) = p.left.as_mut() {
+                    field.extend(offset_profile(z.as_mut(), 0.0)?);
+                }
+                field.extend(offset_profile(p.rod.as_mut(), nl as f64 * pitch)?);
+                if let Some(z) = p.right.as_mut() {
+                    field.extend(offset_profile(z.as_mut(), (n - nr) as f64 * pitch)?);
+                }
+                let lf = match p.left.as_mut() {
+                    Some(z) => z.get(Port::LeftForce)?,
+                    None => p.rod.get(Port::LeftForce)?,
+                };
+                let (rf, rq) = match p.right.as_mut() {
+                    Some(z) => (z.get(Port::RightForce)?, z.get(Port::RightHeatFlow)?),
+                    None => (
+                        p.rod.get(Port::RightForce)?,
+                        p.rod.get(Port::RightHeatFlow)?,
+                    ),
+                };
+                (lf, rf, -rq, field, p.evaluations)
+            }
+        };
+        let (l, r) = if nl + nr >= n { (n, 0) } else { (nl, nr) };
+        Ok(Ok(CoupledResult {
+            left_particles: l,
+            right_particles: r,
+            continuum_particles: n - l - r,
+            right_force_n,
+            left_force_n,
+            heat_flow_w,
+            interface_iterations: iterations,
+            total_iterations: iterations,
+            evaluations,
+            estimate,
+            discrepancies: last_d,
+            steps: records,
+            field,
+        }))
+    }
+}
+
+fn set_walls(c: &mut dyn InterfaceComponent, w: &WallLoads) -> Result<()> {
+    c.set(Port::LeftDisplacement, w.left_displacement_m)?;
+    c.set(Port::LeftTemperature, w.t_left_k)?;
+    c.set(Port::RightDisplacement, w.right_displacement_m)?;
+    c.set(Port::RightTemperature, w.t_right_k)
+}
+
+fn offset_profile(c: &mut dyn InterfaceComponent, x0: f64) -> Result<Vec<[f64; 3]>> {
+    Ok(c.profile()?
+        .unwrap_or_default()
+        .into_iter()
+        .map(|[x, u, t]| [x + x0, u, t])
+        .collect())
+}
+
+/// The indicator's measurement: a rod over each zone's span, held where the zone is held.
+fn discrepancies<F: ZoneFactory>(
+    f: &mut F,
+    p: &mut InterfaceProblem,
+    x: &[f64],
+    heat_floor: f64,
+) -> Result<Vec<ZoneDiscrepancy>> {
+    let w = p.walls;
+    let mut out = Vec::new();
+    let mut i = 0;
+    for (present, left) in [(p.left.is_some(), true), (p.right.is_some(), false)] {
+        if !present {
+            continue;
+        }
+        let (u, t) = (x[i], x[i + 1]);
+        i += 2;
+        let (zf, zq) = {
+            let z = if left {
+                p.left.as_mut()
+            } else {
+                p.right.as_mut()
+            }
+            .expect("zone");
+            let (pf, pq) = if left {
+                (Port::RightForce, Port::RightHeatFlow)
+            } else {
+                (Port::LeftForce, Port::LeftHeatFlow)
+            };
+            (z.get(pf)?, z.get(pq)?)
+        };
+        let nz = zone_particles(p, left, f)?;
+        let mut rod = f.rod(nz)?;
+        let loads = if left {
+            WallLoads {
+                left_displacement_m: w.left_displacement_m,
+                t_left_k: w.t_left_k,
+                right_displacement_m: -u,
+                t_right_k: t,
+            }
+        } else {
+            WallLoads {
+                left_displacement_m: u,
+                t_left_k: t,
+                right_displacement_m: w.right_displacement_m,
+                t_right_k: w.t_right_k,
+            }
+        };
+        set_walls(rod.as_mut(), &loads)?;
+        rod.step()?;
+        let (rf, rq) = if left {
+            (rod.get(Port::RightForce)?, rod.get(Port::RightHeatFlow)?)
+        } else {
+            (rod.get(Port::LeftForce)?, rod.get(Port::LeftHeatFlow)?)
+        };
+        out.push(ZoneDiscrepancy {
+            particles: nz,
+            force_rel: indicator::rel(rf, zf, f64::MIN_POSITIVE),
+            heat_rel: indicator::rel(rq, zq, heat_floor),
+        });
+    }
+    Ok(out)
+}
+
+fn zone_particles<F: ZoneFactory>(p: &InterfaceProblem, left: bool, f: &F) -> Result<usize> {
+    let pitch = f.pitch_m();
+    let n = f.total_particles();
+    let k = if left { 0 } else { p.interfaces.len() - 1 };
+    let x = p.interfaces[k].x_ref_m / pitch;
+    Ok(if left {
+        x.round() as usize
+    } else {
+        n - x.round() as usize
+    })
+}

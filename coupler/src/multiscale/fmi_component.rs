@@ -1,0 +1,150 @@
+//! An [`InterfaceComponent`] over an FMI co-simulation instance: ports map
+//! to the variables of the same name, `step` is one doStep, save/restore are
+//! fmiGetFMUstate/fmiSetFMUstate, derivatives are fmiGetDirectionalDerivative.
+
+use super::component::{InterfaceComponent, Port};
+use super::{MultiscaleError, Result};
+use crate::{FmuState, Instance};
+use std::collections::HashMap;
+
+pub struct FmiComponent {
+    name: String,
+    instance: Instance,
+    vrs: HashMap<Port, u32>,
+    time: f64,
+    saved: Option<(FmuState, f64)>,
+    /// The instance's directional derivatives are used when the FMU provides them.
+    use_derivatives: bool,
+}
+
+impl FmiComponent {
+    /// Wraps an initialised instance (in step mode) whose ports exist as Real variables.
+    pub fn new(name: &str, instance: Instance, ports: &[Port]) -> Result<Self> {
+        let mut vrs = HashMap::new();
+        for &p in ports {
+            let vr = instance
+                .real_vr(p.fmi_name())
+                .map_err(|e| MultiscaleError::Component {
+                    component: name.to_string(),
+                    message: e.to_string(),
+                })?;
+            vrs.insert(p, vr);
+        }
+        let use_derivatives = instance
+            .fmu()
+            .capabilities()
+            .provides_directional_derivative;
+        Ok(FmiComponent {
+            name: name.into(),
+            instance,
+            vrs,
+            time: 0.0,
+            saved: None,
+            use_derivatives,
+        })
+    }
+
+    pub fn instance(&mut self) -> &mut Instance {
+        &mut self.instance
+    }
+
+    /// Uses (or not) the FMU's directional derivatives.
+    pub fn with_derivatives(mut self, on: bool) -> Self {
+        self.use_derivatives = on && self.use_derivatives;
+        self
+    }
+
+    fn vr(&self, p: Port) -> Result<u32> {
+        self.vrs
+            .get(&p)
+            .copied()
+            .ok_or_else(|| MultiscaleError::Component {
+                component: self.name.clone(),
+                message: format!("no port {}", p.fmi_name()),
+            })
+    }
+
+    fn err(&self, e: crate::Error) -> MultiscaleError {
+        MultiscaleError::Component {
+            component: self.name.clone(),
+            message: e.to_string(),
+        }
+    }
+}
+
+impl InterfaceComponent for FmiComponent {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn set(&mut self, port: Port, value: f64) -> Result<()> {
+        let vr = self.vr(port)?;
+        self.instance
+            .set_real(&[vr], &[value])
+            .map_err(|e| self.err(e))
+    }
+
+    fn step(&mut self) -> Result<()> {
+        let t = self.time;
+        self.instance.do_step(t, 1.0).map_err(|e| self.err(e))?;
+        self.time += 1.0;
+        Ok(())
+    }
+
+    fn get(&mut self, port: Port) -> Result<f64> {
+        let vr = self.vr(port)?;
+        let mut out = [0.0];
+        self.instance
+            .get_real(&[vr], &mut out)
+            .map_err(|e| self.err(e))?;
+        Ok(out[0])
+    }
+
+    fn save(&mut self) -> Result<()> {
+        if let Some((old, _)) = self.saved.take() {
+            self.instance.free_state(old).map_err(|e| self.err(e))?;
+        }
+        let s = self.instance.get_state().map_err(|e| self.err(e))?;
+        self.saved = Some((s, self.time));
+        Ok(())
+    }
+
+    fn restore(&mut self) -> Result<()> {
+        let (s, t) = self
+            .saved
+            .as_ref()
+            .ok_or_else(|| MultiscaleError::Component {
+                component: self.name.clone(),
+                message: "restore without a saved state".into(),
+            })?;
+        let t = *t;
+        self.instance
+            .set_state(s)
+            .map_err(|e| MultiscaleError::Component {
+                component: self.name.clone(),
+                message: e.to_string(),
+            })?;
+        self.time = t;
+        Ok(())
+    }
+
+    fn derivative(&mut self, output: Port, input: Port) -> Result<Option<f64>> {
+        if !self.use_derivatives {
+            return Ok(None);
+        }
+        let (o, i) = (self.vr(output)?, self.vr(input)?);
+        let d = self
+            .instance
+            .directional_derivative(&[o], &[i], &[1.0])
+            .map_err(|e| self.err(e))?;
+        Ok(Some(d[0]))
+    }
+}
+
+impl Drop for FmiComponent {
+    fn drop(&mut self) {
+        if let Some((s, _)) = self.saved.take() {
+            let _ = self.instance.free_state(s);
+        }
+    }
+}

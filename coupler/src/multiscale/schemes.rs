@@ -1,0 +1,282 @@
+//! Interface schemes for one load step. All converge on the same measure:
+//! the largest change of an interface unknown over its scale (for the
+//! Dirichlet-Neumann map |H(x) - x| / s, for Newton the step |dx| / s).
+//!
+//! - Gauss-Seidel Dirichlet-Neumann with Aitken's dynamic relaxation
+//!   (Irons-Tuck / Kuettler-Wall), first relaxation `omega_start`: the zones
+//!   are short and stiff, the rod long and compliant, so the plain map has a
+//!   slope near -(rod length / zone length) and must be relaxed.
+//! - IQN-ILS (Degroote et al. 2009): a least-squares secant model of the
+//!   inverse of (dH/dx - I) from this step's iterations.
+//! - Newton on the Dirichlet-Dirichlet balance residual, with the zones'
+//!   sensitivities from their directional derivatives (FMI) or differences,
+//!   the rod's by differences (it is cheap).
+
+use super::interface::InterfaceProblem;
+use super::{MultiscaleError, Result};
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    GaussSeidelAitken,
+    IqnIls,
+    Newton,
+}
+
+impl Scheme {
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::GaussSeidelAitken => "gauss-seidel-aitken",
+            Scheme::IqnIls => "iqn-ils",
+            Scheme::Newton => "newton",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Scheme> {
+        match s {
+            "gauss-seidel-aitken" | "gauss-seidel" | "aitken" => Ok(Scheme::GaussSeidelAitken),
+            "iqn-ils" => Ok(Scheme::IqnIls),
+            "newton" => Ok(Scheme::Newton),
+            other => Err(MultiscaleError::Invalid {
+                field: "scheme",
+                value: other.into(),
+                allowed: "newton, iqn-ils, gauss-seidel-aitken",
+            }),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SchemeOptions {
+    pub scheme: Scheme,
+    /// On the largest scaled change of an interface unknown.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// First relaxation of the Dirichlet-Neumann schemes.
+    pub omega_start: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SchemeReport {
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+fn scaled_max(d: &[f64], s: &[f64]) -> f64 {
+    d.iter()
+        .zip(s)
+        .map(|(a, b)| (a / b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Solves the step's interface problem from x (overwritten with the answer).
+/// On return the components hold the solve at the answer.
+pub fn solve(
+    p: &mut InterfaceProblem,
+    x: &mut [f64],
+    o: &SchemeOptions,
+    step: usize,
+) -> Result<SchemeReport> {
+    if x.is_empty() {
+        p.rod_dirichlet(x)?;
+        return Ok(SchemeReport {
+            iterations: 0,
+            residual: 0.0,
+        });
+    }
+    let s = p.scales();
+    let fail = |iterations, residual| MultiscaleError::NoConvergence {
+        scheme: o.scheme.name(),
+        step,
+        iterations,
+        residual,
+        tolerance: o.tolerance,
+    };
+    let mut last = f64::INFINITY;
+    match o.scheme {
+        Scheme::GaussSeidelAitken | Scheme::IqnIls => {
+            let mut omega = o.omega_start;
+            let mut prev_r: Option<Vec<f64>> = None;
+            let mut prev_g: Option<Vec<f64>> = None;
+            let (mut v, mut w): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+            for it in 1..=o.max_iterations {
+                let (g, _) = p.dn_map(x)?;
+                // scaled residual and output
+                let r: Vec<f64> = g
+                    .iter()
+                    .zip(x.iter())
+                    .zip(&s)
+                    .map(|((a, b), c)| (a - b) / c)
+                    .collect();
+                let gs: Vec<f64> = g.iter().zip(&s).map(|(a, c)| a / c).collect();
+                last = r.iter().map(|a| a.abs()).fold(0.0, f64::max);
+                if !last.is_finite() {
+                    return Err(MultiscaleError::NotFinite {
+                        scheme: o.scheme.name(),
+                        step,
+                    });
+                }
+                if last <= o.tolerance {
+                    // the components hold the solves at x; x is the answer
+                    finish(p, x)?;
+                    return Ok(SchemeReport {
+                        iterations: it,
+                        residual: last,
+                    });
+                }
+                let mut z: Vec<f64> = x.iter().zip(&s).map(|(a, c)| a / c).collect();
+                match o.scheme {
+                    Scheme::GaussSeidelAitken => {
+                        if let Some(pr) = &prev_r {
+                            let dr: Vec<f64> = r.iter().zip(pr).map(|(a, b)| a - b).collect();
+                            let den: f64 = dr.iter().map(|a| a * a).sum();
+                            if den > 0.0 {
+                                let num: f64 = pr.iter().zip(&dr).map(|(a, b)| a * b).sum();
+                                omega = -omega * num / den;
+                            }
+                        }
+                        for (zi, ri) in z.iter_mut().zip(&r) {
+                            *zi += omega * ri;
+                        }
+                    }
+                    _ => {
+                        if let (Some(pr), Some(pg)) = (&prev_r, &prev_g) {
+                            v.push(r.iter().zip(pr).map(|(a, b)| a - b).collect());
+                            w.push(gs.iter().zip(pg).map(|(a, b)| a - b).collect());
+                            while v.len() > r.len() {
+                                v.remove(0);
+                                w.remove(0);
+                            }
+                        }
+                        match (!v.is_empty()).then(|| least_squares(&v, &r)).flatten() {
+                            Some(c) => {
+                                for i in 0..z.len() {
+                                    z[i] = gs[i]
+                                        + w.iter().zip(&c).map(|(wk, ck)| wk[i] * ck).sum::<f64>();
+                                }
+                            }
+                            None => {
+                                for (zi, ri) in z.iter_mut().zip(&r) {
+                                    *zi += omega * ri;
+                                }
+                            }
+                        }
+                    }
+                }
+                prev_r = Some(r);
+                prev_g = Some(gs);
+                for (xi, (zi, c)) in x.iter_mut().zip(z.iter().zip(&s)) {
+                    *xi = zi * c;
+                }
+            }
+            Err(fail(o.max_iterations, last))
+        }
+        Scheme::Newton => {
+            let n = x.len();
+            for it in 1..=o.max_iterations {
+                let zone = p.zone_fluxes(x)?;
+                let r = p.residual_parts(&zone, x)?;
+                let jz = p.zone_jacobian(x, &zone)?;
+                // J = d zone / dx (block diagonal) - d rod / dx (differences)
+                let mut j = vec![vec![0.0; n]; n];
+                for (b, m) in jz.iter().enumerate() {
+                    let i = 2 * b;
+                    j[i][i] = m[0];
+                    j[i][i + 1] = m[1];
+                    j[i + 1][i] = m[2];
+                    j[i + 1][i + 1] = m[3];
+                }
+                for k in 0..n {
+                    let h = 1e-6 * s[k];
+                    let mut xp = x.to_vec();
+                    xp[k] += h;
+                    // r(x + h e_k) with the zone part held: only the rod moves
+                    let rp = p.residual_parts(&zone, &xp)?;
+                    for i in 0..n {
+                        // rod part's derivative is (rp - r) minus the zone part (unchanged here)
+                        j[i][k] += (rp[i] - r[i]) / h;
+                    }
+                }
+                let dx = gauss(j, r.iter().map(|a| -a).collect()).ok_or_else(|| fail(it, last))?;
+                for (xi, d) in x.iter_mut().zip(&dx) {
+                    *xi += d;
+                }
+                last = scaled_max(&dx, &s);
+                if !last.is_finite() {
+                    return Err(MultiscaleError::NotFinite {
+                        scheme: o.scheme.name(),
+                        step,
+                    });
+                }
+                if last <= o.tolerance {
+                    finish(p, x)?;
+                    return Ok(SchemeReport {
+                        iterations: it,
+                        residual: last,
+                    });
+                }
+            }
+            Err(fail(o.max_iterations, last))
+        }
+    }
+}
+
+/// Leaves every component solved at x (the state the next step starts from).
+fn finish(p: &mut InterfaceProblem, x: &[f64]) -> Result<()> {
+    p.zone_fluxes(x)?;
+    p.rod_dirichlet(x)?;
+    Ok(())
+}
+
+/// min |V c + r| by the normal equations (V has at most as many columns as rows).
+fn least_squares(v: &[Vec<f64>], r: &[f64]) -> Option<Vec<f64>> {
+    let m = v.len();
+    let a: Vec<Vec<f64>> = (0..m)
+        .map(|i| (0..m).map(|k| dot(&v[i], &v[k])).collect())
+        .collect();
+    let b: Vec<f64> = (0..m).map(|i| -dot(&v[i], r)).collect();
+    gauss(a, b)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Dense Gaussian elimination with partial pivoting (n <= 4 here).
+pub(crate) fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &k| a[i][c].abs().total_cmp(&a[k][c].abs()))?;
+        if !(a[p][c].abs() > 1e-14 * scale) {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for i in c + 1..n {
+            let f = a[i][c] / a[c][c];
+            for k in c..n {
+                a[i][k] -= f * a[c][k];
+            }
+            b[i] -= f * b[c];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        x[i] = (b[i] - (i + 1..n).map(|k| a[i][k] * x[k]).sum::<f64>()) / a[i][i];
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_solves_a_pivoting_case() {
+        let x = gauss(vec![vec![0.0, 2.0], vec![3.0, 1.0]], vec![4.0, 5.0]).unwrap();
+        assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15);
+        assert!(gauss(vec![vec![1.0, 2.0], vec![2.0, 4.0]], vec![1.0, 2.0]).is_none());
+    }
+}

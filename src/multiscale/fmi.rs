@@ -1,0 +1,62 @@
+//! Components through FMI: chain zones as instances of the `hotpress_chain`
+//! FMU (design.md's variables), loaded by the coupler's importer. The rod
+//! FMU is not built yet on the fmu branch, so the rod stays in-process
+//! (`in_process::RodComponent`); the coupling code does not care which.
+//!
+//! Limitation: the chain FMU has one `h_wall` for both walls, so a zone's
+//! interface wall gets the real wall's h_w instead of the perfect contact
+//! plane of the in-process zone. Its extra resistance 1 / (h_w pi a^2) is
+//! one per interface; at the default h_w = 1e7 it is about 1% of one
+//! contact's resistance 1 / (4 a k) (ss304), i.e. ~1e-2 / N of the column's.
+
+use hotpress_coupler::multiscale::{FmiComponent, MultiscaleError, Port, Result};
+use hotpress_coupler::{Fmu, ImportOptions, Instance};
+use std::path::Path;
+use std::sync::Arc;
+
+pub const PORTS: [Port; 8] = [
+    Port::LeftDisplacement,
+    Port::LeftTemperature,
+    Port::LeftForce,
+    Port::LeftHeatFlow,
+    Port::RightDisplacement,
+    Port::RightTemperature,
+    Port::RightForce,
+    Port::RightHeatFlow,
+];
+
+pub fn load(path: &Path) -> Result<Arc<Fmu>> {
+    Fmu::load(path, &ImportOptions::default()).map_err(|e| MultiscaleError::Component {
+        component: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The parameters of one chain instance.
+pub struct ChainParameters<'a> {
+    pub n_particles: usize,
+    pub material: &'a str,
+    pub radius_m: f64,
+    pub h_wall: f64,
+    pub t_ref_k: f64,
+}
+
+/// An initialised chain instance wrapped as a component.
+pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiComponent> {
+    let e = |e: hotpress_coupler::Error| MultiscaleError::Component {
+        component: name.to_string(),
+        message: e.to_string(),
+    };
+    let mut i = Instance::new(fmu, name, false).map_err(e)?;
+    i.set_by_name("n_particles", &p.n_particles.to_string())
+        .map_err(e)?;
+    i.set_by_name("material", p.material).map_err(e)?;
+    i.set_by_name("radius", &format!("{:e}", p.radius_m))
+        .map_err(e)?;
+    i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12)))
+        .map_err(e)?;
+    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k))
+        .map_err(e)?;
+    i.initialize(0.0, None).map_err(e)?;
+    FmiComponent::new(name, i, &PORTS)
+}

@@ -1,0 +1,252 @@
+//! A coupled case: the chain's spec and load, the component factories
+//! (in-process or FMI), the coupled run, the full chain beside it and the
+//! errors between them.
+
+use super::fmi;
+use super::in_process::{ChainComponent, RodComponent};
+use crate::chain::{self, ChainLoad, ChainSolution, ChainSpec};
+use crate::continuum::RodSpec;
+use crate::effective::{AlphaForm, ExpansionModel};
+use crate::load_path::PathOptions;
+use hotpress_coupler::multiscale::driver::{Driver, DriverOptions, ZoneKind, Zones};
+use hotpress_coupler::multiscale::{
+    CoupledResult, InterfaceComponent, Result, WallLoads, ZoneFactory,
+};
+use hotpress_coupler::Fmu;
+use serde::Serialize;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Where the particle zones run.
+#[derive(Clone)]
+pub enum ComponentBackend {
+    InProcess,
+    /// Chain zones as instances of this chain FMU.
+    Fmi(Arc<Fmu>),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseSpec {
+    pub chain: ChainSpec,
+    pub eps: f64,
+    pub t_left_k: f64,
+    pub t_right_k: f64,
+    /// Cells of the rod at most (it has one per particle it stands for, up to this).
+    pub rod_cells_max: usize,
+    pub expansion: ExpansionModel,
+    pub path: PathOptions,
+}
+
+impl CaseSpec {
+    pub fn new(chain: ChainSpec, eps: f64, t_left_k: f64, t_right_k: f64) -> Self {
+        CaseSpec {
+            chain,
+            eps,
+            t_left_k,
+            t_right_k,
+            rod_cells_max: 2000,
+            expansion: ExpansionModel::Improved(AlphaForm::Full),
+            path: PathOptions::default(),
+        }
+    }
+
+    pub fn loads(&self) -> crate::Result<WallLoads> {
+        let l = ChainLoad::strain(&self.chain, self.eps, self.t_left_k, self.t_right_k)?;
+        Ok(WallLoads {
+            left_displacement_m: l.left_displacement_m,
+            right_displacement_m: l.right_displacement_m,
+            t_left_k: l.t_left_k,
+            t_right_k: l.t_right_k,
+        })
+    }
+
+    /// Heat flow of 1 K across the column at the load's contact size: the indicator's floor.
+    pub fn heat_floor_w(&self) -> f64 {
+        let m = &self.chain.material;
+        let a = self.chain.radius_m * self.eps.abs().max(1e-6).sqrt();
+        2.0 * a * m.conductivity_w_per_mk / self.chain.n_particles as f64
+    }
+}
+
+pub struct Factory<'a> {
+    pub case: &'a CaseSpec,
+    pub backend: ComponentBackend,
+    pub built: usize,
+}
+
+impl ZoneFactory for Factory<'_> {
+    fn total_particles(&self) -> usize {
+        self.case.chain.n_particles
+    }
+
+    fn pitch_m(&self) -> f64 {
+        2.0 * self.case.chain.radius_m
+    }
+
+    fn t_ref_k(&self) -> f64 {
+        self.case.chain.t_ref_k
+    }
+
+    fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        self.built += 1;
+        let mut spec = self.case.chain.clone();
+        spec.n_particles = n;
+        // the interface wall is the contact plane: perfect conduction (see mod.rs)
+        match kind {
+            ZoneKind::Left => spec.h_wall_right = f64::INFINITY,
+            ZoneKind::Right => spec.h_wall_left = f64::INFINITY,
+            ZoneKind::Full => {}
+        }
+        let name = format!("{kind:?} zone ({n} particles)").to_lowercase();
+        Ok(match &self.backend {
+            ComponentBackend::InProcess => {
+                Box::new(ChainComponent::new(&name, spec, self.case.path)?)
+            }
+            ComponentBackend::Fmi(fmu) => {
+                let c = &self.case.chain;
+                let p = fmi::ChainParameters {
+                    n_particles: n,
+                    material: &c.material.name,
+                    radius_m: c.radius_m,
+                    h_wall: c.h_wall_left,
+                    t_ref_k: c.t_ref_k,
+                };
+                Box::new(fmi::chain(fmu, &name, &p)?)
+            }
+        })
+    }
+
+    fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let mut c = self.case.chain.clone();
+        c.n_particles = n;
+        let spec = RodSpec::for_chain(
+            &c,
+            n.min(self.case.rod_cells_max).max(1),
+            self.case.expansion,
+        );
+        Ok(Box::new(RodComponent::new(
+            &format!("rod ({n} particles)"),
+            spec,
+        )?))
+    }
+}
+
+/// The coupled answer with its wall time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Coupled {
+    pub result: CoupledResult,
+    pub stress_pa: f64,
+    pub heat_flow_w: f64,
+    pub wall_time_s: f64,
+}
+
+pub fn run_coupled(
+    case: &CaseSpec,
+    backend: ComponentBackend,
+    zones: Zones,
+    options: DriverOptions,
+) -> anyhow::Result<Coupled> {
+    let start = Instant::now();
+    let loads = case.loads()?;
+    let mut f = Factory {
+        case,
+        backend,
+        built: 0,
+    };
+    let mut d = Driver::new(&mut f, options)?;
+    let result = d.run(loads, zones)?;
+    let area = case.chain.cell_area();
+    Ok(Coupled {
+        stress_pa: result.right_force_n / area,
+        heat_flow_w: result.heat_flow_w,
+        result,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Full {
+    pub stress_pa: f64,
+    pub heat_flow_w: f64,
+    pub wall_time_s: f64,
+    #[serde(skip)]
+    pub solution: ChainSolution,
+}
+
+/// The full particle chain at the case's load (in-process, the reference).
+pub fn run_full(case: &CaseSpec) -> anyhow::Result<Full> {
+    let start = Instant::now();
+    let s = chain::solve(
+        case.chain.clone(),
+        case.eps,
+        case.t_left_k,
+        case.t_right_k,
+        &case.path,
+    )?;
+    Ok(Full {
+        stress_pa: s.stress_pa,
+        heat_flow_w: s.heat_flow_w,
+        wall_time_s: start.elapsed().as_secs_f64(),
+        solution: s,
+    })
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Errors {
+    pub stress_rel: f64,
+    pub heat_flow_rel: f64,
+    /// max over particle centres of |u_coupled - u_full| / wall stroke.
+    pub displacement_max_rel: f64,
+    /// max over particle centres of |T_coupled - T_full| / |T_right - T_left| (absolute K when equal).
+    pub temperature_max_rel: f64,
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    if b != 0.0 {
+        (a - b).abs() / b.abs()
+    } else {
+        a.abs()
+    }
+}
+
+/// Errors of the coupled answer against the full chain; the coupled field is
+/// interpolated linearly (in reference x) at every particle centre.
+pub fn errors(case: &CaseSpec, c: &Coupled, full: &Full) -> Errors {
+    let r = case.chain.radius_m;
+    let stroke = (case.eps * case.chain.length_ref())
+        .abs()
+        .max(f64::MIN_POSITIVE);
+    let dt = (case.t_right_k - case.t_left_k).abs();
+    let dt = if dt > 0.0 { dt } else { 1.0 };
+    let mut field = c.result.field.clone();
+    field.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let (mut du, mut dtm) = (0.0f64, 0.0f64);
+    if field.len() >= 2 {
+        let mut k = 0;
+        for (i, p) in full.solution.particles.iter().enumerate() {
+            let x = (2 * i + 1) as f64 * r;
+            if x < field[0][0] || x > field[field.len() - 1][0] {
+                continue;
+            }
+            while k + 2 < field.len() && field[k + 1][0] < x {
+                k += 1;
+            }
+            let (a, b) = (field[k], field[k + 1]);
+            let w = if b[0] > a[0] {
+                ((x - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let u = a[1] + w * (b[1] - a[1]);
+            let t = a[2] + w * (b[2] - a[2]);
+            du = du.max((u - p.displacement_m).abs() / stroke);
+            dtm = dtm.max((t - p.temperature_k).abs() / dt);
+        }
+    }
+    Errors {
+        stress_rel: rel(c.stress_pa, full.stress_pa),
+        heat_flow_rel: rel(c.heat_flow_w, full.heat_flow_w),
+        displacement_max_rel: du,
+        temperature_max_rel: dtm,
+    }
+}

@@ -1,0 +1,138 @@
+//! The coupled chain (particle zones | rod | particle zones) against its
+//! limits and against the full particle chain, in-process components.
+
+use hotpress::chain::ChainSpec;
+use hotpress::continuum::{Rod, RodBoundary, RodSpec};
+use hotpress::material::Material;
+use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
+use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
+use hotpress_coupler::multiscale::Scheme;
+
+fn case(material: &str, n: usize, eps: f64, dt: f64) -> CaseSpec {
+    let spec = ChainSpec::new(Material::preset(material).unwrap(), n, 3.175e-3);
+    CaseSpec::new(spec, eps, 293.0, 293.0 + dt)
+}
+
+fn opts(scheme: Scheme) -> DriverOptions {
+    DriverOptions {
+        scheme,
+        interface_tolerance: 1e-9,
+        max_iterations: 100,
+        steps: 1,
+        heat_floor_w: 1e-12,
+    }
+}
+
+#[test]
+fn zones_of_nothing_are_the_pure_rod() {
+    let c = case("ss304", 200, 0.005, 1200.0);
+    let r = setup::run_coupled(
+        &c,
+        ComponentBackend::InProcess,
+        Zones::Fixed(0, 0),
+        opts(Scheme::Newton),
+    )
+    .unwrap();
+    let spec = RodSpec::for_chain(&c.chain, 200, c.expansion);
+    let bc = RodBoundary::strain(&spec, c.eps, c.t_left_k, c.t_right_k);
+    let rod = Rod::new(spec).unwrap().solve(&bc).unwrap();
+    // the same rod solve: equal to round-off
+    assert!(
+        (r.stress_pa - rod.stress_pa).abs() <= 1e-12 * rod.stress_pa,
+        "{} vs {}",
+        r.stress_pa,
+        rod.stress_pa
+    );
+    assert!((r.heat_flow_w - rod.heat_flow_w).abs() <= 1e-12 * rod.heat_flow_w.abs());
+    assert_eq!(r.result.continuum_particles, 200);
+}
+
+#[test]
+fn zones_of_everything_are_the_full_chain() {
+    let c = case("ss304", 200, 0.005, 1200.0);
+    let full = setup::run_full(&c).unwrap();
+    for z in [(200, 0), (120, 80)] {
+        let r = setup::run_coupled(
+            &c,
+            ComponentBackend::InProcess,
+            Zones::Fixed(z.0, z.1),
+            opts(Scheme::Newton),
+        )
+        .unwrap();
+        let e = setup::errors(&c, &r, &full);
+        assert!(
+            e.stress_rel <= 1e-12 && e.heat_flow_rel <= 1e-12,
+            "{z:?}: {e:?}"
+        );
+        assert!(e.displacement_max_rel <= 1e-12, "{e:?}");
+        assert_eq!(r.result.continuum_particles, 0);
+    }
+}
+
+#[test]
+fn every_scheme_converges_to_the_same_interface() {
+    let c = case("ss304", 400, 0.025, 1200.0);
+    let mut answers = Vec::new();
+    for s in [Scheme::Newton, Scheme::IqnIls, Scheme::GaussSeidelAitken] {
+        let r = setup::run_coupled(
+            &c,
+            ComponentBackend::InProcess,
+            Zones::Fixed(20, 20),
+            opts(s),
+        )
+        .unwrap();
+        println!(
+            "{s:?}: {} iterations, stress {:.6e}, heat {:.6e}",
+            r.result.interface_iterations, r.stress_pa, r.heat_flow_w
+        );
+        answers.push((r.stress_pa, r.heat_flow_w));
+    }
+    for a in &answers[1..] {
+        // interface tolerance 1e-9 on the zones' scale: answers agree to ~1e-7
+        assert!(
+            (a.0 - answers[0].0).abs() <= 1e-6 * answers[0].0,
+            "{answers:?}"
+        );
+        assert!(
+            (a.1 - answers[0].1).abs() <= 1e-6 * answers[0].1.abs(),
+            "{answers:?}"
+        );
+    }
+}
+
+#[test]
+fn coupled_is_close_to_the_full_chain() {
+    for (m, n, eps, dt) in [
+        ("ss304", 2000, 0.005, 1200.0),
+        ("ss304", 2000, 0.025, 1200.0),
+        ("teflon", 2000, 0.005, 100.0),
+        ("aluminium", 1000, 0.01, 600.0),
+    ] {
+        let c = case(m, n, eps, dt);
+        let full = setup::run_full(&c).unwrap();
+        let rod = setup::run_coupled(
+            &c,
+            ComponentBackend::InProcess,
+            Zones::Fixed(0, 0),
+            opts(Scheme::Newton),
+        )
+        .unwrap();
+        let er = setup::errors(&c, &rod, &full);
+        let r = setup::run_coupled(
+            &c,
+            ComponentBackend::InProcess,
+            Zones::Fixed(50, 50),
+            opts(Scheme::Newton),
+        )
+        .unwrap();
+        let e = setup::errors(&c, &r, &full);
+        println!(
+            "{m} N={n} eps={eps} dT={dt}: rod {er:?}\n   zones 50,50: {e:?} est {:.3e} iters {}",
+            r.result.estimate, r.result.interface_iterations
+        );
+        assert!(
+            e.stress_rel < 0.01 && e.heat_flow_rel < 0.01 && e.displacement_max_rel < 0.01,
+            "{e:?}"
+        );
+    }
+}
