@@ -1,8 +1,176 @@
-//! `hotpress couple` (not built yet).
+//! `hotpress couple`: the chain with particle zones next to the walls and the
+//! continuum rod between them, coupled through FMI (the chain FMU's
+//! instances for the zones), optionally checked against the full chain.
+
+use super::chain::ChainFlags;
+use anyhow::{bail, Context, Result};
+use hotpress::atomic_write;
+use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
+use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
+use hotpress_coupler::multiscale::Scheme;
+use serde_json::json;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
-pub struct CoupleArgs {}
+pub struct CoupleArgs {
+    #[command(flatten)]
+    pub chain: ChainFlags,
+    /// `auto` (grown until the indicator's error estimate is within --tolerance) or N_LEFT,N_RIGHT.
+    #[arg(long, default_value = "auto")]
+    pub zones: String,
+    /// Run the full particle chain beside it and report the errors.
+    #[arg(long)]
+    pub check_full: bool,
+    /// Accuracy the auto zones aim at (relative error in stress and heat flow).
+    #[arg(long, default_value_t = 0.01)]
+    pub tolerance: f64,
+    /// Interface scheme: newton, iqn-ils or gauss-seidel-aitken.
+    #[arg(long, default_value = "newton")]
+    pub scheme: String,
+    /// Where the particle zones run: fmi (the chain FMU), in-process, or auto
+    /// (fmi when the chain FMU is found or can be packed, else in-process, said on stderr).
+    #[arg(long, default_value = "auto")]
+    pub backend: String,
+    /// The chain FMU (default: target/fmu/fmi2/hotpress_chain.fmu, packed with `hotpress fmu` when missing).
+    #[arg(long)]
+    pub fmu: Option<PathBuf>,
+    /// Particles per side the auto zones start from.
+    #[arg(long, default_value_t = 16)]
+    pub zone_start: usize,
+    /// Cells of the rod at most (one per particle it stands for, up to this).
+    #[arg(long, default_value_t = 500)]
+    pub rod_cells: usize,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
 
-pub fn run(_args: CoupleArgs) -> anyhow::Result<()> {
-    anyhow::bail!("hotpress couple is not implemented yet")
+pub fn parse_zones(s: &str, tolerance: f64, start: usize) -> Result<Zones> {
+    if s == "auto" {
+        if !(tolerance > 0.0 && tolerance < 1.0) {
+            bail!("invalid tolerance: {tolerance} (allowed: between 0 and 1, exclusive)");
+        }
+        return Ok(Zones::Auto { tolerance, start });
+    }
+    let parts: Vec<&str> = s.split(',').collect();
+    let p = |t: &str| t.trim().parse::<usize>().ok();
+    match parts.as_slice() {
+        [a, b] => match (p(a), p(b)) {
+            (Some(a), Some(b)) => Ok(Zones::Fixed(a, b)),
+            _ => bail!(
+                "invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"
+            ),
+        },
+        _ => bail!(
+            "invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"
+        ),
+    }
+}
+
+/// The chain FMU: the given path, target/fmu, or packed now with `hotpress fmu`.
+pub fn chain_fmu(explicit: Option<&Path>) -> Result<PathBuf> {
+    if let Some(p) = explicit {
+        if !p.is_file() {
+            bail!(
+                "invalid fmu: {} (allowed: an existing .fmu file)",
+                p.display()
+            );
+        }
+        return Ok(p.to_path_buf());
+    }
+    let default = PathBuf::from("target/fmu/fmi2/hotpress_chain.fmu");
+    if default.is_file() {
+        return Ok(default);
+    }
+    let exe = std::env::current_exe().context("locating the hotpress executable")?;
+    let status = std::process::Command::new(exe)
+        .args(["fmu", "--out", "target/fmu"])
+        .status()
+        .context("running `hotpress fmu --out target/fmu`")?;
+    if !status.success() || !default.is_file() {
+        bail!("no chain FMU at {} and `hotpress fmu --out target/fmu` could not pack one (build the workspace first: cargo build --release --workspace), or pass --backend in-process", default.display());
+    }
+    Ok(default)
+}
+
+pub fn run(args: CoupleArgs) -> Result<()> {
+    let spec = args.chain.spec()?;
+    let path = args.chain.path_options()?;
+    let zones = parse_zones(&args.zones, args.tolerance, args.zone_start)?;
+    let scheme = Scheme::parse(&args.scheme)?;
+    let (backend, backend_name) = match args.backend.as_str() {
+        "in-process" => (ComponentBackend::InProcess, "in-process"),
+        "fmi" => (
+            ComponentBackend::Fmi(hotpress::multiscale::fmi::load(&chain_fmu(
+                args.fmu.as_deref(),
+            )?)?),
+            "fmi",
+        ),
+        "auto" => match chain_fmu(args.fmu.as_deref())
+            .and_then(|p| Ok(hotpress::multiscale::fmi::load(&p)?))
+        {
+            Ok(f) => (ComponentBackend::Fmi(f), "fmi"),
+            Err(e) => {
+                eprintln!("note: particle zones run in-process ({e:#})");
+                (ComponentBackend::InProcess, "in-process")
+            }
+        },
+        other => bail!("invalid backend: {other} (allowed: auto, fmi, in-process)"),
+    };
+    let mut case = CaseSpec::new(
+        spec,
+        args.chain.strain,
+        args.chain.t_left,
+        args.chain.t_right,
+    );
+    case.path = path;
+    if args.rod_cells == 0 || args.rod_cells > 100_000_000 {
+        bail!("invalid rod-cells: {} (allowed: 1 to 1e8)", args.rod_cells);
+    }
+    case.rod_cells_max = args.rod_cells;
+    let options = DriverOptions {
+        scheme,
+        interface_tolerance: (1e-3 * args.tolerance).clamp(1e-10, 1e-6),
+        max_iterations: 200,
+        steps: 1,
+        heat_floor_w: case.heat_floor_w(),
+    };
+    let c = setup::run_coupled(&case, backend, zones, options)?;
+    let r = &c.result;
+    let mut out = json!({
+        "stress_pa": c.stress_pa,
+        "heat_flow_w": c.heat_flow_w,
+        "discrete_particles": r.left_particles + r.right_particles,
+        "continuum_particles": r.continuum_particles,
+        "zones": {"left": r.left_particles, "right": r.right_particles},
+        "interface_iterations": r.interface_iterations,
+        "interface_iterations_all_layouts": r.total_iterations,
+        "scheme": scheme.name(),
+        "backend": backend_name,
+        "error_estimate": r.estimate,
+        "wall_time_s": c.wall_time_s,
+    });
+    println!(
+        "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}); {:.3} s",
+        r.left_particles, r.right_particles, r.continuum_particles, c.stress_pa, c.heat_flow_w, r.interface_iterations, scheme.name(), c.wall_time_s
+    );
+    if args.check_full {
+        let full = setup::run_full(&case)?;
+        let e = setup::errors(&case, &c, &full);
+        out["full"] = json!({"stress_pa": full.stress_pa, "heat_flow_w": full.heat_flow_w, "wall_time_s": full.wall_time_s});
+        out["error"] = serde_json::to_value(e)?;
+        out["speedup"] = json!(full.wall_time_s / c.wall_time_s);
+        println!(
+            "full:    {} particles; stress {:.6e} Pa, heat flow {:.6e} W; {:.3} s",
+            case.chain.n_particles, full.stress_pa, full.heat_flow_w, full.wall_time_s
+        );
+        println!(
+            "error:   stress {:.3e}, heat flow {:.3e}, displacement (max, / stroke) {:.3e}, temperature (max, / dT) {:.3e}; coupled is {:.1}x faster",
+            e.stress_rel, e.heat_flow_rel, e.displacement_max_rel, e.temperature_max_rel, full.wall_time_s / c.wall_time_s
+        );
+    }
+    if let Some(p) = &args.json {
+        atomic_write::write(p, serde_json::to_string_pretty(&out)?.as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
+    Ok(())
 }

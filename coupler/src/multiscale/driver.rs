@@ -262,7 +262,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     // guess: linear between the walls at the first step, extrapolated after
                     // guess: linear between the walls, extrapolated from the last two steps after
                     let mut x = match history.len() {
-                        0 | 1 => p.linear_guess(length),
+                        0 | 1 => predictor(self.factory, p, length)?,
                         h => history[h - 1]
                             .iter()
                             .zip(&history[h - 2])
@@ -358,6 +358,39 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
             field,
         }))
     }
+}
+
+/// The first guess at the interfaces: the rod over the whole column (one
+/// cheap solve), interpolated at the interfaces; linear between the walls
+/// when the rod gives no profile or fails.
+fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Result<Vec<f64>> {
+    let linear = p.linear_guess(length);
+    let mut rod = f.rod(f.total_particles())?;
+    set_walls(rod.as_mut(), &p.walls)?;
+    if rod.step().is_err() {
+        return Ok(linear);
+    }
+    let Some(prof) = rod.profile()? else {
+        return Ok(linear);
+    };
+    if prof.len() < 2 {
+        return Ok(linear);
+    }
+    let mut x = Vec::with_capacity(linear.len());
+    for i in &p.interfaces {
+        let k = prof
+            .partition_point(|q| q[0] < i.x_ref_m)
+            .clamp(1, prof.len() - 1);
+        let (a, b) = (prof[k - 1], prof[k]);
+        let w = if b[0] > a[0] {
+            ((i.x_ref_m - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        x.push(a[1] + w * (b[1] - a[1]));
+        x.push(a[2] + w * (b[2] - a[2]));
+    }
+    Ok(x)
 }
 
 fn set_walls(c: &mut dyn InterfaceComponent, w: &WallLoads) -> Result<()> {

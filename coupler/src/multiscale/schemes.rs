@@ -100,8 +100,23 @@ pub fn solve(
             let mut prev_r: Option<Vec<f64>> = None;
             let mut prev_g: Option<Vec<f64>> = None;
             let (mut v, mut w): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+            let mut good: Option<Vec<f64>> = None;
             for it in 1..=o.max_iterations {
-                let (g, _) = p.dn_map(x)?;
+                let g = match p.dn_map(x) {
+                    Ok((g, _)) => g,
+                    // a component failed at this iterate (e.g. a contact lost):
+                    // back off half-way to the last iterate that evaluated
+                    Err(e) => match &good {
+                        Some(gx) => {
+                            for (xi, gi) in x.iter_mut().zip(gx) {
+                                *xi = 0.5 * (*xi + gi);
+                            }
+                            continue;
+                        }
+                        None => return Err(e),
+                    },
+                };
+                good = Some(x.to_vec());
                 // scaled residual and output
                 let r: Vec<f64> = g
                     .iter()
@@ -174,9 +189,25 @@ pub fn solve(
         }
         Scheme::Newton => {
             let n = x.len();
+            let mut good: Option<Vec<f64>> = None;
             for it in 1..=o.max_iterations {
-                let zone = p.zone_fluxes(x)?;
-                let r = p.residual_parts(&zone, x)?;
+                let eval = p
+                    .zone_fluxes(x)
+                    .and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
+                let (zone, r) = match eval {
+                    Ok(v) => v,
+                    // back off half-way to the last iterate that evaluated
+                    Err(e) => match &good {
+                        Some(gx) => {
+                            for (xi, gi) in x.iter_mut().zip(gx) {
+                                *xi = 0.5 * (*xi + gi);
+                            }
+                            continue;
+                        }
+                        None => return Err(e),
+                    },
+                };
+                good = Some(x.to_vec());
                 let jz = p.zone_jacobian(x, &zone)?;
                 // J = d zone / dx (block diagonal) - d rod / dx (differences)
                 let mut j = vec![vec![0.0; n]; n];
