@@ -194,8 +194,14 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     spent += iterations;
                     // grow the zone(s) whose discrepancy is the larger, x4
                     let worst = d.iter().map(|z| z.worst()).fold(0.0, f64::max);
+                    // E = (M / N) d <= tol needs a rod share M / N <= tol / d:
+                    // jump to that many particles (at least x4), shared by the
+                    // zones whose discrepancy is within half of the worst
+                    let tol = auto_tolerance(zones);
+                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE))).max(0.0).ceil() as usize;
+                    let growing = d.iter().filter(|z| z.worst() >= 0.5 * worst).count().max(1);
                     let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
-                        Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(1),
+                        Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(needed / growing).max(1),
                         _ => k,
                     };
                     let (dl, dr) = (
@@ -391,6 +397,13 @@ fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Re
         x.push(a[2] + w * (b[2] - a[2]));
     }
     Ok(x)
+}
+
+fn auto_tolerance(z: Zones) -> f64 {
+    match z {
+        Zones::Auto { tolerance, .. } => tolerance,
+        Zones::Fixed(..) => f64::INFINITY,
+    }
 }
 
 fn set_walls(c: &mut dyn InterfaceComponent, w: &WallLoads) -> Result<()> {

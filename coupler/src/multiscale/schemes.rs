@@ -229,7 +229,21 @@ pub fn solve(
                         j[i][k] += (rp[i] - r[i]) / h;
                     }
                 }
-                let dx = gauss(j, r.iter().map(|a| -a).collect()).ok_or_else(|| fail(it, last))?;
+                // columns in the unknowns' scales, rows equilibrated (forces and
+                // heat flows differ by many orders of magnitude)
+                let mut rhs: Vec<f64> = r.iter().map(|a| -a).collect();
+                for (i, row) in j.iter_mut().enumerate() {
+                    for (k, v) in row.iter_mut().enumerate() {
+                        *v *= s[k];
+                    }
+                    let m = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    if m > 0.0 {
+                        row.iter_mut().for_each(|v| *v /= m);
+                        rhs[i] /= m;
+                    }
+                }
+                let dz = gauss(j, rhs).ok_or_else(|| fail(it, last))?;
+                let dx: Vec<f64> = dz.iter().zip(&s).map(|(a, b)| a * b).collect();
                 for (xi, d) in x.iter_mut().zip(&dx) {
                     *xi += d;
                 }
