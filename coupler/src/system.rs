@@ -5,7 +5,7 @@
 //! stop_time = 1.0
 //! step = 0.01
 //! algorithm = "iterative"        # jacobi | gauss-seidel | iterative
-//! acceleration = "aitken"        # none | aitken | iqn-ils (iterative only)
+//! acceleration = "aitken"        # none | aitken | iqn-ils | newton (iterative only)
 //! tolerance = 1e-10              # max |output - input guess| per connection
 //! max_iterations = 50
 //! preload = ["/usr/lib/libpython3.11.so"]
@@ -45,6 +45,8 @@ pub enum Acceleration {
     #[default]
     Aitken,
     IqnIls,
+    /// Newton with the FMUs' directional derivatives.
+    Newton,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -129,17 +131,28 @@ pub enum SystemError {
 }
 
 impl SystemSpec {
-    /// Reads a system file; FMU and preload paths become relative to it.
+    /// Reads a system file; relative FMU paths are taken from its folder.
     pub fn read(path: &Path) -> Result<SystemSpec, SystemError> {
         let text = std::fs::read_to_string(path).map_err(|source| SystemError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut spec: SystemSpec = toml::from_str(&text).map_err(|e| SystemError::Toml {
-            path: path.to_path_buf(),
+        let base = path.parent().unwrap_or(Path::new("."));
+        SystemSpec::parse(&text, base).map_err(|e| match e {
+            SystemError::Toml { message, .. } => SystemError::Toml {
+                path: path.to_path_buf(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses system TOML; relative FMU paths are taken from `base`.
+    pub fn parse(text: &str, base: &Path) -> Result<SystemSpec, SystemError> {
+        let mut spec: SystemSpec = toml::from_str(text).map_err(|e| SystemError::Toml {
+            path: PathBuf::from("<system>"),
             message: e.to_string().replace('\n', " "),
         })?;
-        let base = path.parent().unwrap_or(Path::new("."));
         for c in &mut spec.components {
             if c.fmu.is_relative() {
                 c.fmu = base.join(&c.fmu);

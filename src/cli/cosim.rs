@@ -15,7 +15,7 @@ pub struct CosimArgs {
     /// Output CSV: `time` and one column per recorded `component.variable`.
     #[arg(long)]
     pub csv: PathBuf,
-    /// Per-step iteration report (CSV: time,iterations,residual,converged).
+    /// Per-step iteration report (CSV: time,iterations,residual,converged 0/1).
     #[arg(long)]
     pub iterations: Option<PathBuf>,
 }
@@ -29,7 +29,7 @@ fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
         writeln!(
             f,
             "{:?},{},{:e},{}",
-            r.time, r.iterations, r.residual, r.converged
+            r.time, r.iterations, r.residual, r.converged as u8
         )?;
     }
     Ok(())
@@ -60,7 +60,7 @@ pub fn run(args: CosimArgs) -> anyhow::Result<()> {
                 .map(|r| r.residual)
                 .fold(0.0f64, f64::max);
             println!(
-                "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:e}",
+                "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:.2e}",
                 result.reports.len(),
                 total as f64 / n as f64
             );

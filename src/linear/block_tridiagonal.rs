@@ -26,7 +26,7 @@ impl<const B: usize> BlockTridiagonal<B> {
 
 impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
     fn reset(&mut self, n: usize) {
-        assert!(n % B == 0, "dimension {n} is not a multiple of the block size {B}");
+        assert!(n.is_multiple_of(B), "dimension {n} is not a multiple of the block size {B}");
         let nb = n / B;
         for v in [&mut self.lower, &mut self.diag, &mut self.upper] {
             v.clear();
@@ -46,6 +46,25 @@ impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
             self.upper[bi][(ri, cj)] += value;
         } else {
             panic!("entry ({row}, {col}) outside the block-tridiagonal pattern");
+        }
+    }
+
+    #[inline]
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        debug_assert_eq!(b, B);
+        let blk = if bi == bj {
+            &mut self.diag[bi]
+        } else if bj + 1 == bi {
+            &mut self.lower[bi]
+        } else if bi + 1 == bj {
+            &mut self.upper[bi]
+        } else {
+            panic!("block ({bi}, {bj}) outside the block-tridiagonal pattern");
+        };
+        for r in 0..B {
+            for c in 0..B {
+                blk[(r, c)] += values[r * B + c];
+            }
         }
     }
 

@@ -8,6 +8,7 @@ pub mod gauss_seidel;
 pub mod iqn_ils;
 pub mod iterative;
 pub mod jacobi;
+pub mod newton;
 
 use std::sync::Arc;
 
@@ -51,6 +52,7 @@ pub struct CosimFailure {
     pub error: Error,
 }
 
+#[derive(Debug)]
 pub struct CosimResult {
     pub table: Table,
     pub reports: Vec<StepReport>,
@@ -178,12 +180,14 @@ impl Cosim {
 }
 
 /// Runs the system from start to stop with its algorithm.
-pub fn run(spec: &SystemSpec) -> Result<CosimResult, CosimFailure> {
-    let fail = |partial, reports, time, error| CosimFailure {
-        partial,
-        reports,
-        time,
-        error,
+pub fn run(spec: &SystemSpec) -> Result<CosimResult, Box<CosimFailure>> {
+    let fail = |partial, reports, time, error| {
+        Box::new(CosimFailure {
+            partial,
+            reports,
+            time,
+            error,
+        })
     };
     let mut cosim = match Cosim::new(spec) {
         Ok(c) => c,
