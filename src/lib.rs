@@ -27,3 +27,4 @@ pub mod plot;
 pub mod report;
 pub mod system;
 pub mod validity;
+pub mod peer;

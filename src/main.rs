@@ -34,6 +34,8 @@ enum Command {
     Report(cli::report::ReportArgs),
     /// Run the benchmarks and print one table.
     Bench(cli::bench::BenchArgs),
+    /// The same case in a peer DEM code (LIGGGHTS), side by side with hotpress.
+    Peer(cli::peer::PeerArgs),
 }
 
 fn main() {
@@ -49,6 +51,7 @@ fn main() {
         Command::Couple(a) => cli::couple::run(a),
         Command::Report(a) => cli::report::run(a),
         Command::Bench(a) => cli::bench::run(a),
+        Command::Peer(a) => cli::peer::run(a),
     };
     if let Err(e) = result {
         // One clear line on stderr, non-zero exit (design.md).

@@ -8,5 +8,6 @@ pub mod cosim;
 pub mod couple;
 pub mod fit_alpha;
 pub mod fmu;
+pub mod peer;
 pub mod report;
 pub mod sim;
