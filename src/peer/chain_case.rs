@@ -35,7 +35,12 @@ pub struct ChainRunOptions {
 
 impl Default for ChainRunOptions {
     fn default() -> Self {
-        ChainRunOptions { mech_tolerance: 1e-6, thermal_tolerance: 1e-5, max_steps: 20_000_000, restitution: 0.3 }
+        ChainRunOptions {
+            mech_tolerance: 1e-6,
+            thermal_tolerance: 1e-5,
+            max_steps: 20_000_000,
+            restitution: 0.3,
+        }
     }
 }
 
@@ -47,7 +52,13 @@ pub fn liggghts_conductances(spec: &ChainSpec, sol: &ChainSolution, mode: Conduc
     let mut h = Vec::with_capacity(n + 1);
     h.push(law::wall_conductance(kp, kw, r, sol.contacts[0].overlap_m));
     for i in 1..n {
-        h.push(law::pair_conductance(kp, kp, r, r, sol.particles[i].x_m - sol.particles[i - 1].x_m));
+        h.push(law::pair_conductance(
+            kp,
+            kp,
+            r,
+            r,
+            sol.particles[i].x_m - sol.particles[i - 1].x_m,
+        ));
     }
     h.push(law::wall_conductance(kp, kw, r, sol.contacts[n].overlap_m));
     h
@@ -55,14 +66,31 @@ pub fn liggghts_conductances(spec: &ChainSpec, sol: &ChainSolution, mode: Conduc
 
 /// The steady heat flow (W, right to left) LIGGGHTS's law predicts on the
 /// hotpress geometry: all contacts in series.
-pub fn predicted_heat_flow(spec: &ChainSpec, sol: &ChainSolution, mode: Conduction, t_left: f64, t_right: f64) -> f64 {
-    let resist: f64 = liggghts_conductances(spec, sol, mode).iter().map(|h| 1.0 / h).sum();
+pub fn predicted_heat_flow(
+    spec: &ChainSpec,
+    sol: &ChainSolution,
+    mode: Conduction,
+    t_left: f64,
+    t_right: f64,
+) -> f64 {
+    let resist: f64 = liggghts_conductances(spec, sol, mode)
+        .iter()
+        .map(|h| 1.0 / h)
+        .sum();
     (t_right - t_left) / resist
 }
 
 /// The deck of a chain: `sol` is hotpress's solution of the same case (with
 /// alpha = 0), used only for the time step, damping and residual scales.
-pub fn deck(spec: &ChainSpec, eps: f64, t_left: f64, t_right: f64, sol: &ChainSolution, mode: Conduction, opts: &ChainRunOptions) -> Result<Deck> {
+pub fn deck(
+    spec: &ChainSpec,
+    eps: f64,
+    t_left: f64,
+    t_right: f64,
+    sol: &ChainSolution,
+    mode: Conduction,
+    opts: &ChainRunOptions,
+) -> Result<Deck> {
     let n = spec.n_particles;
     let r = spec.radius_m;
     let l0 = spec.length_ref();
@@ -70,15 +98,32 @@ pub fn deck(spec: &ChainSpec, eps: f64, t_left: f64, t_right: f64, sol: &ChainSo
     let rho = density_kg_per_m3(&m.name);
     let mass = rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     // the stiffest contact at the end state, dF/dg = 3/2 F/g (Hertz)
-    let k_max = sol.contacts.iter().filter(|c| c.overlap_m > 0.0).map(|c| 1.5 * c.force_n / c.overlap_m).fold(0.0, f64::max);
+    let k_max = sol
+        .contacts
+        .iter()
+        .filter(|c| c.overlap_m > 0.0)
+        .map(|c| 1.5 * c.force_n / c.overlap_m)
+        .fold(0.0, f64::max);
     if !(k_max > 0.0) {
-        return Err(Error::invalid("strain", eps, "> 0: the chain must be compressed for a LIGGGHTS comparison"));
+        return Err(Error::invalid(
+            "strain",
+            eps,
+            "> 0: the chain must be compressed for a LIGGGHTS comparison",
+        ));
     }
     let omega_c = (k_max / mass).sqrt();
-    // the highest chain mode is 2 omega_c: 20 steps per period of it
+    // the highest mode is below 2 omega_c: 20 steps per period of it
     let dt = 2.0 * std::f64::consts::PI / (2.0 * omega_c) / 20.0;
-    // the lowest mode, critically damped by fix viscous: every mode then decays at least at omega_1
-    let omega_1 = 2.0 * omega_c * (std::f64::consts::PI / (2.0 * (n as f64 + 1.0))).sin();
+    // the lowest mode of the interior (pair stiffness), critically damped by fix
+    // viscous: every mode then decays at least at omega_1 (overdamping it is slower)
+    let k_pair = sol.contacts[1..n]
+        .iter()
+        .filter(|c| c.overlap_m > 0.0)
+        .map(|c| 1.5 * c.force_n / c.overlap_m)
+        .fold(f64::INFINITY, f64::min);
+    let k_pair = if k_pair.is_finite() { k_pair } else { k_max };
+    let omega_1 =
+        2.0 * (k_pair / mass).sqrt() * (std::f64::consts::PI / (2.0 * (n as f64 + 1.0))).sin();
     let gamma = 2.0 * mass * omega_1;
     let move_steps = ((5.0 * n as f64 / omega_c) / dt).ceil().max(100.0) as u64;
     let check_every = ((0.5 / omega_1) / dt).ceil().clamp(50.0, 5000.0) as u64;
@@ -89,11 +134,26 @@ pub fn deck(spec: &ChainSpec, eps: f64, t_left: f64, t_right: f64, sol: &ChainSo
     let c_scaled = 4.0 * dt * h_node / mass;
     let e_wall = m.youngs_modulus_pa * law::RIGID_FACTOR;
     let materials = vec![
-        DeckMaterial { youngs_modulus_pa: m.youngs_modulus_pa, poisson_ratio: m.poisson_ratio, conductivity_w_per_mk: kp, heat_capacity_j_per_kgk: c_scaled },
-        DeckMaterial { youngs_modulus_pa: e_wall, poisson_ratio: m.poisson_ratio, conductivity_w_per_mk: kw, heat_capacity_j_per_kgk: c_scaled },
+        DeckMaterial {
+            youngs_modulus_pa: m.youngs_modulus_pa,
+            poisson_ratio: m.poisson_ratio,
+            conductivity_w_per_mk: kp,
+            heat_capacity_j_per_kgk: c_scaled,
+        },
+        DeckMaterial {
+            youngs_modulus_pa: e_wall,
+            poisson_ratio: m.poisson_ratio,
+            conductivity_w_per_mk: kw,
+            heat_capacity_j_per_kgk: c_scaled,
+        },
     ];
     let particles = (0..n)
-        .map(|i| DeckParticle { position_m: [(2 * i + 1) as f64 * r, 0.0, 0.0], radius_m: r, density_kg_per_m3: rho, material: 0 })
+        .map(|i| DeckParticle {
+            position_m: [(2 * i + 1) as f64 * r, 0.0, 0.0],
+            radius_m: r,
+            density_kg_per_m3: rho,
+            material: 0,
+        })
         .collect();
     let wall = |name: &str, x: f64, t: f64, travel: f64| DeckWall {
         name: name.into(),
@@ -105,14 +165,23 @@ pub fn deck(spec: &ChainSpec, eps: f64, t_left: f64, t_right: f64, sol: &ChainSo
         travel_m: [travel, 0.0, 0.0],
     };
     let max_checks = |every: u64| (opts.max_steps / every).max(1);
-    let q_scale = predicted_heat_flow(spec, sol, mode, t_left, t_right).abs().max(1e-300);
+    let q_scale = predicted_heat_flow(spec, sol, mode, t_left, t_right)
+        .abs()
+        .max(1e-300);
     Ok(Deck {
-        title: format!("chain of {n} {} spheres, eps {eps}, {t_left} -> {t_right} K, conduction {}", m.name, mode.label()),
+        title: format!(
+            "chain of {n} {} spheres, eps {eps}, {t_left} -> {t_right} K, conduction {}",
+            m.name,
+            mode.label()
+        ),
         box_lo_m: [-r, -2.0 * r, -2.0 * r],
         box_hi_m: [l0 + r, 2.0 * r, 2.0 * r],
         materials,
         particles,
-        walls: vec![wall("left", 0.0, t_left, 0.0), wall("right", l0, t_right, -eps * l0)],
+        walls: vec![
+            wall("left", 0.0, t_left, 0.0),
+            wall("right", l0, t_right, -eps * l0),
+        ],
         initial_temperature_k: spec.t_ref_k,
         constraint: Constraint::Line,
         stages: DeckStages {
@@ -158,7 +227,10 @@ pub fn read_state(atoms: &Frame, pairs: &Frame, walls: &Frame) -> Result<Liggght
         let (a, b) = (row[0] as usize, row[1] as usize);
         let (lo, hi) = (a.min(b), a.max(b));
         if hi != lo + 1 || hi > n {
-            return Err(Error::Parse { file: "pairs.dump".into(), message: format!("contact {a}-{b} is not between neighbours of a chain") });
+            return Err(Error::Parse {
+                file: "pairs.dump".into(),
+                message: format!("contact {a}-{b} is not between neighbours of a chain"),
+            });
         }
         pair_force[lo - 1] = (row[3] * row[3] + row[4] * row[4] + row[5] * row[5]).sqrt();
         // column 8: heat into atom a from atom b; towards the left is into the lower id
@@ -176,7 +248,16 @@ pub fn read_state(atoms: &Frame, pairs: &Frame, walls: &Frame) -> Result<Liggght
             rq += row[7];
         }
     }
-    Ok(LiggghtsChainState { x_m: x, temperature_k: t, pair_force_n: pair_force, pair_heat_w: pair_heat, left_force_n: lf, right_force_n: rf, left_heat_in_w: lq, right_heat_in_w: rq })
+    Ok(LiggghtsChainState {
+        x_m: x,
+        temperature_k: t,
+        pair_force_n: pair_force,
+        pair_heat_w: pair_heat,
+        left_force_n: lf,
+        right_force_n: rf,
+        left_heat_in_w: lq,
+        right_heat_in_w: rq,
+    })
 }
 
 /// One line of a comparison table.
@@ -195,24 +276,104 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// The comparison of one LIGGGHTS run with hotpress.
-pub fn compare(spec: &ChainSpec, sol: &ChainSolution, lg: &LiggghtsChainState, mode: Conduction, t_left: f64, t_right: f64) -> Vec<CompareRow> {
+pub fn compare(
+    spec: &ChainSpec,
+    sol: &ChainSolution,
+    lg: &LiggghtsChainState,
+    mode: Conduction,
+    t_left: f64,
+    t_right: f64,
+) -> Vec<CompareRow> {
     let n = sol.particles.len();
     let mut rows = Vec::new();
-    let mut push = |q: &str, h: f64, l: f64, d: f64, note: &str| rows.push(CompareRow { quantity: q.into(), hotpress: h, liggghts: l, difference: d, note: note.into() });
-    push("right wall force (N)", sol.right_force_n, lg.right_force_n, rel(sol.right_force_n, lg.right_force_n), "relative");
-    push("left wall force (N)", sol.left_force_n, lg.left_force_n, rel(sol.left_force_n, lg.left_force_n), "relative");
-    let fmax = sol.contacts[1..n].iter().zip(&lg.pair_force_n).map(|(c, f)| rel(c.force_n, *f)).fold(0.0, f64::max);
-    push("contact forces, worst pair (N)", sol.contacts[n / 2].force_n, lg.pair_force_n.get((n / 2).saturating_sub(1)).copied().unwrap_or(0.0), fmax, "relative, worst of all pairs (values: middle pair)");
+    let mut push = |q: &str, h: f64, l: f64, d: f64, note: &str| {
+        rows.push(CompareRow {
+            quantity: q.into(),
+            hotpress: h,
+            liggghts: l,
+            difference: d,
+            note: note.into(),
+        })
+    };
+    push(
+        "right wall force (N)",
+        sol.right_force_n,
+        lg.right_force_n,
+        rel(sol.right_force_n, lg.right_force_n),
+        "relative",
+    );
+    push(
+        "left wall force (N)",
+        sol.left_force_n,
+        lg.left_force_n,
+        rel(sol.left_force_n, lg.left_force_n),
+        "relative",
+    );
+    let fmax = sol.contacts[1..n]
+        .iter()
+        .zip(&lg.pair_force_n)
+        .map(|(c, f)| rel(c.force_n, *f))
+        .fold(0.0, f64::max);
+    push(
+        "contact forces, worst pair (N)",
+        sol.contacts[n / 2].force_n,
+        lg.pair_force_n
+            .get((n / 2).saturating_sub(1))
+            .copied()
+            .unwrap_or(0.0),
+        fmax,
+        "relative, worst of all pairs (values: middle pair)",
+    );
     let g = 2.0 * spec.radius_m * sol.strain.abs();
-    let dx = sol.particles.iter().zip(&lg.x_m).map(|(p, x)| (p.x_m - x).abs()).fold(0.0, f64::max);
-    push("positions, worst particle (m)", sol.particles[n - 1].x_m, lg.x_m[n - 1], dx / g, "max |dx| / (2 R eps), the mean overlap (values: last particle)");
+    let dx = sol
+        .particles
+        .iter()
+        .zip(&lg.x_m)
+        .map(|(p, x)| (p.x_m - x).abs())
+        .fold(0.0, f64::max);
+    push(
+        "positions, worst particle (m)",
+        sol.particles[n - 1].x_m,
+        lg.x_m[n - 1],
+        dx / g,
+        "max |dx| / (2 R eps), the mean overlap (values: last particle)",
+    );
     let span = (t_right - t_left).abs().max(1e-300);
-    let dt = sol.particles.iter().zip(&lg.temperature_k).map(|(p, t)| (p.temperature_k - t).abs()).fold(0.0, f64::max);
-    push("temperatures, worst particle (K)", sol.particles[0].temperature_k, lg.temperature_k[0], dt / span, "max |dT| / (T_right - T_left) (values: first particle)");
+    let dt = sol
+        .particles
+        .iter()
+        .zip(&lg.temperature_k)
+        .map(|(p, t)| (p.temperature_k - t).abs())
+        .fold(0.0, f64::max);
+    push(
+        "temperatures, worst particle (K)",
+        sol.particles[0].temperature_k,
+        lg.temperature_k[0],
+        dt / span,
+        "max |dT| / (T_right - T_left) (values: first particle)",
+    );
     // hotpress heat_flow is right to left, i.e. into the chain at the right wall
-    push("heat in at the right wall (W)", sol.heat_flow_w, lg.right_heat_in_w, rel(sol.heat_flow_w, lg.right_heat_in_w), "relative");
-    push("heat out at the left wall (W)", sol.heat_flow_w, -lg.left_heat_in_w, rel(sol.heat_flow_w, -lg.left_heat_in_w), "relative");
+    push(
+        "heat in at the right wall (W)",
+        sol.heat_flow_w,
+        lg.right_heat_in_w,
+        rel(sol.heat_flow_w, lg.right_heat_in_w),
+        "relative",
+    );
+    push(
+        "heat out at the left wall (W)",
+        sol.heat_flow_w,
+        -lg.left_heat_in_w,
+        rel(sol.heat_flow_w, -lg.left_heat_in_w),
+        "relative",
+    );
     let pred = predicted_heat_flow(spec, sol, mode, t_left, t_right);
-    push("LIGGGHTS law on hotpress geometry (W)", pred, lg.right_heat_in_w, rel(pred, lg.right_heat_in_w), "relative: confirms the derived law (hotpress column: the prediction)");
+    push(
+        "LIGGGHTS law on hotpress geometry (W)",
+        pred,
+        lg.right_heat_in_w,
+        rel(pred, lg.right_heat_in_w),
+        "relative: confirms the derived law (hotpress column: the prediction)",
+    );
     rows
 }

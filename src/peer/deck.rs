@@ -103,28 +103,53 @@ impl Deck {
         }
         for (i, p) in self.particles.iter().enumerate() {
             if p.material >= self.materials.len() {
-                return Err(Error::invalid(&format!("particle {i} material"), p.material, "an index into materials"));
+                return Err(Error::invalid(
+                    &format!("particle {i} material"),
+                    p.material,
+                    "an index into materials",
+                ));
             }
             if !(p.radius_m > 0.0 && p.radius_m.is_finite()) {
-                return Err(Error::invalid(&format!("particle {i} radius"), p.radius_m, "> 0 m"));
+                return Err(Error::invalid(
+                    &format!("particle {i} radius"),
+                    p.radius_m,
+                    "> 0 m",
+                ));
             }
             for a in 0..3 {
                 if !(self.box_lo_m[a] < p.position_m[a] && p.position_m[a] < self.box_hi_m[a]) {
-                    return Err(Error::invalid(&format!("particle {i} position[{a}]"), p.position_m[a], "inside the box"));
+                    return Err(Error::invalid(
+                        &format!("particle {i} position[{a}]"),
+                        p.position_m[a],
+                        "inside the box",
+                    ));
                 }
             }
         }
         for w in &self.walls {
             if w.axis > 2 || w.material >= self.materials.len() {
-                return Err(Error::invalid(&format!("wall {} axis/material", w.name), w.axis, "axis 0..2, material an index"));
+                return Err(Error::invalid(
+                    &format!("wall {} axis/material", w.name),
+                    w.axis,
+                    "axis 0..2, material an index",
+                ));
             }
-            if w.name.is_empty() || !w.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            if w.name.is_empty()
+                || !w
+                    .name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            {
                 return Err(Error::invalid("wall name", &w.name, "letters, digits, _"));
             }
         }
         let s = &self.stages;
         if !(s.timestep_s > 0.0) || s.check_every == 0 {
-            return Err(Error::invalid("timestep / check_every", s.timestep_s, "> 0"));
+            return Err(Error::invalid(
+                "timestep / check_every",
+                s.timestep_s,
+                "> 0",
+            ));
         }
         if !(0.0 < s.restitution && s.restitution <= 1.0) {
             return Err(Error::invalid("restitution", s.restitution, "(0, 1]"));
@@ -135,15 +160,39 @@ impl Deck {
     /// The `read_data` file: atom_style granular, `id type diameter density x y z`.
     pub fn data_file(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "LIGGGHTS data written by hotpress peer: {}\n", self.title);
-        let _ = writeln!(s, "{} atoms\n{} atom types\n", self.particles.len(), self.materials.len());
+        let _ = writeln!(
+            s,
+            "LIGGGHTS data written by hotpress peer: {}\n",
+            self.title
+        );
+        let _ = writeln!(
+            s,
+            "{} atoms\n{} atom types\n",
+            self.particles.len(),
+            self.materials.len()
+        );
         for (a, ax) in ["x", "y", "z"].iter().enumerate() {
-            let _ = writeln!(s, "{} {} {ax}lo {ax}hi", num(self.box_lo_m[a]), num(self.box_hi_m[a]));
+            let _ = writeln!(
+                s,
+                "{} {} {ax}lo {ax}hi",
+                num(self.box_lo_m[a]),
+                num(self.box_hi_m[a])
+            );
         }
         let _ = writeln!(s, "\nAtoms\n");
         for (i, p) in self.particles.iter().enumerate() {
             let [x, y, z] = p.position_m;
-            let _ = writeln!(s, "{} {} {} {} {} {} {}", i + 1, p.material + 1, num(2.0 * p.radius_m), num(p.density_kg_per_m3), num(x), num(y), num(z));
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {} {} {}",
+                i + 1,
+                p.material + 1,
+                num(2.0 * p.radius_m),
+                num(p.density_kg_per_m3),
+                num(x),
+                num(y),
+                num(z)
+            );
         }
         s
     }
@@ -158,7 +207,12 @@ impl Deck {
             v[b] += sb * h;
             v
         };
-        let (p0, p1, p2, p3) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
+        let (p0, p1, p2, p3) = (
+            corner(-1.0, -1.0),
+            corner(1.0, -1.0),
+            corner(1.0, 1.0),
+            corner(-1.0, 1.0),
+        );
         let mut n = [0.0; 3];
         n[wall.axis] = 1.0;
         let mut s = format!("solid {}\n", wall.name);
@@ -177,29 +231,91 @@ impl Deck {
     pub fn input(&self) -> String {
         let st = &self.stages;
         let nt = self.materials.len();
-        let per_type = |f: &dyn Fn(&DeckMaterial) -> f64| self.materials.iter().map(|m| num(f(m))).collect::<Vec<_>>().join(" ");
+        let per_type = |f: &dyn Fn(&DeckMaterial) -> f64| {
+            self.materials
+                .iter()
+                .map(|m| num(f(m)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
         let mut s = String::new();
         let w = &mut s;
-        let _ = writeln!(w, "# LIGGGHTS 3.8 deck written by `hotpress peer liggghts`: {}", self.title);
-        let _ = writeln!(w, "# Stages: 1 wall motion, 2 damping to mechanical equilibrium, 3 heat to steady state.");
-        let _ = writeln!(w, "# Lines starting HOTPRESS_STAGE in the log mark the stages for the run driver.\n");
+        let _ = writeln!(
+            w,
+            "# LIGGGHTS 3.8 deck written by `hotpress peer liggghts`: {}",
+            self.title
+        );
+        let _ = writeln!(
+            w,
+            "# Stages: 1 wall motion, 2 damping to mechanical equilibrium, 3 heat to steady state."
+        );
+        let _ = writeln!(
+            w,
+            "# Lines starting HOTPRESS_STAGE in the log mark the stages for the run driver.\n"
+        );
         let _ = writeln!(w, "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes");
         let _ = writeln!(w, "units si\n# our walls are rigid: wall types carry a Young's modulus far above 1 GPa\nhard_particles yes\nprocessors 1 1 1");
         let _ = writeln!(w, "read_data particles.data");
-        let rmin = self.particles.iter().map(|p| p.radius_m).fold(f64::INFINITY, f64::min);
-        let _ = writeln!(w, "neighbor {} bin\nneigh_modify delay 0\n", num(0.2 * rmin));
-        let _ = writeln!(w, "fix m_E all property/global youngsModulus peratomtype {}", per_type(&|m| m.youngs_modulus_pa));
-        let _ = writeln!(w, "fix m_nu all property/global poissonsRatio peratomtype {}", per_type(&|m| m.poisson_ratio));
+        let rmin = self
+            .particles
+            .iter()
+            .map(|p| p.radius_m)
+            .fold(f64::INFINITY, f64::min);
+        let _ = writeln!(
+            w,
+            "neighbor {} bin\nneigh_modify delay 0\n",
+            num(0.2 * rmin)
+        );
+        let _ = writeln!(
+            w,
+            "fix m_E all property/global youngsModulus peratomtype {}",
+            per_type(&|m| m.youngs_modulus_pa)
+        );
+        let _ = writeln!(
+            w,
+            "fix m_nu all property/global poissonsRatio peratomtype {}",
+            per_type(&|m| m.poisson_ratio)
+        );
         let pairs = |v: f64| vec![num(v); nt * nt].join(" ");
-        let _ = writeln!(w, "fix m_e all property/global coefficientRestitution peratomtypepair {nt} {}", pairs(st.restitution));
+        let _ = writeln!(
+            w,
+            "fix m_e all property/global coefficientRestitution peratomtypepair {nt} {}",
+            pairs(st.restitution)
+        );
         let _ = writeln!(w, "# frictionless (tangential no_history with mu = 0)");
-        let _ = writeln!(w, "fix m_mu all property/global coefficientFriction peratomtypepair {nt} {}", pairs(0.0));
-        let _ = writeln!(w, "fix m_k all property/global thermalConductivity peratomtype {}", per_type(&|m| m.conductivity_w_per_mk));
-        let _ = writeln!(w, "fix m_c all property/global thermalCapacity peratomtype {}\n", per_type(&|m| m.heat_capacity_j_per_kgk));
-        let _ = writeln!(w, "pair_style gran model hertz tangential no_history\npair_coeff * *\ntimestep {}\n", num(st.timestep_s));
-        let _ = writeln!(w, "fix heat all heat/gran/conduction initial_temperature {}", num(self.initial_temperature_k));
+        let _ = writeln!(
+            w,
+            "fix m_mu all property/global coefficientFriction peratomtypepair {nt} {}",
+            pairs(0.0)
+        );
+        let _ = writeln!(
+            w,
+            "fix m_k all property/global thermalConductivity peratomtype {}",
+            per_type(&|m| m.conductivity_w_per_mk)
+        );
+        let _ = writeln!(
+            w,
+            "fix m_c all property/global thermalCapacity peratomtype {}\n",
+            per_type(&|m| m.heat_capacity_j_per_kgk)
+        );
+        let _ = writeln!(
+            w,
+            "pair_style gran model hertz tangential no_history\npair_coeff * *\ntimestep {}\n",
+            num(st.timestep_s)
+        );
+        let _ = writeln!(
+            w,
+            "fix heat all heat/gran/conduction initial_temperature {}",
+            num(self.initial_temperature_k)
+        );
         for wall in &self.walls {
-            let _ = writeln!(w, "fix w_{0} all mesh/surface/stress file wall_{0}.stl type {1} temperature {2}", wall.name, wall.material + 1, num(wall.temperature_k));
+            let _ = writeln!(
+                w,
+                "fix w_{0} all mesh/surface/stress file wall_{0}.stl type {1} temperature {2}",
+                wall.name,
+                wall.material + 1,
+                num(wall.temperature_k)
+            );
         }
         if !self.walls.is_empty() {
             let names: Vec<String> = self.walls.iter().map(|x| format!("w_{}", x.name)).collect();
@@ -208,7 +324,10 @@ impl Deck {
         let _ = writeln!(w, "fix integrate all nve/sphere");
         match self.constraint {
             Constraint::Line => {
-                let _ = writeln!(w, "# a straight chain: no force across the line, so it cannot buckle");
+                let _ = writeln!(
+                    w,
+                    "# a straight chain: no force across the line, so it cannot buckle"
+                );
                 let _ = writeln!(w, "fix line all setforce NULL 0.0 0.0");
             }
             Constraint::Plane => {
@@ -219,16 +338,40 @@ impl Deck {
         if st.viscous_gamma > 0.0 {
             let _ = writeln!(w, "fix damp all viscous {}", num(st.viscous_gamma));
         }
-        let _ = writeln!(w, "\nvariable fnorm atom sqrt(fx*fx+fy*fy+fz*fz)\ncompute fmax all reduce max v_fnorm");
-        let _ = writeln!(w, "variable qabs atom abs(f_heatFlux)\ncompute qmax all reduce max v_qabs");
-        let _ = writeln!(w, "variable rF equal c_fmax/{}\nvariable rQ equal c_qmax/{}", num(st.force_scale_n), num(st.heat_scale_w));
-        let wall_cols: String = self.walls.iter().map(|x| format!(" f_w_{0}[1] f_w_{0}[2] f_w_{0}[3]", x.name)).collect();
+        let _ = writeln!(
+            w,
+            "\nvariable fnorm atom sqrt(fx*fx+fy*fy+fz*fz)\ncompute fmax all reduce max v_fnorm"
+        );
+        let _ = writeln!(
+            w,
+            "variable qabs atom abs(f_heatFlux)\ncompute qmax all reduce max v_qabs"
+        );
+        let _ = writeln!(
+            w,
+            "variable rF equal c_fmax/{}\nvariable rQ equal c_qmax/{}",
+            num(st.force_scale_n),
+            num(st.heat_scale_w)
+        );
+        let wall_cols: String = self
+            .walls
+            .iter()
+            .map(|x| format!(" f_w_{0}[1] f_w_{0}[2] f_w_{0}[3]", x.name))
+            .collect();
         let _ = writeln!(w, "thermo_style custom step cpu ke v_rF v_rQ{wall_cols}\nthermo {}\nthermo_modify norm no lost error\n", st.check_every);
 
-        let _ = writeln!(w, "# per-contact output for the final dumps (LIGGGHTS wants these before the first run)");
-        let _ = writeln!(w, "compute pairs all pair/gran/local id force contactArea heatFlux");
+        let _ = writeln!(
+            w,
+            "# per-contact output for the final dumps (LIGGGHTS wants these before the first run)"
+        );
+        let _ = writeln!(
+            w,
+            "compute pairs all pair/gran/local id force contactArea heatFlux"
+        );
         if !self.walls.is_empty() {
-            let _ = writeln!(w, "compute wl all wall/gran/local id force contactArea heatFlux");
+            let _ = writeln!(
+                w,
+                "compute wl all wall/gran/local id force contactArea heatFlux"
+            );
         }
         let _ = writeln!(w);
         let _ = writeln!(w, "# stage 1: wall motion");
@@ -236,33 +379,81 @@ impl Deck {
         for wall in self.walls.iter().filter(|x| x.travel_m != [0.0; 3]) {
             let dur = st.move_steps as f64 * st.timestep_s;
             let v = wall.travel_m.map(|t| t / dur);
-            let _ = writeln!(w, "fix mv_{0} all move/mesh mesh w_{0} linear {1} {2} {3}", wall.name, num(v[0]), num(v[1]), num(v[2]));
+            let _ = writeln!(
+                w,
+                "fix mv_{0} all move/mesh mesh w_{0} linear {1} {2} {3}",
+                wall.name,
+                num(v[0]),
+                num(v[1]),
+                num(v[2])
+            );
             moving.push(wall.name.clone());
         }
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE move begin\"\nrun {}", st.move_steps);
+        let _ = writeln!(
+            w,
+            "print \"HOTPRESS_STAGE move begin\"\nrun {}",
+            st.move_steps
+        );
         for m in &moving {
             let _ = writeln!(w, "unfix mv_{m}");
         }
         let _ = writeln!(w, "# a full set-up after unfix: the loops below skip it (pre no), and a stale fix list crashes");
         let _ = writeln!(w, "run 0 post no\nprint \"HOTPRESS_STAGE move end\"\n");
-        let _ = writeln!(w, "# stage 2: mechanical equilibrium, max |f_i| / F_scale < tolerance");
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE mech begin\"\nvariable im loop {}\nlabel mech", st.mech_max_checks);
+        let _ = writeln!(
+            w,
+            "# stage 2: mechanical equilibrium, max |f_i| / F_scale < tolerance"
+        );
+        let _ = writeln!(
+            w,
+            "print \"HOTPRESS_STAGE mech begin\"\nvariable im loop {}\nlabel mech",
+            st.mech_max_checks
+        );
         let _ = writeln!(w, "run {} pre no post no", st.check_every);
         let _ = writeln!(w, "if \"${{rF}} < {}\" then \"jump SELF mech_done\"\nnext im\njump SELF mech\nlabel mech_done", decimal(st.mech_tolerance));
         let _ = writeln!(w, "print \"HOTPRESS_STAGE mech end rF ${{rF}}\"\n");
-        let _ = writeln!(w, "# stage 3: thermal steady state, max |q_i| / Q_scale < tolerance");
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal begin\"\nvariable it loop {}\nlabel heat", st.thermal_max_checks);
+        let _ = writeln!(
+            w,
+            "# stage 3: thermal steady state, max |q_i| / Q_scale < tolerance"
+        );
+        let _ = writeln!(
+            w,
+            "print \"HOTPRESS_STAGE thermal begin\"\nvariable it loop {}\nlabel heat",
+            st.thermal_max_checks
+        );
         let _ = writeln!(w, "run {} pre no post no", st.check_every);
         let _ = writeln!(w, "if \"${{rQ}} < {}\" then \"jump SELF heat_done\"\nnext it\njump SELF heat\nlabel heat_done", decimal(st.thermal_tolerance));
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n");
-        let _ = writeln!(w, "# final state: atoms and contacts (wall/gran/local is evaluated alone: it adds the");
-        let _ = writeln!(w, "# wall heat to the per-atom heat flux a second time on the step it runs)");
+        let _ = writeln!(
+            w,
+            "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n"
+        );
+        let _ = writeln!(
+            w,
+            "# final state: atoms and contacts (wall/gran/local is evaluated alone: it adds the"
+        );
+        let _ = writeln!(
+            w,
+            "# wall heat to the per-atom heat flux a second time on the step it runs)"
+        );
         let _ = writeln!(w, "dump atoms all custom 1 atoms.dump id type x y z radius f_Temp[0] f_heatFlux[0] fx fy fz vx vy vz");
-        let _ = writeln!(w, "dump pairs all local 1 pairs.dump {}", (1..=8).map(|i| format!("c_pairs[{i}]")).collect::<Vec<_>>().join(" "));
+        let _ = writeln!(
+            w,
+            "dump pairs all local 1 pairs.dump {}",
+            (1..=8)
+                .map(|i| format!("c_pairs[{i}]"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
         let _ = writeln!(w, "dump_modify atoms format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"");
         let _ = writeln!(w, "run 0\nundump atoms\nundump pairs");
         if !self.walls.is_empty() {
-            let _ = writeln!(w, "dump walls all local 1 walls.dump {}", (1..=8).map(|i| format!("c_wl[{i}]")).collect::<Vec<_>>().join(" "));
+            let _ = writeln!(
+                w,
+                "dump walls all local 1 walls.dump {}",
+                (1..=8)
+                    .map(|i| format!("c_wl[{i}]"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
             let _ = writeln!(w, "run 0\nundump walls");
         }
         let _ = writeln!(w, "print \"HOTPRESS_STAGE done\"");
@@ -271,7 +462,8 @@ impl Deck {
 
     /// Writes `in.liggghts`, `particles.data` and one STL per wall into `dir`.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
-        self.validate().map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e.to_string()))?;
+        self.validate()
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e.to_string()))?;
         std::fs::create_dir_all(dir)?;
         std::fs::write(dir.join("in.liggghts"), self.input())?;
         std::fs::write(dir.join("particles.data"), self.data_file())?;

@@ -63,7 +63,15 @@ pub fn chain_spec(n: usize, expansion: ExpansionLaw, h_wall: f64) -> ChainSpec {
 /// hotpress on the same chain: the solution and its timing (median of `repeats`).
 pub fn hotpress_chain(spec: &ChainSpec, repeats: usize) -> Result<(bench::Timing, ChainSolution)> {
     let opts = PathOptions::default();
-    let (t, sol) = bench::time(repeats, || chain::solve(spec.clone(), CHAIN_STRAIN, CHAIN_T_LEFT, CHAIN_T_RIGHT, &opts));
+    let (t, sol) = bench::time(repeats, || {
+        chain::solve(
+            spec.clone(),
+            CHAIN_STRAIN,
+            CHAIN_T_LEFT,
+            CHAIN_T_RIGHT,
+            &opts,
+        )
+    });
     Ok((t, sol.context("hotpress chain solve")?))
 }
 
@@ -81,6 +89,8 @@ pub struct ModeReport {
     pub hotpress_load_steps: usize,
     pub liggghts: LiggghtsRun,
     pub timestep_s: f64,
+    /// (mechanical, thermal) stopping tolerances.
+    pub tolerances: (f64, f64),
     pub rows: Vec<CompareRow>,
     pub state: LiggghtsChainState,
 }
@@ -112,7 +122,11 @@ pub struct PeerOptions {
 
 impl Default for PeerOptions {
     fn default() -> Self {
-        PeerOptions { modes: vec![Conduction::Calibrated, Conduction::AsIs], run: ChainRunOptions::default(), hotpress_repeats: 5 }
+        PeerOptions {
+            modes: vec![Conduction::Calibrated, Conduction::AsIs],
+            run: ChainRunOptions::default(),
+            hotpress_repeats: 5,
+        }
     }
 }
 
@@ -136,10 +150,25 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
         };
         let spec = chain_spec(n, ExpansionLaw::None, h_w);
         let (timing, sol) = hotpress_chain(&spec, opts.hotpress_repeats)?;
-        let deck = chain_case::deck(&spec, CHAIN_STRAIN, CHAIN_T_LEFT, CHAIN_T_RIGHT, &sol, mode, &opts.run)?;
+        let deck = chain_case::deck(
+            &spec,
+            CHAIN_STRAIN,
+            CHAIN_T_LEFT,
+            CHAIN_T_RIGHT,
+            &sol,
+            mode,
+            &opts.run,
+        )?;
         let dir = out.join(case.name()).join(mode.label());
-        deck.write(&dir).with_context(|| format!("writing the deck in {}", dir.display()))?;
-        eprintln!("{} {}: running liggghts in {} (dt {:.3e} s)", case.name(), mode.label(), dir.display(), deck.stages.timestep_s);
+        deck.write(&dir)
+            .with_context(|| format!("writing the deck in {}", dir.display()))?;
+        eprintln!(
+            "{} {}: running liggghts in {} (dt {:.3e} s)",
+            case.name(),
+            mode.label(),
+            dir.display(),
+            deck.stages.timestep_s
+        );
         let lg = run::run_deck(&binary, &dir)?;
         let atoms = dump::read_last(&dir.join("atoms.dump"))?;
         let pairs = dump::read_last(&dir.join("pairs.dump"))?;
@@ -157,14 +186,23 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
             hotpress_load_steps: sol.load_steps,
             liggghts: lg,
             timestep_s: deck.stages.timestep_s,
+            tolerances: (deck.stages.mech_tolerance, deck.stages.thermal_tolerance),
             rows,
             state,
         });
     }
     let expansion_rows = expansion_rows(n)?;
-    let report = CaseReport { case, particles: n, modes, expansion_rows };
+    let report = CaseReport {
+        case,
+        particles: n,
+        modes,
+        expansion_rows,
+    };
     let dir = out.join(case.name());
-    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
+    std::fs::write(
+        dir.join("report.json"),
+        serde_json::to_string_pretty(&report)?,
+    )?;
     std::fs::write(dir.join("report.md"), markdown(&report))?;
     Ok(report)
 }
@@ -174,24 +212,65 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
 pub fn expansion_rows(n: usize) -> Result<Vec<CompareRow>> {
     let (_, none) = hotpress_chain(&chain_spec(n, ExpansionLaw::None, 1e7), 1)?;
     let (_, lin) = hotpress_chain(&chain_spec(n, ExpansionLaw::Linear, 1e7), 1)?;
-    let r = |q: &str, a: f64, b: f64| CompareRow { quantity: q.into(), hotpress: b, liggghts: a, difference: (b - a) / a, note: "hotpress: linear expansion; liggghts column: alpha = 0 (all LIGGGHTS can do)".into() };
-    Ok(vec![r("right wall force (N)", none.right_force_n, lin.right_force_n), r("heat flow (W)", none.heat_flow_w, lin.heat_flow_w)])
+    let r = |q: &str, a: f64, b: f64| CompareRow {
+        quantity: q.into(),
+        hotpress: b,
+        liggghts: a,
+        difference: (b - a) / a,
+        note: "hotpress: linear expansion; liggghts column: alpha = 0 (all LIGGGHTS can do)".into(),
+    };
+    Ok(vec![
+        r(
+            "right wall force (N)",
+            none.right_force_n,
+            lin.right_force_n,
+        ),
+        r("heat flow (W)", none.heat_flow_w, lin.heat_flow_w),
+    ])
 }
 
 /// The tables of a case report in Markdown.
 pub fn markdown(r: &CaseReport) -> String {
     use std::fmt::Write as _;
-    let mut s = format!("# {} ({} particles) vs LIGGGHTS 3.8\n\n", r.case.name(), r.particles);
+    let mut s = format!(
+        "# {} ({} particles) vs LIGGGHTS 3.8\n\n",
+        r.case.name(),
+        r.particles
+    );
     for m in &r.modes {
-        let _ = writeln!(s, "## conduction {} (hotpress h_w = {:e})\n", m.conduction.label(), m.hotpress_h_wall);
-        let _ = writeln!(s, "| quantity | hotpress | LIGGGHTS | difference | note |\n|---|---|---|---|---|");
+        let _ = writeln!(
+            s,
+            "## conduction {} (hotpress h_w = {:e})\n",
+            m.conduction.label(),
+            m.hotpress_h_wall
+        );
+        let _ = writeln!(
+            s,
+            "| quantity | hotpress | LIGGGHTS | difference | note |\n|---|---|---|---|---|"
+        );
         for row in &m.rows {
-            let _ = writeln!(s, "| {} | {:.6e} | {:.6e} | {:.2e} | {} |", row.quantity, row.hotpress, row.liggghts, row.difference, row.note);
+            let _ = writeln!(
+                s,
+                "| {} | {:.6e} | {:.6e} | {:.2e} | {} |",
+                row.quantity, row.hotpress, row.liggghts, row.difference, row.note
+            );
         }
         let l = &m.liggghts;
-        let _ = writeln!(s, "\n| stage | LIGGGHTS steps | LIGGGHTS loop time (s) |\n|---|---|---|");
-        for (name, st) in [("wall motion", l.moving), ("mechanical equilibrium", l.mechanical), ("thermal steady state", l.thermal)] {
-            let _ = writeln!(s, "| {name} | {} | {:.4} |", st.steps, st.loop_s);
+        let _ = writeln!(
+            s,
+            "\n| stage | LIGGGHTS timesteps | LIGGGHTS loop time (s) |\n|---|---|---|"
+        );
+        for (name, st, tol) in [
+            ("wall motion", &l.moving, None),
+            (
+                "mechanical equilibrium",
+                &l.mechanical,
+                Some(m.tolerances.0),
+            ),
+            ("thermal steady state", &l.thermal, Some(m.tolerances.1)),
+        ] {
+            let extra = tol.and_then(|t| st.extrapolated_steps_to(t)).map_or(String::new(), |e| format!(" (cap reached: {e:.3e} more steps, {:.0} s more, extrapolated from its residual decay)", e * st.per_step_s()));
+            let _ = writeln!(s, "| {name} | {}{extra} | {:.4} |", st.steps, st.loop_s);
         }
         let _ = writeln!(
             s,
@@ -211,7 +290,11 @@ pub fn markdown(r: &CaseReport) -> String {
     }
     let _ = writeln!(s, "## thermal expansion (LIGGGHTS cannot expand particles)\n\n| quantity | alpha = 0 | linear expansion | change |\n|---|---|---|---|");
     for row in &r.expansion_rows {
-        let _ = writeln!(s, "| {} | {:.6e} | {:.6e} | {:+.3} |", row.quantity, row.liggghts, row.hotpress, row.difference);
+        let _ = writeln!(
+            s,
+            "| {} | {:.6e} | {:.6e} | {:+.3} |",
+            row.quantity, row.liggghts, row.hotpress, row.difference
+        );
     }
     s
 }

@@ -28,20 +28,50 @@ pub fn ensure_installed() -> Result<PathBuf> {
     if let Some(p) = find_binary() {
         return Ok(p);
     }
-    eprintln!("liggghts not on PATH: apt-get update && apt-get install -y liggghts (may take minutes)");
+    eprintln!(
+        "liggghts not on PATH: apt-get update && apt-get install -y liggghts (may take minutes)"
+    );
     let ok = |c: &mut Command| c.status().map(|s| s.success()).unwrap_or(false);
-    if !ok(Command::new("apt-get").arg("update")) || !ok(Command::new("apt-get").args(["install", "-y", "liggghts"])) {
-        bail!("could not install the Debian package liggghts with apt-get (needs root and network)");
+    if !ok(Command::new("apt-get").arg("update"))
+        || !ok(Command::new("apt-get").args(["install", "-y", "liggghts"]))
+    {
+        bail!(
+            "could not install the Debian package liggghts with apt-get (needs root and network)"
+        );
     }
     find_binary().context("liggghts installed but no binary (liggghts or lmp_auto) on PATH")
 }
 
 /// Loop time and timesteps of one stage, summed over its `run`s.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct StageTime {
     pub loop_s: f64,
     pub steps: u64,
     pub runs: usize,
+    /// Residual history of the stage, (timestep, residual), from the thermo lines.
+    #[serde(skip)]
+    pub history: Vec<(u64, f64)>,
+}
+
+impl StageTime {
+    /// Steps still needed to bring the residual to `tol`, extrapolated from the
+    /// exponential decay over the last third of the history; None when it is
+    /// already below `tol` or does not decay.
+    pub fn extrapolated_steps_to(&self, tol: f64) -> Option<f64> {
+        let h = &self.history;
+        let &(s1, r1) = h.last()?;
+        if r1 < tol || h.len() < 6 {
+            return None;
+        }
+        let &(s0, r0) = &h[h.len() - h.len() / 3 - 1];
+        let rate = (r0 / r1).ln() / (s1 - s0) as f64;
+        (rate > 0.0).then(|| (r1 / tol).ln() / rate)
+    }
+
+    /// Loop time per step (s).
+    pub fn per_step_s(&self) -> f64 {
+        self.loop_s / self.steps.max(1) as f64
+    }
 }
 
 /// What one LIGGGHTS run cost.
@@ -73,7 +103,15 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
         if let Some(rest) = line.strip_prefix("HOTPRESS_STAGE ") {
             let words: Vec<&str> = rest.split_whitespace().collect();
             match words.as_slice() {
-                [s, "begin", ..] => stage = Some(if *s == "move" { "move" } else if *s == "mech" { "mech" } else { "thermal" }),
+                [s, "begin", ..] => {
+                    stage = Some(if *s == "move" {
+                        "move"
+                    } else if *s == "mech" {
+                        "mech"
+                    } else {
+                        "thermal"
+                    })
+                }
                 ["mech", "end", "rF", v, ..] => {
                     run.mech_residual = v.parse().ok();
                     stage = None;
@@ -86,10 +124,34 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
             }
             continue;
         }
+        // thermo lines: step cpu ke v_rF v_rQ ...
+        let w: Vec<&str> = line.split_whitespace().collect();
+        if w.len() >= 5 {
+            if let (Ok(step), Ok(rf), Ok(rq)) = (
+                w[0].parse::<u64>(),
+                w[3].parse::<f64>(),
+                w[4].parse::<f64>(),
+            ) {
+                let (st, r) = match stage {
+                    Some("mech") => (&mut run.mechanical, rf),
+                    Some("thermal") => (&mut run.thermal, rq),
+                    _ => continue,
+                };
+                if st.history.last().map(|l| l.0) != Some(step) {
+                    st.history.push((step, r));
+                }
+                continue;
+            }
+        }
         if let Some(rest) = line.strip_prefix("Loop time of ") {
             let w: Vec<&str> = rest.split_whitespace().collect();
             // "X on P procs for N steps with M atoms"
-            let (Some(t), Some(n)) = (w.first().and_then(|s| s.parse::<f64>().ok()), w.get(5).and_then(|s| s.parse::<u64>().ok())) else { continue };
+            let (Some(t), Some(n)) = (
+                w.first().and_then(|s| s.parse::<f64>().ok()),
+                w.get(5).and_then(|s| s.parse::<u64>().ok()),
+            ) else {
+                continue;
+            };
             let st = match stage {
                 Some("move") => &mut run.moving,
                 Some("mech") => &mut run.mechanical,
@@ -109,7 +171,14 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
 pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
     let t0 = Instant::now();
     let out = Command::new(binary)
-        .args(["-in", "in.liggghts", "-log", "log.liggghts", "-screen", "screen.liggghts"])
+        .args([
+            "-in",
+            "in.liggghts",
+            "-log",
+            "log.liggghts",
+            "-screen",
+            "screen.liggghts",
+        ])
         .current_dir(dir)
         .env("OMPI_MCA_btl_base_warn_component_unused", "0")
         .output()
@@ -118,7 +187,12 @@ pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
     let log = std::fs::read_to_string(dir.join("log.liggghts")).unwrap_or_default();
     if !out.status.success() || log.contains("ERROR") {
         let err: Vec<&str> = log.lines().filter(|l| l.contains("ERROR")).collect();
-        bail!("liggghts failed in {} ({}): {}", dir.display(), out.status, err.join("; "));
+        bail!(
+            "liggghts failed in {} ({}): {}",
+            dir.display(),
+            out.status,
+            err.join("; ")
+        );
     }
     let mut run = parse_log(&log);
     run.process_s = process_s;
@@ -136,8 +210,19 @@ mod tests {
                    HOTPRESS_STAGE mech end rF 1.5e-7\nHOTPRESS_STAGE thermal begin\nLoop time of 1 on 1 procs for 10 steps with 3 atoms\n\
                    HOTPRESS_STAGE thermal end rQ 2e-6 rF 1e-7\nLoop time of 9 on 1 procs for 0 steps with 3 atoms\n";
         let r = parse_log(log);
-        assert_eq!((r.moving.steps, r.mechanical.steps, r.mechanical.runs, r.thermal.steps), (100, 100, 2, 10));
+        assert_eq!(
+            (
+                r.moving.steps,
+                r.mechanical.steps,
+                r.mechanical.runs,
+                r.thermal.steps
+            ),
+            (100, 100, 2, 10)
+        );
         assert!((r.stages_s() - 2.0).abs() < 1e-12);
-        assert_eq!((r.mech_residual, r.thermal_residual), (Some(1.5e-7), Some(2e-6)));
+        assert_eq!(
+            (r.mech_residual, r.thermal_residual),
+            (Some(1.5e-7), Some(2e-6))
+        );
     }
 }
