@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
+use hotpress::peer::chain_case::ChainRunOptions;
 use hotpress::peer::{self, law::Conduction, PeerCase, PeerOptions};
 use std::path::PathBuf;
 
@@ -61,16 +62,22 @@ pub fn run(args: PeerArgs) -> Result<()> {
     if a.max_steps == 0 || a.repeats == 0 {
         anyhow::bail!("invalid max-steps/repeats: must be at least 1");
     }
-    let mut opts = PeerOptions::default();
-    opts.modes = match a.modes {
+    let modes = match a.modes {
         Modes::Calibrated => vec![Conduction::Calibrated],
         Modes::AsIs => vec![Conduction::AsIs],
         Modes::Both => vec![Conduction::Calibrated, Conduction::AsIs],
     };
-    opts.run.max_steps = a.max_steps;
-    opts.run.mech_tolerance = a.mech_tolerance;
-    opts.run.thermal_tolerance = a.thermal_tolerance;
-    opts.hotpress_repeats = a.repeats;
+    let defaults = PeerOptions::default();
+    let opts = PeerOptions {
+        modes,
+        run: ChainRunOptions {
+            max_steps: a.max_steps,
+            mech_tolerance: a.mech_tolerance,
+            thermal_tolerance: a.thermal_tolerance,
+            ..defaults.run
+        },
+        hotpress_repeats: a.repeats,
+    };
     let rep = peer::run_case(a.case, &a.out, &opts)?;
     print!("{}", peer::markdown(&rep));
     Ok(())

@@ -104,7 +104,7 @@ pub fn deck(
         .filter(|c| c.overlap_m > 0.0)
         .map(|c| 1.5 * c.force_n / c.overlap_m)
         .fold(0.0, f64::max);
-    if !(k_max > 0.0) {
+    if k_max.is_nan() || k_max <= 0.0 {
         return Err(Error::invalid(
             "strain",
             eps,

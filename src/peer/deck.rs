@@ -144,7 +144,7 @@ impl Deck {
             }
         }
         let s = &self.stages;
-        if !(s.timestep_s > 0.0) || s.check_every == 0 {
+        if s.timestep_s.is_nan() || s.timestep_s <= 0.0 || s.check_every == 0 {
             return Err(Error::invalid(
                 "timestep / check_every",
                 s.timestep_s,

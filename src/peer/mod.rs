@@ -100,6 +100,13 @@ impl ModeReport {
     pub fn ratio(&self) -> f64 {
         self.liggghts.stages_s() / self.hotpress_median_s
     }
+
+    /// LIGGGHTS process CPU time over hotpress's median CPU time (start-up included
+    /// for LIGGGHTS: about 0.05 s): the fair figure on a shared machine.
+    /// None when hotpress's CPU time is below the clock's resolution (a few ms).
+    pub fn cpu_ratio(&self) -> Option<f64> {
+        (self.hotpress_cpu_s >= 5e-3).then(|| self.liggghts.process_cpu_s / self.hotpress_cpu_s)
+    }
 }
 
 /// Everything one case produced.
@@ -274,18 +281,21 @@ pub fn markdown(r: &CaseReport) -> String {
         }
         let _ = writeln!(
             s,
-            "\nLIGGGHTS: dt {:.3e} s, residuals at stop: force {:?}, heat {:?}; loop {:.4} s, process {:.4} s.  \nhotpress: {} Newton iterations, {} load steps, median {:.3e} s (min {:.3e}, max {:.3e}).  \nRatio (LIGGGHTS loop time / hotpress median): **{:.0}x**.\n",
+            "\nLIGGGHTS: dt {:.3e} s, residuals at stop: force {:?}, heat {:?}; loop {:.4} s, process {:.4} s wall, {:.4} s CPU.  \nhotpress: {} Newton iterations, {} load steps, median {:.3e} s wall (min {:.3e}, max {:.3e}), {:.3e} s CPU.  \nRatio LIGGGHTS / hotpress: **{:.0}x** wall (loop time over median), {} CPU.\n",
             m.timestep_s,
             l.mech_residual,
             l.thermal_residual,
             l.stages_s(),
             l.process_s,
+            l.process_cpu_s,
             m.hotpress_newton_iterations,
             m.hotpress_load_steps,
             m.hotpress_median_s,
             m.hotpress_min_s,
             m.hotpress_max_s,
-            m.ratio()
+            m.hotpress_cpu_s,
+            m.ratio(),
+            m.cpu_ratio().map_or("n/a (hotpress below the CPU clock's resolution)".to_string(), |r| format!("**{r:.0}x**"))
         );
     }
     let _ = writeln!(s, "## thermal expansion (LIGGGHTS cannot expand particles)\n\n| quantity | alpha = 0 | linear expansion | change |\n|---|---|---|---|");
@@ -317,8 +327,9 @@ pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<
                 peak_memory_bytes: None,
                 iterations: m.hotpress_newton_iterations,
                 baseline: format!(
-                    "LIGGGHTS 3.8 to the same static state: {:.3} s loop ({} + {} + {} steps), same run",
+                    "LIGGGHTS 3.8 to the same static state: {:.3} s loop, {:.3} s CPU ({} + {} + {} steps), same run",
                     m.liggghts.stages_s(),
+                    m.liggghts.process_cpu_s,
                     m.liggghts.moving.steps,
                     m.liggghts.mechanical.steps,
                     m.liggghts.thermal.steps

@@ -79,6 +79,8 @@ impl StageTime {
 pub struct LiggghtsRun {
     /// Wall time of the whole process, start-up and output included (s).
     pub process_s: f64,
+    /// CPU time (user + system) of the process (s): on a shared machine, what it costs.
+    pub process_cpu_s: f64,
     pub moving: StageTime,
     pub mechanical: StageTime,
     pub thermal: StageTime,
@@ -166,9 +168,19 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
     run
 }
 
+/// CPU time of the waited-for children of this process (s).
+fn children_cpu_s() -> f64 {
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: getrusage writes into the struct we own.
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut ru) };
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(ru.ru_utime) + tv(ru.ru_stime)
+}
+
 /// Runs `in.liggghts` in `dir` (log in `log.liggghts`, screen output in `screen.liggghts`:
 /// `-screen none` makes LIGGGHTS 3.8 crash when it reports a mesh), timing the process.
 pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
+    let c0 = children_cpu_s();
     let t0 = Instant::now();
     let out = Command::new(binary)
         .args([
@@ -184,6 +196,7 @@ pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
         .output()
         .with_context(|| format!("starting {}", binary.display()))?;
     let process_s = t0.elapsed().as_secs_f64();
+    let process_cpu_s = children_cpu_s() - c0;
     let log = std::fs::read_to_string(dir.join("log.liggghts")).unwrap_or_default();
     if !out.status.success() || log.contains("ERROR") {
         let err: Vec<&str> = log.lines().filter(|l| l.contains("ERROR")).collect();
@@ -196,6 +209,7 @@ pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
     }
     let mut run = parse_log(&log);
     run.process_s = process_s;
+    run.process_cpu_s = process_cpu_s;
     Ok(run)
 }
 
