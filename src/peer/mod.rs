@@ -143,7 +143,8 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
         PeerCase::Chain10 => 10,
         PeerCase::Chain1000 => 1000,
         PeerCase::Bed2077 | PeerCase::Bed3d => bail!(
-            "case {}: not done: the 2D/3D bed solver (branch `beds`) is not on main yet, so there is no hotpress bed to compare with",
+            "case {}: not done: the scene -> LIGGGHTS deck conversion and the bed statistics comparison are not written yet \
+             (the bed solver reached main only after this work started)",
             case.name()
         ),
     };
