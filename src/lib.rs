@@ -34,3 +34,4 @@ pub mod scene;
 pub mod vtk;
 pub mod plot;
 pub mod report;
+pub mod peer;
