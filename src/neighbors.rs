@@ -119,7 +119,9 @@ mod tests {
     fn cell_list_equals_brute_force() {
         let mut rng = Pcg32::new(3);
         for &n in &[2usize, 50, 700] {
-            let pos: Vec<Vector<3>> = (0..n).map(|_| Vector::<3>::new(rng.uniform(), rng.uniform(), 0.3 * rng.uniform())).collect();
+            let pos: Vec<Vector<3>> = (0..n)
+                .map(|_| Vector::<3>::new(rng.uniform(), rng.uniform(), 0.3 * rng.uniform()))
+                .collect();
             let radii: Vec<f64> = (0..n).map(|_| 0.02 + 0.03 * rng.uniform()).collect();
             let got = candidate_pairs(&pos, &radii, 0.01);
             let mut want = Vec::new();

@@ -82,7 +82,11 @@ fn t_ref() -> f64 {
 
 impl Default for LawsEntry {
     fn default() -> Self {
-        LawsEntry { conductance: ConductanceModel::default(), expansion: ExpansionLaw::default(), t_ref_k: 293.0 }
+        LawsEntry {
+            conductance: ConductanceModel::default(),
+            expansion: ExpansionLaw::default(),
+            t_ref_k: 293.0,
+        }
     }
 }
 
@@ -103,10 +107,7 @@ pub enum ParticlesEntry {
         radius_m: f64,
     },
     /// CSV with a header: x_m, y_m[, z_m], radius_m[, material] (material index).
-    Csv {
-        path: PathBuf,
-        box_m: Vec<f64>,
-    },
+    Csv { path: PathBuf, box_m: Vec<f64> },
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -154,14 +155,20 @@ fn one() -> usize {
 
 impl Scene {
     pub fn from_toml(text: &str, file: &str) -> Result<Scene> {
-        let mut s: Scene = toml::from_str(text).map_err(|e| Error::Parse { file: file.to_string(), message: e.to_string().trim_end().replace('\n', " ") })?;
+        let mut s: Scene = toml::from_str(text).map_err(|e| Error::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim_end().replace('\n', " "),
+        })?;
         s.base_dir = Path::new(file).parent().map(|p| p.to_path_buf()).unwrap_or_default();
         s.check()?;
         Ok(s)
     }
 
     pub fn from_file(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Parse { file: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         Scene::from_toml(&text, &path.display().to_string())
     }
 
@@ -172,7 +179,11 @@ impl Scene {
         let names = wall_names(self.dimension);
         for k in self.walls.keys() {
             if !names.contains(k) {
-                return Err(Error::Unknown { what: "wall".into(), name: k.clone(), known: names.join(", ") });
+                return Err(Error::Unknown {
+                    what: "wall".into(),
+                    name: k.clone(),
+                    known: names.join(", "),
+                });
             }
         }
         for (i, step) in self.load.iter().enumerate() {
@@ -181,10 +192,18 @@ impl Scene {
             }
             for (k, t) in &step.walls {
                 if !names.contains(k) {
-                    return Err(Error::Unknown { what: format!("wall in load[{i}]"), name: k.clone(), known: names.join(", ") });
+                    return Err(Error::Unknown {
+                        what: format!("wall in load[{i}]"),
+                        name: k.clone(),
+                        known: names.join(", "),
+                    });
                 }
                 if t.displacement_m.is_some() && t.strain.is_some() {
-                    return Err(Error::invalid(&format!("load[{i}].{k}"), "displacement_m and strain", "one of them"));
+                    return Err(Error::invalid(
+                        &format!("load[{i}].{k}"),
+                        "displacement_m and strain",
+                        "one of them",
+                    ));
                 }
             }
         }
@@ -212,14 +231,24 @@ impl Scene {
             return Err(Error::invalid("dimension", self.dimension, &format!("{D}")));
         }
         let p = match &self.particles {
-            ParticlesEntry::Deposition { count, width_m, sizes, material_fractions, seed } => deposit::<D>(&DepositionSpec {
+            ParticlesEntry::Deposition {
+                count,
+                width_m,
+                sizes,
+                material_fractions,
+                seed,
+            } => deposit::<D>(&DepositionSpec {
                 count: *count,
                 width_m: width_m.clone(),
                 sizes: sizes.clone(),
                 material_fractions: material_fractions.clone(),
                 seed: *seed,
             })?,
-            ParticlesEntry::Lattice { lattice: kind, counts, radius_m } => {
+            ParticlesEntry::Lattice {
+                lattice: kind,
+                counts,
+                radius_m,
+            } => {
                 if counts.len() != D {
                     return Err(Error::invalid("particles.counts", format!("{counts:?}"), &format!("{D} counts")));
                 }
@@ -235,7 +264,11 @@ impl Scene {
         }
         if let ParticlesEntry::Deposition { material_fractions, .. } = &self.particles {
             if !material_fractions.is_empty() && material_fractions.len() != n_mat {
-                return Err(Error::invalid("particles.material_fractions", material_fractions.len(), &format!("one per material ({n_mat})")));
+                return Err(Error::invalid(
+                    "particles.material_fractions",
+                    material_fractions.len(),
+                    &format!("one per material ({n_mat})"),
+                ));
             }
         }
         p.validate()?;
@@ -259,8 +292,18 @@ impl Scene {
                 }
             };
         }
-        let laws = Laws { conductance: self.laws.conductance, expansion: self.laws.expansion, t_ref_k: self.laws.t_ref_k };
-        let mut bed = Bed::new(BedSetup { packing, materials: self.materials()?, wall_names: names, wall_thermal: thermal, laws })?;
+        let laws = Laws {
+            conductance: self.laws.conductance,
+            expansion: self.laws.expansion,
+            t_ref_k: self.laws.t_ref_k,
+        };
+        let mut bed = Bed::new(BedSetup {
+            packing,
+            materials: self.materials()?,
+            wall_names: names,
+            wall_thermal: thermal,
+            laws,
+        })?;
         bed.remove_rattlers = self.remove_rattlers;
         Ok(bed)
     }
@@ -269,7 +312,13 @@ impl Scene {
     /// their previous target), with the increments of each step.
     pub fn load_path<const D: usize>(&self, box_size: &Vector<D>) -> Vec<(Vec<WallLoad>, usize)> {
         let names = wall_names(D);
-        let mut cur = vec![WallLoad { displacement_m: 0.0, temperature_k: self.laws.t_ref_k }; 2 * D];
+        let mut cur = vec![
+            WallLoad {
+                displacement_m: 0.0,
+                temperature_k: self.laws.t_ref_k
+            };
+            2 * D
+        ];
         let mut out = Vec::new();
         for step in &self.load {
             for (k, t) in &step.walls {
@@ -292,25 +341,45 @@ impl Scene {
 
 fn read_csv<const D: usize>(path: &Path, box_m: &[f64]) -> Result<Packing<D>> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Parse { file: file.clone(), message: e.to_string() })?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
     if box_m.len() != D {
         return Err(Error::invalid("particles.box_m", format!("{box_m:?}"), &format!("{D} extents")));
     }
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let header: Vec<String> = lines.next().map(|(_, l)| l.split(',').map(|s| s.trim().to_string()).collect()).unwrap_or_default();
+    let header: Vec<String> = lines
+        .next()
+        .map(|(_, l)| l.split(',').map(|s| s.trim().to_string()).collect())
+        .unwrap_or_default();
     let axes = ["x_m", "y_m", "z_m"];
     let col = |name: &str| header.iter().position(|h| h == name);
     let mut idx = Vec::new();
     for a in axes.iter().take(D) {
-        idx.push(col(a).ok_or_else(|| Error::Parse { file: file.clone(), message: format!("missing column {a} (header: {})", header.join(",")) })?);
+        idx.push(col(a).ok_or_else(|| Error::Parse {
+            file: file.clone(),
+            message: format!("missing column {a} (header: {})", header.join(",")),
+        })?);
     }
-    let r_col = col("radius_m").ok_or_else(|| Error::Parse { file: file.clone(), message: "missing column radius_m".into() })?;
+    let r_col = col("radius_m").ok_or_else(|| Error::Parse {
+        file: file.clone(),
+        message: "missing column radius_m".into(),
+    })?;
     let m_col = col("material");
-    let mut p = Packing { positions: Vec::new(), radii: Vec::new(), materials: Vec::new(), box_size: Vector::<D>::from_column_slice(box_m) };
+    let mut p = Packing {
+        positions: Vec::new(),
+        radii: Vec::new(),
+        materials: Vec::new(),
+        box_size: Vector::<D>::from_column_slice(box_m),
+    };
     for (ln, line) in lines {
         let f: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
         let num = |c: usize| -> Result<f64> {
-            f.get(c).and_then(|s| s.parse::<f64>().ok()).ok_or_else(|| Error::Parse { file: file.clone(), message: format!("line {}: column {} is not a number", ln + 1, header[c]) })
+            f.get(c).and_then(|s| s.parse::<f64>().ok()).ok_or_else(|| Error::Parse {
+                file: file.clone(),
+                message: format!("line {}: column {} is not a number", ln + 1, header[c]),
+            })
         };
         let mut x = Vector::<D>::zeros();
         for (c, &k) in idx.iter().enumerate() {

@@ -50,7 +50,10 @@ pub fn write<const D: usize>(bed: &Bed<D>, dir: &Path, tag: &str) -> std::io::Re
         }
     }
     let mut s = String::new();
-    let _ = writeln!(s, "# vtk DataFile Version 3.0\nhotpress bed particles\nASCII\nDATASET POLYDATA\nPOINTS {n} double");
+    let _ = writeln!(
+        s,
+        "# vtk DataFile Version 3.0\nhotpress bed particles\nASCII\nDATASET POLYDATA\nPOINTS {n} double"
+    );
     for x in &pos {
         let p = pad3(x);
         let _ = writeln!(s, "{:.17e} {:.17e} {:.17e}", p[0], p[1], p[2]);
@@ -90,7 +93,10 @@ pub fn write<const D: usize>(bed: &Bed<D>, dir: &Path, tag: &str) -> std::io::Re
         })
         .collect();
     let mut c = String::new();
-    let _ = writeln!(c, "# vtk DataFile Version 3.0\nhotpress bed contacts\nASCII\nDATASET POLYDATA\nPOINTS {n} double");
+    let _ = writeln!(
+        c,
+        "# vtk DataFile Version 3.0\nhotpress bed contacts\nASCII\nDATASET POLYDATA\nPOINTS {n} double"
+    );
     for x in &pos {
         let p = pad3(x);
         let _ = writeln!(c, "{:.17e} {:.17e} {:.17e}", p[0], p[1], p[2]);

@@ -13,7 +13,13 @@ use hotpress::system::{Laws, Vector, WallLoad, WallThermal};
 use hotpress::Material;
 
 fn setup<const D: usize>(packing: Packing<D>, thermal: Vec<WallThermal>) -> BedSetup<D> {
-    BedSetup { packing, materials: vec![Material::ss304(), Material::teflon()], wall_names: wall_names(D), wall_thermal: thermal, laws: Laws::default() }
+    BedSetup {
+        packing,
+        materials: vec![Material::ss304(), Material::teflon()],
+        wall_names: wall_names(D),
+        wall_thermal: thermal,
+        laws: Laws::default(),
+    }
 }
 
 fn fd_check<const D: usize>(mut packing: Packing<D>) {
@@ -26,9 +32,16 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
     let mut bed = Bed::new(setup(packing, vec![h; 2 * D])).unwrap();
     let r = bed.system.particles[0].radius_ref;
     // compress every axis by ~0.2% and shake: many contacts closed, some open
-    let mut loads: Vec<WallLoad> = (0..2 * D).map(|w| WallLoad { displacement_m: 2e-3 * r * (1 + w) as f64, temperature_k: 293.0 + 40.0 * w as f64 }).collect();
+    let mut loads: Vec<WallLoad> = (0..2 * D)
+        .map(|w| WallLoad {
+            displacement_m: 2e-3 * r * (1 + w) as f64,
+            temperature_k: 293.0 + 40.0 * w as f64,
+        })
+        .collect();
     loads[0].displacement_m = 0.0;
-    let du: Vec<Vector<D>> = (0..n).map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5))).collect();
+    let du: Vec<Vector<D>> = (0..n)
+        .map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5)))
+        .collect();
     bed.state.geometry.commit(&bed.system, &du, &loads);
     let temps: Vec<f64> = (0..n).map(|_| 293.0 + 200.0 * rng.uniform()).collect();
     let sys = &bed.system;
@@ -40,7 +53,10 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
     let mut res = vec![0.0; nu];
     let mut jac = DenseSystem::default();
     assembly::assemble(sys, geom, Some(&zero), &temps, &loads, &free, &mut res, Some(&mut jac));
-    let closed = assembly::contacts(sys, geom, &temps, &loads).iter().filter(|c| c.force_n > 0.0).count();
+    let closed = assembly::contacts(sys, geom, &temps, &loads)
+        .iter()
+        .filter(|c| c.force_n > 0.0)
+        .count();
     assert!(closed > n, "too few closed contacts ({closed}) for a meaningful check");
     let (hu, ht) = (1e-9 * r, 1e-4);
     let (mut rp, mut rm) = (vec![0.0; nu], vec![0.0; nu]);
@@ -64,7 +80,11 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
             let fd = (rp[row] - rm[row]) / (2.0 * step);
             let an = jac.matrix[(row, col)];
             // scale: the largest analytic entry of this row's type and column's type
-            let scale = (0..nu).filter(|&k| (k % b < D) == (col % b < D)).map(|k| jac.matrix[(row, k)].abs()).fold(0.0, f64::max).max(1e-300);
+            let scale = (0..nu)
+                .filter(|&k| (k % b < D) == (col % b < D))
+                .map(|k| jac.matrix[(row, k)].abs())
+                .fold(0.0, f64::max)
+                .max(1e-300);
             worst = worst.max((fd - an).abs() / scale);
         }
     }
@@ -81,10 +101,26 @@ fn jacobian_matches_finite_differences_in_2d_and_3d() {
 }
 
 fn poly_bed(seed: u64) -> (Bed<2>, [f64; 2]) {
-    let p = deposit::<2>(&DepositionSpec { count: 200, width_m: vec![0.08], sizes: SizeDistribution::Uniform { min_radius_m: 3e-3, max_radius_m: 5e-3 }, material_fractions: vec![], seed }).unwrap();
+    let p = deposit::<2>(&DepositionSpec {
+        count: 200,
+        width_m: vec![0.08],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed,
+    })
+    .unwrap();
     let size = [p.box_size[0], p.box_size[1]];
     let bc = BoundaryCondition::TopHot;
-    let s = BedSetup { packing: p, materials: vec![Material::ss304()], wall_names: wall_names(2), wall_thermal: bc.thermal(2, 1e7), laws: Laws::default() };
+    let s = BedSetup {
+        packing: p,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(2),
+        wall_thermal: bc.thermal(2, 1e7),
+        laws: Laws::default(),
+    };
     (Bed::new(s).unwrap(), size)
 }
 
@@ -92,7 +128,8 @@ fn compact(bed: &mut Bed<2>, size: [f64; 2], eps: f64, t_hot: f64, steps: usize)
     let bc = BoundaryCondition::TopHot;
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
-        bed.advance(&bc.loads(&size, eps * f, 293.0, 293.0 + (t_hot - 293.0) * f), 1, 8).unwrap();
+        bed.advance(&bc.loads(&size, eps * f, 293.0, 293.0 + (t_hot - 293.0) * f), 1, 8)
+            .unwrap();
     }
 }
 
@@ -107,7 +144,12 @@ fn jammed_random_bed_balances_force_and_heat_and_prunes_rattlers() {
     assert!(s.force_balance_rel < 1e-8, "force balance {}", s.force_balance_rel);
     let heat_in: f64 = s.walls.iter().map(|w| w.heat_w.abs()).sum::<f64>() / 2.0;
     assert!(heat_in > 0.0);
-    assert!(s.heat_balance_w.abs() < 1e-8 * heat_in, "heat balance {} of {}", s.heat_balance_w, heat_in);
+    assert!(
+        s.heat_balance_w.abs() < 1e-8 * heat_in,
+        "heat balance {} of {}",
+        s.heat_balance_w,
+        heat_in
+    );
     // non-rattlers have at least D + 1 = 3 load-bearing contacts; rattlers none
     let recs = bed.contacts();
     let mut deg = vec![0usize; bed.n_particles()];
@@ -121,11 +163,11 @@ fn jammed_random_bed_balances_force_and_heat_and_prunes_rattlers() {
         }
     }
     let (tmin, tmax) = (293.0 - 1e-9, 493.0 + 1e-9);
-    for i in 0..bed.n_particles() {
+    for (i, &d) in deg.iter().enumerate() {
         if bed.rattler[i] {
-            assert_eq!(deg[i], 0, "rattler {i} carries load");
+            assert_eq!(d, 0, "rattler {i} carries load");
         } else {
-            assert!(deg[i] >= 3, "particle {i} has {} contacts", deg[i]);
+            assert!(d >= 3, "particle {i} has {d} contacts");
         }
         // steady conduction: no particle outside the wall temperatures (maximum principle)
         assert!((tmin..=tmax).contains(&bed.state.temperatures_k[i]));
@@ -166,10 +208,16 @@ fn relabelling_particles_changes_nothing() {
         let mut bed = Bed::new(setup(pk, th.clone())).unwrap();
         bed.remove_rattlers = false;
         let mut to = bed.loads.clone();
-        to[3] = WallLoad { displacement_m: 0.004 * size[1], temperature_k: 393.0 };
+        to[3] = WallLoad {
+            displacement_m: 0.004 * size[1],
+            temperature_k: 393.0,
+        };
         bed.advance(&to, 2, 8).unwrap();
         let s = hotpress::analysis::summarize(&bed);
-        (s.walls.iter().map(|w| (w.force_n, w.heat_w)).collect::<Vec<_>>(), bed.state.temperatures_k.clone())
+        (
+            s.walls.iter().map(|w| (w.force_n, w.heat_w)).collect::<Vec<_>>(),
+            bed.state.temperatures_k.clone(),
+        )
     };
     let (wa, ta) = solve(p);
     let (wb, tb) = solve(q);

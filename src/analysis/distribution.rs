@@ -50,23 +50,43 @@ pub fn force_distribution(forces: &[f64], width: f64) -> ForceDistribution {
     let bins: Vec<Bin> = counts
         .iter()
         .enumerate()
-        .map(|(i, &c)| Bin { x: (i as f64 + 0.5) * width, density: c as f64 / (total * width), count: c })
+        .map(|(i, &c)| Bin {
+            x: (i as f64 + 0.5) * width,
+            density: c as f64 / (total * width),
+            count: c,
+        })
         .collect();
     let tail: Vec<f64> = norm.iter().copied().filter(|&v| v >= 1.0).collect();
     let beta_mle = if tail.len() > 1 {
         let m = tail.iter().map(|v| v - 1.0).sum::<f64>() / tail.len() as f64;
         let b = 1.0 / m;
-        Fit { value: b, std_error: b / (tail.len() as f64).sqrt(), samples: tail.len() }
+        Fit {
+            value: b,
+            std_error: b / (tail.len() as f64).sqrt(),
+            samples: tail.len(),
+        }
     } else {
         Fit::default()
     };
-    let pts: Vec<(f64, f64, f64)> =
-        bins.iter().filter(|b| b.x >= 1.0 && b.count >= 3).map(|b| (b.x, b.density.ln(), b.count as f64)).collect();
+    let pts: Vec<(f64, f64, f64)> = bins
+        .iter()
+        .filter(|b| b.x >= 1.0 && b.count >= 3)
+        .map(|b| (b.x, b.density.ln(), b.count as f64))
+        .collect();
     let beta_lsq = match weighted_line(&pts) {
-        Some((slope, se)) => Fit { value: -slope, std_error: se, samples: pts.len() },
+        Some((slope, se)) => Fit {
+            value: -slope,
+            std_error: se,
+            samples: pts.len(),
+        },
         None => Fit::default(),
     };
-    ForceDistribution { mean_force_n: mean, bins, beta_mle, beta_lsq }
+    ForceDistribution {
+        mean_force_n: mean,
+        bins,
+        beta_mle,
+        beta_lsq,
+    }
 }
 
 #[derive(Debug, Clone, Serialize, Default)]
@@ -99,16 +119,31 @@ pub fn heat_distribution(heats: &[f64], bins_per_decade: usize) -> HeatDistribut
         .enumerate()
         .map(|(i, &c)| {
             let (a, b) = (10f64.powf(l0 + i as f64 * w), 10f64.powf(l0 + (i + 1) as f64 * w));
-            Bin { x: (a * b).sqrt(), density: c as f64 / (total * (b - a)), count: c }
+            Bin {
+                x: (a * b).sqrt(),
+                density: c as f64 / (total * (b - a)),
+                count: c,
+            }
         })
         .collect();
-    let pts: Vec<(f64, f64, f64)> =
-        bins.iter().filter(|b| b.x >= 1.0 && b.count >= 3).map(|b| (b.x.ln(), b.density.ln(), b.count as f64)).collect();
+    let pts: Vec<(f64, f64, f64)> = bins
+        .iter()
+        .filter(|b| b.x >= 1.0 && b.count >= 3)
+        .map(|b| (b.x.ln(), b.density.ln(), b.count as f64))
+        .collect();
     let power_law = match weighted_line(&pts) {
-        Some((slope, se)) => Fit { value: -slope, std_error: se, samples: pts.len() },
+        Some((slope, se)) => Fit {
+            value: -slope,
+            std_error: se,
+            samples: pts.len(),
+        },
         None => Fit::default(),
     };
-    HeatDistribution { mean_heat_w: mean, bins, power_law }
+    HeatDistribution {
+        mean_heat_w: mean,
+        bins,
+        power_law,
+    }
 }
 
 /// Weighted least-squares line y = a + b x through (x, y, w); returns b and its
@@ -155,7 +190,11 @@ mod tests {
         let g: Vec<f64> = (0..40000).map(|_| -(1.0 - rng.uniform()).ln()).collect();
         let dg = force_distribution(&g, 0.1);
         // Exp(1): mean 1, tail above 1 is 1 + Exp(1): beta = 1
-        assert!((dg.beta_mle.value - 1.0).abs() < 4.0 * dg.beta_mle.std_error + 0.02, "{:?}", dg.beta_mle);
+        assert!(
+            (dg.beta_mle.value - 1.0).abs() < 4.0 * dg.beta_mle.std_error + 0.02,
+            "{:?}",
+            dg.beta_mle
+        );
         assert!((dg.beta_lsq.value - 1.0).abs() < 0.1, "{:?}", dg.beta_lsq);
         assert!(d.beta_mle.value > 0.0);
     }

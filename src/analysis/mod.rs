@@ -66,11 +66,17 @@ pub fn summarize<const D: usize>(bed: &Bed<D>) -> BedSummary {
     let mut walls: Vec<(WallSummary, f64)> = sys
         .walls
         .iter()
-        .enumerate()
-        .map(|(_w, wall)| {
+        .map(|wall| {
             let c = wall.normal.iamax();
             let area: f64 = (0..D).filter(|&k| k != c).map(|k| extent[k]).product::<f64>() * if D == 2 { mean_d } else { 1.0 };
-            WallSummary { name: wall.name.clone(), force_n: 0.0, stress_pa: 0.0, heat_w: 0.0, contacts: 0 }.with_area(area)
+            WallSummary {
+                name: wall.name.clone(),
+                force_n: 0.0,
+                stress_pa: 0.0,
+                heat_w: 0.0,
+                contacts: 0,
+            }
+            .with_area(area)
         })
         .collect();
     let mut forces = Vec::new();
@@ -101,11 +107,18 @@ pub fn summarize<const D: usize>(bed: &Bed<D>) -> BedSummary {
         }
     }
     let non_rattlers: Vec<usize> = (0..n).filter(|&i| !bed.rattler[i]).collect();
-    let coordination = if non_rattlers.is_empty() { 0.0 } else { non_rattlers.iter().map(|&i| deg[i]).sum::<usize>() as f64 / non_rattlers.len() as f64 };
-    let walls: Vec<WallSummary> = walls.into_iter().map(|(mut w, area)| {
-        w.stress_pa = w.force_n / area;
-        w
-    }).collect();
+    let coordination = if non_rattlers.is_empty() {
+        0.0
+    } else {
+        non_rattlers.iter().map(|&i| deg[i]).sum::<usize>() as f64 / non_rattlers.len() as f64
+    };
+    let walls: Vec<WallSummary> = walls
+        .into_iter()
+        .map(|(mut w, area)| {
+            w.stress_pa = w.force_n / area;
+            w
+        })
+        .collect();
     let heat_balance_w = walls.iter().map(|w| w.heat_w).sum();
     BedSummary {
         particles: n,

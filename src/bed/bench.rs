@@ -36,13 +36,25 @@ pub fn peak_memory() -> Option<u64> {
 /// Returns (seconds for the load path, deposition excluded; note).
 pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, eps: f64, steps: usize, t_hot: f64) -> (f64, String) {
     let widths = vec![width; D - 1];
-    let p = match deposit::<D>(&DepositionSpec { count: n, width_m: widths, sizes, material_fractions: vec![], seed: 1 }) {
+    let p = match deposit::<D>(&DepositionSpec {
+        count: n,
+        width_m: widths,
+        sizes,
+        material_fractions: vec![],
+        seed: 1,
+    }) {
         Ok(p) => p,
         Err(e) => return (f64::NAN, format!("deposition failed: {e}")),
     };
     let size: Vec<f64> = p.box_size.iter().copied().collect();
     let bc = BoundaryCondition::TopHot;
-    let mut bed = match Bed::<D>::new(BedSetup { packing: p, materials: vec![Material::ss304()], wall_names: wall_names(D), wall_thermal: bc.thermal(D, 1e7), laws: Laws::default() }) {
+    let mut bed = match Bed::<D>::new(BedSetup {
+        packing: p,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(D),
+        wall_thermal: bc.thermal(D, 1e7),
+        laws: Laws::default(),
+    }) {
         Ok(b) => b,
         Err(e) => return (f64::NAN, format!("{e}")),
     };
@@ -60,7 +72,16 @@ pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, 
         }
     }
     let t = t0.elapsed().as_secs_f64();
-    (t, format!("jammed {}, rattlers {}, {} Newton and {} FIRE iterations", bed.jammed, bed.rattler.iter().filter(|&&r| r).count(), newton, fire))
+    (
+        t,
+        format!(
+            "jammed {}, rattlers {}, {} Newton and {} FIRE iterations",
+            bed.jammed,
+            bed.rattler.iter().filter(|&&r| r).count(),
+            newton,
+            fire
+        ),
+    )
 }
 
 /// The bed benchmark rows: 2D polydisperse (R uniform 3-5 mm) beds of the
@@ -68,7 +89,10 @@ pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, 
 /// 3D sizes the same in a cube-ish box. `repeats` runs per case.
 pub fn rows(sizes_2d: &[usize], sizes_3d: &[usize], repeats: usize) -> Vec<BenchRow> {
     let mut out = Vec::new();
-    let poly = SizeDistribution::Uniform { min_radius_m: 3e-3, max_radius_m: 5e-3 };
+    let poly = SizeDistribution::Uniform {
+        min_radius_m: 3e-3,
+        max_radius_m: 5e-3,
+    };
     let mut bench = |case: &str, n: usize, f: &dyn Fn() -> (f64, String)| {
         let mut ts = Vec::new();
         let mut note = String::new();

@@ -52,11 +52,20 @@ impl BoundaryCondition {
     pub fn loads(self, size: &[f64], eps: f64, t_ref: f64, t_hot: f64) -> Vec<WallLoad> {
         let d = size.len();
         let v = d - 1;
-        let mut l = vec![WallLoad { displacement_m: 0.0, temperature_k: t_ref }; 2 * d];
+        let mut l = vec![
+            WallLoad {
+                displacement_m: 0.0,
+                temperature_k: t_ref
+            };
+            2 * d
+        ];
         let (bottom, top) = (2 * v, 2 * v + 1);
         match self {
             BoundaryCondition::TopHot => {
-                l[top] = WallLoad { displacement_m: eps * size[v], temperature_k: t_hot };
+                l[top] = WallLoad {
+                    displacement_m: eps * size[v],
+                    temperature_k: t_hot,
+                };
             }
             BoundaryCondition::SidesHot => {
                 l[top].displacement_m = eps * size[v];
@@ -66,12 +75,21 @@ impl BoundaryCondition {
                 }
             }
             BoundaryCondition::TopBottomHot => {
-                l[top] = WallLoad { displacement_m: eps * size[v], temperature_k: t_hot };
+                l[top] = WallLoad {
+                    displacement_m: eps * size[v],
+                    temperature_k: t_hot,
+                };
                 l[bottom].temperature_k = t_hot;
             }
             BoundaryCondition::TopRightMoveHot => {
-                l[top] = WallLoad { displacement_m: eps * size[v], temperature_k: t_hot };
-                l[1] = WallLoad { displacement_m: eps * size[0], temperature_k: t_hot };
+                l[top] = WallLoad {
+                    displacement_m: eps * size[v],
+                    temperature_k: t_hot,
+                };
+                l[1] = WallLoad {
+                    displacement_m: eps * size[0],
+                    temperature_k: t_hot,
+                };
             }
         }
         l

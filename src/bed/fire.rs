@@ -21,7 +21,11 @@ pub struct FireOptions {
 
 impl Default for FireOptions {
     fn default() -> Self {
-        FireOptions { force_tolerance: 1e-3, overlap_tolerance: 1e-9, max_iterations: 200_000 }
+        FireOptions {
+            force_tolerance: 1e-3,
+            overlap_tolerance: 1e-6,
+            max_iterations: 200_000,
+        }
     }
 }
 
@@ -51,6 +55,19 @@ pub fn relax<const D: usize>(
     let margin = 0.3 * r_min;
     let mut anchor = positions.to_vec();
     let mut pairs = candidate_pairs(positions, radii, margin);
+    // per-pair constants, rebuilt with the pairs
+    let consts = |pairs: &[(usize, usize)]| -> Vec<(f64, f64)> {
+        pairs
+            .iter()
+            .map(|&(m, k)| {
+                (
+                    crate::material::pair_modulus(sys.material_of(m), sys.material_of(k)),
+                    radii[m] * radii[k] / (radii[m] + radii[k]),
+                )
+            })
+            .collect()
+    };
+    let mut pc = consts(&pairs);
     let e_star: Vec<f64> = (0..n).map(|i| sys.material_of(i).plane_modulus()).collect();
     let mut v = vec![Vector::<D>::zeros(); n];
     let mut f = vec![Vector::<D>::zeros(); n];
@@ -67,15 +84,15 @@ pub fn relax<const D: usize>(
             *x = Vector::<D>::zeros();
         }
         let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
-        for &(m, k) in &pairs {
+        for (&(m, k), &(es, rs)) in pairs.iter().zip(&pc) {
             let d = positions[k] - positions[m];
-            let len = d.norm();
-            let g = radii[m] + radii[k] - len;
-            if g <= 0.0 || len == 0.0 {
+            let reach = radii[m] + radii[k];
+            let l2 = d.norm_squared();
+            if l2 >= reach * reach || l2 == 0.0 {
                 continue;
             }
-            let rs = radii[m] * radii[k] / (radii[m] + radii[k]);
-            let es = crate::material::pair_modulus(sys.material_of(m), sys.material_of(k));
+            let len = l2.sqrt();
+            let g = reach - len;
             let h = hertz::force(es, rs, g);
             let nrm = d / len;
             f[k] += nrm * h.force;
@@ -88,6 +105,9 @@ pub fn relax<const D: usize>(
         for (w, wl) in sys.walls.iter().zip(loads) {
             let plane = wl.displacement_m + w.offset_ref;
             for i in 0..n {
+                if radii[i] < w.normal.dot(&positions[i]) - plane {
+                    continue;
+                }
                 let delta = radii[i] - (w.normal.dot(&positions[i]) - plane);
                 if delta <= 0.0 {
                     continue;
@@ -174,6 +194,7 @@ pub fn relax<const D: usize>(
         }
         if moved_far {
             pairs = candidate_pairs(positions, radii, margin);
+            pc = consts(&pairs);
             anchor.copy_from_slice(positions);
         }
     }

@@ -141,6 +141,9 @@ pub struct IncrementReport {
     pub heat_residual: f64,
     pub path: Option<SolvePath>,
     pub retries: usize,
+    /// False when the heat solve of an unjammed increment did not converge
+    /// (temperatures left as predicted; no load is carried then).
+    pub heat_converged: bool,
 }
 
 /// A bed and its current solved state.
@@ -175,17 +178,29 @@ impl<const D: usize> Bed<D> {
         }
         for (i, &m) in p.materials.iter().enumerate() {
             if m >= setup.materials.len() {
-                return Err(Error::invalid(&format!("particle {i} material"), m, &format!("0 to {}", setup.materials.len() - 1)));
+                return Err(Error::invalid(
+                    &format!("particle {i} material"),
+                    m,
+                    &format!("0 to {}", setup.materials.len() - 1),
+                ));
             }
         }
         for m in &setup.materials {
             m.validate()?;
         }
         if setup.wall_thermal.len() != 2 * D || setup.wall_names.len() != 2 * D {
-            return Err(Error::invalid("walls", setup.wall_thermal.len(), &format!("{} box walls in {D}D", 2 * D)));
+            return Err(Error::invalid(
+                "walls",
+                setup.wall_thermal.len(),
+                &format!("{} box walls in {D}D", 2 * D),
+            ));
         }
         let particles: Vec<Particle<D>> = (0..p.len())
-            .map(|i| Particle { position_ref: p.positions[i], radius_ref: p.radii[i], material: p.materials[i] })
+            .map(|i| Particle {
+                position_ref: p.positions[i],
+                radius_ref: p.radii[i],
+                material: p.materials[i],
+            })
             .collect();
         let mut walls = Vec::with_capacity(2 * D);
         for c in 0..D {
@@ -194,14 +209,29 @@ impl<const D: usize> Bed<D> {
                 let mut normal = Vector::<D>::zeros();
                 normal[c] = if high { -1.0 } else { 1.0 };
                 let offset_ref = if high { -p.box_size[c] } else { 0.0 };
-                walls.push(Wall { name: setup.wall_names[w].clone(), normal, offset_ref, thermal: setup.wall_thermal[w], candidates: Vec::new() });
+                walls.push(Wall {
+                    name: setup.wall_names[w].clone(),
+                    normal,
+                    offset_ref,
+                    thermal: setup.wall_thermal[w],
+                    candidates: Vec::new(),
+                });
             }
         }
         let n = p.len();
         let system = ParticleSystem::new(setup.materials.clone(), particles, walls, setup.laws);
         let t_ref = setup.laws.t_ref_k;
-        let loads = vec![WallLoad { displacement_m: 0.0, temperature_k: t_ref }; 2 * D];
-        let state = State { geometry: Geometry::reference(&system), temperatures_k: vec![t_ref; n] };
+        let loads = vec![
+            WallLoad {
+                displacement_m: 0.0,
+                temperature_k: t_ref
+            };
+            2 * D
+        ];
+        let state = State {
+            geometry: Geometry::reference(&system),
+            temperatures_k: vec![t_ref; n],
+        };
         let mut bed = Bed {
             system,
             state,
@@ -211,7 +241,10 @@ impl<const D: usize> Bed<D> {
             margin_rel: 0.1,
             jac: BedLu::for_dimension(D),
             ws: Workspace::default(),
-            newton: NewtonOptions { max_iterations: 60, ..Default::default() },
+            newton: NewtonOptions {
+                max_iterations: 60,
+                ..Default::default()
+            },
             fire: FireOptions::default(),
             jammed: false,
             remove_rattlers: true,
@@ -227,7 +260,9 @@ impl<const D: usize> Bed<D> {
 
     /// Current absolute centres.
     pub fn positions(&self) -> Vec<Vector<D>> {
-        (0..self.n_particles()).map(|i| self.state.geometry.position(&self.system, i)).collect()
+        (0..self.n_particles())
+            .map(|i| self.state.geometry.position(&self.system, i))
+            .collect()
     }
 
     /// Current radii (at the current temperatures).
@@ -297,8 +332,14 @@ impl<const D: usize> Bed<D> {
     fn predict(&self, to: &[WallLoad]) -> Vec<Vector<D>> {
         let mut pos = self.positions();
         for c in 0..D {
-            let (lo0, hi0) = (self.wall_coordinate(2 * c, &self.loads[2 * c]), self.wall_coordinate(2 * c + 1, &self.loads[2 * c + 1]));
-            let (lo1, hi1) = (self.wall_coordinate(2 * c, &to[2 * c]), self.wall_coordinate(2 * c + 1, &to[2 * c + 1]));
+            let (lo0, hi0) = (
+                self.wall_coordinate(2 * c, &self.loads[2 * c]),
+                self.wall_coordinate(2 * c + 1, &self.loads[2 * c + 1]),
+            );
+            let (lo1, hi1) = (
+                self.wall_coordinate(2 * c, &to[2 * c]),
+                self.wall_coordinate(2 * c + 1, &to[2 * c + 1]),
+            );
             if lo0 == lo1 && hi0 == hi1 {
                 continue;
             }
@@ -314,11 +355,19 @@ impl<const D: usize> Bed<D> {
     /// up to `max_cuts` times). Returns one report per converged increment.
     pub fn advance(&mut self, to: &[WallLoad], increments: usize, max_cuts: usize) -> Result<Vec<IncrementReport>> {
         if to.len() != self.system.walls.len() {
-            return Err(Error::invalid("wall loads", to.len(), &format!("{} walls", self.system.walls.len())));
+            return Err(Error::invalid(
+                "wall loads",
+                to.len(),
+                &format!("{} walls", self.system.walls.len()),
+            ));
         }
         for (w, l) in to.iter().enumerate() {
-            if !l.displacement_m.is_finite() || !(l.temperature_k > 0.0 && l.temperature_k.is_finite()) {
-                return Err(Error::invalid(&format!("wall {} load", self.system.walls[w].name), format!("{l:?}"), "finite displacement, temperature > 0 K"));
+            if !(l.displacement_m.is_finite() && l.temperature_k > 0.0 && l.temperature_k.is_finite()) {
+                return Err(Error::invalid(
+                    &format!("wall {} load", self.system.walls[w].name),
+                    format!("{l:?}"),
+                    "finite displacement, temperature > 0 K",
+                ));
             }
         }
         let from = self.loads.clone();
@@ -407,6 +456,7 @@ impl<const D: usize> Bed<D> {
                 heat_residual: 0.0,
                 path: Some(path),
                 retries,
+                heat_converged: true,
             };
             let mut ok = true;
             let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
@@ -419,13 +469,28 @@ impl<const D: usize> Bed<D> {
                 if !free.iter().any(|&f| f) {
                     continue;
                 }
-                let r = newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut self.jac, &mut self.ws);
+                let r = newton::solve(
+                    &self.system,
+                    &mut self.state,
+                    target,
+                    free,
+                    &self.newton,
+                    &mut self.jac,
+                    &mut self.ws,
+                );
                 report.newton_iterations += r.iterations;
                 if free.iter().enumerate().any(|(i, &f)| f && i % b < D) {
                     report.force_residual = r.force_residual;
                 }
                 if free.iter().enumerate().any(|(i, &f)| f && i % b == D) {
                     report.heat_residual = r.heat_residual;
+                }
+                if !r.converged && !jammed {
+                    // an unjammed bed: touching contacts of ~1e-9 R and floating
+                    // clusters leave the heat equations near-singular and the
+                    // temperatures ill-defined; keep the state, flag the increment
+                    report.heat_converged = false;
+                    continue;
                 }
                 if !r.converged {
                     ok = false;
@@ -449,7 +514,11 @@ impl<const D: usize> Bed<D> {
                 }
                 self.rattler = rattler;
                 let positions = self.positions();
-                let neigh = candidate_pairs(&positions, &self.radii(), self.margin_rel * 4.0 * radii.iter().copied().fold(f64::INFINITY, f64::min));
+                let neigh = candidate_pairs(
+                    &positions,
+                    &self.radii(),
+                    self.margin_rel * 4.0 * radii.iter().copied().fold(f64::INFINITY, f64::min),
+                );
                 let mut temps = std::mem::take(&mut self.state.temperatures_k);
                 self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
                 self.state.temperatures_k = temps;
@@ -458,7 +527,10 @@ impl<const D: usize> Bed<D> {
             }
             // Newton failed: relax further from the FIRE state and try again
             retries += 1;
-            let tighter = FireOptions { force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(retries as i32), ..self.fire };
+            let tighter = FireOptions {
+                force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(retries as i32),
+                ..self.fire
+            };
             let radii = self.radii();
             fire = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &tighter);
         }

@@ -43,18 +43,35 @@ pub fn draw<const D: usize>(bed: &Bed<D>, path: &Path, chains: Chains, title: &s
     root.draw(&Text::new(title.to_string(), (10, 8), ("sans-serif", 18).into_font()))?;
     let to_px = |x: f64, y: f64| -> (i32, i32) { (10 + ((x - x0) * scale) as i32, 40 + ((yh - (y - y0)) * scale) as i32) };
     let temps = &bed.state.temperatures_k;
-    let (tmin, tmax) = temps.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+    let (tmin, tmax) = temps
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
     let span = if tmax - tmin > 1e-9 { tmax - tmin } else { 1.0 };
     // 3D: only the slab around the mid-plane of axis 1
-    let in_slab = |i: usize| D != 3 || (pos[i][1] - bed.wall_coordinate(2, &bed.loads[2]) - 0.5 * (bed.wall_coordinate(3, &bed.loads[3]) - bed.wall_coordinate(2, &bed.loads[2]))).abs() < 2.0 * radii[i];
+    let in_slab = |i: usize| {
+        D != 3
+            || (pos[i][1]
+                - bed.wall_coordinate(2, &bed.loads[2])
+                - 0.5 * (bed.wall_coordinate(3, &bed.loads[3]) - bed.wall_coordinate(2, &bed.loads[2])))
+            .abs()
+                < 2.0 * radii[i]
+    };
     for i in 0..bed.n_particles() {
         if !in_slab(i) {
             continue;
         }
-        let c = if bed.rattler[i] && bed.jammed { RGBColor(200, 200, 200) } else { colour((temps[i] - tmin) / span) };
+        let c = if bed.rattler[i] && bed.jammed {
+            RGBColor(200, 200, 200)
+        } else {
+            colour((temps[i] - tmin) / span)
+        };
         let p = to_px(pos[i][0], pos[i][v]);
         root.draw(&Circle::new(p, ((radii[i] * scale) as i32).max(1), c.filled()))?;
-        root.draw(&Circle::new(p, ((radii[i] * scale) as i32).max(1), RGBColor(150, 150, 150).stroke_width(1)))?;
+        root.draw(&Circle::new(
+            p,
+            ((radii[i] * scale) as i32).max(1),
+            RGBColor(150, 150, 150).stroke_width(1),
+        ))?;
     }
     let recs = bed.contacts();
     let val = |r: &crate::assembly::ContactRecord| match chains {
@@ -77,11 +94,17 @@ pub fn draw<const D: usize>(bed: &Bed<D>, path: &Path, chains: Chains, title: &s
                     continue;
                 }
                 let col = if chains == Chains::Force { BLACK } else { RGBColor(120, 0, 0) };
-                root.draw(&PathElement::new(vec![to_px(pos[m][0], pos[m][v]), to_px(pos[n][0], pos[n][v])], col.stroke_width(wdt)))?;
+                root.draw(&PathElement::new(
+                    vec![to_px(pos[m][0], pos[m][v]), to_px(pos[n][0], pos[n][v])],
+                    col.stroke_width(wdt),
+                ))?;
             }
         }
     }
-    let label = format!("T: {tmin:.1} K (blue) to {tmax:.1} K (red); grey: rattlers; line width ~ {}", if chains == Chains::Force { "force" } else { "|heat flow|" });
+    let label = format!(
+        "T: {tmin:.1} K (blue) to {tmax:.1} K (red); grey: rattlers; line width ~ {}",
+        if chains == Chains::Force { "force" } else { "|heat flow|" }
+    );
     root.draw(&Text::new(label, (10, 26), ("sans-serif", 13).into_font()))?;
     root.present()?;
     Ok(())

@@ -71,7 +71,12 @@ pub fn run<const D: usize>(scene: &Scene, mut each: impl FnMut(usize, &Bed<D>)) 
     let pos = bed.positions();
     let radii = bed.radii();
     let final_particles = (0..bed.n_particles())
-        .map(|i| ParticleOut { position_m: pos[i].iter().copied().collect(), radius_m: radii[i], temperature_k: bed.state.temperatures_k[i], rattler: bed.rattler[i] })
+        .map(|i| ParticleOut {
+            position_m: pos[i].iter().copied().collect(),
+            radius_m: radii[i],
+            temperature_k: bed.state.temperatures_k[i],
+            rattler: bed.rattler[i],
+        })
         .collect();
     let res = RunResult {
         dimension: D,
@@ -92,7 +97,11 @@ fn step_result<const D: usize>(bed: &Bed<D>, step: usize, to: &[WallLoad], incre
         loads: to
             .iter()
             .zip(&bed.system.walls)
-            .map(|(l, w)| WallLoadOut { wall: w.name.clone(), displacement_m: l.displacement_m, temperature_k: l.temperature_k })
+            .map(|(l, w)| WallLoadOut {
+                wall: w.name.clone(),
+                displacement_m: l.displacement_m,
+                temperature_k: l.temperature_k,
+            })
             .collect(),
         increments,
         summary: summarize(bed),
@@ -108,8 +117,20 @@ pub fn write_outputs<const D: usize>(bed: &Bed<D>, step: usize, vtk: Option<&Pat
     }
     if let Some(d) = plot {
         std::fs::create_dir_all(d)?;
-        super::picture::draw(bed, &d.join(format!("force_chains{tag}.png")), super::picture::Chains::Force, &format!("force chains, load step {step}"), 900)?;
-        super::picture::draw(bed, &d.join(format!("heat_chains{tag}.png")), super::picture::Chains::Heat, &format!("heat chains, load step {step}"), 900)?;
+        super::picture::draw(
+            bed,
+            &d.join(format!("force_chains{tag}.png")),
+            super::picture::Chains::Force,
+            &format!("force chains, load step {step}"),
+            900,
+        )?;
+        super::picture::draw(
+            bed,
+            &d.join(format!("heat_chains{tag}.png")),
+            super::picture::Chains::Heat,
+            &format!("heat chains, load step {step}"),
+            900,
+        )?;
     }
     Ok(())
 }

@@ -131,13 +131,18 @@ impl<const B: usize> SparseLu<B> {
     /// Merges the entries met outside the pattern into it.
     fn merge_extra(&mut self) {
         let nb = self.n / B;
-        let mut cols: Vec<Vec<usize>> =
-            (0..nb).map(|j| self.block_rows[self.block_col_ptr[j]..self.block_col_ptr[j + 1]].to_vec()).collect();
+        let mut cols: Vec<Vec<usize>> = (0..nb)
+            .map(|j| self.block_rows[self.block_col_ptr[j]..self.block_col_ptr[j + 1]].to_vec())
+            .collect();
         for &(r, c) in self.extra.keys() {
             cols[c / B].push(r / B);
         }
         // keep the current values through the rebuild
-        let old = (self.block_col_ptr.clone(), self.block_rows.clone(), std::mem::take(&mut self.values));
+        let old = (
+            self.block_col_ptr.clone(),
+            self.block_rows.clone(),
+            std::mem::take(&mut self.values),
+        );
         self.symbolic = None;
         self.set_block_columns(cols);
         for j in 0..nb {
@@ -162,7 +167,7 @@ impl<const B: usize> SparseLu<B> {
 
 impl<const B: usize> LinearSystem for SparseLu<B> {
     fn reset(&mut self, n: usize) {
-        assert!(n % B == 0, "dimension {n} is not a multiple of the block size {B}");
+        assert!(n.is_multiple_of(B), "dimension {n} is not a multiple of the block size {B}");
         if n != self.n || self.symbolic.is_none() {
             self.set_pattern(n / B, std::iter::empty());
         }

@@ -38,7 +38,11 @@ impl DepositionSpec {
             return Err(Error::invalid("count", self.count, "1 to 1e7"));
         }
         if self.width_m.len() != d - 1 {
-            return Err(Error::invalid("width_m", format!("{:?}", self.width_m), &format!("{} horizontal widths in {d}D", d - 1)));
+            return Err(Error::invalid(
+                "width_m",
+                format!("{:?}", self.width_m),
+                &format!("{} horizontal widths in {d}D", d - 1),
+            ));
         }
         self.sizes.validate()?;
         for &w in &self.width_m {
@@ -75,8 +79,17 @@ pub fn deposit<const D: usize>(spec: &DepositionSpec) -> Result<Packing<D>> {
     for c in 0..D - 1 {
         box_size[c] = spec.width_m[c];
     }
-    box_size[D - 1] = positions.iter().zip(&radii).map(|(x, r): (&Vector<D>, &f64)| x[D - 1] + r).fold(0.0, f64::max);
-    let p = Packing { positions, radii, materials, box_size };
+    box_size[D - 1] = positions
+        .iter()
+        .zip(&radii)
+        .map(|(x, r): (&Vector<D>, &f64)| x[D - 1] + r)
+        .fold(0.0, f64::max);
+    let p = Packing {
+        positions,
+        radii,
+        materials,
+        box_size,
+    };
     p.validate()?;
     Ok(p)
 }
@@ -90,7 +103,10 @@ struct Bins {
 impl Bins {
     fn new(box_w: f64, bin_w: f64) -> Self {
         let nb = ((box_w / bin_w).ceil() as usize).max(1);
-        Bins { width: bin_w, bins: vec![Vec::new(); nb] }
+        Bins {
+            width: bin_w,
+            bins: vec![Vec::new(); nb],
+        }
     }
     fn insert(&mut self, i: usize, x: f64) {
         let b = ((x / self.width) as usize).min(self.bins.len() - 1);
@@ -390,9 +406,9 @@ fn descent_direction(normals: &[[f64; 3]]) -> [f64; 3] {
         let n = normals[i];
         let k = dot(&g, &n);
         consider([g[0] - k * n[0], g[1] - k * n[1], g[2] - k * n[2]]);
-        for j in i + 1..m {
+        for o in &normals[i + 1..m] {
             // along the line orthogonal to both normals
-            let l = [n[1] * normals[j][2] - n[2] * normals[j][1], n[2] * normals[j][0] - n[0] * normals[j][2], n[0] * normals[j][1] - n[1] * normals[j][0]];
+            let l = [n[1] * o[2] - n[2] * o[1], n[2] * o[0] - n[0] * o[2], n[0] * o[1] - n[1] * o[0]];
             let ll = dot(&l, &l);
             if ll < 1e-20 {
                 continue;
@@ -410,7 +426,13 @@ mod tests {
     use super::*;
 
     fn spec(n: usize, w: Vec<f64>, seed: u64) -> DepositionSpec {
-        DepositionSpec { count: n, width_m: w, sizes: SizeDistribution::Monodisperse { radius_m: 4e-3 }, material_fractions: vec![], seed }
+        DepositionSpec {
+            count: n,
+            width_m: w,
+            sizes: SizeDistribution::Monodisperse { radius_m: 4e-3 },
+            material_fractions: vec![],
+            seed,
+        }
     }
 
     #[test]
@@ -430,8 +452,8 @@ mod tests {
             deg[m] += 1;
             deg[n] += 1;
         }
-        for i in 0..a.len() {
-            assert!(deg[i] > 0 || a.positions[i][1] - 4e-3 < 1e-12, "particle {i} floats");
+        for (i, &d) in deg.iter().enumerate() {
+            assert!(d > 0 || a.positions[i][1] - 4e-3 < 1e-12, "particle {i} floats");
         }
     }
 

@@ -33,9 +33,13 @@ impl LatticeKind {
 /// Every sphere touches its lattice neighbours and the outer ones touch the box.
 pub fn lattice<const D: usize>(kind: LatticeKind, counts: [usize; D], r: f64) -> Result<Packing<D>> {
     if kind.dimension() != D {
-        return Err(Error::invalid("lattice", format!("{kind:?} in {D}D"), "square/hexagonal in 2D, simple-cubic/fcc in 3D"));
+        return Err(Error::invalid(
+            "lattice",
+            format!("{kind:?} in {D}D"),
+            "square/hexagonal in 2D, simple-cubic/fcc in 3D",
+        ));
     }
-    if counts.iter().any(|&c| c == 0) || counts.iter().product::<usize>() > 50_000_000 {
+    if counts.contains(&0) || counts.iter().product::<usize>() > 50_000_000 {
         return Err(Error::invalid("lattice counts", format!("{counts:?}"), "each >= 1, product <= 5e7"));
     }
     if !(r > 0.0 && r.is_finite()) {
@@ -64,7 +68,11 @@ pub fn lattice<const D: usize>(kind: LatticeKind, counts: [usize; D], r: f64) ->
             let h = 3f64.sqrt() * r;
             for j in 0..counts[1] {
                 let shift = if j % 2 == 1 { r } else { 0.0 };
-                let n_row = if j % 2 == 1 { counts[0].saturating_sub(1).max(1) } else { counts[0] };
+                let n_row = if j % 2 == 1 {
+                    counts[0].saturating_sub(1).max(1)
+                } else {
+                    counts[0]
+                };
                 for i in 0..n_row {
                     let mut x = Vector::<D>::zeros();
                     x[0] = r + shift + 2.0 * r * i as f64;
@@ -106,7 +114,12 @@ pub fn lattice<const D: usize>(kind: LatticeKind, counts: [usize; D], r: f64) ->
         }
     }
     let n = positions.len();
-    Ok(Packing { positions, radii: vec![r; n], materials: vec![0; n], box_size })
+    Ok(Packing {
+        positions,
+        radii: vec![r; n],
+        materials: vec![0; n],
+        box_size,
+    })
 }
 
 #[cfg(test)]

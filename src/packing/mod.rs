@@ -77,7 +77,11 @@ impl<const D: usize> Packing<D> {
         }
         for (i, x) in self.positions.iter().enumerate() {
             if x.iter().any(|v| !v.is_finite()) || !(self.radii[i] > 0.0 && self.radii[i].is_finite()) {
-                return Err(Error::invalid(&format!("particle {i}"), format!("{:?} r {}", x.as_slice(), self.radii[i]), "finite position, radius > 0"));
+                return Err(Error::invalid(
+                    &format!("particle {i}"),
+                    format!("{:?} r {}", x.as_slice(), self.radii[i]),
+                    "finite position, radius > 0",
+                ));
             }
             for c in 0..D {
                 if x[c] < 0.0 || x[c] > self.box_size[c] {
@@ -91,7 +95,11 @@ impl<const D: usize> Packing<D> {
         }
         let (w, what) = self.worst_overlap();
         if w > OVERLAP_TOLERANCE {
-            return Err(Error::invalid(&format!("initial overlap between {what}"), format!("{w:.3e} of a radius"), "<= 1e-9 of a radius (touching, not overlapping)"));
+            return Err(Error::invalid(
+                &format!("initial overlap between {what}"),
+                format!("{w:.3e} of a radius"),
+                "<= 1e-9 of a radius (touching, not overlapping)",
+            ));
         }
         Ok(())
     }
@@ -117,7 +125,11 @@ pub enum SizeDistribution {
     /// Every particle of radius `radius_m`.
     Monodisperse { radius_m: f64 },
     /// `small_count` particles of `small_radius_m`, the rest of `large_radius_m`, in random order.
-    Bidisperse { small_radius_m: f64, small_count: usize, large_radius_m: f64 },
+    Bidisperse {
+        small_radius_m: f64,
+        small_count: usize,
+        large_radius_m: f64,
+    },
     /// Radii drawn from a discrete distribution: `radii_m[i]` with probability `weights[i]` (normalised).
     Discrete { radii_m: Vec<f64>, weights: Vec<f64> },
     /// Radii uniform in [min_radius_m, max_radius_m].
@@ -135,7 +147,11 @@ impl SizeDistribution {
         };
         match self {
             SizeDistribution::Monodisperse { radius_m } => pos("radius_m", *radius_m),
-            SizeDistribution::Bidisperse { small_radius_m, large_radius_m, .. } => {
+            SizeDistribution::Bidisperse {
+                small_radius_m,
+                large_radius_m,
+                ..
+            } => {
                 pos("small_radius_m", *small_radius_m)?;
                 pos("large_radius_m", *large_radius_m)
             }
@@ -151,7 +167,10 @@ impl SizeDistribution {
                 }
                 Ok(())
             }
-            SizeDistribution::Uniform { min_radius_m, max_radius_m } => {
+            SizeDistribution::Uniform {
+                min_radius_m,
+                max_radius_m,
+            } => {
                 pos("min_radius_m", *min_radius_m)?;
                 pos("max_radius_m", *max_radius_m)?;
                 if max_radius_m < min_radius_m {
@@ -166,8 +185,14 @@ impl SizeDistribution {
     pub fn draw(&self, n: usize, rng: &mut Pcg32) -> Vec<f64> {
         match self {
             SizeDistribution::Monodisperse { radius_m } => vec![*radius_m; n],
-            SizeDistribution::Bidisperse { small_radius_m, small_count, large_radius_m } => {
-                let mut v: Vec<f64> = (0..n).map(|i| if i < *small_count { *small_radius_m } else { *large_radius_m }).collect();
+            SizeDistribution::Bidisperse {
+                small_radius_m,
+                small_count,
+                large_radius_m,
+            } => {
+                let mut v: Vec<f64> = (0..n)
+                    .map(|i| if i < *small_count { *small_radius_m } else { *large_radius_m })
+                    .collect();
                 rng.shuffle(&mut v);
                 v
             }
@@ -186,16 +211,23 @@ impl SizeDistribution {
                     })
                     .collect()
             }
-            SizeDistribution::Uniform { min_radius_m, max_radius_m } => {
-                (0..n).map(|_| min_radius_m + (max_radius_m - min_radius_m) * rng.uniform()).collect()
-            }
+            SizeDistribution::Uniform {
+                min_radius_m,
+                max_radius_m,
+            } => (0..n)
+                .map(|_| min_radius_m + (max_radius_m - min_radius_m) * rng.uniform())
+                .collect(),
         }
     }
 
     pub fn max_radius(&self) -> f64 {
         match self {
             SizeDistribution::Monodisperse { radius_m } => *radius_m,
-            SizeDistribution::Bidisperse { small_radius_m, large_radius_m, .. } => small_radius_m.max(*large_radius_m),
+            SizeDistribution::Bidisperse {
+                small_radius_m,
+                large_radius_m,
+                ..
+            } => small_radius_m.max(*large_radius_m),
             SizeDistribution::Discrete { radii_m, .. } => radii_m.iter().copied().fold(0.0, f64::max),
             SizeDistribution::Uniform { max_radius_m, .. } => *max_radius_m,
         }
@@ -211,7 +243,11 @@ pub fn assign_materials(n: usize, fractions: &[f64], rng: &mut Pcg32) -> Vec<usi
     let total: f64 = fractions.iter().sum();
     let mut v = Vec::with_capacity(n);
     for (i, f) in fractions.iter().enumerate() {
-        let count = if i + 1 == fractions.len() { n - v.len() } else { ((f / total) * n as f64).round() as usize };
+        let count = if i + 1 == fractions.len() {
+            n - v.len()
+        } else {
+            ((f / total) * n as f64).round() as usize
+        };
         v.extend(std::iter::repeat_n(i, count.min(n - v.len())));
     }
     rng.shuffle(&mut v);

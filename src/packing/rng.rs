@@ -13,7 +13,10 @@ impl Pcg32 {
     const MUL: u64 = 6364136223846793005;
 
     pub fn new(seed: u64) -> Self {
-        let mut r = Pcg32 { state: 0, inc: (0xda3e39cb94b95bdb_u64 << 1) | 1 };
+        let mut r = Pcg32 {
+            state: 0,
+            inc: (0xda3e39cb94b95bdb_u64 << 1) | 1,
+        };
         r.next_u32();
         r.state = r.state.wrapping_add(seed);
         r.next_u32();
@@ -63,7 +66,11 @@ mod tests {
         assert_ne!(va, vc);
         let mut r = Pcg32::new(1);
         let n = 100_000;
-        let mean = (0..n).map(|_| r.uniform()).inspect(|u| assert!((0.0..1.0).contains(u))).sum::<f64>() / n as f64;
+        let mean = (0..n)
+            .map(|_| r.uniform())
+            .inspect(|u| assert!((0.0..1.0).contains(u)))
+            .sum::<f64>()
+            / n as f64;
         // standard error of the mean of U(0,1) over 1e5 draws: 0.29/316 = 9e-4; 5 sigma
         assert!((mean - 0.5).abs() < 5e-3, "{mean}");
     }

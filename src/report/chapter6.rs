@@ -50,9 +50,21 @@ fn strains() -> Vec<f64> {
 
 fn run_case<const D: usize>(c: &Case, width: Vec<f64>, out: &Path, draw: bool) -> Result<(Outcome, Option<Bed<D>>)> {
     let t0 = std::time::Instant::now();
-    let p = deposit::<D>(&DepositionSpec { count: c.count, width_m: width, sizes: c.sizes.clone(), material_fractions: c.fractions.clone(), seed: 1 })?;
+    let p = deposit::<D>(&DepositionSpec {
+        count: c.count,
+        width_m: width,
+        sizes: c.sizes.clone(),
+        material_fractions: c.fractions.clone(),
+        seed: 1,
+    })?;
     let size: Vec<f64> = p.box_size.iter().copied().collect();
-    let setup = BedSetup { packing: p, materials: c.materials.clone(), wall_names: wall_names(D), wall_thermal: c.bc.thermal(D, 1e7), laws: Laws::default() };
+    let setup = BedSetup {
+        packing: p,
+        materials: c.materials.clone(),
+        wall_names: wall_names(D),
+        wall_thermal: c.bc.thermal(D, 1e7),
+        laws: Laws::default(),
+    };
     let mut bed = Bed::<D>::new(setup)?;
     let mut steps = Vec::new();
     let mut jam = None;
@@ -77,10 +89,30 @@ fn run_case<const D: usize>(c: &Case, width: Vec<f64>, out: &Path, draw: bool) -
         }
     }
     if draw {
-        picture::draw(&bed, &out.join(format!("{}_force_chains.png", c.name)), picture::Chains::Force, &format!("{}: force chains", c.name), 900)?;
-        picture::draw(&bed, &out.join(format!("{}_heat_chains.png", c.name)), picture::Chains::Heat, &format!("{}: heat chains", c.name), 900)?;
+        picture::draw(
+            &bed,
+            &out.join(format!("{}_force_chains.png", c.name)),
+            picture::Chains::Force,
+            &format!("{}: force chains", c.name),
+            900,
+        )?;
+        picture::draw(
+            &bed,
+            &out.join(format!("{}_heat_chains.png", c.name)),
+            picture::Chains::Heat,
+            &format!("{}: heat chains", c.name),
+            900,
+        )?;
     }
-    Ok((Outcome { steps, jam_strain: jam, wall_s: t0.elapsed().as_secs_f64(), error }, Some(bed)))
+    Ok((
+        Outcome {
+            steps,
+            jam_strain: jam,
+            wall_s: t0.elapsed().as_secs_f64(),
+            error,
+        },
+        Some(bed),
+    ))
 }
 
 pub fn run(out: &Path) -> Result<()> {
@@ -88,35 +120,111 @@ pub fn run(out: &Path) -> Result<()> {
     let ss = Material::ss304();
     let mono = SizeDistribution::Monodisperse { radius_m: 4e-3 };
     let mut cases = vec![
-        Case { name: "primary_athermal", sizes: mono.clone(), count: 2077, materials: vec![ss.clone()], fractions: vec![], bc: BoundaryCondition::TopHot, t_hot: 293.0 },
-        Case { name: "primary_493K", sizes: mono.clone(), count: 2077, materials: vec![ss.clone()], fractions: vec![], bc: BoundaryCondition::TopHot, t_hot: 493.0 },
+        Case {
+            name: "primary_athermal",
+            sizes: mono.clone(),
+            count: 2077,
+            materials: vec![ss.clone()],
+            fractions: vec![],
+            bc: BoundaryCondition::TopHot,
+            t_hot: 293.0,
+        },
+        Case {
+            name: "primary_493K",
+            sizes: mono.clone(),
+            count: 2077,
+            materials: vec![ss.clone()],
+            fractions: vec![],
+            bc: BoundaryCondition::TopHot,
+            t_hot: 493.0,
+        },
     ];
     let quick = std::env::var("HOTPRESS_CH6_QUICK").is_ok();
     if !quick {
         for t in [333.0, 413.0] {
-            cases.push(Case { name: if t == 333.0 { "primary_333K" } else { "primary_413K" }, sizes: mono.clone(), count: 2077, materials: vec![ss.clone()], fractions: vec![], bc: BoundaryCondition::TopHot, t_hot: t });
+            cases.push(Case {
+                name: if t == 333.0 { "primary_333K" } else { "primary_413K" },
+                sizes: mono.clone(),
+                count: 2077,
+                materials: vec![ss.clone()],
+                fractions: vec![],
+                bc: BoundaryCondition::TopHot,
+                t_hot: t,
+            });
         }
-        cases.push(Case { name: "bidisperse_4_8mm", sizes: SizeDistribution::Bidisperse { small_radius_m: 4e-3, small_count: 1195, large_radius_m: 8e-3 }, count: 1486, materials: vec![ss.clone()], fractions: vec![], bc: BoundaryCondition::TopHot, t_hot: 493.0 });
-        cases.push(Case { name: "bidisperse_4_6mm", sizes: SizeDistribution::Bidisperse { small_radius_m: 4e-3, small_count: 1225, large_radius_m: 6e-3 }, count: 1760, materials: vec![ss.clone()], fractions: vec![], bc: BoundaryCondition::TopHot, t_hot: 493.0 });
-        cases.push(Case { name: "teflon_ss304_50_50", sizes: mono.clone(), count: 2077, materials: vec![ss.clone(), Material::teflon()], fractions: vec![0.5, 0.5], bc: BoundaryCondition::TopHot, t_hot: 493.0 });
-        for bc in [BoundaryCondition::SidesHot, BoundaryCondition::TopBottomHot, BoundaryCondition::TopRightMoveHot] {
+        cases.push(Case {
+            name: "bidisperse_4_8mm",
+            sizes: SizeDistribution::Bidisperse {
+                small_radius_m: 4e-3,
+                small_count: 1195,
+                large_radius_m: 8e-3,
+            },
+            count: 1486,
+            materials: vec![ss.clone()],
+            fractions: vec![],
+            bc: BoundaryCondition::TopHot,
+            t_hot: 493.0,
+        });
+        cases.push(Case {
+            name: "bidisperse_4_6mm",
+            sizes: SizeDistribution::Bidisperse {
+                small_radius_m: 4e-3,
+                small_count: 1225,
+                large_radius_m: 6e-3,
+            },
+            count: 1760,
+            materials: vec![ss.clone()],
+            fractions: vec![],
+            bc: BoundaryCondition::TopHot,
+            t_hot: 493.0,
+        });
+        cases.push(Case {
+            name: "teflon_ss304_50_50",
+            sizes: mono.clone(),
+            count: 2077,
+            materials: vec![ss.clone(), Material::teflon()],
+            fractions: vec![0.5, 0.5],
+            bc: BoundaryCondition::TopHot,
+            t_hot: 493.0,
+        });
+        for bc in [
+            BoundaryCondition::SidesHot,
+            BoundaryCondition::TopBottomHot,
+            BoundaryCondition::TopRightMoveHot,
+        ] {
             let name = match bc {
                 BoundaryCondition::SidesHot => "bc2_sides_hot",
                 BoundaryCondition::TopBottomHot => "bc3_top_bottom_hot",
                 _ => "bc4_top_right_move_hot",
             };
-            cases.push(Case { name, sizes: mono.clone(), count: 2077, materials: vec![ss.clone()], fractions: vec![], bc, t_hot: 493.0 });
+            cases.push(Case {
+                name,
+                sizes: mono.clone(),
+                count: 2077,
+                materials: vec![ss.clone()],
+                fractions: vec![],
+                bc,
+                t_hot: 493.0,
+            });
         }
     }
     let mut md = String::new();
-    let _ = writeln!(md, "# Chapter 6: 2D beds (generated by `hotpress report chapter6 --out docs/chapter6`)\n");
+    let _ = writeln!(
+        md,
+        "# Chapter 6: 2D beds (generated by `hotpress report chapter6 --out docs/chapter6`)\n"
+    );
     let _ = writeln!(md, "Protocol: ballistic deposition with rolling (seed 1), top wall moved down in increments (4%, 8%, 12%, 14%, then 0.5% steps), each increment relaxed by FIRE on the Hertz energy and solved by Newton (heat and mechanics together) to a scaled residual of 1e-10; rattlers (< 3 load-bearing contacts, pruned repeatedly) taken out and given the mean temperature of their neighbours. The hot wall's temperature ramps with the stroke. Statistics at the last step (2.5% past jamming). See docs/beds.md.\n");
     let _ = writeln!(md, "| case | particles | initial phi | jams at eps | final eps | final phi | Z | rattlers | top force (N) | beta (MLE) | beta (semi-log LSQ) | heat exponent | heat in (W) | max residuals (F, Q) | wall time (s) |");
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut beta_curves: Vec<Series> = Vec::new();
     let mut pf_series: Vec<Series> = Vec::new();
     for (k, c) in cases.iter().enumerate() {
-        let (o, _) = run_case::<2>(c, vec![0.4], out, k < 2 || c.name.starts_with("bc") || c.name.starts_with("teflon") || c.name.starts_with("bidisperse"))?;
+        let (o, _) = run_case::<2>(
+            c,
+            vec![0.4],
+            out,
+            k < 2 || c.name.starts_with("bc") || c.name.starts_with("teflon") || c.name.starts_with("bidisperse"),
+        )?;
         let phi0 = o.steps.first().map(|s| s.1.packing_fraction).unwrap_or(0.0);
         if let Some((e, s)) = o.steps.last() {
             let heat_in: f64 = s.walls.iter().map(|w| w.heat_w.abs()).sum::<f64>() / 2.0;
@@ -142,14 +250,44 @@ pub fn run(out: &Path) -> Result<()> {
                 o.wall_s
             );
             if k < 2 {
-                let pts: Vec<(f64, f64)> = s.force_distribution.bins.iter().filter(|b| b.count > 0).map(|b| (b.x, b.density)).collect();
-                pf_series.push(Series::markers(format!("{} (beta {:.2})", c.name, s.force_distribution.beta_mle.value), pts));
-                let q: Vec<(f64, f64)> = s.heat_distribution.bins.iter().filter(|b| b.count > 0).map(|b| (b.x, b.density)).collect();
+                let pts: Vec<(f64, f64)> = s
+                    .force_distribution
+                    .bins
+                    .iter()
+                    .filter(|b| b.count > 0)
+                    .map(|b| (b.x, b.density))
+                    .collect();
+                pf_series.push(Series::markers(
+                    format!("{} (beta {:.2})", c.name, s.force_distribution.beta_mle.value),
+                    pts,
+                ));
+                let q: Vec<(f64, f64)> = s
+                    .heat_distribution
+                    .bins
+                    .iter()
+                    .filter(|b| b.count > 0)
+                    .map(|b| (b.x, b.density))
+                    .collect();
                 if c.t_hot > 293.0 {
-                    chart(&out.join(format!("{}_heat_distribution.png", c.name)), &Chart { title: "q/<q>, log-log", x_label: "q/<q>", y_label: "P", x_scale: Scale::Log, y_scale: Scale::Log }, &[Series::markers(c.name, q)])?;
+                    chart(
+                        &out.join(format!("{}_heat_distribution.png", c.name)),
+                        &Chart {
+                            title: "q/<q>, log-log",
+                            x_label: "q/<q>",
+                            y_label: "P",
+                            x_scale: Scale::Log,
+                            y_scale: Scale::Log,
+                        },
+                        &[Series::markers(c.name, q)],
+                    )?;
                 }
             }
-            let b: Vec<(f64, f64)> = o.steps.iter().filter(|s| s.1.jammed && s.1.force_distribution.beta_mle.samples > 20).map(|s| (s.0, s.1.force_distribution.beta_mle.value)).collect();
+            let b: Vec<(f64, f64)> = o
+                .steps
+                .iter()
+                .filter(|s| s.1.jammed && s.1.force_distribution.beta_mle.samples > 20)
+                .map(|s| (s.0, s.1.force_distribution.beta_mle.value))
+                .collect();
             if !b.is_empty() && (k < 4) {
                 beta_curves.push(Series::line(c.name, b));
             }
@@ -161,12 +299,35 @@ pub fn run(out: &Path) -> Result<()> {
         std::fs::write(out.join("README.md"), &md)?;
     }
     if !pf_series.is_empty() {
-        let fit: Vec<(f64, f64)> = (10..40).map(|i| i as f64 * 0.1).map(|f| (f, 1.3413 * (-1.3413 * (f - 1.0)).exp() * 0.35)).collect();
+        let fit: Vec<(f64, f64)> = (10..40)
+            .map(|i| i as f64 * 0.1)
+            .map(|f| (f, 1.3413 * (-1.3413 * (f - 1.0)).exp() * 0.35))
+            .collect();
         pf_series.push(Series::line("exp(-1.3413 f) (dissertation), arbitrary scale", fit));
-        chart(&out.join("pf_primary.png"), &Chart { title: "P(f), f = F/<F>", x_label: "f", y_label: "P(f)", x_scale: Scale::Linear, y_scale: Scale::Log }, &pf_series)?;
+        chart(
+            &out.join("pf_primary.png"),
+            &Chart {
+                title: "P(f), f = F/<F>",
+                x_label: "f",
+                y_label: "P(f)",
+                x_scale: Scale::Linear,
+                y_scale: Scale::Log,
+            },
+            &pf_series,
+        )?;
     }
     if !beta_curves.is_empty() {
-        chart(&out.join("beta_vs_compaction.png"), &Chart { title: "beta vs compaction (jammed states)", x_label: "eps", y_label: "beta (MLE)", x_scale: Scale::Linear, y_scale: Scale::Linear }, &beta_curves)?;
+        chart(
+            &out.join("beta_vs_compaction.png"),
+            &Chart {
+                title: "beta vs compaction (jammed states)",
+                x_label: "eps",
+                y_label: "beta (MLE)",
+                x_scale: Scale::Linear,
+                y_scale: Scale::Linear,
+            },
+            &beta_curves,
+        )?;
     }
     let _ = writeln!(md, "\nDissertation: beta = 1.3413 athermal (literature 1.4 +/- 0.1); beta falls as the bed is heated; jamming/load from the start of the stroke. Differences are discussed in docs/beds.md.\n");
     let _ = writeln!(md, "Figures: pf_primary.png, beta_vs_compaction.png, <case>_force_chains.png, <case>_heat_chains.png, primary_493K_heat_distribution.png.");
