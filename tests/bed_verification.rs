@@ -4,6 +4,7 @@
 
 use hotpress::assembly::{self, ContactKind};
 use hotpress::bed::{boundary::BoundaryCondition, wall_names, Bed, BedSetup};
+use hotpress::geometry::Increment;
 use hotpress::linear::DenseSystem;
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::lattice::{lattice, LatticeKind};
@@ -39,11 +40,12 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
         })
         .collect();
     loads[0].displacement_m = 0.0;
-    let du: Vec<Vector<D>> = (0..n)
-        .map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5)))
-        .collect();
-    bed.state.geometry.commit(&bed.system, &du, &loads);
+    let du: Vec<Vector<D>> = (0..n).map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5))).collect();
     let temps: Vec<f64> = (0..n).map(|_| 293.0 + 200.0 * rng.uniform()).collect();
+    // the base keeps temperature differences too: move the temperatures by increments
+    let dtheta: Vec<f64> = temps.iter().zip(&bed.state.temperatures_k).map(|(t, t0)| t - t0).collect();
+    bed.state.commit(&bed.system, &du, &dtheta, &loads);
+    let temps = bed.state.temperatures_k.clone();
     let sys = &bed.system;
     let geom = &bed.state.geometry;
     let b = D + 1;
@@ -52,11 +54,9 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
     let zero = vec![Vector::<D>::zeros(); n];
     let mut res = vec![0.0; nu];
     let mut jac = DenseSystem::default();
-    assembly::assemble(sys, geom, Some(&zero), &temps, &loads, &free, &mut res, Some(&mut jac));
-    let closed = assembly::contacts(sys, geom, &temps, &loads)
-        .iter()
-        .filter(|c| c.force_n > 0.0)
-        .count();
+    let zt = vec![0.0; n];
+    assembly::assemble(sys, geom, Some(Increment { du: &zero, dtheta: &zt }), &temps, &loads, &free, &mut res, Some(&mut jac));
+    let closed = assembly::contacts(sys, geom, &temps, &loads).iter().filter(|c| c.force_n > 0.0).count();
     assert!(closed > n, "too few closed contacts ({closed}) for a meaningful check");
     let (hu, ht) = (1e-9 * r, 1e-4);
     let (mut rp, mut rm) = (vec![0.0; nu], vec![0.0; nu]);
@@ -64,7 +64,7 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
     for col in 0..nu {
         let (i, c) = (col / b, col % b);
         let (mut dp, mut dm) = (zero.clone(), zero.clone());
-        let (mut tp, mut tm) = (temps.clone(), temps.clone());
+        let (mut tp, mut tm) = (zt.clone(), zt.clone());
         let step = if c < D {
             dp[i][c] += hu;
             dm[i][c] -= hu;
@@ -74,8 +74,8 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
             tm[i] -= ht;
             ht
         };
-        assembly::assemble::<D, DenseSystem>(sys, geom, Some(&dp), &tp, &loads, &free, &mut rp, None);
-        assembly::assemble::<D, DenseSystem>(sys, geom, Some(&dm), &tm, &loads, &free, &mut rm, None);
+        assembly::assemble::<D, DenseSystem>(sys, geom, Some(Increment { du: &dp, dtheta: &tp }), &temps, &loads, &free, &mut rp, None);
+        assembly::assemble::<D, DenseSystem>(sys, geom, Some(Increment { du: &dm, dtheta: &tm }), &temps, &loads, &free, &mut rm, None);
         for row in 0..nu {
             let fd = (rp[row] - rm[row]) / (2.0 * step);
             let an = jac.matrix[(row, col)];

@@ -93,6 +93,13 @@ impl LinearSystem for BedLu {
             BedLu::Other(s) => s.add(r, c, v),
         }
     }
+    fn diagonal(&self, r: usize) -> f64 {
+        match self {
+            BedLu::D2(s) => s.diagonal(r),
+            BedLu::D3(s) => s.diagonal(r),
+            BedLu::Other(s) => s.diagonal(r),
+        }
+    }
     fn factorize(&mut self) -> std::result::Result<(), usize> {
         match self {
             BedLu::D2(s) => s.factorize(),
@@ -315,13 +322,21 @@ impl<const D: usize> Bed<D> {
             wall_gap,
             wall_displacement: self.loads.iter().map(|l| l.displacement_m).collect(),
             displacement: positions.iter().zip(&sys.particles).map(|(x, p)| x - p.position_ref).collect(),
+            pair_dt: Vec::with_capacity(pairs.len()),
+            wall_dt: Vec::with_capacity(sys.walls.len()),
+            wall_temperature: self.loads.iter().map(|l| l.temperature_k).collect(),
         };
+        let temps = &self.state.temperatures_k;
         for &(m, n) in &pairs {
             let d = positions[n] - positions[m];
             let len = d.norm();
             g.pair_vector.push(d);
             g.pair_length.push(len);
             g.pair_gap.push(sys.particles[m].radius_ref + sys.particles[n].radius_ref - len);
+            g.pair_dt.push(temps[m] - temps[n]);
+        }
+        for (w, wall) in sys.walls.iter().enumerate() {
+            g.wall_dt.push(wall.candidates.iter().map(|&i| temps[i] - self.loads[w].temperature_k).collect());
         }
         self.state.geometry = g;
         self.jac.set_pattern(self.system.n_particles(), &pairs);
@@ -498,6 +513,7 @@ impl<const D: usize> Bed<D> {
                         return Err(Error::NoConvergence {
                             step: 0,
                             fraction: 1.0,
+                            reached: 0.0,
                             iterations: r.iterations,
                             force_residual: r.force_residual,
                             heat_residual: r.heat_residual,

@@ -1,8 +1,89 @@
-//! `hotpress bench` (not built yet).
+//! `hotpress bench [CASE]`: runs the benchmarks and prints one table.
+
+use anyhow::Result;
+use hotpress::bench::{self, BenchRow};
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum BenchCase {
+    All,
+    Chain,
+    Continuum,
+    Bed,
+}
 
 #[derive(clap::Args)]
-pub struct BenchArgs {}
+pub struct BenchArgs {
+    #[arg(value_enum, default_value_t = BenchCase::All)]
+    pub case: BenchCase,
+    /// Timed repeats per case (the median is reported).
+    #[arg(long, default_value_t = 7)]
+    pub repeats: usize,
+    /// Largest chain (default 1e6).
+    #[arg(long, default_value_t = 1_000_000)]
+    pub max_n: usize,
+    /// Largest 2D and 3D beds (default 1e4; the 1e5 rows take minutes).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_bed: usize,
+    /// Also write the rows as JSON.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
+}
 
-pub fn run(_args: BenchArgs) -> anyhow::Result<()> {
-    anyhow::bail!("hotpress bench is not implemented yet")
+pub fn run(a: BenchArgs) -> Result<()> {
+    let mut rows: Vec<BenchRow> = Vec::new();
+    if matches!(a.case, BenchCase::All | BenchCase::Chain) {
+        let sizes: Vec<usize> = [10, 1_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
+        let r = bench::chain::run(&sizes, a.repeats);
+        for case in ["chain (block-tridiagonal)", "chain (faer sparse LU)"] {
+            if let Some(b) = bench::chain::fitted_exponent(&r, case, 1000) {
+                eprintln!("{case}: fitted exponent of time vs N over N >= 1e3: {b:.3}");
+            }
+        }
+        rows.extend(r);
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Continuum) {
+        rows.extend(hotpress::continuum::bench::run());
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Bed) {
+        let sizes: Vec<usize> = [1_000, 10_000, 100_000].into_iter().filter(|&n| n <= a.max_bed).collect();
+        rows.extend(hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3)).into_iter().map(|r| BenchRow {
+            case: r.case,
+            size: r.size,
+            median_s: r.median_s,
+            min_s: r.min_s,
+            max_s: r.max_s,
+            cpu_median_s: f64::NAN,
+            peak_memory_bytes: r.peak_memory_bytes,
+            iterations: r.iterations,
+            baseline: String::new(),
+            ratio: None,
+            note: r.note,
+        }));
+    }
+    print_table(&rows);
+    if let Some(p) = &a.json {
+        hotpress::atomic_write::write(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn print_table(rows: &[BenchRow]) {
+    println!("| case | size | median (s) | min (s) | max (s) | CPU median (s) | peak memory (MB) | iterations | compared with | ratio | note |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {} | {} | {} | {} | {} |",
+            r.case,
+            r.size,
+            r.median_s,
+            r.min_s,
+            r.max_s,
+            r.cpu_median_s,
+            r.peak_memory_bytes.map(|b| format!("{:.1}", b as f64 / 1e6)).unwrap_or_else(|| "-".into()),
+            r.iterations,
+            r.baseline,
+            r.ratio.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into()),
+            r.note
+        );
+    }
 }

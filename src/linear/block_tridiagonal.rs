@@ -26,7 +26,7 @@ impl<const B: usize> BlockTridiagonal<B> {
 
 impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
     fn reset(&mut self, n: usize) {
-        assert!(n % B == 0, "dimension {n} is not a multiple of the block size {B}");
+        assert!(n.is_multiple_of(B), "dimension {n} is not a multiple of the block size {B}");
         let nb = n / B;
         for v in [&mut self.lower, &mut self.diag, &mut self.upper] {
             v.clear();
@@ -47,6 +47,29 @@ impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
         } else {
             panic!("entry ({row}, {col}) outside the block-tridiagonal pattern");
         }
+    }
+
+    #[inline]
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        debug_assert_eq!(b, B);
+        let blk = if bi == bj {
+            &mut self.diag[bi]
+        } else if bj + 1 == bi {
+            &mut self.lower[bi]
+        } else if bi + 1 == bj {
+            &mut self.upper[bi]
+        } else {
+            panic!("block ({bi}, {bj}) outside the block-tridiagonal pattern");
+        };
+        for r in 0..B {
+            for c in 0..B {
+                blk[(r, c)] += values[r * B + c];
+            }
+        }
+    }
+
+    fn diagonal(&self, row: usize) -> f64 {
+        self.diag[row / B][(row % B, row % B)]
     }
 
     fn factorize(&mut self) -> Result<(), usize> {

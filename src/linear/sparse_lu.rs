@@ -184,6 +184,11 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
         }
     }
 
+    fn diagonal(&self, row: usize) -> f64 {
+        let extra = self.extra.get(&(row, row)).copied().unwrap_or(0.0);
+        self.slot(row, row).map_or(0.0, |s| self.values[s]) + extra
+    }
+
     fn factorize(&mut self) -> Result<(), usize> {
         if !self.extra.is_empty() {
             self.merge_extra();
