@@ -80,7 +80,7 @@ pub fn draw<const D: usize>(bed: &Bed<D>, path: &Path, chains: Chains, title: &s
     };
     let vmax = recs.iter().filter(|r| r.force_n > 0.0).map(val).fold(0.0, f64::max);
     if vmax > 0.0 {
-        let max_w = 0.9 * radii.iter().copied().fold(f64::INFINITY, f64::min) * scale;
+        let max_w = 0.35 * radii.iter().copied().fold(f64::INFINITY, f64::min) * scale;
         for r in &recs {
             if r.force_n <= 0.0 {
                 continue;
