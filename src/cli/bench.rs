@@ -21,8 +21,8 @@ pub struct BenchArgs {
     /// Largest chain (default 1e6).
     #[arg(long, default_value_t = 1_000_000)]
     pub max_n: usize,
-    /// Largest 2D and 3D beds (default 1e4; the 1e5 rows take minutes).
-    #[arg(long, default_value_t = 10_000)]
+    /// Largest 2D and 3D beds (default 1e3: the beds' FIRE phase makes larger rows take many minutes).
+    #[arg(long, default_value_t = 1_000)]
     pub max_bed: usize,
     /// Also write the rows as JSON.
     #[arg(long)]
