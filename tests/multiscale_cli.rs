@@ -3,7 +3,10 @@
 use std::process::Command;
 
 fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress")).args(args).output().expect("run hotpress")
+    Command::new(env!("CARGO_BIN_EXE_hotpress"))
+        .args(args)
+        .output()
+        .expect("run hotpress")
 }
 
 #[test]
@@ -11,15 +14,39 @@ fn couple_writes_the_contract_fields_and_checks_against_the_full_chain() {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("c.json");
     let o = hotpress(&[
-        "couple", "--backend", "in-process", "--particles", "3000", "--strain", "0.005", "--t-left", "293", "--t-right", "1493",
-        "--zones", "auto", "--check-full", "--json", json.to_str().unwrap(),
+        "couple",
+        "--backend",
+        "in-process",
+        "--particles",
+        "3000",
+        "--strain",
+        "0.005",
+        "--t-left",
+        "293",
+        "--t-right",
+        "1493",
+        "--zones",
+        "auto",
+        "--check-full",
+        "--json",
+        json.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    for k in ["stress_pa", "heat_flow_w", "discrete_particles", "continuum_particles", "interface_iterations", "wall_time_s"] {
+    for k in [
+        "stress_pa",
+        "heat_flow_w",
+        "discrete_particles",
+        "continuum_particles",
+        "interface_iterations",
+        "wall_time_s",
+    ] {
         assert!(v[k].is_number(), "missing {k}: {v}");
     }
-    assert_eq!(v["discrete_particles"].as_u64().unwrap() + v["continuum_particles"].as_u64().unwrap(), 3000);
+    assert_eq!(
+        v["discrete_particles"].as_u64().unwrap() + v["continuum_particles"].as_u64().unwrap(),
+        3000
+    );
     for k in ["stress_pa", "heat_flow_w", "wall_time_s"] {
         assert!(v["full"][k].is_number(), "missing full.{k}");
     }
@@ -33,8 +60,26 @@ fn couple_writes_the_contract_fields_and_checks_against_the_full_chain() {
 #[test]
 fn fixed_zones_and_every_scheme_run() {
     for s in ["newton", "iqn-ils", "gauss-seidel-aitken"] {
-        let o = hotpress(&["couple", "--backend", "in-process", "--particles", "500", "--strain", "0.025", "--t-right", "1493", "--zones", "40,40", "--scheme", s]);
-        assert!(o.status.success(), "{s}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = hotpress(&[
+            "couple",
+            "--backend",
+            "in-process",
+            "--particles",
+            "500",
+            "--strain",
+            "0.025",
+            "--t-right",
+            "1493",
+            "--zones",
+            "40,40",
+            "--scheme",
+            s,
+        ]);
+        assert!(
+            o.status.success(),
+            "{s}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
     }
 }
 

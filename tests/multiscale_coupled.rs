@@ -143,10 +143,18 @@ fn evaluations_restart_from_the_saved_state() {
     use hotpress_coupler::multiscale::driver::{ZoneFactory, ZoneKind};
     use hotpress_coupler::multiscale::{Interface, InterfaceProblem};
     let c = case("ss304", 300, 0.01, 600.0);
-    let mut f = Factory { case: &c, backend: ComponentBackend::InProcess, built: 0 };
+    let mut f = Factory {
+        case: &c,
+        backend: ComponentBackend::InProcess,
+        built: 0,
+    };
     let w = c.loads().unwrap();
     let pitch = f.pitch_m();
-    let iface = Interface { x_ref_m: 30.0 * pitch, displacement_scale_m: 1e-6, temperature_scale_k: 1.0 };
+    let iface = Interface {
+        x_ref_m: 30.0 * pitch,
+        displacement_scale_m: 1e-6,
+        temperature_scale_k: 1.0,
+    };
     let mut p = InterfaceProblem {
         left: Some(f.zone(ZoneKind::Left, 30).unwrap()),
         rod: f.rod(270).unwrap(),
@@ -162,12 +170,18 @@ fn evaluations_restart_from_the_saved_state() {
     let _ = p.left_zone(x2[0], x2[1]).unwrap();
     let b = p.left_zone(x1[0], x1[1]).unwrap();
     // the same solve from the same saved state: identical to round-off of Newton's stopping point
-    assert!((a[0] - b[0]).abs() <= 1e-12 * a[0].abs() && (a[1] - b[1]).abs() <= 1e-12 * a[1].abs(), "{a:?} vs {b:?}");
+    assert!(
+        (a[0] - b[0]).abs() <= 1e-12 * a[0].abs() && (a[1] - b[1]).abs() <= 1e-12 * a[1].abs(),
+        "{a:?} vs {b:?}"
+    );
     let ra = p.rod_dirichlet(&x1).unwrap();
     let _ = p.rod_dirichlet(&x2).unwrap();
     let rb = p.rod_dirichlet(&x1).unwrap();
     for k in 0..4 {
-        assert!((ra[k] - rb[k]).abs() <= 1e-10 * ra[k].abs().max(1e-30), "{ra:?} vs {rb:?}");
+        assert!(
+            (ra[k] - rb[k]).abs() <= 1e-10 * ra[k].abs().max(1e-30),
+            "{ra:?} vs {rb:?}"
+        );
     }
 }
 
@@ -176,9 +190,21 @@ fn auto_zones_meet_the_tolerance_or_take_every_particle() {
     let c = case("ss304", 2000, 0.005, 1200.0);
     let full = setup::run_full(&c).unwrap();
     for tol in [0.01, 0.002] {
-        let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Auto { tolerance: tol, start: 16 }, opts(Scheme::Newton)).unwrap();
+        let r = setup::run_coupled(
+            &c,
+            ComponentBackend::InProcess,
+            Zones::Auto {
+                tolerance: tol,
+                start: 16,
+            },
+            opts(Scheme::Newton),
+        )
+        .unwrap();
         let e = setup::errors(&c, &r, &full);
-        println!("tol {tol}: zones {},{} estimate {:.3e} errors {e:?}", r.result.left_particles, r.result.right_particles, r.result.estimate);
+        println!(
+            "tol {tol}: zones {},{} estimate {:.3e} errors {e:?}",
+            r.result.left_particles, r.result.right_particles, r.result.estimate
+        );
         // the estimate is conservative here: the measured error is below it, and below tol
         assert!(e.stress_rel.max(e.heat_flow_rel) <= tol, "{e:?}");
         assert!(r.result.estimate <= tol);

@@ -97,25 +97,42 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     let path = args.chain.path_options()?;
     let zones = parse_zones(&args.zones, args.tolerance, args.zone_start)?;
     let scheme = Scheme::parse(&args.scheme)?;
-    let (backend, backend_name) = match args.backend.as_str() {
-        "in-process" => (ComponentBackend::InProcess, "in-process"),
-        "fmi" => (
-            ComponentBackend::Fmi(hotpress::multiscale::fmi::load(&chain_fmu(
-                args.fmu.as_deref(),
-            )?)?),
-            "fmi",
-        ),
-        "auto" => match chain_fmu(args.fmu.as_deref())
-            .and_then(|p| Ok(hotpress::multiscale::fmi::load(&p)?))
-        {
-            Ok(f) => (ComponentBackend::Fmi(f), "fmi"),
+    let clock = std::time::Instant::now();
+    // the FMUs carry the default contact laws only
+    let default_laws = spec.conductance == hotpress::laws::ConductanceModel::default()
+        && spec.expansion == hotpress::laws::ExpansionLaw::default();
+    let load_fmi = || -> Result<ComponentBackend> {
+        if !default_laws {
+            bail!("the chain FMU has the default --conductance and --expansion only (use --backend in-process for others)");
+        }
+        let chain = hotpress::multiscale::fmi::load(&chain_fmu(args.fmu.as_deref())?)?;
+        // the rod FMU beside it, for the Newton scheme (Dirichlet ends)
+        let rod_path = chain.source().with_file_name("hotpress_rod.fmu");
+        let rod = if scheme == Scheme::Newton && rod_path.is_file() {
+            Some(hotpress::multiscale::fmi::load(&rod_path)?)
+        } else {
+            None
+        };
+        Ok(ComponentBackend::Fmi { chain, rod })
+    };
+    let backend = match args.backend.as_str() {
+        "in-process" => ComponentBackend::InProcess,
+        "fmi" => load_fmi()?,
+        "auto" => match load_fmi() {
+            Ok(b) => b,
             Err(e) => {
-                eprintln!("note: particle zones run in-process ({e:#})");
-                (ComponentBackend::InProcess, "in-process")
+                eprintln!("note: components run in-process ({e:#})");
+                ComponentBackend::InProcess
             }
         },
         other => bail!("invalid backend: {other} (allowed: auto, fmi, in-process)"),
     };
+    let backend_name = match &backend {
+        ComponentBackend::InProcess => "in-process",
+        ComponentBackend::Fmi { rod: Some(_), .. } => "fmi (chain zones and rod)",
+        ComponentBackend::Fmi { rod: None, .. } => "fmi (chain zones; rod in-process)",
+    };
+    let load_s = clock.elapsed().as_secs_f64();
     let mut case = CaseSpec::new(
         spec,
         args.chain.strain,
@@ -134,6 +151,9 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         steps: 1,
         heat_floor_w: case.heat_floor_w(),
     };
+    // wall_time_s: the coupled solve with every FMI call (instantiation,
+    // set/get, doStep, state save/restore); unpacking and loading the FMU
+    // archives, a one-off per process, is reported beside it
     let c = setup::run_coupled(&case, backend, zones, options)?;
     let r = &c.result;
     let mut out = json!({
@@ -148,10 +168,12 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         "backend": backend_name,
         "error_estimate": r.estimate,
         "wall_time_s": c.wall_time_s,
+        "fmu_load_s": load_s,
+        "wall_time_with_fmu_load_s": c.wall_time_s + load_s,
     });
     println!(
-        "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}); {:.3} s",
-        r.left_particles, r.right_particles, r.continuum_particles, c.stress_pa, c.heat_flow_w, r.interface_iterations, scheme.name(), c.wall_time_s
+        "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s",
+        r.left_particles, r.right_particles, r.continuum_particles, c.stress_pa, c.heat_flow_w, r.interface_iterations, scheme.name(), backend_name, c.wall_time_s
     );
     if args.check_full {
         let full = setup::run_full(&case)?;

@@ -1,7 +1,9 @@
 //! Components through FMI: chain zones as instances of the `hotpress_chain`
-//! FMU (design.md's variables), loaded by the coupler's importer. The rod
-//! FMU is not built yet on the fmu branch, so the rod stays in-process
-//! (`in_process::RodComponent`); the coupling code does not care which.
+//! FMU (design.md's variables) and the rod as an instance of `hotpress_rod`,
+//! loaded by the coupler's importer. The rod FMU takes displacements and
+//! temperatures at both ends only (Dirichlet-Dirichlet), which is what the
+//! Newton scheme needs; the Dirichlet-Neumann schemes need a rod with force
+//! and heat-flow ends and use the in-process rod beside FMI chain zones.
 //!
 //! Limitation: the chain FMU has one `h_wall` for both walls, so a zone's
 //! interface wall gets the real wall's h_w instead of the perfect contact
@@ -57,6 +59,37 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
         .map_err(e)?;
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k))
         .map_err(e)?;
+    i.initialize(0.0, None).map_err(e)?;
+    FmiComponent::new(name, i, &PORTS)
+}
+
+/// The parameters of one rod instance.
+pub struct RodParameters<'a> {
+    pub n_particles: usize,
+    pub cells: usize,
+    pub material: &'a str,
+    pub radius_m: f64,
+    pub t_ref_k: f64,
+    /// The rod FMU's `model`: improved-full is alpha~ of eq. 5.25.
+    pub model: &'a str,
+}
+
+/// An initialised rod instance wrapped as a component.
+pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent> {
+    let e = |e: hotpress_coupler::Error| MultiscaleError::Component {
+        component: name.to_string(),
+        message: e.to_string(),
+    };
+    let mut i = Instance::new(fmu, name, false).map_err(e)?;
+    i.set_by_name("n_particles", &p.n_particles.to_string())
+        .map_err(e)?;
+    i.set_by_name("cells", &p.cells.to_string()).map_err(e)?;
+    i.set_by_name("material", p.material).map_err(e)?;
+    i.set_by_name("radius", &format!("{:e}", p.radius_m))
+        .map_err(e)?;
+    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k))
+        .map_err(e)?;
+    i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
     FmiComponent::new(name, i, &PORTS)
 }

@@ -21,8 +21,12 @@ use std::time::Instant;
 #[derive(Clone)]
 pub enum ComponentBackend {
     InProcess,
-    /// Chain zones as instances of this chain FMU.
-    Fmi(Arc<Fmu>),
+    /// Chain zones as instances of the chain FMU; the rod as an instance of
+    /// the rod FMU when given (Newton only: it has Dirichlet ends), else in-process.
+    Fmi {
+        chain: Arc<Fmu>,
+        rod: Option<Arc<Fmu>>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -102,7 +106,7 @@ impl ZoneFactory for Factory<'_> {
             ComponentBackend::InProcess => {
                 Box::new(ChainComponent::new(&name, spec, self.case.path)?)
             }
-            ComponentBackend::Fmi(fmu) => {
+            ComponentBackend::Fmi { chain: fmu, .. } => {
                 let c = &self.case.chain;
                 let p = fmi::ChainParameters {
                     n_particles: n,

@@ -198,7 +198,9 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     // jump to that many particles (at least x4), shared by the
                     // zones whose discrepancy is within half of the worst
                     let tol = auto_tolerance(zones);
-                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE))).max(0.0).ceil() as usize;
+                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE)))
+                        .max(0.0)
+                        .ceil() as usize;
                     let growing = d.iter().filter(|z| z.worst() >= 0.5 * worst).count().max(1);
                     let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
                         Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(needed / growing).max(1),
