@@ -294,15 +294,17 @@ pub(crate) fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
     for c in 0..n {
         let p = (c..n).max_by(|&i, &k| a[i][c].abs().total_cmp(&a[k][c].abs()))?;
-        if !(a[p][c].abs() > 1e-14 * scale) {
+        let pivot = a[p][c].abs();
+        if pivot.is_nan() || pivot <= 1e-14 * scale {
             return None;
         }
         a.swap(c, p);
         b.swap(c, p);
         for i in c + 1..n {
             let f = a[i][c] / a[c][c];
-            for k in c..n {
-                a[i][k] -= f * a[c][k];
+            let (top, bottom) = a.split_at_mut(i);
+            for (x, y) in bottom[0][c..n].iter_mut().zip(&top[c][c..n]) {
+                *x -= f * y;
             }
             b[i] -= f * b[c];
         }
