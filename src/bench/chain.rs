@@ -20,13 +20,13 @@ pub fn solve_once(n: usize) -> usize {
 }
 
 /// The same solve with faer's general sparse LU instead of the block-tridiagonal kernel.
-pub fn solve_once_sparse(n: usize) -> usize {
+pub fn solve_once_sparse(n: usize) -> Result<usize, String> {
     let s = spec(n);
     let load = ChainLoad::strain(&s, 0.02, 293.0, 593.0).expect("valid load");
     let mut c = Chain::new(s).expect("valid chain");
     let mut lu = SparseLu::<2>::new();
     lu.set_pattern(n, (1..n).map(|i| (i - 1, i)));
-    c.solve_with(load, &PathOptions::default(), &mut lu).expect("converges").newton_iterations
+    c.solve_with(load, &PathOptions::default(), &mut lu).map(|r| r.newton_iterations).map_err(|e| e.to_string())
 }
 
 /// Rows for the given sizes; `repeats` timed runs each (fewer for the largest).
@@ -52,6 +52,10 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
         memory::reset_peak();
         let (ts, it) = time(reps.min(3), || solve_once_sparse(n));
         let ratio = ts.median_s / t.median_s;
+        let (it, note) = match it {
+            Ok(i) => (i, "same system, general sparse LU; ratio = sparse / block-tridiagonal time".to_string()),
+            Err(e) => (0, format!("sparse LU path did not converge: {e}")),
+        };
         rows.push(BenchRow {
             case: "chain (faer sparse LU)".into(),
             size: n,
@@ -63,7 +67,7 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
             iterations: it,
             baseline: "chain (block-tridiagonal)".into(),
             ratio: Some(ratio),
-            note: "same system, general sparse LU; ratio = sparse / block-tridiagonal time".into(),
+            note,
         });
     }
     rows
