@@ -243,17 +243,15 @@ pub enum ContactKind {
 }
 
 /// Every candidate contact at the base geometry (open ones included, with zero force).
-pub fn contacts<const D: usize>(
-    sys: &ParticleSystem<D>,
-    geom: &Geometry<D>,
-    temps: &[f64],
-    loads: &[WallLoad],
-) -> Vec<ContactRecord> {
+pub fn contacts<const D: usize>(sys: &ParticleSystem<D>, geom: &Geometry<D>, temps: &[f64], loads: &[WallLoad]) -> Vec<ContactRecord> {
     let mut out = Vec::with_capacity(sys.pairs.len() + 2);
     for k in 0..sys.pairs.len() {
         let t = contact::pair(&pair_state(sys, geom, k, None, temps));
         out.push(ContactRecord {
-            kind: ContactKind::Pair { m: sys.pairs[k].m, n: sys.pairs[k].n },
+            kind: ContactKind::Pair {
+                m: sys.pairs[k].m,
+                n: sys.pairs[k].n,
+            },
             overlap_m: t.overlap,
             force_n: t.force,
             contact_radius_m: t.contact_radius,
@@ -264,7 +262,10 @@ pub fn contacts<const D: usize>(
         for c in 0..sys.walls[w].candidates.len() {
             let t = contact::wall(&wall_state(sys, geom, w, c, None, temps, loads));
             out.push(ContactRecord {
-                kind: ContactKind::Wall { wall: w, particle: sys.walls[w].candidates[c] },
+                kind: ContactKind::Wall {
+                    wall: w,
+                    particle: sys.walls[w].candidates[c],
+                },
                 overlap_m: t.overlap,
                 force_n: t.force,
                 contact_radius_m: t.contact_radius,

@@ -55,7 +55,11 @@ pub struct PairTerms<const D: usize> {
 pub fn pair<const D: usize>(s: &PairState<D>) -> PairTerms<D> {
     let [(dr_m, drt_m), (dr_n, drt_n)] = s.radius_change;
     let overlap = s.gap + dr_m + dr_n;
-    let normal = if s.length > 0.0 { s.vector / s.length } else { Vector::<D>::zeros() };
+    let normal = if s.length > 0.0 {
+        s.vector / s.length
+    } else {
+        Vector::<D>::zeros()
+    };
     if overlap <= 0.0 || s.length <= 0.0 {
         return PairTerms {
             overlap,

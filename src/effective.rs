@@ -35,11 +35,7 @@ pub(crate) fn non_negative(x: f64) -> bool {
 }
 
 fn out(formula: &'static str, condition: &'static str, state: String) -> OutOfDomain {
-    OutOfDomain {
-        formula,
-        condition,
-        state,
-    }
+    OutOfDomain { formula, condition, state }
 }
 
 /// C_n = 4 mu/(1 - nu) = 2E/(1 - nu^2) (eq. 4.7).
@@ -89,11 +85,7 @@ impl Packing {
                 if eps.is_finite() && eps < 1.0 {
                     Ok(PI / (6.0 * (1.0 - eps)))
                 } else {
-                    Err(out(
-                        "packing fraction (4.13)",
-                        "eps < 1",
-                        format!("eps = {eps}"),
-                    ))
+                    Err(out("packing fraction (4.13)", "eps < 1", format!("eps = {eps}")))
                 }
             }
         }
@@ -141,12 +133,7 @@ pub fn compliance_coefficient(cn: f64, phi_z: f64) -> f64 {
 }
 
 /// Effective conductivity k~ = c k (6 sigma / C_n)^(1/3) (eqs. 4.34-4.36, c per model).
-pub fn conductivity(
-    model: ConductanceModel,
-    k: f64,
-    cn: f64,
-    sigma: f64,
-) -> std::result::Result<f64, OutOfDomain> {
+pub fn conductivity(model: ConductanceModel, k: f64, cn: f64, sigma: f64) -> std::result::Result<f64, OutOfDomain> {
     check_stress("k~ (4.34-4.36)", sigma)?;
     Ok(model.factor() * k * (6.0 * sigma / cn).cbrt())
 }
@@ -162,13 +149,7 @@ pub fn contact_ratio(cn: f64, sigma: f64) -> f64 {
 /// printed absolute value would turn a tensile state into a compressive one;
 /// here a state where 3/5 eps + alpha theta_mean < 0 (the walls pulled apart
 /// farther than the bed expands) is outside the domain.
-pub fn emt_stress(
-    cn: f64,
-    phi_z: f64,
-    eps: f64,
-    alpha: f64,
-    theta_mean: f64,
-) -> std::result::Result<f64, OutOfDomain> {
+pub fn emt_stress(cn: f64, phi_z: f64, eps: f64, alpha: f64, theta_mean: f64) -> std::result::Result<f64, OutOfDomain> {
     let x = 0.6 * eps + alpha * theta_mean;
     if !non_negative(x) {
         return Err(out(
@@ -222,10 +203,7 @@ pub struct AlphaState {
 ///            - 3/(20 pi) (6/(1 + alpha theta)^(1/2))^(2/3)];
 /// from 5.26: alpha theta + (20 pi/3) (sigma/(C_n phi Z (6 pi)^(1/2)))^(2/3) [1 - (1 - alpha theta)^(-1/3)];
 /// first order: alpha theta.
-pub fn thermal_strain_tilde(
-    form: AlphaForm,
-    s: AlphaState,
-) -> std::result::Result<f64, OutOfDomain> {
+pub fn thermal_strain_tilde(form: AlphaForm, s: AlphaState) -> std::result::Result<f64, OutOfDomain> {
     check_stress("alpha~", s.sigma)?;
     let at = s.alpha * s.theta;
     match form {
@@ -357,11 +335,7 @@ mod tests {
         let cn = Material::ss304().c_n();
         for eps in [1e-4, 0.005, 0.1] {
             let sigma = emt_stress(cn, PI, eps, 0.0, 0.0).unwrap();
-            assert_relative_eq!(
-                compliance_coefficient(cn, PI) * sigma.powf(2.0 / 3.0),
-                eps,
-                max_relative = 1e-13
-            );
+            assert_relative_eq!(compliance_coefficient(cn, PI) * sigma.powf(2.0 / 3.0), eps, max_relative = 1e-13);
         }
         // simple cubic EMT: sigma/eps^1.5 = C_n (0.02025)^(1/2) = 0.1423 C_n vs the chain's C_n/6
         let r = emt_stress(cn, PI, 0.01, 0.0, 0.0).unwrap() / (cn / 6.0 * 0.01f64.powf(1.5));
@@ -382,11 +356,7 @@ mod tests {
         assert_relative_eq!(near, lim, max_relative = 1e-9);
         // sigma -> 0: every form is 3/5 alpha
         for f in [AlphaForm::Approx, AlphaForm::FirstOrder, AlphaForm::Full] {
-            assert_relative_eq!(
-                alpha_tilde(f, state(a, 0.0, 300.0)).unwrap(),
-                0.6 * a,
-                max_relative = 1e-14
-            );
+            assert_relative_eq!(alpha_tilde(f, state(a, 0.0, 300.0)).unwrap(), 0.6 * a, max_relative = 1e-14);
         }
     }
 
@@ -394,8 +364,7 @@ mod tests {
     fn full_form_reproduces_the_pair_law_5_19() {
         // with 5.25 the rod's strain alpha theta - (6 sigma/C_n)^(2/3)(1 + alpha theta)^(-1/3) inverts 5.19
         let s = state(17.3e-6, 2e7, 800.0);
-        let strain = thermal_strain_tilde(AlphaForm::Full, s).unwrap()
-            - compliance_coefficient(s.c_n, s.phi_z) * s.sigma.powf(2.0 / 3.0);
+        let strain = thermal_strain_tilde(AlphaForm::Full, s).unwrap() - compliance_coefficient(s.c_n, s.phi_z) * s.sigma.powf(2.0 / 3.0);
         let at = s.alpha * s.theta;
         let eps_mn = -strain;
         let sigma_519 = s.c_n / 6.0 * (1.0 + at).sqrt() * (at + eps_mn).powf(1.5);
@@ -405,16 +374,10 @@ mod tests {
     #[test]
     fn domains_are_reported_not_nan() {
         let e = alpha_tilde(AlphaForm::Approx, state(1e-3, 1e6, 1000.0)).unwrap_err();
-        assert!(
-            e.to_string().contains("5.26") && e.to_string().contains("1 - alpha"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("5.26") && e.to_string().contains("1 - alpha"), "{e}");
         let e = alpha_tilde(AlphaForm::Full, state(1e-3, 1e6, 0.0)).unwrap_err();
         assert!(e.to_string().contains("pole"), "{e}");
-        assert!(p_wave_modulus(1e11, PI, -1.0)
-            .unwrap_err()
-            .to_string()
-            .contains("sigma >= 0"));
+        assert!(p_wave_modulus(1e11, PI, -1.0).unwrap_err().to_string().contains("sigma >= 0"));
         assert!(conductivity(ConductanceModel::SiuLee, 1.0, 1e11, f64::NAN).is_err());
         assert!(emt_stress(1e11, PI, -0.1, 1e-5, 10.0).is_err());
         let p = Packing {

@@ -8,18 +8,10 @@ use thiserror::Error;
 pub enum Error {
     /// An input value is outside its allowed range.
     #[error("invalid {field}: {value} (allowed: {allowed})")]
-    InvalidInput {
-        field: String,
-        value: String,
-        allowed: String,
-    },
+    InvalidInput { field: String, value: String, allowed: String },
     /// A named thing (material, model) is unknown.
     #[error("unknown {what} '{name}' (known: {known})")]
-    Unknown {
-        what: String,
-        name: String,
-        known: String,
-    },
+    Unknown { what: String, name: String, known: String },
     /// Newton did not converge, even after cutting the load step.
     #[error(
         "no convergence at load step {step} (load fraction {fraction:.6}) after {iterations} \
@@ -61,14 +53,7 @@ impl Error {
 
 /// Checks that `value` is finite and inside `[lo, hi]` (or `(lo, hi)` where
 /// the bound flags say so); returns an [`Error::InvalidInput`] naming `field`.
-pub fn check_range(
-    field: &str,
-    value: f64,
-    lo: f64,
-    lo_inclusive: bool,
-    hi: f64,
-    hi_inclusive: bool,
-) -> Result<f64> {
+pub fn check_range(field: &str, value: f64, lo: f64, lo_inclusive: bool, hi: f64, hi_inclusive: bool) -> Result<f64> {
     let lo_ok = if lo_inclusive { value >= lo } else { value > lo };
     let hi_ok = if hi_inclusive { value <= hi } else { value < hi };
     if value.is_finite() && lo_ok && hi_ok {
@@ -76,10 +61,6 @@ pub fn check_range(
     } else {
         let lb = if lo_inclusive { "[" } else { "(" };
         let hb = if hi_inclusive { "]" } else { ")" };
-        Err(Error::invalid(
-            field,
-            value,
-            &format!("finite, in {lb}{lo}, {hi}{hb}"),
-        ))
+        Err(Error::invalid(field, value, &format!("finite, in {lb}{lo}, {hi}{hb}")))
     }
 }

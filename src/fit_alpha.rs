@@ -35,14 +35,7 @@ fn shape(x: f64, length_m: f64, eps: f64, delta_t: f64) -> (f64, f64) {
 }
 
 /// Fits alpha to displacements `u` (along x, m) at reference positions `x` (m, from the fixed left end).
-pub fn fit(
-    x: &[f64],
-    u: &[f64],
-    length_m: f64,
-    eps: f64,
-    delta_t: f64,
-    alpha_bulk: f64,
-) -> Result<AlphaFit> {
+pub fn fit(x: &[f64], u: &[f64], length_m: f64, eps: f64, delta_t: f64, alpha_bulk: f64) -> Result<AlphaFit> {
     if x.len() != u.len() || x.is_empty() {
         return Err(Error::invalid(
             "displacements",
@@ -64,11 +57,7 @@ pub fn fit(
         spr += p * (ui - q);
     }
     if !positive(spp) {
-        return Err(Error::invalid(
-            "positions",
-            "all at the ends",
-            "some points inside (0, L0)",
-        ));
+        return Err(Error::invalid("positions", "all at the ends", "some points inside (0, L0)"));
     }
     let alpha = spr / spp;
     let f: f64 = x
@@ -82,11 +71,7 @@ pub fn fit(
     let scale = (eps * length_m).abs().max(f64::MIN_POSITIVE);
     Ok(AlphaFit {
         alpha_opt: alpha,
-        ratio: if alpha_bulk != 0.0 {
-            alpha / alpha_bulk
-        } else {
-            f64::NAN
-        },
+        ratio: if alpha_bulk != 0.0 { alpha / alpha_bulk } else { f64::NAN },
         residual_m2: f,
         rms_relative: (f / x.len() as f64).sqrt() / scale,
         points: x.len(),
@@ -94,17 +79,8 @@ pub fn fit(
 }
 
 /// Fits alpha to a solved chain (left wall fixed), Delta T = T_right - T_left.
-pub fn fit_chain(
-    sol: &ChainSolution,
-    length_m: f64,
-    delta_t: f64,
-    alpha_bulk: f64,
-) -> Result<AlphaFit> {
-    let x: Vec<f64> = sol
-        .particles
-        .iter()
-        .map(|p| p.x_m - p.displacement_m)
-        .collect();
+pub fn fit_chain(sol: &ChainSolution, length_m: f64, delta_t: f64, alpha_bulk: f64) -> Result<AlphaFit> {
+    let x: Vec<f64> = sol.particles.iter().map(|p| p.x_m - p.displacement_m).collect();
     let u: Vec<f64> = sol.particles.iter().map(|p| p.displacement_m).collect();
     fit(&x, &u, length_m, sol.strain, delta_t, alpha_bulk)
 }

@@ -76,7 +76,8 @@ impl<const D: usize> Geometry<D> {
             let len = d.norm();
             g.pair_vector.push(d);
             g.pair_length.push(len);
-            g.pair_gap.push(snap(a.radius_ref + b.radius_ref - len, a.radius_ref + b.radius_ref));
+            g.pair_gap
+                .push(snap(a.radius_ref + b.radius_ref - len, a.radius_ref + b.radius_ref));
         }
         for w in &sys.walls {
             g.wall_gap.push(

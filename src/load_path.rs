@@ -47,7 +47,11 @@ pub struct PathOptions {
 
 impl Default for PathOptions {
     fn default() -> Self {
-        PathOptions { steps: 1, max_cuts: 16, newton: NewtonOptions::default() }
+        PathOptions {
+            steps: 1,
+            max_cuts: 16,
+            newton: NewtonOptions::default(),
+        }
     }
 }
 

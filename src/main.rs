@@ -6,7 +6,11 @@ use clap::{Parser, Subcommand};
 mod cli;
 
 #[derive(Parser)]
-#[command(name = "hotpress", version, about = "Granular beds pressed and heated at once: particles, continuum, FMI")]
+#[command(
+    name = "hotpress",
+    version,
+    about = "Granular beds pressed and heated at once: particles, continuum, FMI"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

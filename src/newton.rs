@@ -25,7 +25,11 @@ pub struct NewtonOptions {
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        NewtonOptions { tolerance: 1e-10, max_iterations: 40, shift: 1e-9 }
+        NewtonOptions {
+            tolerance: 1e-10,
+            max_iterations: 40,
+            shift: 1e-9,
+        }
     }
 }
 
@@ -123,7 +127,16 @@ pub fn solve<const D: usize, M: LinearSystem>(
     let mut report = NewtonReport::default();
     // The residual and Jacobian of an accepted trial point are those of the
     // next iterate: assemble once per iteration, not twice.
-    let mut scales = assembly::assemble(sys, &state.geometry, None, &state.temperatures_k, loads, free, &mut ws.residual, Some(&mut *jac));
+    let mut scales = assembly::assemble(
+        sys,
+        &state.geometry,
+        None,
+        &state.temperatures_k,
+        loads,
+        free,
+        &mut ws.residual,
+        Some(&mut *jac),
+    );
 
     for it in 0..=opts.max_iterations {
         let (rf, rq, worst, merit0) = measure::<D>(&ws.residual, free, &scales);
@@ -177,8 +190,20 @@ pub fn solve<const D: usize, M: LinearSystem>(
                 }
                 ws.dtheta[i] = tau * ws.step[i * b + D];
             }
-            let inc = Increment { du: &ws.du, dtheta: &ws.dtheta };
-            let trial_scales = assembly::assemble(sys, &state.geometry, Some(inc), &state.temperatures_k, loads, free, &mut ws.trial, Some(&mut *jac));
+            let inc = Increment {
+                du: &ws.du,
+                dtheta: &ws.dtheta,
+            };
+            let trial_scales = assembly::assemble(
+                sys,
+                &state.geometry,
+                Some(inc),
+                &state.temperatures_k,
+                loads,
+                free,
+                &mut ws.trial,
+                Some(&mut *jac),
+            );
             let mut merit = 0.0;
             for (r, v) in ws.trial.iter().enumerate() {
                 if free[r] {

@@ -16,10 +16,18 @@ pub struct Series {
 
 impl Series {
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, markers: false }
+        Series {
+            label: label.into(),
+            points,
+            markers: false,
+        }
     }
     pub fn markers(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, markers: true }
+        Series {
+            label: label.into(),
+            points,
+            markers: true,
+        }
     }
 }
 
@@ -39,7 +47,10 @@ pub struct Chart<'a> {
 }
 
 fn bounds(series: &[Series], pick: impl Fn(&(f64, f64)) -> f64, scale: Scale) -> (f64, f64) {
-    let vals = series.iter().flat_map(|s| s.points.iter().map(&pick)).filter(|v| v.is_finite() && (scale == Scale::Linear || *v > 0.0));
+    let vals = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(&pick))
+        .filter(|v| v.is_finite() && (scale == Scale::Linear || *v > 0.0));
     let (mut lo, mut hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
         return (0.0, 1.0);
@@ -63,11 +74,18 @@ pub fn chart(path: &Path, c: &Chart, series: &[Series]) -> Result<()> {
     let (x0, x1) = bounds(series, |p| p.0, c.x_scale);
     let (y0, y1) = bounds(series, |p| p.1, c.y_scale);
     let mut b = ChartBuilder::on(&root);
-    b.caption(c.title, ("sans-serif", 22)).margin(15).x_label_area_size(45).y_label_area_size(80);
+    b.caption(c.title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80);
     macro_rules! draw {
         ($ctx:expr) => {{
             let mut ctx = $ctx;
-            ctx.configure_mesh().x_desc(c.x_label).y_desc(c.y_label).label_style(("sans-serif", 15)).draw()?;
+            ctx.configure_mesh()
+                .x_desc(c.x_label)
+                .y_desc(c.y_label)
+                .label_style(("sans-serif", 15))
+                .draw()?;
             for (i, s) in series.iter().enumerate() {
                 let color = Palette99::pick(i).to_rgba();
                 let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
@@ -81,7 +99,11 @@ pub fn chart(path: &Path, c: &Chart, series: &[Series]) -> Result<()> {
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
                 }
             }
-            ctx.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 14)).draw()?;
+            ctx.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()?;
         }};
     }
     match (c.x_scale, c.y_scale) {

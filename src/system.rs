@@ -103,13 +103,27 @@ impl<const D: usize> ParticleSystem<D> {
     pub const BLOCK: usize = D + 1;
 
     pub fn new(materials: Vec<Material>, particles: Vec<Particle<D>>, walls: Vec<Wall<D>>, laws: Laws) -> Self {
-        ParticleSystem { materials, particles, pairs: Vec::new(), walls, laws }
+        ParticleSystem {
+            materials,
+            particles,
+            pairs: Vec::new(),
+            walls,
+            laws,
+        }
     }
 
     /// Adds a candidate pair, computing its constant properties.
     pub fn add_pair(&mut self, m: usize, n: usize) {
-        let (a, b) = (&self.materials[self.particles[m].material], &self.materials[self.particles[n].material]);
-        self.pairs.push(Pair { m, n, e_star: pair_modulus(a, b), k_star: pair_conductivity(a, b) });
+        let (a, b) = (
+            &self.materials[self.particles[m].material],
+            &self.materials[self.particles[n].material],
+        );
+        self.pairs.push(Pair {
+            m,
+            n,
+            e_star: pair_modulus(a, b),
+            k_star: pair_conductivity(a, b),
+        });
     }
 
     pub fn n_particles(&self) -> usize {

@@ -59,9 +59,7 @@ pub fn check<const D: usize>(sys: &ParticleSystem<D>, contacts: &[ContactRecord]
                 hot = Some((excess, i));
             }
         }
-        if sys.laws.expansion == crate::laws::ExpansionLaw::Volumetric
-            && 1.0 + 3.0 * m.expansion_per_k * (t - sys.laws.t_ref_k) <= 0.0
-        {
+        if sys.laws.expansion == crate::laws::ExpansionLaw::Volumetric && 1.0 + 3.0 * m.expansion_per_k * (t - sys.laws.t_ref_k) <= 0.0 {
             out.push(Warning {
                 kind: "expansion-domain".into(),
                 message: format!("particle {i}: 1 + 3 alpha (T - T_ref) <= 0 at T = {t} K, outside the volumetric law (eq. 2.30)"),

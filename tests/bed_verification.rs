@@ -40,7 +40,9 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
         })
         .collect();
     loads[0].displacement_m = 0.0;
-    let du: Vec<Vector<D>> = (0..n).map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5))).collect();
+    let du: Vec<Vector<D>> = (0..n)
+        .map(|_| Vector::<D>::from_fn(|_, _| 2e-3 * r * (rng.uniform() - 0.5)))
+        .collect();
     let temps: Vec<f64> = (0..n).map(|_| 293.0 + 200.0 * rng.uniform()).collect();
     // the base keeps temperature differences too: move the temperatures by increments
     let dtheta: Vec<f64> = temps.iter().zip(&bed.state.temperatures_k).map(|(t, t0)| t - t0).collect();
@@ -55,8 +57,20 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
     let mut res = vec![0.0; nu];
     let mut jac = DenseSystem::default();
     let zt = vec![0.0; n];
-    assembly::assemble(sys, geom, Some(Increment { du: &zero, dtheta: &zt }), &temps, &loads, &free, &mut res, Some(&mut jac));
-    let closed = assembly::contacts(sys, geom, &temps, &loads).iter().filter(|c| c.force_n > 0.0).count();
+    assembly::assemble(
+        sys,
+        geom,
+        Some(Increment { du: &zero, dtheta: &zt }),
+        &temps,
+        &loads,
+        &free,
+        &mut res,
+        Some(&mut jac),
+    );
+    let closed = assembly::contacts(sys, geom, &temps, &loads)
+        .iter()
+        .filter(|c| c.force_n > 0.0)
+        .count();
     assert!(closed > n, "too few closed contacts ({closed}) for a meaningful check");
     let (hu, ht) = (1e-9 * r, 1e-4);
     let (mut rp, mut rm) = (vec![0.0; nu], vec![0.0; nu]);
@@ -74,8 +88,26 @@ fn fd_check<const D: usize>(mut packing: Packing<D>) {
             tm[i] -= ht;
             ht
         };
-        assembly::assemble::<D, DenseSystem>(sys, geom, Some(Increment { du: &dp, dtheta: &tp }), &temps, &loads, &free, &mut rp, None);
-        assembly::assemble::<D, DenseSystem>(sys, geom, Some(Increment { du: &dm, dtheta: &tm }), &temps, &loads, &free, &mut rm, None);
+        assembly::assemble::<D, DenseSystem>(
+            sys,
+            geom,
+            Some(Increment { du: &dp, dtheta: &tp }),
+            &temps,
+            &loads,
+            &free,
+            &mut rp,
+            None,
+        );
+        assembly::assemble::<D, DenseSystem>(
+            sys,
+            geom,
+            Some(Increment { du: &dm, dtheta: &tm }),
+            &temps,
+            &loads,
+            &free,
+            &mut rm,
+            None,
+        );
         for row in 0..nu {
             let fd = (rp[row] - rm[row]) / (2.0 * step);
             let an = jac.matrix[(row, col)];

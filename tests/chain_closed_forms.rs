@@ -31,7 +31,11 @@ fn isothermal_stress_is_cn_over_six_eps_three_halves_for_any_n() {
 
 #[test]
 fn heat_through_uniform_contacts_is_2akdt_over_n() {
-    for model in [ConductanceModel::BatchelorObrien, ConductanceModel::ChanTien, ConductanceModel::SiuLee] {
+    for model in [
+        ConductanceModel::BatchelorObrien,
+        ConductanceModel::ChanTien,
+        ConductanceModel::SiuLee,
+    ] {
         for n in [1usize, 3, 20, 400] {
             let r = 3.175e-3;
             let eps = 0.02;

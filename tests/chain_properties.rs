@@ -16,8 +16,18 @@ fn assert_balanced(sol: &ChainSolution) {
     let f = sol.wall_force_n.abs().max(1e-300);
     let q = sol.heat_flow_w.abs().max(1e-300);
     for w in sol.contacts.windows(2) {
-        assert!((w[0].force_n - w[1].force_n).abs() <= 1e-9 * f, "force balance: {} vs {}", w[0].force_n, w[1].force_n);
-        assert!((w[0].heat_flow_w - w[1].heat_flow_w).abs() <= 1e-9 * q, "heat balance: {} vs {}", w[0].heat_flow_w, w[1].heat_flow_w);
+        assert!(
+            (w[0].force_n - w[1].force_n).abs() <= 1e-9 * f,
+            "force balance: {} vs {}",
+            w[0].force_n,
+            w[1].force_n
+        );
+        assert!(
+            (w[0].heat_flow_w - w[1].heat_flow_w).abs() <= 1e-9 * q,
+            "heat balance: {} vs {}",
+            w[0].heat_flow_w,
+            w[1].heat_flow_w
+        );
     }
     assert!((sol.left_force_n - sol.right_force_n).abs() <= 1e-9 * f);
     // heat in at one wall = heat out at the other
@@ -72,11 +82,27 @@ fn mirror_symmetry_swapping_walls_and_temperatures() {
     let s = spec(Material::aluminium(), 15);
     let l0 = s.length_ref();
     let mut a = Chain::new(s.clone()).unwrap();
-    a.solve(ChainLoad { left_displacement_m: 0.0, right_displacement_m: 0.03 * l0, t_left_k: 293.0, t_right_k: 700.0 }, &PathOptions::default())
-        .unwrap();
+    a.solve(
+        ChainLoad {
+            left_displacement_m: 0.0,
+            right_displacement_m: 0.03 * l0,
+            t_left_k: 293.0,
+            t_right_k: 700.0,
+        },
+        &PathOptions::default(),
+    )
+    .unwrap();
     let mut b = Chain::new(s).unwrap();
-    b.solve(ChainLoad { left_displacement_m: 0.03 * l0, right_displacement_m: 0.0, t_left_k: 700.0, t_right_k: 293.0 }, &PathOptions::default())
-        .unwrap();
+    b.solve(
+        ChainLoad {
+            left_displacement_m: 0.03 * l0,
+            right_displacement_m: 0.0,
+            t_left_k: 700.0,
+            t_right_k: 293.0,
+        },
+        &PathOptions::default(),
+    )
+    .unwrap();
     let (sa, sb) = (a.solution(), b.solution());
     assert_relative_eq!(sa.stress_pa, sb.stress_pa, max_relative = 1e-9);
     assert_relative_eq!(sa.heat_flow_w, -sb.heat_flow_w, max_relative = 1e-9);
@@ -110,11 +136,19 @@ fn random_load_paths_end_where_a_direct_solve_ends() {
                 t_left_k: 293.0 + 600.0 * rnd(),
                 t_right_k: 293.0 + 600.0 * rnd(),
             };
-            c.solve(last, &PathOptions::default()).unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+            c.solve(last, &PathOptions::default())
+                .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
             assert_balanced(&c.solution());
         }
         let mut d = Chain::new(s).unwrap();
-        d.solve(last, &PathOptions { steps: 3, ..PathOptions::default() }).unwrap();
+        d.solve(
+            last,
+            &PathOptions {
+                steps: 3,
+                ..PathOptions::default()
+            },
+        )
+        .unwrap();
         let (a, b) = (c.solution(), d.solution());
         // the equilibrium of a frictionless elastic chain is unique: path independent
         assert_relative_eq!(a.stress_pa, b.stress_pa, max_relative = 1e-9);
@@ -148,7 +182,12 @@ fn walls_pulled_apart_carry_nothing() {
 fn long_chains_reach_the_same_relative_accuracy_as_short_ones() {
     for n in [10usize, 200_000] {
         let sol = chain::solve(spec(Material::ss304(), n), 0.02, 293.0, 593.0, &PathOptions::default()).unwrap();
-        assert!(sol.force_residual <= 1e-10 && sol.heat_residual <= 1e-10, "N = {n}: {} {}", sol.force_residual, sol.heat_residual);
+        assert!(
+            sol.force_residual <= 1e-10 && sol.heat_residual <= 1e-10,
+            "N = {n}: {} {}",
+            sol.force_residual,
+            sol.heat_residual
+        );
         assert_balanced(&sol);
     }
 }
@@ -167,7 +206,19 @@ fn volumetric_and_linear_expansion_differ_at_second_order() {
 
 #[test]
 fn the_same_inputs_give_bit_identical_results() {
-    let run = || chain::solve(spec(Material::teflon(), 50), 0.03, 293.0, 450.0, &PathOptions { steps: 3, ..PathOptions::default() }).unwrap();
+    let run = || {
+        chain::solve(
+            spec(Material::teflon(), 50),
+            0.03,
+            293.0,
+            450.0,
+            &PathOptions {
+                steps: 3,
+                ..PathOptions::default()
+            },
+        )
+        .unwrap()
+    };
     let (a, b) = (run(), run());
     assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
 }

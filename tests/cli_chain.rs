@@ -4,7 +4,10 @@
 use std::process::Command;
 
 fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress")).args(args).output().expect("run hotpress")
+    Command::new(env!("CARGO_BIN_EXE_hotpress"))
+        .args(args)
+        .output()
+        .expect("run hotpress")
 }
 
 #[test]
@@ -12,12 +15,33 @@ fn json_has_the_contract_fields() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("c.json");
     let out = hotpress(&[
-        "chain", "--material", "ss304", "--particles", "10", "--radius", "0.003175", "--strain", "0.02", "--t-left", "293", "--t-right",
-        "593", "--json", p.to_str().unwrap(),
+        "chain",
+        "--material",
+        "ss304",
+        "--particles",
+        "10",
+        "--radius",
+        "0.003175",
+        "--strain",
+        "0.02",
+        "--t-left",
+        "293",
+        "--t-right",
+        "593",
+        "--json",
+        p.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
-    for k in ["stress_pa", "heat_flow_w", "wall_force_n", "converged", "newton_iterations", "particles", "contacts"] {
+    for k in [
+        "stress_pa",
+        "heat_flow_w",
+        "wall_force_n",
+        "converged",
+        "newton_iterations",
+        "particles",
+        "contacts",
+    ] {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["particles"].as_array().unwrap().len(), 10);
@@ -77,7 +101,11 @@ fn bad_input_exits_non_zero_naming_the_field() {
 fn material_file_with_poisson_one_half_is_refused() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("m.toml");
-    std::fs::write(&p, "name = 'rubber'\nyoungs_modulus_pa = 1e7\npoisson_ratio = 0.5\nconductivity_w_per_mk = 0.2\nexpansion_per_k = 1e-4\n").unwrap();
+    std::fs::write(
+        &p,
+        "name = 'rubber'\nyoungs_modulus_pa = 1e7\npoisson_ratio = 0.5\nconductivity_w_per_mk = 0.2\nexpansion_per_k = 1e-4\n",
+    )
+    .unwrap();
     let out = hotpress(&["chain", "--material", p.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());

@@ -11,15 +11,7 @@ fn continuum_benchmarks() {
         let ratio = r.ratio.map_or("-".to_string(), |x| format!("{x:.3}"));
         println!(
             "| {} | {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {} | {} | {} |",
-            r.case,
-            r.size,
-            r.median_s,
-            r.min_s,
-            r.max_s,
-            r.cpu_median_s,
-            r.iterations,
-            ratio,
-            r.note
+            r.case, r.size, r.median_s, r.min_s, r.max_s, r.cpu_median_s, r.iterations, ratio, r.note
         );
     }
 }

@@ -12,10 +12,7 @@ fn spec(m: Material, model: ExpansionModel) -> RodSpec {
 }
 
 fn end(mechanical: Mechanical, thermal: Thermal) -> EndCondition {
-    EndCondition {
-        mechanical,
-        thermal,
-    }
+    EndCondition { mechanical, thermal }
 }
 
 const MODELS: [ExpansionModel; 5] = [
@@ -68,17 +65,10 @@ fn prescribed_force_gives_back_the_displacement_that_produced_it() {
             let r3 = Rod::new(s.clone()).unwrap().solve(&bc).unwrap();
             assert_relative_eq!(r3.right.temperature_k, tr, max_relative = 1e-9);
             assert_relative_eq!(r3.stress_pa, r0.stress_pa, max_relative = 1e-9);
-            assert!(
-                r3.newton_iterations <= 12,
-                "{model:?}: {} iterations",
-                r3.newton_iterations
-            );
+            assert!(r3.newton_iterations <= 12, "{model:?}: {} iterations", r3.newton_iterations);
             // and at the left end (heat out of the left end = heat_flow_w)
             let bc = RodBoundary {
-                left: end(
-                    Mechanical::Displacement(0.0),
-                    Thermal::HeatFlow(r0.left.heat_flow_w),
-                ),
+                left: end(Mechanical::Displacement(0.0), Thermal::HeatFlow(r0.left.heat_flow_w)),
                 right: base.right,
             };
             let r4 = Rod::new(s.clone()).unwrap().solve(&bc).unwrap();
@@ -103,11 +93,7 @@ fn heat_balance_and_end_outputs() {
         );
         // hot left end: heat flows left to right, heat_flow_w (right -> left) is negative
         assert!(r.heat_flow_w < 0.0 && r.left.heat_flow_w < 0.0);
-        assert_relative_eq!(
-            r.left.force_n,
-            r.stress_pa * s.area_m2,
-            max_relative = 1e-15
-        );
+        assert_relative_eq!(r.left.force_n, r.stress_pa * s.area_m2, max_relative = 1e-15);
         assert_relative_eq!(r.left.force_n, r.right.force_n, max_relative = 1e-15);
         assert_eq!(r.nodes.len(), 65);
         assert_relative_eq!(r.strain, 0.02, max_relative = 1e-9);
@@ -116,33 +102,21 @@ fn heat_balance_and_end_outputs() {
 
 #[test]
 fn warm_start_reaches_the_same_state() {
-    let s = spec(
-        Material::ss304(),
-        ExpansionModel::Improved(AlphaForm::Approx),
-    );
+    let s = spec(Material::ss304(), ExpansionModel::Improved(AlphaForm::Approx));
     let mut rod = Rod::new(s.clone()).unwrap();
     let mut last = None;
     for k in 1..=10 {
         last = Some(
-            rod.solve(&RodBoundary::strain(
-                &s,
-                0.002 * k as f64,
-                293.0,
-                293.0 + 60.0 * k as f64,
-            ))
-            .unwrap(),
+            rod.solve(&RodBoundary::strain(&s, 0.002 * k as f64, 293.0, 293.0 + 60.0 * k as f64))
+                .unwrap(),
         );
     }
     // a saved state restores the same next solve
     let saved = rod.state();
-    let a = rod
-        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
-        .unwrap();
+    let a = rod.solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0)).unwrap();
     let mut other = Rod::new(s.clone()).unwrap();
     other.set_state(saved).unwrap();
-    let b = other
-        .solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0))
-        .unwrap();
+    let b = other.solve(&RodBoundary::strain(&s, 0.03, 293.0, 993.0)).unwrap();
     assert_eq!(a.stress_pa, b.stress_pa);
     assert_eq!(a.newton_iterations, b.newton_iterations);
     let mut small = s.clone();
@@ -157,11 +131,7 @@ fn warm_start_reaches_the_same_state() {
         .unwrap()
         .solve(&RodBoundary::strain(&s, 0.02, 293.0, 893.0))
         .unwrap();
-    assert_relative_eq!(
-        last.unwrap().stress_pa,
-        cold.stress_pa,
-        max_relative = 1e-10
-    );
+    assert_relative_eq!(last.unwrap().stress_pa, cold.stress_pa, max_relative = 1e-10);
 }
 
 #[test]
@@ -175,10 +145,7 @@ fn bad_input_names_the_field() {
     assert!(Rod::new(bad).unwrap_err().to_string().contains("alpha"));
     let mut bad = s.clone();
     bad.packing.coordination = -1.0;
-    assert!(Rod::new(bad)
-        .unwrap_err()
-        .to_string()
-        .contains("coordination"));
+    assert!(Rod::new(bad).unwrap_err().to_string().contains("coordination"));
     let mut rod = Rod::new(s.clone()).unwrap();
     let t = |v| end(Mechanical::Displacement(0.0), Thermal::Temperature(v));
     let e = rod
@@ -218,10 +185,7 @@ fn bad_input_names_the_field() {
 #[test]
 fn out_of_domain_states_are_errors_or_flags_never_nan() {
     // 5.26 needs 1 - alpha theta > 0: teflon at theta = 4500 K has alpha theta = 1.125
-    let s = spec(
-        Material::teflon(),
-        ExpansionModel::Improved(AlphaForm::Approx),
-    );
+    let s = spec(Material::teflon(), ExpansionModel::Improved(AlphaForm::Approx));
     let e = Rod::new(s.clone())
         .unwrap()
         .solve(&RodBoundary::strain(&s, 0.01, 293.0, 4793.0))
@@ -242,30 +206,17 @@ fn out_of_domain_states_are_errors_or_flags_never_nan() {
             .unwrap()
             .solve(&RodBoundary::strain(&s, -0.01, 293.0, 393.0))
             .unwrap();
-        assert!(
-            !r.contact && r.stress_pa == 0.0 && r.heat_flow_w == 0.0,
-            "{model:?}"
-        );
-        assert!(r
-            .nodes
-            .iter()
-            .all(|n| n.displacement_m.is_finite() && n.temperature_k.is_finite()));
+        assert!(!r.contact && r.stress_pa == 0.0 && r.heat_flow_w == 0.0, "{model:?}");
+        assert!(r.nodes.iter().all(|n| n.displacement_m.is_finite() && n.temperature_k.is_finite()));
         assert!(r.warnings.iter().any(|w| w.kind == "no-contact"));
     }
     // a heat flow too large for the rod's conductance would need T < 0 K
     let s = spec(Material::ss304(), ExpansionModel::Conventional);
     let bc = RodBoundary {
         left: end(Mechanical::Displacement(0.0), Thermal::HeatFlow(1e4)),
-        right: end(
-            Mechanical::Displacement(0.01 * s.length_m),
-            Thermal::Temperature(300.0),
-        ),
+        right: end(Mechanical::Displacement(0.01 * s.length_m), Thermal::Temperature(300.0)),
     };
-    let e = Rod::new(s.clone())
-        .unwrap()
-        .solve(&bc)
-        .unwrap_err()
-        .to_string();
+    let e = Rod::new(s.clone()).unwrap().solve(&bc).unwrap_err().to_string();
     assert!(e.contains("heat_flow") && e.contains("0 K"), "{e}");
     // a large compaction is computed and flagged as outside a << R
     let s = spec(Material::teflon(), ExpansionModel::Conventional);
@@ -273,9 +224,5 @@ fn out_of_domain_states_are_errors_or_flags_never_nan() {
         .unwrap()
         .solve(&RodBoundary::strain(&s, 0.2, 293.0, 293.0))
         .unwrap();
-    assert!(
-        r.warnings.iter().any(|w| w.kind == "contact-radius"),
-        "{:?}",
-        r.warnings
-    );
+    assert!(r.warnings.iter().any(|w| w.kind == "contact-radius"), "{:?}", r.warnings);
 }

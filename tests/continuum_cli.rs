@@ -35,8 +35,7 @@ fn continuum_writes_the_json_contract() {
         args.extend(model.iter());
         let o = hotpress(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
         assert!(v["stress_pa"].as_f64().unwrap() > 0.0);
         // T_right > T_left: heat flows right to left, positive
         assert!(v["heat_flow_w"].as_f64().unwrap() > 0.0);
@@ -52,15 +51,7 @@ fn continuum_writes_the_json_contract() {
 
 #[test]
 fn fit_alpha_prints_alpha_ratio_and_residual() {
-    let o = hotpress(&[
-        "fit-alpha",
-        "--particles",
-        "20",
-        "--strain",
-        "0.02",
-        "--t-right",
-        "1493",
-    ]);
+    let o = hotpress(&["fit-alpha", "--particles", "20", "--strain", "0.02", "--t-right", "1493"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(

@@ -34,20 +34,12 @@ fn loading(s: &RodSpec, eps: f64, t0: f64, tn: f64) -> Loading {
 fn conventional_rod_is_exact_for_any_mesh() {
     // the conventional strain is linear in theta, so the mid-point rule is exact
     for cells in [1usize, 3, 50] {
-        for (eps, t0, tn) in [
-            (0.005, 293.0, 1493.0),
-            (0.05, 293.0, 333.0),
-            (0.02, 500.0, 300.0),
-        ] {
+        for (eps, t0, tn) in [(0.005, 293.0, 1493.0), (0.05, 293.0, 333.0), (0.02, 500.0, 300.0)] {
             let s = spec(Material::ss304(), cells, ExpansionModel::Conventional);
             let r = solve(&s, eps, t0, tn);
             let l = loading(&s, eps, t0, tn);
             // round-off of a few Newton steps on a 1e-12 tolerance
-            assert_relative_eq!(
-                r.stress_pa,
-                closed_form::conventional_stress(&l).unwrap(),
-                max_relative = 1e-10
-            );
+            assert_relative_eq!(r.stress_pa, closed_form::conventional_stress(&l).unwrap(), max_relative = 1e-10);
             for n in &r.nodes {
                 let want = closed_form::conventional_displacement(&l, n.x_m);
                 assert!(
@@ -61,29 +53,15 @@ fn conventional_rod_is_exact_for_any_mesh() {
                 assert_relative_eq!(n.temperature_k, tw, max_relative = 1e-12);
             }
             // heat: k~ A Delta T / L0 (4.5 with 4.34), positive from right to left
-            let k = hotpress::effective::conductivity(
-                s.conductance,
-                15.0,
-                s.material.c_n(),
-                r.stress_pa,
-            )
-            .unwrap();
-            assert_relative_eq!(
-                r.heat_flow_w,
-                k * s.area_m2 * (tn - t0) / s.length_m,
-                max_relative = 1e-10
-            );
+            let k = hotpress::effective::conductivity(s.conductance, 15.0, s.material.c_n(), r.stress_pa).unwrap();
+            assert_relative_eq!(r.heat_flow_w, k * s.area_m2 * (tn - t0) / s.length_m, max_relative = 1e-10);
         }
     }
 }
 
 #[test]
 fn first_order_rod_is_exact() {
-    let s = spec(
-        Material::ss304(),
-        7,
-        ExpansionModel::Improved(AlphaForm::FirstOrder),
-    );
+    let s = spec(Material::ss304(), 7, ExpansionModel::Improved(AlphaForm::FirstOrder));
     let r = solve(&s, 0.005, 293.0, 1493.0);
     assert_relative_eq!(
         r.stress_pa,
@@ -93,13 +71,7 @@ fn first_order_rod_is_exact() {
 }
 
 /// Relative stress errors on meshes of 4, 8, ..., 128 cells and the observed orders.
-fn orders(
-    model: ExpansionModel,
-    m: Material,
-    want: impl Fn(&Loading) -> f64,
-    eps: f64,
-    tn: f64,
-) -> Vec<f64> {
+fn orders(model: ExpansionModel, m: Material, want: impl Fn(&Loading) -> f64, eps: f64, tn: f64) -> Vec<f64> {
     let errs: Vec<f64> = [4usize, 8, 16, 32, 64, 128]
         .iter()
         .map(|&c| {
@@ -146,11 +118,7 @@ fn improved_full_converges_at_second_order_to_its_closed_form() {
 
 #[test]
 fn improved_approx_displacement_matches_5_33() {
-    let s = spec(
-        Material::teflon(),
-        4000,
-        ExpansionModel::Improved(AlphaForm::Approx),
-    );
+    let s = spec(Material::teflon(), 4000, ExpansionModel::Improved(AlphaForm::Approx));
     let (eps, tn) = (0.01, 593.0);
     let r = solve(&s, eps, 293.0, tn);
     let l = loading(&s, eps, 293.0, tn);
@@ -174,20 +142,12 @@ fn closed_forms_have_the_limits_of_section_5_3() {
     let emt = closed_form::conventional_stress(&l).unwrap();
     // Delta T -> 0: 5.34 -> 4.10
     l.theta_n = 1e-7;
-    assert_relative_eq!(
-        closed_form::improved_approx_stress(&l).unwrap(),
-        emt,
-        max_relative = 1e-9
-    );
+    assert_relative_eq!(closed_form::improved_approx_stress(&l).unwrap(), emt, max_relative = 1e-9);
     // alpha -> 0 with a gradient: 5.34 -> 4.10
     l.theta_n = 1200.0;
     l.alpha = 1e-15;
     let emt0 = closed_form::conventional_stress(&l).unwrap();
-    assert_relative_eq!(
-        closed_form::improved_approx_stress(&l).unwrap(),
-        emt0,
-        max_relative = 1e-9
-    );
+    assert_relative_eq!(closed_form::improved_approx_stress(&l).unwrap(), emt0, max_relative = 1e-9);
     // 5.25 tends to the chain's isothermal C_n/6 eps^(3/2), not to the EMT value
     assert_relative_eq!(
         closed_form::improved_full_stress(&l).unwrap(),

@@ -31,18 +31,10 @@ fn isothermal_emt_stress_is_0_854_of_the_chain() {
     for eps in [0.005, 0.05] {
         let p = comparison::point(&setup(), eps, 0.0).unwrap();
         for m in [CONV, APPROX] {
-            assert_relative_eq!(
-                1.0 + p.rods[m].stress_rel,
-                6.0 * 0.02025f64.sqrt(),
-                max_relative = 1e-8
-            );
+            assert_relative_eq!(1.0 + p.rods[m].stress_rel, 6.0 * 0.02025f64.sqrt(), max_relative = 1e-8);
         }
         // 5.25 reproduces the pair law: the chain's value exactly
-        assert!(
-            p.rods[FULL].stress_rel.abs() < 1e-8,
-            "{}",
-            p.rods[FULL].stress_rel
-        );
+        assert!(p.rods[FULL].stress_rel.abs() < 1e-8, "{}", p.rods[FULL].stress_rel);
     }
 }
 

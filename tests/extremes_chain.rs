@@ -25,14 +25,30 @@ fn every_cell_of_the_reduced_matrix_is_converged_flagged_or_refused() {
 
 #[test]
 fn large_overlaps_are_flagged_not_hidden() {
-    let c = extremes::run_cell(hotpress::Material::ss304(), 10, 3.175e-3, 0.5, 0.0, 1e7, hotpress::laws::ExpansionLaw::Linear);
+    let c = extremes::run_cell(
+        hotpress::Material::ss304(),
+        10,
+        3.175e-3,
+        0.5,
+        0.0,
+        1e7,
+        hotpress::laws::ExpansionLaw::Linear,
+    );
     assert_eq!(c.outcome, Outcome::Flagged, "{c:?}");
     assert!(c.message.contains("a/R"), "{}", c.message);
 }
 
 #[test]
 fn teflon_past_its_range_is_flagged() {
-    let c = extremes::run_cell(hotpress::Material::teflon(), 10, 3.175e-3, 0.02, 1200.0, 1e7, hotpress::laws::ExpansionLaw::Linear);
+    let c = extremes::run_cell(
+        hotpress::Material::teflon(),
+        10,
+        3.175e-3,
+        0.02,
+        1200.0,
+        1e7,
+        hotpress::laws::ExpansionLaw::Linear,
+    );
     assert!(matches!(c.outcome, Outcome::Flagged | Outcome::Refused), "{c:?}");
     if c.outcome == Outcome::Flagged {
         assert!(c.message.contains("teflon"), "{}", c.message);

@@ -28,15 +28,35 @@ fn system<const D: usize>(rng: &mut Rng, expansion: ExpansionLaw) -> ParticleSys
         for c in 1..D {
             x[c] = 0.05 * r * (rng.next() - 0.5);
         }
-        particles.push(Particle { position_ref: x, radius_ref: r * (1.0 + 0.02 * (rng.next() - 0.5)), material: i % 2 });
+        particles.push(Particle {
+            position_ref: x,
+            radius_ref: r * (1.0 + 0.02 * (rng.next() - 0.5)),
+            material: i % 2,
+        });
     }
     let mut nx = Vector::<D>::zeros();
     nx[0] = 1.0;
     let walls = vec![
-        Wall { name: "left".into(), normal: nx, offset_ref: 0.0, thermal: WallThermal::Temperature { h_w: 1e5 }, candidates: vec![0] },
-        Wall { name: "right".into(), normal: -nx, offset_ref: -(2.0 * r * n as f64), thermal: WallThermal::Temperature { h_w: 1e7 }, candidates: vec![n - 1] },
+        Wall {
+            name: "left".into(),
+            normal: nx,
+            offset_ref: 0.0,
+            thermal: WallThermal::Temperature { h_w: 1e5 },
+            candidates: vec![0],
+        },
+        Wall {
+            name: "right".into(),
+            normal: -nx,
+            offset_ref: -(2.0 * r * n as f64),
+            thermal: WallThermal::Temperature { h_w: 1e7 },
+            candidates: vec![n - 1],
+        },
     ];
-    let laws = Laws { conductance: ConductanceModel::ChanTien, expansion, t_ref_k: 293.0 };
+    let laws = Laws {
+        conductance: ConductanceModel::ChanTien,
+        expansion,
+        t_ref_k: 293.0,
+    };
     let mut s = ParticleSystem::new(vec![Material::ss304(), Material::teflon()], particles, walls, laws);
     for i in 1..n {
         s.add_pair(i - 1, i);
@@ -53,12 +73,26 @@ fn check<const D: usize>(seed: u64, expansion: ExpansionLaw) {
     let n = sys.n_particles();
     let mut geom = Geometry::reference(&sys);
     let loads = [
-        WallLoad { displacement_m: 2e-6, temperature_k: 300.0 },
-        WallLoad { displacement_m: 3e-6, temperature_k: 500.0 },
+        WallLoad {
+            displacement_m: 2e-6,
+            temperature_k: 300.0,
+        },
+        WallLoad {
+            displacement_m: 3e-6,
+            temperature_k: 500.0,
+        },
     ];
     // compress: move particles affinely inwards plus jitter, then fold into the base
     let du: Vec<Vector<D>> = (0..n)
-        .map(|i| Vector::<D>::from_fn(|c, _| if c == 0 { 2e-6 - 1.5e-6 * i as f64 } else { 1e-7 * (rng.next() - 0.5) }))
+        .map(|i| {
+            Vector::<D>::from_fn(|c, _| {
+                if c == 0 {
+                    2e-6 - 1.5e-6 * i as f64
+                } else {
+                    1e-7 * (rng.next() - 0.5)
+                }
+            })
+        })
         .collect();
     let temps: Vec<f64> = (0..n).map(|i| 300.0 + 60.0 * i as f64 + 5.0 * rng.next()).collect();
     let dtheta: Vec<f64> = temps.iter().map(|t| t - 293.0).collect();
@@ -91,7 +125,10 @@ fn check<const D: usize>(seed: u64, expansion: ExpansionLaw) {
             // central differences: relative truncation error ~ (h/g)^2 ~ 1e-8 for
             // overlaps of ~1e-6 m; the row scale guards entries that are zero analytically
             let scale = jac.matrix.row(i).amax().max(1e-300);
-            assert!((fd - an).abs() <= 1e-5 * scale, "D={D} seed={seed} {expansion:?}: J[{i},{j}] analytic {an:e} vs fd {fd:e}");
+            assert!(
+                (fd - an).abs() <= 1e-5 * scale,
+                "D={D} seed={seed} {expansion:?}: J[{i},{j}] analytic {an:e} vs fd {fd:e}"
+            );
         }
     }
 }
@@ -128,8 +165,20 @@ fn the_random_states_have_loaded_contacts_in_every_dimension() {
         let _ = &sys;
         let geom = Geometry::reference(&sys);
         let temps = vec![400.0; sys.n_particles()];
-        let loads = [WallLoad { displacement_m: 2e-6, temperature_k: 300.0 }, WallLoad { displacement_m: 3e-6, temperature_k: 500.0 }];
-        assembly::contacts(&sys, &geom, &temps, &loads).iter().filter(|c| c.force_n > 0.0).count()
+        let loads = [
+            WallLoad {
+                displacement_m: 2e-6,
+                temperature_k: 300.0,
+            },
+            WallLoad {
+                displacement_m: 3e-6,
+                temperature_k: 500.0,
+            },
+        ];
+        assembly::contacts(&sys, &geom, &temps, &loads)
+            .iter()
+            .filter(|c| c.force_n > 0.0)
+            .count()
     }
     println!("{} {} {}", count::<1>(), count::<2>(), count::<3>());
     assert!(count::<2>() >= 3 && count::<3>() >= 3);

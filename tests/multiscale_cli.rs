@@ -75,11 +75,7 @@ fn fixed_zones_and_every_scheme_run() {
             "--scheme",
             s,
         ]);
-        assert!(
-            o.status.success(),
-            "{s}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert!(o.status.success(), "{s}: {}", String::from_utf8_lossy(&o.stderr));
     }
 }
 

@@ -26,13 +26,7 @@ fn opts(scheme: Scheme) -> DriverOptions {
 #[test]
 fn zones_of_nothing_are_the_pure_rod() {
     let c = case("ss304", 200, 0.005, 1200.0);
-    let r = setup::run_coupled(
-        &c,
-        ComponentBackend::InProcess,
-        Zones::Fixed(0, 0),
-        opts(Scheme::Newton),
-    )
-    .unwrap();
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(0, 0), opts(Scheme::Newton)).unwrap();
     let spec = RodSpec::for_chain(&c.chain, 200, c.expansion);
     let bc = RodBoundary::strain(&spec, c.eps, c.t_left_k, c.t_right_k);
     let rod = Rod::new(spec).unwrap().solve(&bc).unwrap();
@@ -52,18 +46,9 @@ fn zones_of_everything_are_the_full_chain() {
     let c = case("ss304", 200, 0.005, 1200.0);
     let full = setup::run_full(&c).unwrap();
     for z in [(200, 0), (120, 80)] {
-        let r = setup::run_coupled(
-            &c,
-            ComponentBackend::InProcess,
-            Zones::Fixed(z.0, z.1),
-            opts(Scheme::Newton),
-        )
-        .unwrap();
+        let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(z.0, z.1), opts(Scheme::Newton)).unwrap();
         let e = setup::errors(&c, &r, &full);
-        assert!(
-            e.stress_rel <= 1e-12 && e.heat_flow_rel <= 1e-12,
-            "{z:?}: {e:?}"
-        );
+        assert!(e.stress_rel <= 1e-12 && e.heat_flow_rel <= 1e-12, "{z:?}: {e:?}");
         assert!(e.displacement_max_rel <= 1e-12, "{e:?}");
         assert_eq!(r.result.continuum_particles, 0);
     }
@@ -74,13 +59,7 @@ fn every_scheme_converges_to_the_same_interface() {
     let c = case("ss304", 400, 0.025, 1200.0);
     let mut answers = Vec::new();
     for s in [Scheme::Newton, Scheme::IqnIls, Scheme::GaussSeidelAitken] {
-        let r = setup::run_coupled(
-            &c,
-            ComponentBackend::InProcess,
-            Zones::Fixed(20, 20),
-            opts(s),
-        )
-        .unwrap();
+        let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(20, 20), opts(s)).unwrap();
         println!(
             "{s:?}: {} iterations, stress {:.6e}, heat {:.6e}",
             r.result.interface_iterations, r.stress_pa, r.heat_flow_w
@@ -89,14 +68,8 @@ fn every_scheme_converges_to_the_same_interface() {
     }
     for a in &answers[1..] {
         // interface tolerance 1e-9 on the zones' scale: answers agree to ~1e-7
-        assert!(
-            (a.0 - answers[0].0).abs() <= 1e-6 * answers[0].0,
-            "{answers:?}"
-        );
-        assert!(
-            (a.1 - answers[0].1).abs() <= 1e-6 * answers[0].1.abs(),
-            "{answers:?}"
-        );
+        assert!((a.0 - answers[0].0).abs() <= 1e-6 * answers[0].0, "{answers:?}");
+        assert!((a.1 - answers[0].1).abs() <= 1e-6 * answers[0].1.abs(), "{answers:?}");
     }
 }
 
@@ -110,21 +83,9 @@ fn coupled_is_close_to_the_full_chain() {
     ] {
         let c = case(m, n, eps, dt);
         let full = setup::run_full(&c).unwrap();
-        let rod = setup::run_coupled(
-            &c,
-            ComponentBackend::InProcess,
-            Zones::Fixed(0, 0),
-            opts(Scheme::Newton),
-        )
-        .unwrap();
+        let rod = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(0, 0), opts(Scheme::Newton)).unwrap();
         let er = setup::errors(&c, &rod, &full);
-        let r = setup::run_coupled(
-            &c,
-            ComponentBackend::InProcess,
-            Zones::Fixed(50, 50),
-            opts(Scheme::Newton),
-        )
-        .unwrap();
+        let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(50, 50), opts(Scheme::Newton)).unwrap();
         let e = setup::errors(&c, &r, &full);
         println!(
             "{m} N={n} eps={eps} dT={dt}: rod {er:?}\n   zones 50,50: {e:?} est {:.3e} iters {}",
@@ -178,10 +139,7 @@ fn evaluations_restart_from_the_saved_state() {
     let _ = p.rod_dirichlet(&x2).unwrap();
     let rb = p.rod_dirichlet(&x1).unwrap();
     for k in 0..4 {
-        assert!(
-            (ra[k] - rb[k]).abs() <= 1e-10 * ra[k].abs().max(1e-30),
-            "{ra:?} vs {rb:?}"
-        );
+        assert!((ra[k] - rb[k]).abs() <= 1e-10 * ra[k].abs().max(1e-30), "{ra:?} vs {rb:?}");
     }
 }
 
@@ -193,10 +151,7 @@ fn auto_zones_meet_the_tolerance_or_take_every_particle() {
         let r = setup::run_coupled(
             &c,
             ComponentBackend::InProcess,
-            Zones::Auto {
-                tolerance: tol,
-                start: 16,
-            },
+            Zones::Auto { tolerance: tol, start: 16 },
             opts(Scheme::Newton),
         )
         .unwrap();

@@ -14,15 +14,9 @@ use std::path::Path;
 #[test]
 fn fmi_components_give_the_in_process_answer() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let (cp, rp) = (
-        root.join("fmi2/hotpress_chain.fmu"),
-        root.join("fmi2/hotpress_rod.fmu"),
-    );
+    let (cp, rp) = (root.join("fmi2/hotpress_chain.fmu"), root.join("fmi2/hotpress_rod.fmu"));
     if !cp.is_file() || !rp.is_file() {
-        eprintln!(
-            "skipped: no FMUs in {} (run hotpress fmu --out target/fmu)",
-            root.display()
-        );
+        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
         return;
     }
     let chain = fmi::load(&cp).unwrap();
@@ -36,11 +30,7 @@ fn fmi_components_give_the_in_process_answer() {
         steps: 1,
         heat_floor_w: 1e-12,
     };
-    for zones in [
-        Zones::Fixed(0, 0),
-        Zones::Fixed(40, 40),
-        Zones::Fixed(3000, 0),
-    ] {
+    for zones in [Zones::Fixed(0, 0), Zones::Fixed(40, 40), Zones::Fixed(3000, 0)] {
         let a = setup::run_coupled(&case, ComponentBackend::InProcess, zones, o).unwrap();
         let b = setup::run_coupled(
             &case,

@@ -15,23 +15,10 @@ use hotpress::peer::{self, dump, run};
 use std::path::Path;
 
 fn tiny(n: usize, mode: Conduction) -> (ChainSpec, ChainSolution, hotpress::peer::deck::Deck) {
-    let h_w = if mode == Conduction::Calibrated {
-        f64::INFINITY
-    } else {
-        1e7
-    };
+    let h_w = if mode == Conduction::Calibrated { f64::INFINITY } else { 1e7 };
     let spec = peer::chain_spec(n, ExpansionLaw::None, h_w);
     let sol = chain::solve(spec.clone(), 0.02, 293.0, 593.0, &PathOptions::default()).unwrap();
-    let deck = chain_case::deck(
-        &spec,
-        0.02,
-        293.0,
-        593.0,
-        &sol,
-        mode,
-        &ChainRunOptions::default(),
-    )
-    .unwrap();
+    let deck = chain_case::deck(&spec, 0.02, 293.0, 593.0, &sol, mode, &ChainRunOptions::default()).unwrap();
     (spec, sol, deck)
 }
 
@@ -42,43 +29,26 @@ fn deck_of_a_tiny_chain_has_the_physics_lines() {
     let k = spec.material.conductivity_w_per_mk;
     // particles k / sqrt(2 pi), the wall 1e6 k (perfectly conducting), walls rigid
     let kline = input.lines().find(|l| l.starts_with("fix m_k ")).unwrap();
-    let ks: Vec<f64> = kline
-        .split_whitespace()
-        .skip(6)
-        .map(|s| s.parse().unwrap())
-        .collect();
+    let ks: Vec<f64> = kline.split_whitespace().skip(6).map(|s| s.parse().unwrap()).collect();
     assert!(
         (ks[0] - k / CONDUCTANCE_RATIO).abs() < 1e-12 * k && (ks[1] - 1e6 * k).abs() < 1e-6,
         "{kline}"
     );
     let eline = input.lines().find(|l| l.starts_with("fix m_E ")).unwrap();
-    let es: Vec<f64> = eline
-        .split_whitespace()
-        .skip(6)
-        .map(|s| s.parse().unwrap())
-        .collect();
+    let es: Vec<f64> = eline.split_whitespace().skip(6).map(|s| s.parse().unwrap()).collect();
     assert_eq!(es, vec![193e9, 193e15]);
     assert!(input.contains("pair_style gran model hertz tangential no_history"));
     assert!(input.contains("coefficientFriction peratomtypepair 2 0e0 0e0 0e0 0e0"));
     assert!(input.contains("fix line all setforce NULL 0.0 0.0"));
     // the right wall travels eps L0 = 0.02 * 6 R towards the left over the motion stage
-    let mv = input
-        .lines()
-        .find(|l| l.starts_with("fix mv_right"))
-        .unwrap();
+    let mv = input.lines().find(|l| l.starts_with("fix mv_right")).unwrap();
     let v: f64 = mv.split_whitespace().nth(7).unwrap().parse().unwrap();
     let travel = v * deck.stages.move_steps as f64 * deck.stages.timestep_s;
-    assert!(
-        (travel + 0.02 * spec.length_ref()).abs() < 1e-12,
-        "{mv}: {travel}"
-    );
+    assert!((travel + 0.02 * spec.length_ref()).abs() < 1e-12, "{mv}: {travel}");
     // the data file: 3 atoms touching at the reference state
     let data = deck.data_file();
     assert!(data.contains("3 atoms") && data.contains("2 atom types"));
-    assert!(
-        data.contains("\n2 1 6.35e-3 8e3 9.524999999999999e-3 0e0 0e0\n"),
-        "{data}"
-    );
+    assert!(data.contains("\n2 1 6.35e-3 8e3 9.524999999999999e-3 0e0 0e0\n"), "{data}");
 }
 
 #[test]
@@ -86,8 +56,7 @@ fn deck_matches_its_snapshot() {
     // The snapshot pins every line LIGGGHTS reads; regenerate it with
     // HOTPRESS_UPDATE_SNAPSHOTS=1 after a deliberate change, and rerun on LIGGGHTS.
     let (_, _, deck) = tiny(3, Conduction::AsIs);
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/peer/chain3_as_is.in.liggghts");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/peer/chain3_as_is.in.liggghts");
     if std::env::var_os("HOTPRESS_UPDATE_SNAPSHOTS").is_some() {
         std::fs::write(&path, deck.input()).unwrap();
     }
@@ -103,33 +72,15 @@ fn bad_decks_are_refused_with_the_field() {
     assert!(e.contains("particle 1 position[0]"), "{e}");
     let (_, _, mut deck) = tiny(3, Conduction::AsIs);
     deck.stages.restitution = 0.0;
-    assert!(deck
-        .validate()
-        .unwrap_err()
-        .to_string()
-        .contains("restitution"));
+    assert!(deck.validate().unwrap_err().to_string().contains("restitution"));
     let spec = peer::chain_spec(3, ExpansionLaw::None, 1e7);
     let sol = chain::solve(spec.clone(), 0.0, 293.0, 293.0, &PathOptions::default()).unwrap();
-    let e = chain_case::deck(
-        &spec,
-        0.0,
-        293.0,
-        293.0,
-        &sol,
-        Conduction::AsIs,
-        &ChainRunOptions::default(),
-    )
-    .unwrap_err();
+    let e = chain_case::deck(&spec, 0.0, 293.0, 293.0, &sol, Conduction::AsIs, &ChainRunOptions::default()).unwrap_err();
     assert!(e.to_string().contains("strain"), "{e}");
 }
 
 fn fixture(name: &str) -> dump::Frame {
-    dump::read_last(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/fixtures/peer")
-            .join(name),
-    )
-    .unwrap()
+    dump::read_last(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/peer").join(name)).unwrap()
 }
 
 #[test]
@@ -137,32 +88,19 @@ fn reads_a_real_liggghts_dump() {
     let atoms = fixture("atoms.dump");
     let pairs = fixture("pairs.dump");
     let walls = fixture("walls.dump");
-    assert_eq!(
-        (atoms.rows.len(), pairs.rows.len(), walls.rows.len()),
-        (10, 9, 2)
-    );
+    assert_eq!((atoms.rows.len(), pairs.rows.len(), walls.rows.len()), (10, 9, 2));
     assert_eq!(atoms.columns[..4], ["id", "type", "x", "y"]);
     let st = chain_case::read_state(&atoms, &pairs, &walls).unwrap();
     // isothermal closed form without expansion (physics.md sec 3): F = (C_n/6) eps^1.5 (2R)^2;
     // the run stopped at max |f_i| / F < 1e-6, so every force is within ~1e-5 of it
     let m = hotpress::Material::ss304();
-    let f = 2.0 * m.youngs_modulus_pa / (1.0 - m.poisson_ratio.powi(2)) / 6.0
-        * 0.02f64.powf(1.5)
-        * (2.0 * 3.175e-3f64).powi(2);
-    for g in st
-        .pair_force_n
-        .iter()
-        .chain([&st.left_force_n, &st.right_force_n])
-    {
+    let f = 2.0 * m.youngs_modulus_pa / (1.0 - m.poisson_ratio.powi(2)) / 6.0 * 0.02f64.powf(1.5) * (2.0 * 3.175e-3f64).powi(2);
+    for g in st.pair_force_n.iter().chain([&st.left_force_n, &st.right_force_n]) {
         assert!((g / f - 1.0).abs() < 1e-5, "{g} vs {f}");
     }
     // steady state: heat in at the right = heat out at the left, and along every contact
     let q = st.right_heat_in_w;
-    assert!(
-        q > 0.0 && (st.left_heat_in_w + q).abs() < 1e-4 * q,
-        "{:?}",
-        st
-    );
+    assert!(q > 0.0 && (st.left_heat_in_w + q).abs() < 1e-4 * q, "{:?}", st);
     for h in &st.pair_heat_w {
         assert!((h / q - 1.0).abs() < 1e-4, "{h} vs {q}");
     }
@@ -187,9 +125,7 @@ fn liggghts_accepts_the_deck_and_reaches_hotpress_state() {
     deck.write(dir.path()).unwrap();
     let r = run::run_deck(&bin, dir.path()).unwrap();
     assert!(
-        r.mechanical.steps > 0
-            && r.mech_residual.unwrap() < 1e-6
-            && r.thermal_residual.unwrap() < 1e-5,
+        r.mechanical.steps > 0 && r.mech_residual.unwrap() < 1e-6 && r.thermal_residual.unwrap() < 1e-5,
         "{r:?}"
     );
     let st = chain_case::read_state(

@@ -48,8 +48,7 @@ fn main() {
     println!("|---|---|---|---|---|");
     for version in [2u8, 3] {
         let fmu = common::trivial_fmu(version);
-        let r = hotpress_coupler::bench::step_overhead(&fmu, ["u", "d"], ["y", "x"], STEPS)
-            .expect("benchmark run");
+        let r = hotpress_coupler::bench::step_overhead(&fmu, ["u", "d"], ["y", "x"], STEPS).expect("benchmark run");
         println!(
             "| hotpress-coupler | {version}.0 | {} | {:.1} | {:.1} |",
             r.steps, r.ns_per_step, r.ns_per_step_with_get_set
@@ -71,10 +70,7 @@ fn main() {
             let v: Vec<&str> = s.split_whitespace().collect();
             println!("| fmpy | 2.0 | {fmpy_steps} | {} | {} |", v[0], v[1]);
         }
-        Ok(o) => println!(
-            "(fmpy run failed: {})",
-            String::from_utf8_lossy(&o.stderr).trim()
-        ),
+        Ok(o) => println!("(fmpy run failed: {})", String::from_utf8_lossy(&o.stderr).trim()),
         Err(e) => println!("(cannot run {}: {e})", py.display()),
     }
 }

@@ -21,12 +21,7 @@ pub struct StepOverhead {
 
 /// Steps the FMU at `path` (which must have Real variables `inputs[0..2]`
 /// and `outputs[0..2]`) `steps` times each way.
-pub fn step_overhead(
-    path: &Path,
-    inputs: [&str; 2],
-    outputs: [&str; 2],
-    steps: usize,
-) -> Result<StepOverhead, Error> {
+pub fn step_overhead(path: &Path, inputs: [&str; 2], outputs: [&str; 2], steps: usize) -> Result<StepOverhead, Error> {
     let fmu = Fmu::load(path, &ImportOptions::default())?;
     let mut inst = Instance::new(&fmu, "bench", false)?;
     inst.initialize(0.0, None)?;

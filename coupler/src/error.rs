@@ -69,10 +69,7 @@ pub enum Error {
     #[error(transparent)]
     ModelDescription(#[from] ParseError),
     #[error("cannot read {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("the FMU has no modelDescription.xml at its top level")]
     NoModelDescription,
     #[error("FMU {model:?} does not support co-simulation (no <CoSimulation> element)")]
@@ -80,20 +77,11 @@ pub enum Error {
     #[error("the FMU has no binary for this platform: expected {expected} (platforms in the FMU: {found})")]
     MissingBinary { expected: PathBuf, found: String },
     #[error("cannot load the FMU binary {path}: {source}")]
-    Load {
-        path: PathBuf,
-        source: libloading::Error,
-    },
+    Load { path: PathBuf, source: libloading::Error },
     #[error("cannot preload shared library {path}: {source}")]
-    Preload {
-        path: PathBuf,
-        source: libloading::Error,
-    },
+    Preload { path: PathBuf, source: libloading::Error },
     #[error("the FMU binary lacks the required function {symbol}: {source}")]
-    MissingSymbol {
-        symbol: &'static str,
-        source: libloading::Error,
-    },
+    MissingSymbol { symbol: &'static str, source: libloading::Error },
     #[error("{function} returned no instance for {instance:?}{}", LogTail(log))]
     InstantiateFailed {
         function: &'static str,
@@ -116,11 +104,7 @@ pub enum Error {
         expected: &'static str,
     },
     #[error("invalid value {value:?} for variable {name:?}: {why}")]
-    InvalidValue {
-        name: String,
-        value: String,
-        why: String,
-    },
+    InvalidValue { name: String, value: String, why: String },
     #[error("the FMU does not provide {0} (capability flag false or function missing)")]
     Unsupported(&'static str),
     #[error("{0}")]

@@ -26,8 +26,7 @@ pub type fmi3Byte = u8;
 pub type fmi3Status = c_int;
 
 /// Not variadic in FMI 3.0 (the message is preformatted).
-pub type fmi3LogMessageCallback =
-    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+pub type fmi3LogMessageCallback = unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
 pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
     fmi3InstanceEnvironment,
     fmi3Float64,
@@ -40,8 +39,7 @@ pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
 );
 
 pub type fmi3GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-pub type fmi3SetDebugLoggingTYPE =
-    unsafe extern "C" fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
+pub type fmi3SetDebugLoggingTYPE = unsafe extern "C" fn(fmi3Instance, fmi3Boolean, usize, *const fmi3String) -> fmi3Status;
 pub type fmi3InstantiateCoSimulationTYPE = unsafe extern "C" fn(
     fmi3String,
     fmi3String,
@@ -57,44 +55,23 @@ pub type fmi3InstantiateCoSimulationTYPE = unsafe extern "C" fn(
     Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance;
 pub type fmi3FreeInstanceTYPE = unsafe extern "C" fn(fmi3Instance);
-pub type fmi3EnterInitializationModeTYPE = unsafe extern "C" fn(
-    fmi3Instance,
-    fmi3Boolean,
-    fmi3Float64,
-    fmi3Float64,
-    fmi3Boolean,
-    fmi3Float64,
-) -> fmi3Status;
+pub type fmi3EnterInitializationModeTYPE =
+    unsafe extern "C" fn(fmi3Instance, fmi3Boolean, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Float64) -> fmi3Status;
 pub type fmi3ExitInitializationModeTYPE = unsafe extern "C" fn(fmi3Instance) -> fmi3Status;
 pub type fmi3TerminateTYPE = unsafe extern "C" fn(fmi3Instance) -> fmi3Status;
 pub type fmi3ResetTYPE = unsafe extern "C" fn(fmi3Instance) -> fmi3Status;
 
 /// `fmi3GetX(instance, vrs, nvr, values, nValues)` for every scalar type.
-pub type fmi3GetTYPE<T> = unsafe extern "C" fn(
-    fmi3Instance,
-    *const fmi3ValueReference,
-    usize,
-    *mut T,
-    usize,
-) -> fmi3Status;
+pub type fmi3GetTYPE<T> = unsafe extern "C" fn(fmi3Instance, *const fmi3ValueReference, usize, *mut T, usize) -> fmi3Status;
 /// `fmi3SetX(instance, vrs, nvr, values, nValues)` for every scalar type.
-pub type fmi3SetTYPE<T> = unsafe extern "C" fn(
-    fmi3Instance,
-    *const fmi3ValueReference,
-    usize,
-    *const T,
-    usize,
-) -> fmi3Status;
+pub type fmi3SetTYPE<T> = unsafe extern "C" fn(fmi3Instance, *const fmi3ValueReference, usize, *const T, usize) -> fmi3Status;
 
 pub type fmi3GetFMUStateTYPE = unsafe extern "C" fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
 pub type fmi3SetFMUStateTYPE = unsafe extern "C" fn(fmi3Instance, fmi3FMUState) -> fmi3Status;
 pub type fmi3FreeFMUStateTYPE = unsafe extern "C" fn(fmi3Instance, *mut fmi3FMUState) -> fmi3Status;
-pub type fmi3SerializedFMUStateSizeTYPE =
-    unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
-pub type fmi3SerializeFMUStateTYPE =
-    unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut fmi3Byte, usize) -> fmi3Status;
-pub type fmi3DeserializeFMUStateTYPE =
-    unsafe extern "C" fn(fmi3Instance, *const fmi3Byte, usize, *mut fmi3FMUState) -> fmi3Status;
+pub type fmi3SerializedFMUStateSizeTYPE = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut usize) -> fmi3Status;
+pub type fmi3SerializeFMUStateTYPE = unsafe extern "C" fn(fmi3Instance, fmi3FMUState, *mut fmi3Byte, usize) -> fmi3Status;
+pub type fmi3DeserializeFMUStateTYPE = unsafe extern "C" fn(fmi3Instance, *const fmi3Byte, usize, *mut fmi3FMUState) -> fmi3Status;
 pub type fmi3GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
     fmi3Instance,
     *const fmi3ValueReference,

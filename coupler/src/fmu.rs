@@ -60,13 +60,10 @@ pub fn platform_folder(version: FmiVersion) -> &'static str {
 fn preload(path: &Path) -> Result<(), Error> {
     use libloading::os::unix::{Library as UnixLibrary, RTLD_GLOBAL, RTLD_NOW};
     // SAFETY: loading a library runs its initialisers; the caller chose it.
-    let lib =
-        unsafe { UnixLibrary::open(Some(path), RTLD_NOW | RTLD_GLOBAL) }.map_err(|source| {
-            Error::Preload {
-                path: path.to_path_buf(),
-                source,
-            }
-        })?;
+    let lib = unsafe { UnixLibrary::open(Some(path), RTLD_NOW | RTLD_GLOBAL) }.map_err(|source| Error::Preload {
+        path: path.to_path_buf(),
+        source,
+    })?;
     // Kept loaded for the process lifetime (see ImportOptions::preload).
     std::mem::forget(lib);
     Ok(())
@@ -102,18 +99,11 @@ impl Fmu {
             message: format!("not UTF-8: {e}"),
         })?;
         let md = model_description::parse(&text)?;
-        let cs = md
-            .co_simulation
-            .as_ref()
-            .ok_or_else(|| Error::NotCoSimulation {
-                model: md.model_name.clone(),
-            })?;
+        let cs = md.co_simulation.as_ref().ok_or_else(|| Error::NotCoSimulation {
+            model: md.model_name.clone(),
+        })?;
         let folder = platform_folder(md.fmi_version);
-        let binary = dir
-            .path()
-            .join("binaries")
-            .join(folder)
-            .join(format!("{}.so", cs.model_identifier));
+        let binary = dir.path().join("binaries").join(folder).join(format!("{}.so", cs.model_identifier));
         if !binary.is_file() {
             let found = fs::read_dir(dir.path().join("binaries"))
                 .map(|entries| {
@@ -126,14 +116,8 @@ impl Fmu {
                 })
                 .unwrap_or_default();
             return Err(Error::MissingBinary {
-                expected: PathBuf::from("binaries")
-                    .join(folder)
-                    .join(format!("{}.so", cs.model_identifier)),
-                found: if found.is_empty() {
-                    "none".into()
-                } else {
-                    found
-                },
+                expected: PathBuf::from("binaries").join(folder).join(format!("{}.so", cs.model_identifier)),
+                found: if found.is_empty() { "none".into() } else { found },
             });
         }
         for p in &options.preload {
@@ -149,12 +133,7 @@ impl Fmu {
             FmiVersion::V2 => Api::V2(Fmi2Api::load(&lib)?),
             FmiVersion::V3 => Api::V3(Fmi3Api::load(&lib)?),
         };
-        let by_name = md
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.name.clone(), i))
-            .collect();
+        let by_name = md.variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Arc::new(Fmu {
             md,
             api,
@@ -217,9 +196,6 @@ mod tests {
 
     #[test]
     fn file_uri_is_encoded() {
-        assert_eq!(
-            file_uri(Path::new("/tmp/a b/résources")),
-            "file:///tmp/a%20b/r%C3%A9sources"
-        );
+        assert_eq!(file_uri(Path::new("/tmp/a b/résources")), "file:///tmp/a%20b/r%C3%A9sources");
     }
 }

@@ -46,18 +46,12 @@ impl InputTable {
     }
 
     pub fn parse(text: &str) -> Result<InputTable, InputError> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or(InputError::Format {
             line: 1,
             message: "empty file".into(),
         })?;
-        let names: Vec<String> = header
-            .split(',')
-            .map(|n| n.trim().trim_matches('"').to_string())
-            .collect();
+        let names: Vec<String> = header.split(',').map(|n| n.trim().trim_matches('"').to_string()).collect();
         if names.first().map(String::as_str) != Some("time") {
             return Err(InputError::Format {
                 line: 1,
@@ -219,10 +213,7 @@ mod tests {
     #[test]
     fn rejects_bad_files() {
         assert!(InputTable::parse("").is_err());
-        assert!(matches!(
-            InputTable::parse("t,u\n0,1\n"),
-            Err(InputError::Format { line: 1, .. })
-        ));
+        assert!(matches!(InputTable::parse("t,u\n0,1\n"), Err(InputError::Format { line: 1, .. })));
         assert!(matches!(
             InputTable::parse("time,u\n0,1\n1\n"),
             Err(InputError::Format { line: 3, .. })

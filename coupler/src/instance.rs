@@ -85,11 +85,7 @@ impl Instance {
                         location.as_ptr(),
                         &*callbacks,
                         ffi2::fmi2False,
-                        if logging_on {
-                            ffi2::fmi2True
-                        } else {
-                            ffi2::fmi2False
-                        },
+                        if logging_on { ffi2::fmi2True } else { ffi2::fmi2False },
                     )
                 };
                 (raw, Some(callbacks), "fmi2Instantiate")
@@ -188,18 +184,9 @@ impl Instance {
 
     /// Start time, optional stop time and tolerance (FMI 2.0
     /// fmi2SetupExperiment; FMI 3.0 passes them on entering initialisation).
-    pub fn setup_experiment(
-        &mut self,
-        start: f64,
-        stop: Option<f64>,
-        tolerance: Option<f64>,
-    ) -> Result<(), Error> {
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) -> Result<(), Error> {
         self.usable()?;
-        self.experiment = Experiment {
-            start,
-            stop,
-            tolerance,
-        };
+        self.experiment = Experiment { start, stop, tolerance };
         if let Api::V2(api) = &self.fmu.api {
             let f = api.fmi2SetupExperiment;
             // SAFETY: raw is a live instance.
@@ -246,12 +233,8 @@ impl Instance {
         self.usable()?;
         let (name, s) = match &self.fmu.api {
             // SAFETY: raw is a live instance.
-            Api::V2(api) => ("fmi2ExitInitializationMode", unsafe {
-                (api.fmi2ExitInitializationMode)(self.raw)
-            }),
-            Api::V3(api) => ("fmi3ExitInitializationMode", unsafe {
-                (api.fmi3ExitInitializationMode)(self.raw)
-            }),
+            Api::V2(api) => ("fmi2ExitInitializationMode", unsafe { (api.fmi2ExitInitializationMode)(self.raw) }),
+            Api::V3(api) => ("fmi3ExitInitializationMode", unsafe { (api.fmi3ExitInitializationMode)(self.raw) }),
         };
         self.check(name, s)?;
         // Instantiated with eventModeUsed = false, an FMI 3.0 FMU is now in
@@ -276,13 +259,7 @@ impl Instance {
                 (api.fmi2GetReal)(self.raw, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }),
             Api::V3(api) => ("fmi3GetFloat64", unsafe {
-                (api.fmi3GetFloat64)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    out.as_mut_ptr(),
-                    out.len(),
-                )
+                (api.fmi3GetFloat64)(self.raw, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
             }),
         };
         self.check(name, s)
@@ -297,13 +274,7 @@ impl Instance {
                 (api.fmi2SetReal)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr())
             }),
             Api::V3(api) => ("fmi3SetFloat64", unsafe {
-                (api.fmi3SetFloat64)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
+                (api.fmi3SetFloat64)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         };
         self.check(name, s)
@@ -319,13 +290,7 @@ impl Instance {
                 (api.fmi2GetInteger)(self.raw, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }),
             Api::V3(api) => ("fmi3GetInt32", unsafe {
-                (api.fmi3GetInt32)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    out.as_mut_ptr(),
-                    out.len(),
-                )
+                (api.fmi3GetInt32)(self.raw, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
             }),
         };
         self.check(name, s)
@@ -340,13 +305,7 @@ impl Instance {
                 (api.fmi2SetInteger)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr())
             }),
             Api::V3(api) => ("fmi3SetInt32", unsafe {
-                (api.fmi3SetInt32)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
+                (api.fmi3SetInt32)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         };
         self.check(name, s)
@@ -359,9 +318,7 @@ impl Instance {
             Api::V2(api) => {
                 let mut ints = vec![0i32; vrs.len()];
                 // SAFETY: sizes as asserted.
-                let s = unsafe {
-                    (api.fmi2GetBoolean)(self.raw, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr())
-                };
+                let s = unsafe { (api.fmi2GetBoolean)(self.raw, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()) };
                 for (o, i) in out.iter_mut().zip(&ints) {
                     *o = *i != 0;
                 }
@@ -375,15 +332,7 @@ impl Instance {
                     // SAFETY: bool and u8 have the same size and ABI.
                     unsafe { std::mem::transmute(api.fmi3GetBoolean) };
                 // SAFETY: sizes as asserted.
-                let s = unsafe {
-                    get(
-                        self.raw,
-                        vrs.as_ptr(),
-                        vrs.len(),
-                        bytes.as_mut_ptr(),
-                        bytes.len(),
-                    )
-                };
+                let s = unsafe { get(self.raw, vrs.as_ptr(), vrs.len(), bytes.as_mut_ptr(), bytes.len()) };
                 for (o, b) in out.iter_mut().zip(&bytes) {
                     *o = *b != 0;
                 }
@@ -406,13 +355,7 @@ impl Instance {
             }
             // SAFETY: sizes as asserted.
             Api::V3(api) => ("fmi3SetBoolean", unsafe {
-                (api.fmi3SetBoolean)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
+                (api.fmi3SetBoolean)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         };
         self.check(name, s)
@@ -423,12 +366,8 @@ impl Instance {
         let mut p: *const std::ffi::c_char = ptr::null();
         let (name, s) = match &self.fmu.api {
             // SAFETY: one value reference, one out pointer.
-            Api::V2(api) => ("fmi2GetString", unsafe {
-                (api.fmi2GetString)(self.raw, &vr, 1, &mut p)
-            }),
-            Api::V3(api) => ("fmi3GetString", unsafe {
-                (api.fmi3GetString)(self.raw, &vr, 1, &mut p, 1)
-            }),
+            Api::V2(api) => ("fmi2GetString", unsafe { (api.fmi2GetString)(self.raw, &vr, 1, &mut p) }),
+            Api::V3(api) => ("fmi3GetString", unsafe { (api.fmi3GetString)(self.raw, &vr, 1, &mut p, 1) }),
         };
         self.check(name, s)?;
         if p.is_null() {
@@ -444,12 +383,8 @@ impl Instance {
         let p = c.as_ptr();
         let (name, s) = match &self.fmu.api {
             // SAFETY: one value reference, one string.
-            Api::V2(api) => ("fmi2SetString", unsafe {
-                (api.fmi2SetString)(self.raw, &vr, 1, &p)
-            }),
-            Api::V3(api) => ("fmi3SetString", unsafe {
-                (api.fmi3SetString)(self.raw, &vr, 1, &p, 1)
-            }),
+            Api::V2(api) => ("fmi2SetString", unsafe { (api.fmi2SetString)(self.raw, &vr, 1, &p) }),
+            Api::V3(api) => ("fmi3SetString", unsafe { (api.fmi3SetString)(self.raw, &vr, 1, &p, 1) }),
         };
         self.check(name, s)
     }
@@ -460,9 +395,7 @@ impl Instance {
         let vr = [v.value_reference];
         macro_rules! get3 {
             ($f:ident, $t:ty) => {{
-                let Api::V3(api) = &self.fmu.api else {
-                    unreachable!()
-                };
+                let Api::V3(api) = &self.fmu.api else { unreachable!() };
                 let mut x: [$t; 1] = [Default::default()];
                 // SAFETY: one value reference, one value.
                 let s = unsafe { (api.$f)(self.raw, vr.as_ptr(), 1, x.as_mut_ptr(), 1) };
@@ -547,9 +480,7 @@ impl Instance {
                 };
                 let vals = [x as f32];
                 // SAFETY: one value reference, one value.
-                let s = unsafe {
-                    (api.fmi3SetFloat32)(self.raw, &v.value_reference, 1, vals.as_ptr(), 1)
-                };
+                let s = unsafe { (api.fmi3SetFloat32)(self.raw, &v.value_reference, 1, vals.as_ptr(), 1) };
                 self.check("fmi3SetFloat32", s)
             }
             VarType::Boolean => self.set_boolean(&[v.value_reference], &[x != 0.0]),
@@ -580,9 +511,7 @@ impl Instance {
         let vr = v.value_reference;
         macro_rules! set3 {
             ($f:ident, $t:ty) => {{
-                let Api::V3(api) = &self.fmu.api else {
-                    unreachable!()
-                };
+                let Api::V3(api) = &self.fmu.api else { unreachable!() };
                 let val: $t = <$t>::try_from(x).map_err(|_| out_of_range())?;
                 // SAFETY: one value reference, one value.
                 let s = unsafe { (api.$f)(self.raw, &vr, 1, &val, 1) };
@@ -683,18 +612,7 @@ impl Instance {
                     // SAFETY: *mut bool and *mut u8 have the same ABI.
                     unsafe { std::mem::transmute(f) };
                 // SAFETY: raw is live, out pointers point to locals.
-                let s = unsafe {
-                    f(
-                        self.raw,
-                        t,
-                        h,
-                        true,
-                        &mut event,
-                        &mut terminate,
-                        &mut early,
-                        &mut last,
-                    )
-                };
+                let s = unsafe { f(self.raw, t, h, true, &mut event, &mut terminate, &mut early, &mut last) };
                 self.check("fmi3DoStep", s)?;
                 Ok(StepOutcome {
                     terminate_requested: terminate != 0,
@@ -713,15 +631,12 @@ impl Instance {
         let Api::V2(api) = &self.fmu.api else {
             return None;
         };
-        let (Some(get_bool), Some(get_real)) = (api.fmi2GetBooleanStatus, api.fmi2GetRealStatus)
-        else {
+        let (Some(get_bool), Some(get_real)) = (api.fmi2GetBooleanStatus, api.fmi2GetRealStatus) else {
             return None;
         };
         let mut terminated = 0;
         // SAFETY: out pointer to a local; raw is live.
-        if unsafe { get_bool(self.raw, ffi2::fmi2Terminated, &mut terminated) } != 0
-            || terminated == 0
-        {
+        if unsafe { get_bool(self.raw, ffi2::fmi2Terminated, &mut terminated) } != 0 || terminated == 0 {
             return None;
         }
         let mut t = 0.0;
@@ -745,16 +660,12 @@ impl Instance {
         let mut st: *mut c_void = ptr::null_mut();
         let (name, s) = match &self.fmu.api {
             Api::V2(api) => {
-                let f = api
-                    .fmi2GetFMUstate
-                    .ok_or(Error::Unsupported("fmi2GetFMUstate"))?;
+                let f = api.fmi2GetFMUstate.ok_or(Error::Unsupported("fmi2GetFMUstate"))?;
                 // SAFETY: out pointer to a local.
                 ("fmi2GetFMUstate", unsafe { f(self.raw, &mut st) })
             }
             Api::V3(api) => {
-                let f = api
-                    .fmi3GetFMUState
-                    .ok_or(Error::Unsupported("fmi3GetFMUState"))?;
+                let f = api.fmi3GetFMUState.ok_or(Error::Unsupported("fmi3GetFMUState"))?;
                 // SAFETY: out pointer to a local.
                 ("fmi3GetFMUState", unsafe { f(self.raw, &mut st) })
             }
@@ -768,16 +679,12 @@ impl Instance {
         self.usable()?;
         let (name, s) = match &self.fmu.api {
             Api::V2(api) => {
-                let f = api
-                    .fmi2SetFMUstate
-                    .ok_or(Error::Unsupported("fmi2SetFMUstate"))?;
+                let f = api.fmi2SetFMUstate.ok_or(Error::Unsupported("fmi2SetFMUstate"))?;
                 // SAFETY: state came from this instance.
                 ("fmi2SetFMUstate", unsafe { f(self.raw, state.0) })
             }
             Api::V3(api) => {
-                let f = api
-                    .fmi3SetFMUState
-                    .ok_or(Error::Unsupported("fmi3SetFMUState"))?;
+                let f = api.fmi3SetFMUState.ok_or(Error::Unsupported("fmi3SetFMUState"))?;
                 // SAFETY: state came from this instance.
                 ("fmi3SetFMUState", unsafe { f(self.raw, state.0) })
             }
@@ -792,16 +699,12 @@ impl Instance {
         }
         let (name, s) = match &self.fmu.api {
             Api::V2(api) => {
-                let f = api
-                    .fmi2FreeFMUstate
-                    .ok_or(Error::Unsupported("fmi2FreeFMUstate"))?;
+                let f = api.fmi2FreeFMUstate.ok_or(Error::Unsupported("fmi2FreeFMUstate"))?;
                 // SAFETY: state came from this instance and is freed once.
                 ("fmi2FreeFMUstate", unsafe { f(self.raw, &mut p) })
             }
             Api::V3(api) => {
-                let f = api
-                    .fmi3FreeFMUState
-                    .ok_or(Error::Unsupported("fmi3FreeFMUState"))?;
+                let f = api.fmi3FreeFMUState.ok_or(Error::Unsupported("fmi3FreeFMUState"))?;
                 // SAFETY: as above.
                 ("fmi3FreeFMUState", unsafe { f(self.raw, &mut p) })
             }
@@ -820,9 +723,7 @@ impl Instance {
                 let fsize = api
                     .fmi2SerializedFMUstateSize
                     .ok_or(Error::Unsupported("fmi2SerializedFMUstateSize"))?;
-                let fser = api
-                    .fmi2SerializeFMUstate
-                    .ok_or(Error::Unsupported("fmi2SerializeFMUstate"))?;
+                let fser = api.fmi2SerializeFMUstate.ok_or(Error::Unsupported("fmi2SerializeFMUstate"))?;
                 // SAFETY: out pointer to a local.
                 let s = unsafe { fsize(self.raw, state.0, &mut size) };
                 self.check("fmi2SerializedFMUstateSize", s)?;
@@ -836,9 +737,7 @@ impl Instance {
                 let fsize = api
                     .fmi3SerializedFMUStateSize
                     .ok_or(Error::Unsupported("fmi3SerializedFMUStateSize"))?;
-                let fser = api
-                    .fmi3SerializeFMUState
-                    .ok_or(Error::Unsupported("fmi3SerializeFMUState"))?;
+                let fser = api.fmi3SerializeFMUState.ok_or(Error::Unsupported("fmi3SerializeFMUState"))?;
                 // SAFETY: out pointer to a local.
                 let s = unsafe { fsize(self.raw, state.0, &mut size) };
                 self.check("fmi3SerializedFMUStateSize", s)?;
@@ -859,18 +758,14 @@ impl Instance {
         let mut st: *mut c_void = ptr::null_mut();
         let (name, s) = match &self.fmu.api {
             Api::V2(api) => {
-                let f = api
-                    .fmi2DeSerializeFMUstate
-                    .ok_or(Error::Unsupported("fmi2DeSerializeFMUstate"))?;
+                let f = api.fmi2DeSerializeFMUstate.ok_or(Error::Unsupported("fmi2DeSerializeFMUstate"))?;
                 // SAFETY: bytes is valid for its length.
                 ("fmi2DeSerializeFMUstate", unsafe {
                     f(self.raw, bytes.as_ptr().cast(), bytes.len(), &mut st)
                 })
             }
             Api::V3(api) => {
-                let f = api
-                    .fmi3DeserializeFMUState
-                    .ok_or(Error::Unsupported("fmi3DeserializeFMUState"))?;
+                let f = api.fmi3DeserializeFMUState.ok_or(Error::Unsupported("fmi3DeserializeFMUState"))?;
                 // SAFETY: bytes is valid for its length.
                 ("fmi3DeserializeFMUState", unsafe {
                     f(self.raw, bytes.as_ptr(), bytes.len(), &mut st)
@@ -882,12 +777,7 @@ impl Instance {
     }
 
     /// Directional derivative d(unknowns)/d(knowns) · seed.
-    pub fn directional_derivative(
-        &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-    ) -> Result<Vec<f64>, Error> {
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Result<Vec<f64>, Error> {
         assert_eq!(knowns.len(), seed.len(), "one seed value per known");
         if !self.fmu.capabilities().provides_directional_derivative {
             return Err(Error::Unsupported("directional derivatives"));

@@ -88,9 +88,7 @@ pub unsafe extern "C" fn fmi2_logger(
         // SAFETY: env is the `LogSink` the instance registered and keeps
         // alive until after fmi2FreeInstance.
         let sink = unsafe { &*(env as *const LogSink) };
-        sink.push(status, &unsafe { text(category) }, &unsafe {
-            text(message)
-        });
+        sink.push(status, &unsafe { text(category) }, &unsafe { text(message) });
     });
 }
 
@@ -98,21 +96,14 @@ pub unsafe extern "C" fn fmi2_logger(
 ///
 /// # Safety
 /// As for `fmi2_logger`.
-pub unsafe extern "C" fn fmi3_log_message(
-    env: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
+pub unsafe extern "C" fn fmi3_log_message(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
     let _ = std::panic::catch_unwind(|| {
         if env.is_null() {
             return;
         }
         // SAFETY: as for fmi2_logger.
         let sink = unsafe { &*(env as *const LogSink) };
-        sink.push(status, &unsafe { text(category) }, &unsafe {
-            text(message)
-        });
+        sink.push(status, &unsafe { text(category) }, &unsafe { text(message) });
     });
 }
 

@@ -191,9 +191,7 @@ pub enum ParseError {
     Doctype { line: usize },
     #[error("modelDescription.xml is {size} bytes, over the limit of {limit}")]
     TooLarge { size: usize, limit: usize },
-    #[error(
-        "modelDescription.xml line {line}: <{element}> is missing required attribute `{attribute}`"
-    )]
+    #[error("modelDescription.xml line {line}: <{element}> is missing required attribute `{attribute}`")]
     MissingAttribute {
         line: usize,
         element: String,
@@ -208,11 +206,7 @@ pub enum ParseError {
         expected: &'static str,
     },
     #[error("modelDescription.xml line {line}: <{element}>: {message}")]
-    Invalid {
-        line: usize,
-        element: String,
-        message: String,
-    },
+    Invalid { line: usize, element: String, message: String },
     #[error("modelDescription.xml: the root element must be <fmiModelDescription>, found {found}")]
     BadRoot { found: String },
 }
@@ -244,18 +238,11 @@ impl Attrs {
                 .into_owned();
             list.push((key, value));
         }
-        Ok(Attrs {
-            element,
-            line,
-            list,
-        })
+        Ok(Attrs { element, line, list })
     }
 
     fn get(&self, key: &str) -> Option<&str> {
-        self.list
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| v.as_str())
+        self.list.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
     }
 
     fn string(&self, key: &str) -> Option<String> {
@@ -292,11 +279,7 @@ impl Attrs {
     fn f64(&self, key: &str) -> Result<Option<f64>, ParseError> {
         match self.get(key) {
             None => Ok(None),
-            Some(v) => v
-                .trim()
-                .parse::<f64>()
-                .map(Some)
-                .map_err(|_| self.invalid(key, v, "a real number")),
+            Some(v) => v.trim().parse::<f64>().map(Some).map_err(|_| self.invalid(key, v, "a real number")),
         }
     }
 
@@ -314,11 +297,7 @@ impl Attrs {
 
 fn line_of(text: &str, pos: u64) -> usize {
     let pos = (pos as usize).min(text.len());
-    text.as_bytes()[..pos]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+    text.as_bytes()[..pos].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
 /// Line numbers for increasing byte positions in linear total time
@@ -336,10 +315,7 @@ impl LineCounter<'_> {
             self.pos = 0;
             self.line = 1;
         }
-        self.line += self.text[self.pos..pos]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count();
+        self.line += self.text[self.pos..pos].iter().filter(|&&b| b == b'\n').count();
         self.pos = pos;
         self.line
     }
@@ -372,13 +348,7 @@ fn variability(a: &Attrs, default: Variability) -> Result<Variability, ParseErro
         Some("tunable") => Variability::Tunable,
         Some("discrete") => Variability::Discrete,
         Some("continuous") => Variability::Continuous,
-        Some(v) => {
-            return Err(a.invalid(
-                "variability",
-                v,
-                "constant, fixed, tunable, discrete or continuous",
-            ))
-        }
+        Some(v) => return Err(a.invalid("variability", v, "constant, fixed, tunable, discrete or continuous")),
     })
 }
 
@@ -394,11 +364,7 @@ fn initial(a: &Attrs) -> Result<Option<Initial>, ParseError> {
 
 fn co_simulation(a: &Attrs) -> Result<CoSimulation, ParseError> {
     let model_identifier = a.required("modelIdentifier")?.to_string();
-    if model_identifier.is_empty()
-        || !model_identifier
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_')
-    {
+    if model_identifier.is_empty() || !model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         // The identifier becomes a file name (binaries/<platform>/<id>.so):
         // the standard demands a C identifier, and anything else could name
         // a path outside the FMU.
@@ -407,21 +373,16 @@ fn co_simulation(a: &Attrs) -> Result<CoSimulation, ParseError> {
     Ok(CoSimulation {
         model_identifier,
         needs_execution_tool: a.bool("needsExecutionTool")?,
-        can_handle_variable_communication_step_size: a
-            .bool("canHandleVariableCommunicationStepSize")?,
+        can_handle_variable_communication_step_size: a.bool("canHandleVariableCommunicationStepSize")?,
         can_interpolate_inputs: a.bool("canInterpolateInputs")?,
         max_output_derivative_order: a.u32("maxOutputDerivativeOrder")?.unwrap_or(0),
         can_be_instantiated_only_once_per_process: a.bool("canBeInstantiatedOnlyOncePerProcess")?,
         can_not_use_memory_management_functions: a.bool("canNotUseMemoryManagementFunctions")?,
-        can_get_and_set_fmu_state: a.bool("canGetAndSetFMUstate")?
-            || a.bool("canGetAndSetFMUState")?,
-        can_serialize_fmu_state: a.bool("canSerializeFMUstate")?
-            || a.bool("canSerializeFMUState")?,
-        provides_directional_derivative: a.bool("providesDirectionalDerivative")?
-            || a.bool("providesDirectionalDerivatives")?,
+        can_get_and_set_fmu_state: a.bool("canGetAndSetFMUstate")? || a.bool("canGetAndSetFMUState")?,
+        can_serialize_fmu_state: a.bool("canSerializeFMUstate")? || a.bool("canSerializeFMUState")?,
+        provides_directional_derivative: a.bool("providesDirectionalDerivative")? || a.bool("providesDirectionalDerivatives")?,
         has_event_mode: a.bool("hasEventMode")?,
-        can_return_early_after_intermediate_update: a
-            .bool("canReturnEarlyAfterIntermediateUpdate")?,
+        can_return_early_after_intermediate_update: a.bool("canReturnEarlyAfterIntermediateUpdate")?,
     })
 }
 
@@ -441,12 +402,7 @@ struct PendingFmi2 {
     typed: Option<Variable>,
 }
 
-fn variable_from(
-    outer: &Attrs,
-    typed: &Attrs,
-    var_type: VarType,
-    version: FmiVersion,
-) -> Result<Variable, ParseError> {
+fn variable_from(outer: &Attrs, typed: &Attrs, var_type: VarType, version: FmiVersion) -> Result<Variable, ParseError> {
     let name = outer.required("name")?.to_string();
     if name.is_empty() {
         return Err(outer.invalid("name", "", "a non-empty name"));
@@ -527,15 +483,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
             Event::End(_) => {
                 let closed = stack.pop().unwrap_or_default();
                 let depth = stack.len();
-                finish_element(
-                    &closed,
-                    depth,
-                    &stack,
-                    &mut md,
-                    &mut pending2,
-                    &mut pending3,
-                    &mut simple_type_name,
-                )?;
+                finish_element(&closed, depth, &stack, &mut md, &mut pending2, &mut pending3, &mut simple_type_name)?;
                 continue;
             }
             Event::DocType(_) => return Err(ParseError::Doctype { line }),
@@ -565,11 +513,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
             } else {
                 return Err(a.invalid("fmiVersion", v, "2.x or 3.x"));
             };
-            let guid_attr = if version == FmiVersion::V2 {
-                "guid"
-            } else {
-                "instantiationToken"
-            };
+            let guid_attr = if version == FmiVersion::V2 { "guid" } else { "instantiationToken" };
             md = Some(ModelDescription {
                 fmi_version: version,
                 fmi_version_text: v.to_string(),
@@ -589,15 +533,9 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
             match (parent, name.as_str()) {
                 (_, "CoSimulation") if in_root => m.co_simulation = Some(co_simulation(&a)?),
                 (_, "ModelExchange") if in_root => m.has_model_exchange = true,
-                (_, "DefaultExperiment") if in_root => {
-                    m.default_experiment = Some(default_experiment(&a)?)
-                }
-                (Some("UnitDefinitions"), "Unit") if depth == 2 => {
-                    m.unit_names.push(a.required("name")?.to_string())
-                }
-                (Some("TypeDefinitions"), "SimpleType") if depth == 2 => {
-                    simple_type_name = Some(a.required("name")?.to_string())
-                }
+                (_, "DefaultExperiment") if in_root => m.default_experiment = Some(default_experiment(&a)?),
+                (Some("UnitDefinitions"), "Unit") if depth == 2 => m.unit_names.push(a.required("name")?.to_string()),
+                (Some("TypeDefinitions"), "SimpleType") if depth == 2 => simple_type_name = Some(a.required("name")?.to_string()),
                 (Some("SimpleType"), _) if depth == 3 => {
                     if let (Some(t), Some(u)) = (&simple_type_name, a.get("unit")) {
                         type_units.insert(t.clone(), u.to_string());
@@ -608,13 +546,8 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
                         type_units.insert(a.required("name")?.to_string(), u.to_string());
                     }
                 }
-                (Some("ModelVariables"), "ScalarVariable")
-                    if depth == 2 && version == FmiVersion::V2 =>
-                {
-                    pending2 = Some(PendingFmi2 {
-                        attrs: a,
-                        typed: None,
-                    });
+                (Some("ModelVariables"), "ScalarVariable") if depth == 2 && version == FmiVersion::V2 => {
+                    pending2 = Some(PendingFmi2 { attrs: a, typed: None });
                     if empty {
                         finish_element(
                             "ScalarVariable",
@@ -647,15 +580,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
                     if let Some(t) = VarType::from_fmi3(tag) {
                         pending3 = Some(variable_from(&a, &a, t, version)?);
                         if empty {
-                            finish_element(
-                                tag,
-                                2,
-                                &stack,
-                                &mut md,
-                                &mut pending2,
-                                &mut pending3,
-                                &mut simple_type_name,
-                            )?;
+                            finish_element(tag, 2, &stack, &mut md, &mut pending2, &mut pending3, &mut simple_type_name)?;
                         }
                     }
                 }
@@ -682,13 +607,11 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
                     output_indices.push((i, line));
                 }
                 (Some("ModelStructure"), "Output") if depth == 2 && version == FmiVersion::V3 => {
-                    let vr = a
-                        .u32("valueReference")?
-                        .ok_or(ParseError::MissingAttribute {
-                            line,
-                            element: "Output".into(),
-                            attribute: "valueReference",
-                        })?;
+                    let vr = a.u32("valueReference")?.ok_or(ParseError::MissingAttribute {
+                        line,
+                        element: "Output".into(),
+                        attribute: "valueReference",
+                    })?;
                     output_vrs.push((vr, line));
                 }
                 _ => {} // unknown or irrelevant elements are allowed
@@ -762,8 +685,7 @@ fn finish_element(
     pending3: &mut Option<Variable>,
     simple_type_name: &mut Option<String>,
 ) -> Result<(), ParseError> {
-    let in_model_variables =
-        depth == 2 && stack.last().map(String::as_str) == Some("ModelVariables");
+    let in_model_variables = depth == 2 && stack.last().map(String::as_str) == Some("ModelVariables");
     if !in_model_variables {
         if depth == 2 && closed == "SimpleType" {
             *simple_type_name = None;
@@ -887,10 +809,7 @@ mod tests {
             }
         );
         let msg = err.to_string();
-        assert!(
-            msg.contains("line 17") && msg.contains("valueReference"),
-            "{msg}"
-        );
+        assert!(msg.contains("line 17") && msg.contains("valueReference"), "{msg}");
     }
 
     #[test]
@@ -905,27 +824,18 @@ mod tests {
             parse(&bad),
             Err(ParseError::InvalidAttribute { ref attribute, .. }) if attribute == "valueReference"
         ));
-        let bad = FMI2.replace(
-            r#"modelIdentifier="lag""#,
-            r#"modelIdentifier="../../evil""#,
-        );
+        let bad = FMI2.replace(r#"modelIdentifier="lag""#, r#"modelIdentifier="../../evil""#);
         assert!(matches!(
             parse(&bad),
             Err(ParseError::InvalidAttribute { ref attribute, .. }) if attribute == "modelIdentifier"
         ));
-        let bad = FMI2.replace(
-            r#"<Unknown index="4" dependencies=""/>"#,
-            r#"<Unknown index="9"/>"#,
-        );
+        let bad = FMI2.replace(r#"<Unknown index="4" dependencies=""/>"#, r#"<Unknown index="9"/>"#);
         assert!(matches!(
             parse(&bad),
             Err(ParseError::InvalidAttribute { ref attribute, .. }) if attribute == "index"
         ));
         let bad = FMI2.replace(r#"<Real start="1.5"/>"#, "");
-        assert!(matches!(
-            parse(&bad),
-            Err(ParseError::Invalid { line: 12, .. })
-        ));
+        assert!(matches!(parse(&bad), Err(ParseError::Invalid { line: 12, .. })));
         let bad = FMI2.replace(r#"name="k""#, r#"name="u""#);
         assert!(parse(&bad).unwrap_err().to_string().contains("used twice"));
         let bad = FMI2.replace(r#"guid="{abc}""#, "");
@@ -938,10 +848,7 @@ mod tests {
             })
         ));
         let bad = FMI2.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="1.0""#);
-        assert!(matches!(
-            parse(&bad),
-            Err(ParseError::InvalidAttribute { .. })
-        ));
+        assert!(matches!(parse(&bad), Err(ParseError::InvalidAttribute { .. })));
     }
 
     #[test]
@@ -980,9 +887,7 @@ mod tests {
     #[test]
     fn many_variables_parse_in_linear_time() {
         // 50k variables: a quadratic pass would take minutes; this must not.
-        let mut s = String::from(
-            r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g"><ModelVariables>"#,
-        );
+        let mut s = String::from(r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g"><ModelVariables>"#);
         for i in 0..50_000 {
             s.push_str(&format!(
                 r#"<ScalarVariable name="v{i}" valueReference="{i}"><Real/></ScalarVariable>"#

@@ -16,10 +16,7 @@ pub struct Table {
 
 impl Table {
     pub fn new(names: Vec<String>) -> Table {
-        Table {
-            names,
-            rows: Vec::new(),
-        }
+        Table { names, rows: Vec::new() }
     }
 
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
@@ -61,11 +58,7 @@ impl Table {
         let file_name = path
             .file_name()
             .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "no file name"))?;
-        let tmp = dir.join(format!(
-            ".{}.tmp-{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        ));
+        let tmp = dir.join(format!(".{}.tmp-{}", file_name.to_string_lossy(), std::process::id()));
         let result = (|| {
             let mut w = BufWriter::new(File::create(&tmp)?);
             self.to_csv(&mut w)?;
@@ -95,12 +88,7 @@ mod tests {
         let text = fs::read_to_string(&p).unwrap();
         let mut lines = text.lines();
         assert_eq!(lines.next().unwrap(), "time,y,\"a,b\"");
-        let row: Vec<f64> = lines
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .map(|s| s.parse().unwrap())
-            .collect();
+        let row: Vec<f64> = lines.nth(1).unwrap().split(',').map(|s| s.parse().unwrap()).collect();
         assert_eq!(row, t.rows[1], "bit-exact round trip");
         // Only the result file is left in the folder.
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);

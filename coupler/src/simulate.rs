@@ -98,8 +98,7 @@ fn input_bindings<'a>(fmu: &'a Fmu, table: &InputTable) -> Vec<(&'a Variable, us
             }
             continue;
         };
-        let discrete = !v.var_type.is_float()
-            || matches!(v.variability, Variability::Discrete | Variability::Tunable);
+        let discrete = !v.var_type.is_float() || matches!(v.variability, Variability::Discrete | Variability::Tunable);
         out.push((v, j, discrete));
     }
     out
@@ -118,12 +117,7 @@ fn apply_inputs(
     Ok(())
 }
 
-fn sample(
-    inst: &mut Instance,
-    outs: &[&Variable],
-    time: f64,
-    table: &mut Table,
-) -> Result<(), Error> {
+fn sample(inst: &mut Instance, outs: &[&Variable], time: f64, table: &mut Table) -> Result<(), Error> {
     let mut row = Vec::with_capacity(outs.len() + 1);
     row.push(time);
     for v in outs {
@@ -135,10 +129,7 @@ fn sample(
 
 fn validate(o: &SimOptions) -> Result<(), Error> {
     if !(o.step.is_finite() && o.step > 0.0) {
-        return Err(Error::Usage(format!(
-            "--step must be a positive number, got {}",
-            o.step
-        )));
+        return Err(Error::Usage(format!("--step must be a positive number, got {}", o.step)));
     }
     if !(o.stop_time.is_finite() && o.stop_time >= o.start_time) {
         return Err(Error::Usage(format!(
@@ -152,13 +143,7 @@ fn validate(o: &SimOptions) -> Result<(), Error> {
 /// Runs `fmu` from start to stop. On failure the samples already taken are
 /// returned with the error.
 pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, Box<SimFailure>> {
-    let fail = |partial: Table, time: f64, error: Error| {
-        Box::new(SimFailure {
-            partial,
-            time,
-            error,
-        })
-    };
+    let fail = |partial: Table, time: f64, error: Error| Box::new(SimFailure { partial, time, error });
     if let Err(e) = validate(o) {
         return Err(fail(Table::default(), o.start_time, e));
     }
@@ -175,13 +160,7 @@ pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, Box<SimFailure>
     }
 }
 
-fn run(
-    fmu: &Arc<Fmu>,
-    o: &SimOptions,
-    outs: &[&Variable],
-    table: &mut Table,
-    time: &mut f64,
-) -> Result<(), Error> {
+fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, time: &mut f64) -> Result<(), Error> {
     let mut inst = Instance::new(fmu, fmu.model_identifier(), o.logging_on)?;
     let empty = InputTable {
         names: vec![],
@@ -207,9 +186,7 @@ fn run(
     inst.exit_initialization_mode()?;
     sample(&mut inst, outs, *time, table)?;
 
-    let variable_step = fmu
-        .capabilities()
-        .can_handle_variable_communication_step_size;
+    let variable_step = fmu.capabilities().can_handle_variable_communication_step_size;
     let mut n_steps: u64 = 0;
     loop {
         if *time > o.stop_time || isclose(*time, o.stop_time) {
@@ -236,8 +213,7 @@ fn run(
             // As fmpy: an FMI 2.0 Discard with fmi2Terminated set ends the
             // run normally at the FMU's last successful time.
             Err(Error::Fmi {
-                status: Status::Discard,
-                ..
+                status: Status::Discard, ..
             }) if inst.fmi2_terminated_at().is_some() => {
                 *time = inst.fmi2_terminated_at().unwrap_or(*time);
                 sample(&mut inst, outs, *time, table)?;

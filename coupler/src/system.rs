@@ -120,10 +120,7 @@ pub struct SystemSpec {
 #[derive(Debug, thiserror::Error)]
 pub enum SystemError {
     #[error("cannot read system file {path}: {source}")]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Read { path: PathBuf, source: std::io::Error },
     #[error("system file {path}: {message}")]
     Toml { path: PathBuf, message: String },
     #[error("system: {0}")]
@@ -185,10 +182,7 @@ impl SystemSpec {
         let mut names = std::collections::HashSet::new();
         for c in &self.components {
             if c.name.is_empty() || c.name.contains('.') {
-                return bad(format!(
-                    "component name {:?} must be non-empty and contain no '.'",
-                    c.name
-                ));
+                return bad(format!("component name {:?} must be non-empty and contain no '.'", c.name));
             }
             if !names.insert(&c.name) {
                 return bad(format!("component name {:?} is used twice", c.name));
@@ -202,9 +196,7 @@ impl SystemSpec {
 pub fn split_port(port: &str) -> Result<(&str, &str), SystemError> {
     port.split_once('.')
         .filter(|(c, v)| !c.is_empty() && !v.is_empty())
-        .ok_or_else(|| {
-            SystemError::Invalid(format!("{port:?} is not of the form component.variable"))
-        })
+        .ok_or_else(|| SystemError::Invalid(format!("{port:?} is not of the form component.variable")))
 }
 
 /// A resolved connection: component indices and variable indices.
@@ -219,10 +211,7 @@ pub struct Connection {
 /// Resolves and checks connections against the loaded FMUs: the source
 /// must be an output, the target an input (or tunable parameter), units
 /// must agree where both are given, an input is fed at most once.
-pub fn resolve_connections(
-    spec: &SystemSpec,
-    fmus: &[std::sync::Arc<crate::Fmu>],
-) -> Result<Vec<Connection>, Error> {
+pub fn resolve_connections(spec: &SystemSpec, fmus: &[std::sync::Arc<crate::Fmu>]) -> Result<Vec<Connection>, Error> {
     let idx = |name: &str| {
         spec.components
             .iter()
@@ -258,17 +247,9 @@ pub fn resolve_connections(
             }
         }
         if !fed.insert((ti, tv.to_string())) {
-            return Err(Error::Usage(format!(
-                "system: input {} is connected twice",
-                c.to
-            )));
+            return Err(Error::Usage(format!("system: input {} is connected twice", c.to)));
         }
-        let var_index = |f: &crate::Fmu, name: &str| {
-            f.md.variables
-                .iter()
-                .position(|v| v.name == name)
-                .unwrap_or(0)
-        };
+        let var_index = |f: &crate::Fmu, name: &str| f.md.variables.iter().position(|v| v.name == name).unwrap_or(0);
         out.push(Connection {
             from_component: fi,
             from_variable: var_index(&fmus[fi], fv),
@@ -317,10 +298,7 @@ mod tests {
         let base = "stop_time = 1.0\nstep = 0.1\n[[components]]\nname = \"a\"\nfmu = \"a.fmu\"\n";
         let s: SystemSpec = toml::from_str(&base.replace("0.1", "-1")).unwrap();
         assert!(s.validate().unwrap_err().to_string().contains("step"));
-        let s: SystemSpec = toml::from_str(&format!(
-            "{base}[[components]]\nname = \"a\"\nfmu = \"b.fmu\"\n"
-        ))
-        .unwrap();
+        let s: SystemSpec = toml::from_str(&format!("{base}[[components]]\nname = \"a\"\nfmu = \"b.fmu\"\n")).unwrap();
         assert!(s.validate().unwrap_err().to_string().contains("twice"));
         assert!(toml::from_str::<SystemSpec>(&format!("algorithm = \"magic\"\n{base}")).is_err());
         assert!(toml::from_str::<SystemSpec>(&base.replace("fmu =", "fmuu =")).is_err());

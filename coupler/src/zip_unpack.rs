@@ -37,10 +37,7 @@ pub enum UnpackError {
     #[error("cannot open FMU {path}: {source}")]
     Open { path: PathBuf, source: io::Error },
     #[error("{path} is not a valid zip archive: {source}")]
-    Zip {
-        path: PathBuf,
-        source: zip::result::ZipError,
-    },
+    Zip { path: PathBuf, source: zip::result::ZipError },
     #[error("FMU archive entry {name:?} has an unsafe path ({why}); refusing to unpack")]
     UnsafePath { name: String, why: &'static str },
     #[error("FMU archive has {count} entries, more than the limit of {limit}")]
@@ -183,17 +180,11 @@ mod tests {
         let p = t.path().join("a.fmu");
         write_zip(
             &p,
-            &[
-                ("modelDescription.xml", b"<x/>"),
-                ("resources/r.txt", b"abc"),
-            ],
+            &[("modelDescription.xml", b"<x/>"), ("resources/r.txt", b"abc")],
             zip::CompressionMethod::Deflated,
         );
         let dir = unpack(&p, UnpackLimits::default()).unwrap();
-        assert_eq!(
-            fs::read(dir.path().join("resources/r.txt")).unwrap(),
-            b"abc"
-        );
+        assert_eq!(fs::read(dir.path().join("resources/r.txt")).unwrap(), b"abc");
         let kept = dir.path().to_path_buf();
         drop(dir);
         assert!(!kept.exists(), "temp folder must be removed on drop");
@@ -205,10 +196,7 @@ mod tests {
         let p = t.path().join("slip.fmu");
         write_zip(
             &p,
-            &[
-                ("modelDescription.xml", b"<x/>"),
-                ("../../escaped.txt", b"pwned"),
-            ],
+            &[("modelDescription.xml", b"<x/>"), ("../../escaped.txt", b"pwned")],
             zip::CompressionMethod::Stored,
         );
         let err = unpack(&p, UnpackLimits::default()).unwrap_err();
@@ -223,21 +211,11 @@ mod tests {
     #[test]
     fn rejects_absolute_paths() {
         for name in ["/tmp/abs.txt", "a\\..\\b", "x/../../y"] {
-            assert!(
-                matches!(
-                    safe_relative_path(name),
-                    Err(UnpackError::UnsafePath { .. })
-                ),
-                "{name}"
-            );
+            assert!(matches!(safe_relative_path(name), Err(UnpackError::UnsafePath { .. })), "{name}");
         }
         let t = TempDir::new().unwrap();
         let p = t.path().join("abs.fmu");
-        write_zip(
-            &p,
-            &[("/tmp/hotpress-abs-test.txt", b"x")],
-            zip::CompressionMethod::Stored,
-        );
+        write_zip(&p, &[("/tmp/hotpress-abs-test.txt", b"x")], zip::CompressionMethod::Stored);
         let err = unpack(&p, UnpackLimits::default()).unwrap_err();
         assert!(err.to_string().contains("absolute"), "{err}");
         assert_eq!(
@@ -277,10 +255,7 @@ mod tests {
         };
         assert!(matches!(
             unpack(&p, limits),
-            Err(UnpackError::TooManyEntries {
-                count: 20,
-                limit: 10
-            })
+            Err(UnpackError::TooManyEntries { count: 20, limit: 10 })
         ));
     }
 
@@ -289,9 +264,6 @@ mod tests {
         let t = TempDir::new().unwrap();
         let p = t.path().join("not.fmu");
         fs::write(&p, b"this is not a zip").unwrap();
-        assert!(matches!(
-            unpack(&p, UnpackLimits::default()),
-            Err(UnpackError::Zip { .. })
-        ));
+        assert!(matches!(unpack(&p, UnpackLimits::default()), Err(UnpackError::Zip { .. })));
     }
 }

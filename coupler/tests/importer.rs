@@ -30,11 +30,7 @@ fn steps_both_versions_with_get_set_by_name_and_reference() {
         let mut out = [0.0];
         inst.get_real(&[y], &mut out).unwrap();
         assert_relative_eq!(out[0], 2.0, epsilon = 1e-12);
-        assert_eq!(
-            inst.get_by_name("n").unwrap(),
-            10.0,
-            "v{version} step counter"
-        );
+        assert_eq!(inst.get_by_name("n").unwrap(), 10.0, "v{version} step counter");
         inst.set_by_name("flag", "true").unwrap();
         assert_eq!(inst.get_by_name("flag").unwrap(), 1.0);
         let mut n = [0];
@@ -78,9 +74,7 @@ fn directional_derivative() {
         let mut inst = Instance::new(&fmu, "d", false).unwrap();
         inst.set_real_by_name("d", 3.0).unwrap();
         inst.initialize(0.0, None).unwrap();
-        let dy = inst
-            .directional_derivative(&[1], &[0, 4], &[2.0, 0.5])
-            .unwrap();
+        let dy = inst.directional_derivative(&[1], &[0, 4], &[2.0, 0.5]).unwrap();
         // dy = d*du + dx = 3*2 + 0.5
         assert_relative_eq!(dy[0], 6.5, epsilon = 1e-15);
     }
@@ -105,10 +99,7 @@ fn error_and_discard_mid_run_are_typed_with_the_fmu_log() {
             assert_eq!(i, 4, "fails at the first step starting at t >= 0.35");
             match &e {
                 Error::Fmi {
-                    status: s,
-                    log,
-                    function,
-                    ..
+                    status: s, log, function, ..
                 } => {
                     assert_eq!(*s, status);
                     assert!(function.ends_with("DoStep"));
@@ -127,10 +118,7 @@ fn wrong_guid_fails_instantiation_with_log() {
     let md = common::FMI2_MD.replace("{trivial-guid}", "{other}");
     let p = common::pack(
         "wrong_guid.fmu",
-        &[
-            ("modelDescription.xml", md.into_bytes()),
-            ("binaries/linux64/trivial.so", so),
-        ],
+        &[("modelDescription.xml", md.into_bytes()), ("binaries/linux64/trivial.so", so)],
     );
     let fmu = Fmu::load(&p, &ImportOptions::default()).unwrap();
     let err = Instance::new(&fmu, "g", false).err().unwrap();
@@ -151,10 +139,7 @@ fn missing_binary_names_what_was_expected_and_found() {
     let err = Fmu::load(&p, &ImportOptions::default()).err().unwrap();
     let msg = err.to_string();
     assert!(matches!(err, Error::MissingBinary { .. }));
-    assert!(
-        msg.contains("binaries/linux64/trivial.so") && msg.contains("win64"),
-        "{msg}"
-    );
+    assert!(msg.contains("binaries/linux64/trivial.so") && msg.contains("win64"), "{msg}");
 }
 
 #[test]
@@ -164,10 +149,7 @@ fn wrong_platform_binary_is_a_load_error() {
         "not_elf.fmu",
         &[
             ("modelDescription.xml", common::FMI2_MD.as_bytes().to_vec()),
-            (
-                "binaries/linux64/trivial.so",
-                b"MZ\x90\x00 not a shared object".to_vec(),
-            ),
+            ("binaries/linux64/trivial.so", b"MZ\x90\x00 not a shared object".to_vec()),
         ],
     );
     let err = Fmu::load(&p, &ImportOptions::default()).err().unwrap();
@@ -207,11 +189,7 @@ fn hostile_archives_are_refused_before_loading() {
     );
     let err = Fmu::load(&slip, &ImportOptions::default()).err().unwrap();
     assert!(matches!(err, Error::Unpack(_)), "{err}");
-    assert!(!common::work_dir()
-        .parent()
-        .unwrap()
-        .join("outside.txt")
-        .exists());
+    assert!(!common::work_dir().parent().unwrap().join("outside.txt").exists());
 
     let no_md = common::pack("no_md.fmu", &[("other.xml", b"<a/>".to_vec())]);
     assert!(matches!(
@@ -230,10 +208,7 @@ fn hostile_archives_are_refused_before_loading() {
     assert!(err.to_string().contains("DOCTYPE"), "{err}");
 
     let me_only = common::FMI2_MD.replace("<CoSimulation", "<ModelExchange");
-    let p = common::pack(
-        "me_only.fmu",
-        &[("modelDescription.xml", me_only.into_bytes())],
-    );
+    let p = common::pack("me_only.fmu", &[("modelDescription.xml", me_only.into_bytes())]);
     assert!(matches!(
         Fmu::load(&p, &ImportOptions::default()),
         Err(Error::NotCoSimulation { .. })

@@ -21,11 +21,7 @@ fn integrates_an_interpolated_input_on_the_fmpy_grid() {
             logging_on: false,
         };
         let t = simulate(&fmu, &o).unwrap();
-        assert_eq!(
-            t.names,
-            vec!["y", "n"],
-            "Real before Integer, as fmpy orders them"
-        );
+        assert_eq!(t.names, vec!["y", "n"], "Real before Integer, as fmpy orders them");
         assert_eq!(t.rows.len(), 11);
         assert_eq!(t.rows[10][0], 1.0);
         // y(1) = sum_i h * k * u(t_i) = 0.1*3*2*0.1*(0+1+...+9) = 2.7
@@ -46,13 +42,7 @@ fn keeps_partial_results_when_the_fmu_fails_mid_run() {
         logging_on: false,
     };
     let f = simulate(&fmu, &o).unwrap_err();
-    assert!(matches!(
-        f.error,
-        Error::Fmi {
-            status: Status::Error,
-            ..
-        }
-    ));
+    assert!(matches!(f.error, Error::Fmi { status: Status::Error, .. }));
     // Samples at t = 0, 0.1, ..., 0.4 then the step from 0.5 fails.
     assert_eq!(f.partial.rows.len(), 6);
     assert_relative_eq!(f.time, 0.5, epsilon = 1e-15);
@@ -68,21 +58,12 @@ fn rejects_bad_options_and_unknown_start_values() {
         step: 0.0,
         ..Default::default()
     };
-    assert!(simulate(&fmu, &o)
-        .unwrap_err()
-        .to_string()
-        .contains("--step"));
+    assert!(simulate(&fmu, &o).unwrap_err().to_string().contains("--step"));
     o.step = 0.5;
     o.start_values = vec![("nope".into(), "1".into())];
-    assert!(matches!(
-        simulate(&fmu, &o).unwrap_err().error,
-        Error::UnknownVariable(_)
-    ));
+    assert!(matches!(simulate(&fmu, &o).unwrap_err().error, Error::UnknownVariable(_)));
     o.start_values = vec![("k".into(), "abc".into())];
-    assert!(matches!(
-        simulate(&fmu, &o).unwrap_err().error,
-        Error::InvalidValue { .. }
-    ));
+    assert!(matches!(simulate(&fmu, &o).unwrap_err().error, Error::InvalidValue { .. }));
 }
 
 #[test]

@@ -120,10 +120,7 @@ fn non_convergence_is_an_error_with_the_residual_and_partial_results() {
     s.max_iterations = 2;
     let f = run_system(&s).unwrap_err();
     let msg = f.to_string();
-    assert!(
-        msg.contains("did not converge") && msg.contains("t = 0"),
-        "{msg}"
-    );
+    assert!(msg.contains("did not converge") && msg.contains("t = 0"), "{msg}");
     assert_eq!(f.partial.rows.len(), 1, "only the initial sample");
 }
 
@@ -131,24 +128,16 @@ fn non_convergence_is_an_error_with_the_residual_and_partial_results() {
 fn bad_connections_are_refused() {
     let mut s = system("jacobi", "none", "");
     s.connections[0].from = "b.u".into();
-    assert!(
-        matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("not an output"))
-    );
+    assert!(matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("not an output")));
     let mut s = system("jacobi", "none", "");
     s.connections[0].to = "a.y".into();
-    assert!(
-        matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("not an input"))
-    );
+    assert!(matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("not an input")));
     let mut s = system("jacobi", "none", "");
     s.connections[1].to = "a.u".into();
-    assert!(
-        matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("connected twice"))
-    );
+    assert!(matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("connected twice")));
     let mut s = system("jacobi", "none", "");
     s.connections[0].from = "c.y".into();
-    assert!(
-        matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("no component"))
-    );
+    assert!(matches!(run_system(&s).unwrap_err().error, Error::Usage(m) if m.contains("no component")));
 }
 
 #[test]
@@ -159,26 +148,17 @@ fn unit_mismatch_is_refused() {
             r#"causality="input"><Real start="0"/>"#,
             r#"causality="input"><Real start="0" unit="K"/>"#,
         )
-        .replace(
-            r#"causality="output"><Real/>"#,
-            r#"causality="output"><Real unit="m"/>"#,
-        );
+        .replace(r#"causality="output"><Real/>"#, r#"causality="output"><Real unit="m"/>"#);
     let p = common::pack(
         "units.fmu",
-        &[
-            ("modelDescription.xml", md.into_bytes()),
-            ("binaries/linux64/trivial.so", so),
-        ],
+        &[("modelDescription.xml", md.into_bytes()), ("binaries/linux64/trivial.so", so)],
     );
     let mut s = system("jacobi", "none", "");
     for c in &mut s.components {
         c.fmu = p.clone();
     }
     let e = run_system(&s).unwrap_err();
-    assert!(
-        e.to_string().contains(r#"unit "m" does not match "K""#),
-        "{e}"
-    );
+    assert!(e.to_string().contains(r#"unit "m" does not match "K""#), "{e}");
 }
 
 #[test]
@@ -202,11 +182,7 @@ fn newton_with_directional_derivatives_solves_an_algebraic_loop_plain_iteration_
     assert_relative_eq!(last[1], 0.68, epsilon = 1e-14);
     assert_relative_eq!(last[2], 0.32, epsilon = 1e-14);
     // One evaluation, one exact Newton update, one confirming evaluation.
-    assert!(
-        r.reports.iter().all(|s| s.iterations <= 2),
-        "{:?}",
-        r.reports
-    );
+    assert!(r.reports.iter().all(|s| s.iterations <= 2), "{:?}", r.reports);
     let f = run_system(&spec("none")).unwrap_err();
     assert!(f.to_string().contains("did not converge"), "{f}");
 }

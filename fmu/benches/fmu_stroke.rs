@@ -62,13 +62,7 @@ fn library() -> (Vec<f64>, usize) {
     (times, iterations)
 }
 
-const OUTS: [u32; 5] = [
-    VR_LEFT_FORCE,
-    VR_RIGHT_FORCE,
-    VR_LEFT_HEAT_FLOW,
-    VR_RIGHT_HEAT_FLOW,
-    VR_STRESS,
-];
+const OUTS: [u32; 5] = [VR_LEFT_FORCE, VR_RIGHT_FORCE, VR_LEFT_HEAT_FLOW, VR_RIGHT_HEAT_FLOW, VR_STRESS];
 
 fn fmi2() -> Vec<f64> {
     let info = model::find("hotpress_chain").unwrap();
@@ -83,15 +77,7 @@ fn fmi2() -> Vec<f64> {
     let mut times = Vec::new();
     unsafe {
         for _ in 0..RUNS {
-            let c = fmi2Instantiate(
-                c"bench".as_ptr(),
-                FMI2_COSIMULATION,
-                g.as_ptr(),
-                std::ptr::null(),
-                &cb,
-                0,
-                0,
-            );
+            let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
             let n = N as i32;
             fmi2SetInteger(c, &VR_N, 1, &n);
             fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
@@ -148,16 +134,7 @@ fn fmi3() -> Vec<f64> {
                 let (d, t) = load(i);
                 let t0 = Instant::now();
                 fmi3SetFloat64(c, ins.as_ptr(), 2, [d, t].as_ptr(), 2);
-                let s = fmi3DoStep(
-                    c,
-                    (i - 1) as f64 * 1e-3,
-                    1e-3,
-                    true,
-                    &mut a,
-                    &mut b,
-                    &mut e,
-                    &mut last,
-                );
+                let s = fmi3DoStep(c, (i - 1) as f64 * 1e-3, 1e-3, true, &mut a, &mut b, &mut e, &mut last);
                 fmi3GetFloat64(c, OUTS.as_ptr(), 5, out.as_mut_ptr(), 5);
                 std::hint::black_box(out);
                 assert_eq!(s, Fmi3Status::Ok);
@@ -190,16 +167,6 @@ fn main() {
     );
     println!("{:<10} {:>10} {:>12}", "path", "us/step", "vs library");
     println!("{:<10} {:>10.2} {:>12}", "library", ml * 1e6, "");
-    println!(
-        "{:<10} {:>10.2} {:>+11.1}%",
-        "FMI 2",
-        m2 * 1e6,
-        (m2 / ml - 1.0) * 100.0
-    );
-    println!(
-        "{:<10} {:>10.2} {:>+11.1}%",
-        "FMI 3",
-        m3 * 1e6,
-        (m3 / ml - 1.0) * 100.0
-    );
+    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 2", m2 * 1e6, (m2 / ml - 1.0) * 100.0);
+    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 3", m3 * 1e6, (m3 / ml - 1.0) * 100.0);
 }

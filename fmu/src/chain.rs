@@ -7,9 +7,7 @@
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
-use crate::variables::{
-    Causality as C, Start as S, Values, VarType as T, Variability as V, Variable, Versions,
-};
+use crate::variables::{Causality as C, Start as S, Values, VarType as T, Variability as V, Variable, Versions};
 use hotpress::chain::{Chain, ChainLoad, ChainSolution, ChainSpec};
 use hotpress::geometry::Geometry;
 use hotpress::linear::{BlockTridiagonal, LinearSystem};
@@ -94,50 +92,26 @@ pub static VARIABLES: [Variable; 35] = [
         .unit("K")
         .range(Some(1.0e-3), Some(1.0e4))
         .describe("Reference temperature at which the radius is R_ref"),
-    Variable::new(
-        "left.displacement",
-        VR_LEFT_DISPLACEMENT,
-        T::Real,
-        C::Input,
-        V::Continuous,
-    )
-    .start(S::Real(0.0))
-    .unit("m")
-    .range(Some(-DISP_MAX), Some(DISP_MAX))
-    .describe("Motion of the left wall into the bed"),
-    Variable::new(
-        "right.displacement",
-        VR_RIGHT_DISPLACEMENT,
-        T::Real,
-        C::Input,
-        V::Continuous,
-    )
-    .start(S::Real(0.0))
-    .unit("m")
-    .range(Some(-DISP_MAX), Some(DISP_MAX))
-    .describe("Motion of the right wall into the bed"),
-    Variable::new(
-        "left.temperature",
-        VR_LEFT_TEMPERATURE,
-        T::Real,
-        C::Input,
-        V::Continuous,
-    )
-    .start(S::Real(293.0))
-    .unit("K")
-    .range(Some(1.0e-3), Some(T_MAX))
-    .describe("Temperature of the left wall"),
-    Variable::new(
-        "right.temperature",
-        VR_RIGHT_TEMPERATURE,
-        T::Real,
-        C::Input,
-        V::Continuous,
-    )
-    .start(S::Real(293.0))
-    .unit("K")
-    .range(Some(1.0e-3), Some(T_MAX))
-    .describe("Temperature of the right wall"),
+    Variable::new("left.displacement", VR_LEFT_DISPLACEMENT, T::Real, C::Input, V::Continuous)
+        .start(S::Real(0.0))
+        .unit("m")
+        .range(Some(-DISP_MAX), Some(DISP_MAX))
+        .describe("Motion of the left wall into the bed"),
+    Variable::new("right.displacement", VR_RIGHT_DISPLACEMENT, T::Real, C::Input, V::Continuous)
+        .start(S::Real(0.0))
+        .unit("m")
+        .range(Some(-DISP_MAX), Some(DISP_MAX))
+        .describe("Motion of the right wall into the bed"),
+    Variable::new("left.temperature", VR_LEFT_TEMPERATURE, T::Real, C::Input, V::Continuous)
+        .start(S::Real(293.0))
+        .unit("K")
+        .range(Some(1.0e-3), Some(T_MAX))
+        .describe("Temperature of the left wall"),
+    Variable::new("right.temperature", VR_RIGHT_TEMPERATURE, T::Real, C::Input, V::Continuous)
+        .start(S::Real(293.0))
+        .unit("K")
+        .range(Some(1.0e-3), Some(T_MAX))
+        .describe("Temperature of the right wall"),
     output(
         "left.force",
         VR_LEFT_FORCE,
@@ -162,150 +136,65 @@ pub static VARIABLES: [Variable; 35] = [
         "W",
         "Heat flow from the bed into the right wall",
     ),
-    output(
-        "stress",
-        VR_STRESS,
-        "Pa",
-        "Right-wall force over the cell area (2 R_ref)^2",
-    ),
-    Variable::new(
-        "converged",
-        VR_CONVERGED,
-        T::Boolean,
-        C::Output,
-        V::Discrete,
-    )
-    .describe("The last step's equilibrium converged")
-    .depends(&INPUTS),
-    Variable::new(
-        "newton_iterations",
-        VR_NEWTON_ITERATIONS,
-        T::Integer,
-        C::Output,
-        V::Discrete,
-    )
-    .describe("Newton iterations of the last step (all increments)")
-    .depends(&INPUTS),
-    probe(
-        "probe_0.temperature",
-        VR_PROBES,
-        "K",
-        "Temperature of the first particle",
-    ),
-    probe(
-        "probe_0.displacement",
-        VR_PROBES + 1,
-        "m",
-        "Displacement of the first particle",
-    ),
+    output("stress", VR_STRESS, "Pa", "Right-wall force over the cell area (2 R_ref)^2"),
+    Variable::new("converged", VR_CONVERGED, T::Boolean, C::Output, V::Discrete)
+        .describe("The last step's equilibrium converged")
+        .depends(&INPUTS),
+    Variable::new("newton_iterations", VR_NEWTON_ITERATIONS, T::Integer, C::Output, V::Discrete)
+        .describe("Newton iterations of the last step (all increments)")
+        .depends(&INPUTS),
+    probe("probe_0.temperature", VR_PROBES, "K", "Temperature of the first particle"),
+    probe("probe_0.displacement", VR_PROBES + 1, "m", "Displacement of the first particle"),
     probe(
         "probe_0.force",
         VR_PROBES + 2,
         "N",
         "Force of the contact right of the first particle",
     ),
-    probe(
-        "probe_25.temperature",
-        VR_PROBES + 3,
-        "K",
-        "Temperature of particle round(N/4)",
-    ),
-    probe(
-        "probe_25.displacement",
-        VR_PROBES + 4,
-        "m",
-        "Displacement of particle round(N/4)",
-    ),
+    probe("probe_25.temperature", VR_PROBES + 3, "K", "Temperature of particle round(N/4)"),
+    probe("probe_25.displacement", VR_PROBES + 4, "m", "Displacement of particle round(N/4)"),
     probe(
         "probe_25.force",
         VR_PROBES + 5,
         "N",
         "Force of the contact right of particle round(N/4)",
     ),
-    probe(
-        "probe_50.temperature",
-        VR_PROBES + 6,
-        "K",
-        "Temperature of the middle particle",
-    ),
-    probe(
-        "probe_50.displacement",
-        VR_PROBES + 7,
-        "m",
-        "Displacement of the middle particle",
-    ),
+    probe("probe_50.temperature", VR_PROBES + 6, "K", "Temperature of the middle particle"),
+    probe("probe_50.displacement", VR_PROBES + 7, "m", "Displacement of the middle particle"),
     probe(
         "probe_50.force",
         VR_PROBES + 8,
         "N",
         "Force of the contact right of the middle particle",
     ),
-    probe(
-        "probe_75.temperature",
-        VR_PROBES + 9,
-        "K",
-        "Temperature of particle round(3N/4)",
-    ),
-    probe(
-        "probe_75.displacement",
-        VR_PROBES + 10,
-        "m",
-        "Displacement of particle round(3N/4)",
-    ),
+    probe("probe_75.temperature", VR_PROBES + 9, "K", "Temperature of particle round(3N/4)"),
+    probe("probe_75.displacement", VR_PROBES + 10, "m", "Displacement of particle round(3N/4)"),
     probe(
         "probe_75.force",
         VR_PROBES + 11,
         "N",
         "Force of the contact right of particle round(3N/4)",
     ),
-    probe(
-        "probe_100.temperature",
-        VR_PROBES + 12,
-        "K",
-        "Temperature of the last particle",
-    ),
-    probe(
-        "probe_100.displacement",
-        VR_PROBES + 13,
-        "m",
-        "Displacement of the last particle",
-    ),
+    probe("probe_100.temperature", VR_PROBES + 12, "K", "Temperature of the last particle"),
+    probe("probe_100.displacement", VR_PROBES + 13, "m", "Displacement of the last particle"),
     probe(
         "probe_100.force",
         VR_PROBES + 14,
         "N",
         "Force on the right wall (contact right of the last particle)",
     ),
-    Variable::new(
-        "particle.position",
-        VR_POSITIONS,
-        T::Real,
-        C::Local,
-        V::Continuous,
-    )
-    .unit("m")
-    .describe("Centre of every particle, left to right")
-    .array(VR_N),
-    Variable::new(
-        "particle.temperature",
-        VR_TEMPERATURES,
-        T::Real,
-        C::Local,
-        V::Continuous,
-    )
-    .unit("K")
-    .describe("Temperature of every particle, left to right")
-    .array(VR_N),
-    Variable::new(
-        "contact.force",
-        VR_CONTACT_FORCES,
-        T::Real,
-        C::Local,
-        V::Continuous,
-    )
-    .unit("N")
-    .describe("Force of the contact right of every particle (the last is the right wall)")
-    .array(VR_N),
+    Variable::new("particle.position", VR_POSITIONS, T::Real, C::Local, V::Continuous)
+        .unit("m")
+        .describe("Centre of every particle, left to right")
+        .array(VR_N),
+    Variable::new("particle.temperature", VR_TEMPERATURES, T::Real, C::Local, V::Continuous)
+        .unit("K")
+        .describe("Temperature of every particle, left to right")
+        .array(VR_N),
+    Variable::new("contact.force", VR_CONTACT_FORCES, T::Real, C::Local, V::Continuous)
+        .unit("N")
+        .describe("Force of the contact right of every particle (the last is the right wall)")
+        .array(VR_N),
 ];
 
 pub const INFO: ModelInfo = ModelInfo {
@@ -387,19 +276,9 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool)
         values.put(vr, crate::variables::Value::Real(x));
     }
     // an unsolved step kept a converged state (or the exact reference state)
-    values.put(
-        VR_CONVERGED,
-        crate::variables::Value::Bool(sol.converged || !solved),
-    );
-    let iterations = if solved {
-        sol.newton_iterations as i64
-    } else {
-        0
-    };
-    values.put(
-        VR_NEWTON_ITERATIONS,
-        crate::variables::Value::Int(iterations),
-    );
+    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged || !solved));
+    let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
+    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
     if let Some(v) = values.reals_mut(VR_POSITIONS) {
         v.clear();
         v.extend(sol.particles.iter().map(|p| p.x_m));
@@ -420,12 +299,7 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool)
 }
 
 /// Moves the chain to `target`, retrying with smaller increments.
-fn solve_with_retries(
-    chain: &mut Chain,
-    target: ChainLoad,
-    log: &Logger,
-    at: f64,
-) -> Result<(), ModelError> {
+fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f64) -> Result<(), ModelError> {
     if target == chain.load() {
         // Already the equilibrium at these loads (a step with unchanged inputs,
         // or the reference state at the reference load, which the library's
@@ -451,9 +325,7 @@ fn solve_with_retries(
             }
             Err(e) => {
                 last = e.to_string();
-                log.solver(&format!(
-                    "t = {at}: {steps} initial increment(s) failed: {last}"
-                ));
+                log.solver(&format!("t = {at}: {steps} initial increment(s) failed: {last}"));
             }
         }
     }
@@ -476,12 +348,7 @@ impl ChainModel {
     }
 
     /// The chain moved along the linearised solution by `eps`: state x + eps dx at load u + eps du.
-    fn moved(
-        chain: &Chain,
-        dx: &[f64],
-        du: &[f64; 4],
-        eps: f64,
-    ) -> Result<ChainSolution, ModelError> {
+    fn moved(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> Result<ChainSolution, ModelError> {
         let mut c = chain.clone();
         let l0 = chain.load();
         let l = ChainLoad {
@@ -495,8 +362,7 @@ impl ChainModel {
         let du: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
         let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
         st.commit(chain.system(), &du, &dtheta, &walls(&l));
-        c.set_state(st, l)
-            .map_err(|e| ModelError::Error(e.to_string()))?;
+        c.set_state(st, l).map_err(|e| ModelError::Error(e.to_string()))?;
         Ok(c.solution())
     }
 
@@ -586,11 +452,7 @@ impl ChainModel {
                 &mut rm,
                 None,
             );
-            let mut dx: Vec<f64> = rp
-                .iter()
-                .zip(&rm)
-                .map(|(p, m)| -(p - m) / (2.0 * eps))
-                .collect();
+            let mut dx: Vec<f64> = rp.iter().zip(&rm).map(|(p, m)| -(p - m) / (2.0 * eps)).collect();
             jac.solve(&mut dx);
             if dx.iter().any(|v| !v.is_finite()) {
                 return Ok(None);
@@ -600,15 +462,8 @@ impl ChainModel {
             // temperature level): large enough that round-off in T ~ 300 K or
             // F ~ 100 N stays below 1e-8 relative, small enough that the O(h^4)
             // truncation is too.
-            let du_max = dx
-                .iter()
-                .step_by(2)
-                .fold(e[0].abs().max(e[1].abs()), |a, b| a.max(b.abs()));
-            let dt_max = dx
-                .iter()
-                .skip(1)
-                .step_by(2)
-                .fold(e[2].abs().max(e[3].abs()), |a, b| a.max(b.abs()));
+            let du_max = dx.iter().step_by(2).fold(e[0].abs().max(e[1].abs()), |a, b| a.max(b.abs()));
+            let dt_max = dx.iter().skip(1).step_by(2).fold(e[2].abs().max(e[3].abs()), |a, b| a.max(b.abs()));
             let t_level = l0.t_left_k.max(l0.t_right_k);
             let mut h = f64::INFINITY;
             if du_max > 0.0 {
@@ -671,18 +526,14 @@ impl ChainModel {
 impl Model for ChainModel {
     fn check(&self, vr: u32, values: &Values) -> Result<(), String> {
         match vr {
-            VR_MATERIAL => Material::preset(values.string(VR_MATERIAL))
-                .map(|_| ())
-                .map_err(|_| {
-                    format!(
-                        "invalid material '{}' (allowed: {})",
-                        values.string(VR_MATERIAL),
-                        PRESETS.join(", ")
-                    )
-                }),
-            VR_LEFT_TEMPERATURE | VR_RIGHT_TEMPERATURE => {
-                load(values).validate().map_err(|e| e.to_string())
-            }
+            VR_MATERIAL => Material::preset(values.string(VR_MATERIAL)).map(|_| ()).map_err(|_| {
+                format!(
+                    "invalid material '{}' (allowed: {})",
+                    values.string(VR_MATERIAL),
+                    PRESETS.join(", ")
+                )
+            }),
+            VR_LEFT_TEMPERATURE | VR_RIGHT_TEMPERATURE => load(values).validate().map_err(|e| e.to_string()),
             _ => Ok(()),
         }
     }
@@ -691,28 +542,17 @@ impl Model for ChainModel {
         let spec = spec(values).map_err(ModelError::Error)?;
         let mut chain = Chain::new(spec).map_err(|e| ModelError::Error(e.to_string()))?;
         let target = load(values);
-        target
-            .validate()
-            .map_err(|e| ModelError::Error(e.to_string()))?;
+        target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
         let solved = target != chain.load();
-        solve_with_retries(&mut chain, target, log, 0.0)
-            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&chain, values, log, solved);
         self.chain = Some(chain);
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        values: &mut Values,
-        t: f64,
-        h: f64,
-        log: &Logger,
-    ) -> Result<(), ModelError> {
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
         let target = load(values);
-        target
-            .validate()
-            .map_err(|e| ModelError::Error(e.to_string()))?;
+        target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
         let chain = self.chain()?;
         let solved = target != chain.load();
         solve_with_retries(chain, target, log, t + h)?;
@@ -731,9 +571,7 @@ impl Model for ChainModel {
                 self.chain = c.clone();
                 Ok(())
             }
-            None => Err(ModelError::Error(
-                "the FMU state is not a chain state".into(),
-            )),
+            None => Err(ModelError::Error("the FMU state is not a chain state".into())),
         }
     }
 
@@ -744,12 +582,7 @@ impl Model for ChainModel {
         };
         w.bool(true);
         let l = c.load();
-        for x in [
-            l.left_displacement_m,
-            l.right_displacement_m,
-            l.t_left_k,
-            l.t_right_k,
-        ] {
+        for x in [l.left_displacement_m, l.right_displacement_m, l.t_left_k, l.t_right_k] {
             w.f64(x);
         }
         let g = &c.state().geometry;
@@ -806,9 +639,7 @@ impl Model for ChainModel {
             || wall_temperature.len() != 2
             || temperatures_k.len() != n
         {
-            return Err(format!(
-                "FMU state sizes do not match a chain of {n} particles"
-            ));
+            return Err(format!("FMU state sizes do not match a chain of {n} particles"));
         }
         let geometry = Geometry {
             pair_vector,
@@ -822,15 +653,7 @@ impl Model for ChainModel {
             wall_temperature,
         };
         let mut chain = Chain::new(spec).map_err(|e| e.to_string())?;
-        chain
-            .set_state(
-                State {
-                    geometry,
-                    temperatures_k,
-                },
-                l,
-            )
-            .map_err(|e| e.to_string())?;
+        chain.set_state(State { geometry, temperatures_k }, l).map_err(|e| e.to_string())?;
         Ok(Box::new(Some(chain)))
     }
 
@@ -863,11 +686,7 @@ impl Model for ChainModel {
         for (o, u) in out.iter_mut().zip(unknowns) {
             match sens.iter().find(|(vr, _)| vr == u) {
                 Some((_, d)) => *o = *d,
-                None => {
-                    return Err(ModelError::Error(format!(
-                        "value reference {u} is not a real output"
-                    )))
-                }
+                None => return Err(ModelError::Error(format!("value reference {u} is not a real output"))),
             }
         }
         Ok(())
@@ -885,10 +704,7 @@ mod tests {
     fn initialised(strain: f64, t_left: f64, t_right: f64) -> (ChainModel, Values) {
         let mut v = Values::new(&VARIABLES);
         let l0 = 2.0 * 10.0 * DEFAULT_RADIUS_M;
-        v.put(
-            VR_RIGHT_DISPLACEMENT,
-            crate::variables::Value::Real(strain * l0),
-        );
+        v.put(VR_RIGHT_DISPLACEMENT, crate::variables::Value::Real(strain * l0));
         v.put(VR_LEFT_TEMPERATURE, crate::variables::Value::Real(t_left));
         v.put(VR_RIGHT_TEMPERATURE, crate::variables::Value::Real(t_right));
         let mut m = ChainModel::default();
@@ -900,8 +716,7 @@ mod tests {
     fn outputs_are_the_library_solution_bit_for_bit() {
         let (_m, v) = initialised(0.01, 300.0, 400.0);
         let spec = ChainSpec::new(Material::ss304(), 10, DEFAULT_RADIUS_M);
-        let sol =
-            hotpress::chain::solve(spec, 0.01, 300.0, 400.0, &PathOptions::default()).unwrap();
+        let sol = hotpress::chain::solve(spec, 0.01, 300.0, 400.0, &PathOptions::default()).unwrap();
         // same code path, same operations: identical to the last bit
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);
         assert_eq!(v.real(VR_RIGHT_FORCE), sol.wall_force_n);
@@ -919,18 +734,13 @@ mod tests {
             [0.0, 0.0, 0.0, 1.0],
             [0.3, -0.2, 0.5, 0.7],
         ] {
-            let a = ChainModel::linearised(chain, &du)
-                .unwrap()
-                .expect("regular Jacobian");
+            let a = ChainModel::linearised(chain, &du).unwrap().expect("regular Jacobian");
             let b = ChainModel::by_full_solves(chain, &du).unwrap();
             for ((vr, x), (_, y)) in a.iter().zip(&b) {
                 // FD of full solves: truncation ~ (step / overlap)^2 ~ 1e-6 plus
                 // Newton-tolerance noise over the step; 1e-5 relative covers both
                 let scale = x.abs().max(y.abs()).max(1e-30);
-                assert!(
-                    (x - y).abs() <= 1e-5 * scale + 1e-12,
-                    "vr {vr} dir {du:?}: IFT {x} vs FD {y}"
-                );
+                assert!((x - y).abs() <= 1e-5 * scale + 1e-12, "vr {vr} dir {du:?}: IFT {x} vs FD {y}");
             }
         }
     }

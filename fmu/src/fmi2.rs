@@ -51,16 +51,7 @@ pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
 pub const FMI2_TERMINATED: c_int = 3;
 
 /// fmi2CallbackLogger: variadic in C (the message is a printf format).
-pub type Fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(
-        Fmi2ComponentEnvironment,
-        Fmi2String,
-        Fmi2Status,
-        Fmi2String,
-        Fmi2String,
-        ...
-    ),
->;
+pub type Fmi2CallbackLogger = Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...)>;
 
 #[repr(C)]
 pub struct Fmi2CallbackFunctions {
@@ -113,14 +104,7 @@ struct Instance {
 /// Wraps the host's variadic logger; the message goes as a "%s" argument so
 /// that '%' in it is never read as a format.
 struct HostLogger {
-    logger: unsafe extern "C" fn(
-        Fmi2ComponentEnvironment,
-        Fmi2String,
-        Fmi2Status,
-        Fmi2String,
-        Fmi2String,
-        ...
-    ),
+    logger: unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...),
     env: Fmi2ComponentEnvironment,
     name: CString,
 }
@@ -141,16 +125,7 @@ fn sink(h: HostLogger) -> Sink {
         };
         let cat = CString::new(category).unwrap_or_default();
         let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        unsafe {
-            (h.logger)(
-                h.env,
-                h.name.as_ptr(),
-                status,
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            )
-        };
+        unsafe { (h.logger)(h.env, h.name.as_ptr(), status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr()) };
     })
 }
 
@@ -170,11 +145,7 @@ fn status_of(f: &Failure) -> Fmi2Status {
 }
 
 /// Runs `f` on a live instance under catch_unwind; logs failures.
-unsafe fn with(
-    c: Fmi2Component,
-    func: &str,
-    f: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>,
-) -> Fmi2Status {
+unsafe fn with(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>) -> Fmi2Status {
     if c.is_null() {
         return Fmi2Status::Error;
     }
@@ -183,11 +154,9 @@ unsafe fn with(
         return Fmi2Status::Error;
     }
     if inst.core.log.enabled("logCalls") {
-        inst.core.log.log(
-            Level::Ok,
-            "logCalls",
-            &format!("{func} (state {:?})", inst.phase),
-        );
+        inst.core
+            .log
+            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
     }
     let r = catch_unwind(AssertUnwindSafe(|| f(&mut *inst)));
     match r {
@@ -209,7 +178,12 @@ unsafe fn with(
                 .or_else(|| p.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
             inst.phase = Error;
-            inst.core.log.status(Level::Error, &format!("{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi2Reset or fmi2FreeInstance"));
+            inst.core.log.status(
+                Level::Error,
+                &format!(
+                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi2Reset or fmi2FreeInstance"
+                ),
+            );
             Fmi2Status::Error
         }
     }
@@ -220,28 +194,13 @@ impl Instance {
         if allowed.contains(&self.phase) {
             Ok(())
         } else {
-            error(format!(
-                "not allowed in state {:?} (allowed in: {:?})",
-                self.phase, allowed
-            ))
+            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
         }
     }
 }
 
-const ANY_BUT_ERROR: &[Phase] = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-];
-const READABLE: &[Phase] = &[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
+const ANY_BUT_ERROR: &[Phase] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated];
+const READABLE: &[Phase] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
 const SETTABLE: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
 
 #[no_mangle]
@@ -262,14 +221,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const Fmi2String,
 ) -> Fmi2Status {
     with(c, "fmi2SetDebugLogging", |inst| {
-        inst.require(&[
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            Terminated,
-            Error,
-        ])?;
+        inst.require(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error])?;
         if n > 0 && categories.is_null() {
             return error("categories is null but nCategories > 0");
         }
@@ -324,14 +276,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         if instance_name.is_null() || name.is_empty() {
-            log.status(
-                Level::Error,
-                "fmi2Instantiate: instanceName is null or empty",
-            );
+            log.status(Level::Error, "fmi2Instantiate: instanceName is null or empty");
             return std::ptr::null_mut();
         }
         if fmu_type != FMI2_COSIMULATION {
-            log.status(Level::Error, &format!("fmi2Instantiate: fmuType {fmu_type} requested; this FMU supports co-simulation (fmi2CoSimulation = 1) only"));
+            log.status(
+                Level::Error,
+                &format!("fmi2Instantiate: fmuType {fmu_type} requested; this FMU supports co-simulation (fmi2CoSimulation = 1) only"),
+            );
             return std::ptr::null_mut();
         }
         let Some(guid) = cstr(guid) else {
@@ -490,34 +442,15 @@ unsafe fn get_values<T>(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *mut Fmi2Real,
-) -> Fmi2Status {
-    get_values(
-        c,
-        "fmi2GetReal",
-        vr,
-        n,
-        value,
-        &[VarType::Real],
-        "Real",
-        |v, _| match v {
-            Value::Real(x) => *x,
-            _ => f64::NAN,
-        },
-    )
+pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Real) -> Fmi2Status {
+    get_values(c, "fmi2GetReal", vr, n, value, &[VarType::Real], "Real", |v, _| match v {
+        Value::Real(x) => *x,
+        _ => f64::NAN,
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *mut Fmi2Integer,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Integer) -> Fmi2Status {
     get_values(
         c,
         "fmi2GetInteger",
@@ -534,51 +467,23 @@ pub unsafe extern "C" fn fmi2GetInteger(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    get_values(
-        c,
-        "fmi2GetBoolean",
-        vr,
-        n,
-        value,
-        &[VarType::Boolean],
-        "Boolean",
-        |v, _| match v {
-            Value::Bool(true) => FMI2_TRUE,
-            _ => FMI2_FALSE,
-        },
-    )
+pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
+    get_values(c, "fmi2GetBoolean", vr, n, value, &[VarType::Boolean], "Boolean", |v, _| match v {
+        Value::Bool(true) => FMI2_TRUE,
+        _ => FMI2_FALSE,
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
-    get_values(
-        c,
-        "fmi2GetString",
-        vr,
-        n,
-        value,
-        &[VarType::String],
-        "String",
-        |v, inst| {
-            let s = match v {
-                Value::Str(s) => CString::new(s.as_str()).unwrap_or_default(),
-                _ => CString::default(),
-            };
-            inst.core.string_buffer.push(s);
-            inst.core.string_buffer.last().expect("pushed").as_ptr()
-        },
-    )
+pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2String) -> Fmi2Status {
+    get_values(c, "fmi2GetString", vr, n, value, &[VarType::String], "String", |v, inst| {
+        let s = match v {
+            Value::Str(s) => CString::new(s.as_str()).unwrap_or_default(),
+            _ => CString::default(),
+        };
+        inst.core.string_buffer.push(s);
+        inst.core.string_buffer.last().expect("pushed").as_ptr()
+    })
 }
 
 unsafe fn set_values<T: Copy>(
@@ -618,32 +523,15 @@ fn settable_in(phase: Phase, v: &Variable) -> Result<(), String> {
     if probe_ok {
         Ok(())
     } else if phase == StepComplete {
-        Err(format!(
-            "{} is a fixed parameter; set it before fmi2ExitInitializationMode",
-            v.name
-        ))
+        Err(format!("{} is a fixed parameter; set it before fmi2ExitInitializationMode", v.name))
     } else {
         Err(format!("variables cannot be set in state {phase:?}"))
     }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *const Fmi2Real,
-) -> Fmi2Status {
-    set_values(
-        c,
-        "fmi2SetReal",
-        vr,
-        n,
-        value,
-        &[VarType::Real],
-        "Real",
-        |x| Ok(Value::Real(x)),
-    )
+pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Real) -> Fmi2Status {
+    set_values(c, "fmi2SetReal", vr, n, value, &[VarType::Real], "Real", |x| Ok(Value::Real(x)))
 }
 
 #[no_mangle]
@@ -672,38 +560,17 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     n: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    set_values(
-        c,
-        "fmi2SetBoolean",
-        vr,
-        n,
-        value,
-        &[VarType::Boolean],
-        "Boolean",
-        |x| Ok(Value::Bool(x != FMI2_FALSE)),
-    )
+    set_values(c, "fmi2SetBoolean", vr, n, value, &[VarType::Boolean], "Boolean", |x| {
+        Ok(Value::Bool(x != FMI2_FALSE))
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    value: *const Fmi2String,
-) -> Fmi2Status {
-    set_values(
-        c,
-        "fmi2SetString",
-        vr,
-        n,
-        value,
-        &[VarType::String],
-        "String",
-        |p| match cstr(p) {
-            Some(s) => Ok(Value::Str(s.to_string())),
-            None => error("string value is null or not UTF-8"),
-        },
-    )
+pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2String) -> Fmi2Status {
+    set_values(c, "fmi2SetString", vr, n, value, &[VarType::String], "String", |p| match cstr(p) {
+        Some(s) => Ok(Value::Str(s.to_string())),
+        None => error("string value is null or not UTF-8"),
+    })
 }
 
 #[no_mangle]
@@ -768,10 +635,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(
-    c: Fmi2Component,
-    state: *mut Fmi2FmuState,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     with(c, "fmi2FreeFMUstate", |_inst| {
         if state.is_null() {
             return error("FMUstate pointer is null");
@@ -802,11 +666,7 @@ fn serialize(inst: &Instance, s: &SavedState) -> Vec<u8> {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    size: *mut usize,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
     with(c, "fmi2SerializedFMUstateSize", |inst| {
         inst.require(ANY_BUT_ERROR)?;
         if size.is_null() {
@@ -819,12 +679,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    bytes: *mut Fmi2Byte,
-    size: usize,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status {
     with(c, "fmi2SerializeFMUstate", |inst| {
         inst.require(ANY_BUT_ERROR)?;
         let s = saved(state)?;
@@ -833,7 +688,10 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         }
         let b = serialize(inst, s);
         if size < b.len() {
-            return error(format!("buffer of {size} bytes is smaller than the state ({} bytes, see fmi2SerializedFMUstateSize)", b.len()));
+            return error(format!(
+                "buffer of {size} bytes is smaller than the state ({} bytes, see fmi2SerializedFMUstateSize)",
+                b.len()
+            ));
         }
         std::ptr::copy_nonoverlapping(b.as_ptr(), bytes as *mut u8, b.len());
         Ok(Fmi2Status::Ok)
@@ -853,8 +711,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return error("serializedState or FMUstate pointer is null");
         }
         let b = std::slice::from_raw_parts(bytes as *const u8, size);
-        let outer =
-            crate::state_bytes::open(b, "fmi2", &inst.core.token).map_err(Failure::Error)?;
+        let outer = crate::state_bytes::open(b, "fmi2", &inst.core.token).map_err(Failure::Error)?;
         let mut r = crate::state_bytes::Reader::new(outer);
         let terminated = r.bool().map_err(Failure::Error)?;
         let last = r.f64().map_err(Failure::Error)?;
@@ -863,9 +720,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return error("serialized FMU state has a bad inner length");
         }
         let inner = &outer[17..];
-        let st = inst
-            .core
-            .deserialize(inner, |p| Phase::from_u32(p).is_some())?;
+        let st = inst.core.deserialize(inner, |p| Phase::from_u32(p).is_some())?;
         let boxed = Box::new(SavedState {
             magic: STATE_MAGIC,
             terminated,
@@ -896,10 +751,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         if n_unknown == 0 {
             return Ok(Fmi2Status::Ok);
         }
-        if unknown.is_null()
-            || dv_unknown.is_null()
-            || (n_known > 0 && (known.is_null() || dv_known.is_null()))
-        {
+        if unknown.is_null() || dv_unknown.is_null() || (n_known > 0 && (known.is_null() || dv_known.is_null())) {
             return error("null array argument");
         }
         let u = std::slice::from_raw_parts(unknown, n_unknown);
@@ -953,12 +805,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
-    c: Fmi2Component,
-    t: Fmi2Real,
-    h: Fmi2Real,
-    _no_prior: Fmi2Boolean,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, _no_prior: Fmi2Boolean) -> Fmi2Status {
     with(c, "fmi2DoStep", |inst| {
         inst.require(&[StepComplete])?;
         if !t.is_finite() || !h.is_finite() {
@@ -971,9 +818,7 @@ pub unsafe extern "C" fn fmi2DoStep(
         }
         let now = inst.core.time;
         if (t - now).abs() > 1e-9 * now.abs().max(t.abs()).max(1.0) {
-            return error(format!(
-                "currentCommunicationPoint {t} is not the FMU's time {now}"
-            ));
+            return error(format!("currentCommunicationPoint {t} is not the FMU's time {now}"));
         }
         let core = &mut inst.core;
         match core.model.do_step(&mut core.values, t, h, &core.log) {
@@ -1020,19 +865,13 @@ unsafe fn status<T>(
                 *value = v;
                 Ok(Fmi2Status::Ok)
             }
-            None => Err(Failure::Discard(format!(
-                "status kind {kind} is not provided by this function"
-            ))),
+            None => Err(Failure::Discard(format!("status kind {kind} is not provided by this function"))),
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Status,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
     status(c, "fmi2GetStatus", kind, value, |inst, k| match k {
         FMI2_DO_STEP_STATUS => Some(if inst.phase == StepFailed {
             Fmi2Status::Discard
@@ -1044,46 +883,26 @@ pub unsafe extern "C" fn fmi2GetStatus(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Real,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
     status(c, "fmi2GetRealStatus", kind, value, |inst, k| {
         (k == FMI2_LAST_SUCCESSFUL_TIME).then_some(inst.last_successful_time)
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Integer,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
     status(c, "fmi2GetIntegerStatus", kind, value, |_, _| None)
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     status(c, "fmi2GetBooleanStatus", kind, value, |inst, k| {
-        (k == FMI2_TERMINATED).then_some(if inst.terminated {
-            FMI2_TRUE
-        } else {
-            FMI2_FALSE
-        })
+        (k == FMI2_TERMINATED).then_some(if inst.terminated { FMI2_TRUE } else { FMI2_FALSE })
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
     status(c, "fmi2GetStringStatus", kind, value, |_, _| None)
 }
 
@@ -1103,23 +922,11 @@ mod tests {
             component_environment: std::ptr::null_mut(),
         };
         unsafe {
-            let c = fmi2Instantiate(
-                c"p".as_ptr(),
-                FMI2_COSIMULATION,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &cb,
-                0,
-                0,
-            );
+            let c = fmi2Instantiate(c"p".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
             let got = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
             let g = got.clone();
-            (*(c as *mut Instance)).core.log = Logger::new(
-                false,
-                Some(Box::new(move |l, _, m| {
-                    g.lock().unwrap().push((l, m.to_string()))
-                })),
-            );
+            (*(c as *mut Instance)).core.log =
+                Logger::new(false, Some(Box::new(move |l, _, m| g.lock().unwrap().push((l, m.to_string())))));
             let s = with(c, "fmi2Test", |_| -> Outcome<Fmi2Status> { panic!("boom") });
             assert_eq!(s, Fmi2Status::Error);
             assert_eq!((*(c as *mut Instance)).phase, Error);

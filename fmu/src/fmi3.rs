@@ -37,11 +37,9 @@ pub enum Fmi3Status {
     Fatal = 4,
 }
 
-pub type Fmi3LogMessageCallback =
-    Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String)>;
-pub type Fmi3IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(Fmi3InstanceEnvironment, f64, bool, bool, bool, bool, *mut bool, *mut f64),
->;
+pub type Fmi3LogMessageCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String)>;
+pub type Fmi3IntermediateUpdateCallback =
+    Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, f64, bool, bool, bool, bool, *mut bool, *mut f64)>;
 pub type Fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment)>;
 pub type Fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
@@ -124,11 +122,7 @@ unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
     }
 }
 
-unsafe fn with(
-    c: Fmi3Instance,
-    func: &str,
-    f: impl FnOnce(&mut Instance) -> Outcome<Fmi3Status>,
-) -> Fmi3Status {
+unsafe fn with(c: Fmi3Instance, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi3Status>) -> Fmi3Status {
     if c.is_null() {
         return Fmi3Status::Error;
     }
@@ -137,20 +131,15 @@ unsafe fn with(
         return Fmi3Status::Error;
     }
     if inst.core.log.enabled("logCalls") {
-        inst.core.log.log(
-            Level::Ok,
-            "logCalls",
-            &format!("{func} (state {:?})", inst.phase),
-        );
+        inst.core
+            .log
+            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
     }
     match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
         Ok(Ok(s)) => s,
         Ok(Err(e)) => {
             let (st, f) = match e {
-                Failure::Discard(m) => (
-                    Fmi3Status::Discard,
-                    Failure::Discard(format!("{func}: {m}")),
-                ),
+                Failure::Discard(m) => (Fmi3Status::Discard, Failure::Discard(format!("{func}: {m}"))),
                 Failure::Error(m) => (Fmi3Status::Error, Failure::Error(format!("{func}: {m}"))),
             };
             inst.core.fail(&f);
@@ -163,7 +152,12 @@ unsafe fn with(
                 .or_else(|| p.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
             inst.phase = Error;
-            inst.core.log.status(Level::Error, &format!("{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi3Reset or fmi3FreeInstance"));
+            inst.core.log.status(
+                Level::Error,
+                &format!(
+                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi3Reset or fmi3FreeInstance"
+                ),
+            );
             Fmi3Status::Error
         }
     }
@@ -174,10 +168,7 @@ impl Instance {
         if allowed.contains(&self.phase) {
             Ok(())
         } else {
-            error(format!(
-                "not allowed in state {:?} (allowed in: {:?})",
-                self.phase, allowed
-            ))
+            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
         }
     }
 }
@@ -190,8 +181,7 @@ fn settable_in(phase: Phase, v: &Variable) -> Result<(), String> {
         ConfigurationMode => v.causality == Causality::Structural,
         InitializationMode => v.causality != Causality::Structural,
         StepMode | EventMode => {
-            v.causality == Causality::Input
-                || (v.variability == Variability::Tunable && v.causality == Causality::Parameter)
+            v.causality == Causality::Input || (v.variability == Variability::Tunable && v.causality == Causality::Parameter)
         }
         _ => false,
     };
@@ -207,10 +197,7 @@ fn settable_in(phase: Phase, v: &Variable) -> Result<(), String> {
                 "{} is a structural parameter; set it in Instantiated or Configuration Mode",
                 v.name
             )),
-            (StepMode | EventMode, _) => Err(format!(
-                "{} is a fixed parameter; set it before fmi3ExitInitializationMode",
-                v.name
-            )),
+            (StepMode | EventMode, _) => Err(format!("{} is a fixed parameter; set it before fmi3ExitInitializationMode", v.name)),
             _ => Err(format!("variables cannot be set in state {phase:?}")),
         }
     }
@@ -234,13 +221,7 @@ const READABLE: &[Phase] = &[
     Terminated,
     Error,
 ];
-const SETTABLE: &[Phase] = &[
-    Instantiated,
-    ConfigurationMode,
-    InitializationMode,
-    EventMode,
-    StepMode,
-];
+const SETTABLE: &[Phase] = &[Instantiated, ConfigurationMode, InitializationMode, EventMode, StepMode];
 
 #[no_mangle]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -248,12 +229,7 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetDebugLogging(
-    c: Fmi3Instance,
-    on: Fmi3Boolean,
-    n: usize,
-    categories: *const Fmi3String,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3SetDebugLogging(c: Fmi3Instance, on: Fmi3Boolean, n: usize, categories: *const Fmi3String) -> Fmi3Status {
     with(c, "fmi3SetDebugLogging", |inst| {
         if n > 0 && categories.is_null() {
             return error("categories is null but nCategories > 0");
@@ -265,10 +241,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
                 None => return error(format!("category {i} is null or not UTF-8")),
             }
         }
-        inst.core
-            .log
-            .set_debug_logging(on, &cats)
-            .map_err(Failure::Error)?;
+        inst.core.log.set_debug_logging(on, &cats).map_err(Failure::Error)?;
         Ok(Fmi3Status::Ok)
     })
 }
@@ -301,10 +274,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     let _ = catch_unwind(|| {
         let _ = name;
         let l = Logger::new(logging_on, log.map(|cb| sink(HostLogger { cb, env })));
-        l.status(
-            Level::Error,
-            "fmi3InstantiateModelExchange: this FMU supports co-simulation only",
-        );
+        l.status(Level::Error, "fmi3InstantiateModelExchange: this FMU supports co-simulation only");
     });
     std::ptr::null_mut()
 }
@@ -350,17 +320,11 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     catch_unwind(|| {
         let logger = Logger::new(logging_on, log.map(|cb| sink(HostLogger { cb, env })));
         let Some(name) = cstr(instance_name).filter(|s| !s.is_empty()) else {
-            logger.status(
-                Level::Error,
-                "fmi3InstantiateCoSimulation: instanceName is null or empty",
-            );
+            logger.status(Level::Error, "fmi3InstantiateCoSimulation: instanceName is null or empty");
             return std::ptr::null_mut();
         };
         let Some(token) = cstr(token) else {
-            logger.status(
-                Level::Error,
-                "fmi3InstantiateCoSimulation: instantiationToken is null",
-            );
+            logger.status(Level::Error, "fmi3InstantiateCoSimulation: instantiationToken is null");
             return std::ptr::null_mut();
         };
         let (info, token) = match model_for_token(token) {
@@ -431,11 +395,7 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Stat
             .initialize(&mut core.values, &core.log)
             .map_err(|e| Failure::Error(e.to_string()))?;
         core.initialized = true;
-        inst.phase = if inst.event_mode_used {
-            EventMode
-        } else {
-            StepMode
-        };
+        inst.phase = if inst.event_mode_used { EventMode } else { StepMode };
         Ok(Fmi3Status::Ok)
     })
 }
@@ -502,9 +462,7 @@ unsafe fn get<T>(
             vals.push(inst.core.get(r, tys, tn)?.clone());
         }
         if total != n_values {
-            return error(format!(
-                "nValues = {n_values}, but the value references hold {total} values"
-            ));
+            return error(format!("nValues = {n_values}, but the value references hold {total} values"));
         }
         if tn == "String" {
             inst.core.string_buffer.clear();
@@ -514,10 +472,7 @@ unsafe fn get<T>(
             conv(v, inst, &mut flat);
         }
         if flat.len() != total {
-            return error(format!(
-                "array values not yet computed ({} of {total})",
-                flat.len()
-            ));
+            return error(format!("array values not yet computed ({} of {total})", flat.len()));
         }
         for (i, x) in flat.into_iter().enumerate() {
             out.add(i).write(x);
@@ -546,28 +501,19 @@ unsafe fn set<T: Copy>(
             return error("null valueReferences or values array");
         }
         if n_values != n {
-            return error(format!(
-                "nValues = {n_values} for {n} scalar value references"
-            ));
+            return error(format!("nValues = {n_values} for {n} scalar value references"));
         }
         for i in 0..n {
             let v = conv(*vals.add(i))?;
             let phase = inst.phase;
-            inst.core
-                .set(*vr.add(i), v, tys, tn, |var| settable_in(phase, var))?;
+            inst.core.set(*vr.add(i), v, tys, tn, |var| settable_in(phase, var))?;
         }
         Ok(Fmi3Status::Ok)
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetFloat64(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *mut f64,
-    nv: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3GetFloat64(c: Fmi3Instance, vr: *const u32, n: usize, values: *mut f64, nv: usize) -> Fmi3Status {
     get(
         c,
         "fmi3GetFloat64",
@@ -586,63 +532,25 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetInt32(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *mut i32,
-    nv: usize,
-) -> Fmi3Status {
-    get(
-        c,
-        "fmi3GetInt32",
-        vr,
-        n,
-        values,
-        nv,
-        &[VarType::Integer],
-        "Int32",
-        |v, _, out| {
-            if let Value::Int(x) = v {
-                out.push((*x).clamp(i32::MIN as i64, i32::MAX as i64) as i32)
-            }
-        },
-    )
+pub unsafe extern "C" fn fmi3GetInt32(c: Fmi3Instance, vr: *const u32, n: usize, values: *mut i32, nv: usize) -> Fmi3Status {
+    get(c, "fmi3GetInt32", vr, n, values, nv, &[VarType::Integer], "Int32", |v, _, out| {
+        if let Value::Int(x) = v {
+            out.push((*x).clamp(i32::MIN as i64, i32::MAX as i64) as i32)
+        }
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetUInt64(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *mut u64,
-    nv: usize,
-) -> Fmi3Status {
-    get(
-        c,
-        "fmi3GetUInt64",
-        vr,
-        n,
-        values,
-        nv,
-        &[VarType::Count],
-        "UInt64",
-        |v, _, out| {
-            if let Value::Int(x) = v {
-                out.push((*x).max(0) as u64)
-            }
-        },
-    )
+pub unsafe extern "C" fn fmi3GetUInt64(c: Fmi3Instance, vr: *const u32, n: usize, values: *mut u64, nv: usize) -> Fmi3Status {
+    get(c, "fmi3GetUInt64", vr, n, values, nv, &[VarType::Count], "UInt64", |v, _, out| {
+        if let Value::Int(x) = v {
+            out.push((*x).max(0) as u64)
+        }
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetBoolean(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *mut bool,
-    nv: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3GetBoolean(c: Fmi3Instance, vr: *const u32, n: usize, values: *mut bool, nv: usize) -> Fmi3Status {
     get(
         c,
         "fmi3GetBoolean",
@@ -661,13 +569,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetString(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *mut Fmi3String,
-    nv: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3GetString(c: Fmi3Instance, vr: *const u32, n: usize, values: *mut Fmi3String, nv: usize) -> Fmi3Status {
     get(
         c,
         "fmi3GetString",
@@ -679,9 +581,7 @@ pub unsafe extern "C" fn fmi3GetString(
         "String",
         |v, inst, out| {
             if let Value::Str(s) = v {
-                inst.core
-                    .string_buffer
-                    .push(CString::new(s.as_str()).unwrap_or_default());
+                inst.core.string_buffer.push(CString::new(s.as_str()).unwrap_or_default());
                 out.push(inst.core.string_buffer.last().expect("pushed").as_ptr());
             }
         },
@@ -689,80 +589,30 @@ pub unsafe extern "C" fn fmi3GetString(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetFloat64(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *const f64,
-    nv: usize,
-) -> Fmi3Status {
-    set(
-        c,
-        "fmi3SetFloat64",
-        vr,
-        n,
-        values,
-        nv,
-        &[VarType::Real],
-        "Float64",
-        |x| Ok(Value::Real(x)),
-    )
+pub unsafe extern "C" fn fmi3SetFloat64(c: Fmi3Instance, vr: *const u32, n: usize, values: *const f64, nv: usize) -> Fmi3Status {
+    set(c, "fmi3SetFloat64", vr, n, values, nv, &[VarType::Real], "Float64", |x| {
+        Ok(Value::Real(x))
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetInt32(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *const i32,
-    nv: usize,
-) -> Fmi3Status {
-    set(
-        c,
-        "fmi3SetInt32",
-        vr,
-        n,
-        values,
-        nv,
-        &[VarType::Integer],
-        "Int32",
-        |x| Ok(Value::Int(x as i64)),
-    )
+pub unsafe extern "C" fn fmi3SetInt32(c: Fmi3Instance, vr: *const u32, n: usize, values: *const i32, nv: usize) -> Fmi3Status {
+    set(c, "fmi3SetInt32", vr, n, values, nv, &[VarType::Integer], "Int32", |x| {
+        Ok(Value::Int(x as i64))
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetUInt64(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *const u64,
-    nv: usize,
-) -> Fmi3Status {
-    set(
-        c,
-        "fmi3SetUInt64",
-        vr,
-        n,
-        values,
-        nv,
-        &[VarType::Count],
-        "UInt64",
-        |x| {
-            i64::try_from(x)
-                .map(Value::Int)
-                .map_err(|_| Failure::Error(format!("UInt64 value {x} is out of range")))
-        },
-    )
+pub unsafe extern "C" fn fmi3SetUInt64(c: Fmi3Instance, vr: *const u32, n: usize, values: *const u64, nv: usize) -> Fmi3Status {
+    set(c, "fmi3SetUInt64", vr, n, values, nv, &[VarType::Count], "UInt64", |x| {
+        i64::try_from(x)
+            .map(Value::Int)
+            .map_err(|_| Failure::Error(format!("UInt64 value {x} is out of range")))
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetBoolean(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *const bool,
-    nv: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3SetBoolean(c: Fmi3Instance, vr: *const u32, n: usize, values: *const bool, nv: usize) -> Fmi3Status {
     // read as bytes: a C bool other than 0/1 must not become an invalid Rust bool
     set(
         c,
@@ -778,13 +628,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetString(
-    c: Fmi3Instance,
-    vr: *const u32,
-    n: usize,
-    values: *const Fmi3String,
-    nv: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3SetString(c: Fmi3Instance, vr: *const u32, n: usize, values: *const Fmi3String, nv: usize) -> Fmi3Status {
     set(
         c,
         "fmi3SetString",
@@ -805,13 +649,7 @@ pub unsafe extern "C" fn fmi3SetString(
 macro_rules! no_variables_of_type {
     ($get:ident, $set:ident, $t:ty) => {
         #[no_mangle]
-        pub unsafe extern "C" fn $get(
-            c: Fmi3Instance,
-            vr: *const u32,
-            n: usize,
-            _values: *mut $t,
-            _nv: usize,
-        ) -> Fmi3Status {
+        pub unsafe extern "C" fn $get(c: Fmi3Instance, vr: *const u32, n: usize, _values: *mut $t, _nv: usize) -> Fmi3Status {
             with(c, stringify!($get), |inst| {
                 inst.require(READABLE)?;
                 if n == 0 {
@@ -820,20 +658,11 @@ macro_rules! no_variables_of_type {
                 if vr.is_null() {
                     return error("null valueReferences");
                 }
-                error(format!(
-                    "value reference {} is not a variable of this type",
-                    *vr
-                ))
+                error(format!("value reference {} is not a variable of this type", *vr))
             })
         }
         #[no_mangle]
-        pub unsafe extern "C" fn $set(
-            c: Fmi3Instance,
-            vr: *const u32,
-            n: usize,
-            _values: *const $t,
-            _nv: usize,
-        ) -> Fmi3Status {
+        pub unsafe extern "C" fn $set(c: Fmi3Instance, vr: *const u32, n: usize, _values: *const $t, _nv: usize) -> Fmi3Status {
             with(c, stringify!($set), |inst| {
                 inst.require(SETTABLE)?;
                 if n == 0 {
@@ -842,10 +671,7 @@ macro_rules! no_variables_of_type {
                 if vr.is_null() {
                     return error("null valueReferences");
                 }
-                error(format!(
-                    "value reference {} is not a variable of this type",
-                    *vr
-                ))
+                error(format!("value reference {} is not a variable of this type", *vr))
             })
         }
     };
@@ -1031,9 +857,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         }
         let now = inst.core.time;
         if (t - now).abs() > 1e-9 * now.abs().max(t.abs()).max(1.0) {
-            return error(format!(
-                "currentCommunicationPoint {t} is not the FMU's time {now}"
-            ));
+            return error(format!("currentCommunicationPoint {t} is not the FMU's time {now}"));
         }
         let core = &mut inst.core;
         match core.model.do_step(&mut core.values, t, h, &core.log) {
@@ -1057,19 +881,9 @@ pub unsafe extern "C" fn fmi3DoStep(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-    c: Fmi3Instance,
-    vr: u32,
-    n: *mut usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(c: Fmi3Instance, vr: u32, n: *mut usize) -> Fmi3Status {
     with(c, "fmi3GetNumberOfVariableDependencies", |inst| {
-        inst.require(&[
-            InitializationMode,
-            EventMode,
-            StepMode,
-            StepDiscarded,
-            Terminated,
-        ])?;
+        inst.require(&[InitializationMode, EventMode, StepMode, StepDiscarded, Terminated])?;
         if n.is_null() {
             return error("nDependencies is null");
         }
@@ -1090,27 +904,12 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     n: usize,
 ) -> Fmi3Status {
     with(c, "fmi3GetVariableDependencies", |inst| {
-        inst.require(&[
-            InitializationMode,
-            EventMode,
-            StepMode,
-            StepDiscarded,
-            Terminated,
-        ])?;
+        inst.require(&[InitializationMode, EventMode, StepMode, StepDiscarded, Terminated])?;
         let v = inst.core.variable(vr)?;
         if n != v.depends_on.len() {
-            return error(format!(
-                "nDependencies = {n}, {} has {}",
-                v.name,
-                v.depends_on.len()
-            ));
+            return error(format!("nDependencies = {n}, {} has {}", v.name, v.depends_on.len()));
         }
-        if n > 0
-            && (elem_dep.is_null()
-                || independents.is_null()
-                || elem_ind.is_null()
-                || kinds.is_null())
-        {
+        if n > 0 && (elem_dep.is_null() || independents.is_null() || elem_ind.is_null() || kinds.is_null()) {
             return error("null output array");
         }
         for (i, d) in v.depends_on.iter().enumerate() {
@@ -1188,11 +987,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(c: Fmi3Instance, state: *mut Fmi3FmuSt
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-    c: Fmi3Instance,
-    state: Fmi3FmuState,
-    size: *mut usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
     with(c, "fmi3SerializedFMUStateSize", |inst| {
         inst.require(ANY_BUT_ERROR)?;
         if size.is_null() {
@@ -1204,12 +999,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SerializeFMUState(
-    c: Fmi3Instance,
-    state: Fmi3FmuState,
-    bytes: *mut u8,
-    size: usize,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3SerializeFMUState(c: Fmi3Instance, state: Fmi3FmuState, bytes: *mut u8, size: usize) -> Fmi3Status {
     with(c, "fmi3SerializeFMUState", |inst| {
         inst.require(ANY_BUT_ERROR)?;
         let b = inst.core.serialize(&saved(state)?.state);
@@ -1217,10 +1007,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
             return error("serializedState is null");
         }
         if size < b.len() {
-            return error(format!(
-                "buffer of {size} bytes is smaller than the state ({} bytes)",
-                b.len()
-            ));
+            return error(format!("buffer of {size} bytes is smaller than the state ({} bytes)", b.len()));
         }
         std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, b.len());
         Ok(Fmi3Status::Ok)
@@ -1228,12 +1015,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(
-    c: Fmi3Instance,
-    bytes: *const u8,
-    size: usize,
-    state: *mut Fmi3FmuState,
-) -> Fmi3Status {
+pub unsafe extern "C" fn fmi3DeserializeFMUState(c: Fmi3Instance, bytes: *const u8, size: usize, state: *mut Fmi3FmuState) -> Fmi3Status {
     with(c, "fmi3DeserializeFMUState", |inst| {
         inst.require(ANY_BUT_ERROR)?;
         if bytes.is_null() || state.is_null() {
@@ -1241,9 +1023,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
         }
         let st = inst
             .core
-            .deserialize(std::slice::from_raw_parts(bytes, size), |p| {
-                Phase::from_u32(p).is_some()
-            })?;
+            .deserialize(std::slice::from_raw_parts(bytes, size), |p| Phase::from_u32(p).is_some())?;
         if !(*state).is_null() {
             saved(*state)?;
             drop(Box::from_raw(*state as *mut SavedState));
@@ -1276,10 +1056,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
         if n_unknowns == 0 {
             return Ok(Fmi3Status::Ok);
         }
-        if unknowns.is_null()
-            || sensitivity.is_null()
-            || (n_knowns > 0 && (knowns.is_null() || seed.is_null()))
-        {
+        if unknowns.is_null() || sensitivity.is_null() || (n_knowns > 0 && (knowns.is_null() || seed.is_null())) {
             return error("null array argument");
         }
         let u = std::slice::from_raw_parts(unknowns, n_unknowns);
@@ -1324,10 +1101,7 @@ mod tests {
             let s = with(c, "fmi3Test", |_| -> Outcome<Fmi3Status> { panic!("boom") });
             assert_eq!(s, Fmi3Status::Error);
             assert_eq!((*(c as *mut Instance)).phase, Error);
-            assert_eq!(
-                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-                Fmi3Status::Error
-            );
+            assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), Fmi3Status::Error);
             assert_eq!(fmi3Reset(c), Fmi3Status::Ok);
             fmi3FreeInstance(c);
         }

@@ -57,14 +57,7 @@ pub struct Core {
 }
 
 impl Core {
-    pub fn new(
-        info: &'static ModelInfo,
-        token: String,
-        fmi: u32,
-        name: String,
-        log: Logger,
-        resources: Option<PathBuf>,
-    ) -> Self {
+    pub fn new(info: &'static ModelInfo, token: String, fmi: u32, name: String, log: Logger, resources: Option<PathBuf>) -> Self {
         Core {
             info,
             token,
@@ -99,10 +92,7 @@ impl Core {
     pub fn variable(&self, vr: u32) -> Outcome<&'static Variable> {
         match self.values.variable(vr) {
             Some(v) if v.in_version(self.fmi) => Ok(v),
-            _ => error(format!(
-                "unknown value reference {vr} (model {})",
-                self.info.name
-            )),
+            _ => error(format!("unknown value reference {vr} (model {})", self.info.name)),
         }
     }
 
@@ -110,10 +100,7 @@ impl Core {
     pub fn typed(&self, vr: u32, tys: &[VarType], type_name: &str) -> Outcome<&'static Variable> {
         let v = self.variable(vr)?;
         if !tys.contains(&v.ty) || (v.dimension.is_some() && self.fmi == 2) {
-            return error(format!(
-                "value reference {vr} ({}) is not of type {type_name}",
-                v.name
-            ));
+            return error(format!("value reference {vr} ({}) is not of type {type_name}", v.name));
         }
         Ok(v)
     }
@@ -222,13 +209,8 @@ impl Core {
         state_bytes::seal(self.info.name, &self.token, &w.into_bytes())
     }
 
-    pub fn deserialize(
-        &self,
-        bytes: &[u8],
-        valid_phase: impl Fn(u32) -> bool,
-    ) -> Outcome<FmuState> {
-        let payload =
-            state_bytes::open(bytes, self.info.name, &self.token).map_err(Failure::Error)?;
+    pub fn deserialize(&self, bytes: &[u8], valid_phase: impl Fn(u32) -> bool) -> Outcome<FmuState> {
+        let payload = state_bytes::open(bytes, self.info.name, &self.token).map_err(Failure::Error)?;
         let mut r = Reader::new(payload);
         let mut inner = || -> Result<FmuState, String> {
             let phase = r.u32()?;
@@ -239,10 +221,7 @@ impl Core {
             let n = r.len(1)?;
             let table = self.info.variables;
             if n != table.len() {
-                return Err(format!(
-                    "FMU state has {n} variables, the model {}",
-                    table.len()
-                ));
+                return Err(format!("FMU state has {n} variables, the model {}", table.len()));
             }
             let mut vals = Vec::with_capacity(n);
             for var in table {
@@ -252,12 +231,7 @@ impl Core {
                     (2, VarType::Boolean, _) => Value::Bool(r.bool()?),
                     (3, VarType::String, _) => Value::Str(r.str()?),
                     (4, VarType::Real, true) => Value::Reals(r.f64s()?),
-                    (tag, _, _) => {
-                        return Err(format!(
-                            "FMU state value of {} has the wrong type tag {tag}",
-                            var.name
-                        ))
-                    }
+                    (tag, _, _) => return Err(format!("FMU state value of {} has the wrong type tag {tag}", var.name)),
                 };
                 vals.push(v);
             }
@@ -276,41 +250,26 @@ impl Core {
     }
 
     /// Checks the value references of a directional derivative and delegates.
-    pub fn directional_derivative(
-        &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Outcome<()> {
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> Outcome<()> {
         if !self.initialized {
-            return error(
-                "directional derivatives need an initialised model (after ExitInitializationMode)",
-            );
+            return error("directional derivatives need an initialised model (after ExitInitializationMode)");
         }
         for &u in unknowns {
             let v = self.typed(u, &[VarType::Real], "Real")?;
             if v.causality != Causality::Output {
-                return error(format!(
-                    "unknown {} (value reference {u}) is not an output",
-                    v.name
-                ));
+                return error(format!("unknown {} (value reference {u}) is not an output", v.name));
             }
         }
         for &k in knowns {
             let v = self.typed(k, &[VarType::Real], "Real")?;
             if v.causality != Causality::Input {
-                return error(format!(
-                    "known {} (value reference {k}) is not an input",
-                    v.name
-                ));
+                return error(format!("known {} (value reference {k}) is not an input", v.name));
             }
         }
         if let Some(s) = seed.iter().find(|s| !s.is_finite()) {
             return error(format!("seed {s} is not finite"));
         }
-        self.model
-            .directional_derivative(&self.values, unknowns, knowns, seed, out)?;
+        self.model.directional_derivative(&self.values, unknowns, knowns, seed, out)?;
         Ok(())
     }
 }

@@ -43,12 +43,7 @@ pub extern "C" fn hotpress_fmu_models() -> *const c_char {
 /// # Safety
 /// `model` is a NUL-terminated string; `buf` is null or points to `cap` writable bytes.
 #[no_mangle]
-pub unsafe extern "C" fn hotpress_fmu_model_description(
-    model: *const c_char,
-    fmi: c_int,
-    buf: *mut u8,
-    cap: usize,
-) -> isize {
+pub unsafe extern "C" fn hotpress_fmu_model_description(model: *const c_char, fmi: c_int, buf: *mut u8, cap: usize) -> isize {
     std::panic::catch_unwind(|| {
         if model.is_null() || !(fmi == 2 || fmi == 3) {
             return -1;

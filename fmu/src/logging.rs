@@ -8,27 +8,15 @@
 
 /// (name, description) of every category, in the order of the XML.
 pub const CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusWarning",
-        "Warnings: a call succeeded with a caveat",
-    ),
+    ("logStatusWarning", "Warnings: a call succeeded with a caveat"),
     (
         "logStatusDiscard",
         "A step was discarded: the solver did not converge, with its diagnosis",
     ),
-    (
-        "logStatusError",
-        "Errors: wrong call order, bad arguments, invalid values",
-    ),
+    ("logStatusError", "Errors: wrong call order, bad arguments, invalid values"),
     ("logStatusFatal", "Fatal errors"),
-    (
-        "logSolver",
-        "Per step: load increments, Newton iterations, residuals, retries",
-    ),
-    (
-        "logValidity",
-        "Results computed outside the contact laws' validity",
-    ),
+    ("logSolver", "Per step: load increments, Newton iterations, residuals, retries"),
+    ("logValidity", "Results computed outside the contact laws' validity"),
     ("logCalls", "Every FMI function call with its arguments"),
 ];
 
@@ -78,10 +66,7 @@ impl Logger {
                 Some(i) => idx.push(i),
                 None => {
                     let known: Vec<&str> = CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(format!(
-                        "unknown log category '{c}' (known: {})",
-                        known.join(", ")
-                    ));
+                    return Err(format!("unknown log category '{c}' (known: {})", known.join(", ")));
                 }
             }
         }
@@ -154,10 +139,7 @@ mod tests {
         let (log, got) = capture(false);
         log.solver("iterations");
         log.status(Level::Error, "bad");
-        assert_eq!(
-            got.lock().unwrap().as_slice(),
-            &[(Level::Error, "logStatusError".to_string())]
-        );
+        assert_eq!(got.lock().unwrap().as_slice(), &[(Level::Error, "logStatusError".to_string())]);
     }
 
     #[test]
@@ -167,9 +149,6 @@ mod tests {
         log.solver("x");
         log.status(Level::Warning, "w");
         assert_eq!(got.lock().unwrap().len(), 1);
-        assert!(log
-            .set_debug_logging(true, &["logNope"])
-            .unwrap_err()
-            .contains("logNope"));
+        assert!(log.set_debug_logging(true, &["logNope"]).unwrap_err().contains("logNope"));
     }
 }

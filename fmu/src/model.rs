@@ -42,13 +42,7 @@ pub trait Model: Send {
 
     /// One communication step [t, t + h]: the equilibrium at the inputs'
     /// current values, from the state at t; writes the outputs.
-    fn do_step(
-        &mut self,
-        values: &mut Values,
-        t: f64,
-        h: f64,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
 
     /// A copy of the internal state (not the variable values, which the glue keeps).
     fn snapshot(&self) -> Snapshot;

@@ -37,10 +37,7 @@ fn esc(s: &str) -> String {
 
 /// The variables of one FMI version, in document order.
 pub fn variables(info: &ModelInfo, fmi: u32) -> Vec<&'static Variable> {
-    info.variables
-        .iter()
-        .filter(|v| v.in_version(fmi))
-        .collect()
+    info.variables.iter().filter(|v| v.in_version(fmi)).collect()
 }
 
 fn causality(v: &Variable, fmi: u32) -> &'static str {
@@ -93,12 +90,7 @@ fn common_attrs(out: &mut String, v: &Variable, fmi: u32) {
     if !v.description.is_empty() {
         let _ = write!(out, " description=\"{}\"", esc(v.description));
     }
-    let _ = write!(
-        out,
-        " causality=\"{}\" variability=\"{}\"",
-        causality(v, fmi),
-        variability(v)
-    );
+    let _ = write!(out, " causality=\"{}\" variability=\"{}\"", causality(v, fmi), variability(v));
     if let Some(i) = initial(v) {
         let _ = write!(out, " initial=\"{i}\"");
     }
@@ -123,11 +115,7 @@ fn type_attrs(out: &mut String, v: &Variable, with_start: bool) {
 
 fn header(out: &mut String, info: &ModelInfo, fmi: u32, vars: &[&Variable]) {
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let id = if fmi == 2 {
-        "guid"
-    } else {
-        "instantiationToken"
-    };
+    let id = if fmi == 2 { "guid" } else { "instantiationToken" };
     let version = if fmi == 2 { "2.0" } else { "3.0" };
     let _ = writeln!(
         out,
@@ -172,18 +160,11 @@ fn header(out: &mut String, info: &ModelInfo, fmi: u32, vars: &[&Variable]) {
     }
     out.push_str("  <LogCategories>\n");
     for (n, d) in CATEGORIES {
-        let _ = writeln!(
-            out,
-            "    <Category name=\"{n}\" description=\"{}\"/>",
-            esc(d)
-        );
+        let _ = writeln!(out, "    <Category name=\"{n}\" description=\"{}\"/>", esc(d));
     }
     out.push_str("  </LogCategories>\n");
     let (t0, t1, h) = info.default_experiment;
-    let _ = writeln!(
-        out,
-        "  <DefaultExperiment startTime=\"{t0}\" stopTime=\"{t1}\" stepSize=\"{h}\"/>"
-    );
+    let _ = writeln!(out, "  <DefaultExperiment startTime=\"{t0}\" stopTime=\"{t1}\" stepSize=\"{h}\"/>");
 }
 
 fn fmi2(info: &ModelInfo) -> String {
@@ -216,12 +197,7 @@ fn fmi2(info: &ModelInfo) -> String {
     if !outputs.is_empty() {
         out.push_str("    <Outputs>\n");
         for (i, v) in &outputs {
-            let deps: Vec<String> = v
-                .depends_on
-                .iter()
-                .filter_map(|d| index(*d))
-                .map(|d| d.to_string())
-                .collect();
+            let deps: Vec<String> = v.depends_on.iter().filter_map(|d| index(*d)).map(|d| d.to_string()).collect();
             let kinds = vec!["dependent"; deps.len()];
             let _ = writeln!(
                 out,
@@ -262,20 +238,13 @@ fn fmi3(info: &ModelInfo) -> String {
                 let _ = writeln!(out, ">\n      <Start value=\"{s}\"/>\n    </{tag}>");
             }
             (_, Some(d), _) => {
-                let _ = writeln!(
-                    out,
-                    ">\n      <Dimension valueReference=\"{d}\"/>\n    </{tag}>"
-                );
+                let _ = writeln!(out, ">\n      <Dimension valueReference=\"{d}\"/>\n    </{tag}>");
             }
             _ => out.push_str("/>\n"),
         }
     }
     out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<&Variable> = vars
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .copied()
-        .collect();
+    let outputs: Vec<&Variable> = vars.iter().filter(|v| v.causality == Causality::Output).copied().collect();
     for v in &outputs {
         let deps: Vec<String> = v.depends_on.iter().map(|d| d.to_string()).collect();
         let kinds = vec!["dependent"; deps.len()];

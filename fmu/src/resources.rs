@@ -14,8 +14,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
             let hex = s
                 .get(i + 1..i + 3)
                 .ok_or_else(|| format!("truncated percent escape at {i} in '{s}'"))?;
-            let v = u8::from_str_radix(hex, 16)
-                .map_err(|_| format!("bad percent escape '%{hex}' in '{s}'"))?;
+            let v = u8::from_str_radix(hex, 16).map_err(|_| format!("bad percent escape '%{hex}' in '{s}'"))?;
             out.push(v);
             i += 3;
         } else {
@@ -33,14 +32,10 @@ pub fn from_fmi2_uri(uri: &str) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("resource location '{uri}' is not a file: URI"))?;
     // file:///p, file://localhost/p, file:/p
     let path = if let Some(r) = rest.strip_prefix("//") {
-        let slash = r
-            .find('/')
-            .ok_or_else(|| format!("resource location '{uri}' has no path"))?;
+        let slash = r.find('/').ok_or_else(|| format!("resource location '{uri}' has no path"))?;
         let host = &r[..slash];
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-            return Err(format!(
-                "resource location '{uri}' names a remote host '{host}'"
-            ));
+            return Err(format!("resource location '{uri}' names a remote host '{host}'"));
         }
         &r[slash..]
     } else {
@@ -62,14 +57,8 @@ mod tests {
             from_fmi2_uri("file:///tmp/a%20b/resources").unwrap(),
             PathBuf::from("/tmp/a b/resources")
         );
-        assert_eq!(
-            from_fmi2_uri("file:/tmp/x").unwrap(),
-            PathBuf::from("/tmp/x")
-        );
-        assert_eq!(
-            from_fmi2_uri("file://localhost/tmp/x").unwrap(),
-            PathBuf::from("/tmp/x")
-        );
+        assert_eq!(from_fmi2_uri("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+        assert_eq!(from_fmi2_uri("file://localhost/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
         assert!(from_fmi2_uri("http://example/x").is_err());
         assert!(from_fmi2_uri("file://other/x").is_err());
         assert!(from_fmi2_uri("file:///a%2").is_err());

@@ -15,20 +15,16 @@
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
-use crate::variables::{
-    Causality as C, Start as S, Value, Values, VarType as T, Variability as V, Variable,
-};
+use crate::variables::{Causality as C, Start as S, Value, Values, VarType as T, Variability as V, Variable};
 use hotpress::chain::ChainSpec;
-use hotpress::continuum::{
-    EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal,
-};
+use hotpress::continuum::{EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal};
 use hotpress::effective::{AlphaForm, ExpansionModel};
 use hotpress::material::{Material, PRESETS};
 
 pub use crate::chain::{
-    INPUTS, VR_CONVERGED, VR_LEFT_DISPLACEMENT, VR_LEFT_FORCE, VR_LEFT_HEAT_FLOW,
-    VR_LEFT_TEMPERATURE, VR_MATERIAL, VR_N, VR_NEWTON_ITERATIONS, VR_RADIUS, VR_RIGHT_DISPLACEMENT,
-    VR_RIGHT_FORCE, VR_RIGHT_HEAT_FLOW, VR_RIGHT_TEMPERATURE, VR_STRESS, VR_TIME, VR_T_REF,
+    INPUTS, VR_CONVERGED, VR_LEFT_DISPLACEMENT, VR_LEFT_FORCE, VR_LEFT_HEAT_FLOW, VR_LEFT_TEMPERATURE, VR_MATERIAL, VR_N,
+    VR_NEWTON_ITERATIONS, VR_RADIUS, VR_RIGHT_DISPLACEMENT, VR_RIGHT_FORCE, VR_RIGHT_HEAT_FLOW, VR_RIGHT_TEMPERATURE, VR_STRESS, VR_TIME,
+    VR_T_REF,
 };
 pub const VR_CELLS: u32 = 4;
 pub const VR_MODEL: u32 = 17;
@@ -153,11 +149,7 @@ fn spec(values: &Values) -> Result<RodSpec, String> {
     let n = values.int(VR_N).max(1) as usize;
     let mut chain = ChainSpec::new(material, n, values.real(VR_RADIUS));
     chain.t_ref_k = values.real(VR_T_REF);
-    let s = RodSpec::for_chain(
-        &chain,
-        values.int(VR_CELLS).max(1) as usize,
-        expansion(values)?,
-    );
+    let s = RodSpec::for_chain(&chain, values.int(VR_CELLS).max(1) as usize, expansion(values)?);
     s.validate().map_err(|e| e.to_string())?;
     Ok(s)
 }
@@ -199,10 +191,7 @@ fn write_outputs(sol: &RodSolution, values: &mut Values, log: &Logger) {
     }
     values.put(VR_CONVERGED, Value::Bool(sol.converged));
     values.put(VR_CONTACT, Value::Bool(sol.contact));
-    values.put(
-        VR_NEWTON_ITERATIONS,
-        Value::Int(sol.newton_iterations as i64),
-    );
+    values.put(VR_NEWTON_ITERATIONS, Value::Int(sol.newton_iterations as i64));
     if log.enabled("logValidity") {
         for w in &sol.warnings {
             log.validity(&format!("{}: {}", w.kind, w.message));
@@ -210,12 +199,7 @@ fn write_outputs(sol: &RodSolution, values: &mut Values, log: &Logger) {
     }
 }
 
-fn solve(
-    rod: &mut Rod,
-    bc: &RodBoundary,
-    log: &Logger,
-    at: f64,
-) -> Result<RodSolution, ModelError> {
+fn solve(rod: &mut Rod, bc: &RodBoundary, log: &Logger, at: f64) -> Result<RodSolution, ModelError> {
     let mut trial = rod.clone();
     match trial.solve(bc) {
         Ok(sol) => {
@@ -226,24 +210,20 @@ fn solve(
             *rod = trial;
             Ok(sol)
         }
-        Err(e) => Err(ModelError::Discard(format!(
-            "no rod equilibrium at t = {at}: {e}"
-        ))),
+        Err(e) => Err(ModelError::Discard(format!("no rod equilibrium at t = {at}: {e}"))),
     }
 }
 
 impl Model for RodModel {
     fn check(&self, vr: u32, values: &Values) -> Result<(), String> {
         match vr {
-            VR_MATERIAL => Material::preset(values.string(VR_MATERIAL))
-                .map(|_| ())
-                .map_err(|_| {
-                    format!(
-                        "invalid material '{}' (allowed: {})",
-                        values.string(VR_MATERIAL),
-                        PRESETS.join(", ")
-                    )
-                }),
+            VR_MATERIAL => Material::preset(values.string(VR_MATERIAL)).map(|_| ()).map_err(|_| {
+                format!(
+                    "invalid material '{}' (allowed: {})",
+                    values.string(VR_MATERIAL),
+                    PRESETS.join(", ")
+                )
+            }),
             VR_MODEL => expansion(values).map(|_| ()),
             _ => Ok(()),
         }
@@ -253,25 +233,16 @@ impl Model for RodModel {
         let spec = spec(values).map_err(ModelError::Error)?;
         let mut rod = Rod::new(spec).map_err(|e| ModelError::Error(e.to_string()))?;
         let bc = boundary(values);
-        bc.validate()
-            .map_err(|e| ModelError::Error(e.to_string()))?;
-        let sol = solve(&mut rod, &bc, log, 0.0)
-            .map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        bc.validate().map_err(|e| ModelError::Error(e.to_string()))?;
+        let sol = solve(&mut rod, &bc, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&sol, values, log);
         self.rod = Some((rod, bc));
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        values: &mut Values,
-        t: f64,
-        h: f64,
-        log: &Logger,
-    ) -> Result<(), ModelError> {
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
         let bc = boundary(values);
-        bc.validate()
-            .map_err(|e| ModelError::Error(e.to_string()))?;
+        bc.validate().map_err(|e| ModelError::Error(e.to_string()))?;
         let (rod, last) = self
             .rod
             .as_mut()
@@ -325,8 +296,7 @@ impl Model for RodModel {
             right: end()?,
         };
         let mut rod = Rod::new(spec(values)?).map_err(|e| e.to_string())?;
-        rod.solve(&bc)
-            .map_err(|e| format!("re-solving the rod of the FMU state: {e}"))?;
+        rod.solve(&bc).map_err(|e| format!("re-solving the rod of the FMU state: {e}"))?;
         Ok(Box::new(Some((rod, bc))))
     }
 
@@ -343,12 +313,7 @@ impl Model for RodModel {
             .as_ref()
             .ok_or_else(|| ModelError::Error("the rod is not initialised yet".into()))?;
         let _ = values;
-        let mut acc = real_outputs(
-            &rod.clone()
-                .solve(bc0)
-                .map_err(|e| ModelError::Error(e.to_string()))?,
-        )
-        .map(|(v, _)| (v, 0.0));
+        let mut acc = real_outputs(&rod.clone().solve(bc0).map_err(|e| ModelError::Error(e.to_string()))?).map(|(v, _)| (v, 0.0));
         let l0 = rod.spec().length_m;
         for (k, s) in knowns.iter().zip(seed) {
             if *s == 0.0 {
@@ -361,9 +326,7 @@ impl Model for RodModel {
             let h = if j < 2 {
                 1e-6 * l0
             } else {
-                1e-4 * values
-                    .real(VR_LEFT_TEMPERATURE)
-                    .max(values.real(VR_RIGHT_TEMPERATURE))
+                1e-4 * values.real(VR_LEFT_TEMPERATURE).max(values.real(VR_RIGHT_TEMPERATURE))
             };
             let at = |x: f64| -> Result<[(u32, f64); 14], ModelError> {
                 let mut bc = *bc0;
@@ -383,9 +346,11 @@ impl Model for RodModel {
                     2 => addt(&mut bc.left.thermal),
                     _ => addt(&mut bc.right.thermal),
                 }
-                Ok(real_outputs(&rod.clone().solve(&bc).map_err(|e| {
-                    ModelError::Error(format!("directional derivative: {e}"))
-                })?))
+                Ok(real_outputs(
+                    &rod.clone()
+                        .solve(&bc)
+                        .map_err(|e| ModelError::Error(format!("directional derivative: {e}")))?,
+                ))
             };
             let (p, m) = (at(h)?, at(-h)?);
             for (o, (a, b)) in acc.iter_mut().zip(p.iter().zip(&m)) {
@@ -397,9 +362,7 @@ impl Model for RodModel {
                 .iter()
                 .find(|(v, _)| v == u)
                 .map(|x| x.1)
-                .ok_or_else(|| {
-                    ModelError::Error(format!("value reference {u} is not a real output"))
-                })?;
+                .ok_or_else(|| ModelError::Error(format!("value reference {u} is not a real output")))?;
         }
         Ok(())
     }
@@ -416,20 +379,13 @@ mod tests {
     #[test]
     fn rod_outputs_are_the_library_solution() {
         let mut v = Values::new(&VARIABLES);
-        v.put(
-            VR_RIGHT_DISPLACEMENT,
-            Value::Real(0.01 * 20.0 * crate::chain::DEFAULT_RADIUS_M),
-        );
+        v.put(VR_RIGHT_DISPLACEMENT, Value::Real(0.01 * 20.0 * crate::chain::DEFAULT_RADIUS_M));
         v.put(VR_RIGHT_TEMPERATURE, Value::Real(400.0));
         let mut m = RodModel::default();
         m.initialize(&mut v, &Logger::silent()).unwrap();
         let chain = ChainSpec::new(Material::ss304(), 10, crate::chain::DEFAULT_RADIUS_M);
         let spec = RodSpec::for_chain(&chain, 50, ExpansionModel::Improved(AlphaForm::Approx));
-        let sol = hotpress::continuum::solve(
-            spec.clone(),
-            &RodBoundary::strain(&spec, 0.01, 293.0, 400.0),
-        )
-        .unwrap();
+        let sol = hotpress::continuum::solve(spec.clone(), &RodBoundary::strain(&spec, 0.01, 293.0, 400.0)).unwrap();
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);
         assert_eq!(v.real(VR_RIGHT_HEAT_FLOW), sol.right.heat_flow_w);
         assert!(sol.stress_pa > 0.0);

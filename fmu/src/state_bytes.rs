@@ -110,16 +110,13 @@ impl<'a> Reader<'a> {
         let n = self.u64()?;
         let left = (self.buf.len() - self.pos) as u64;
         if n.saturating_mul(min_size.max(1) as u64) > left {
-            return Err(format!(
-                "state claims {n} elements but only {left} bytes are left"
-            ));
+            return Err(format!("state claims {n} elements but only {left} bytes are left"));
         }
         Ok(n as usize)
     }
     pub fn str(&mut self) -> Result<String, String> {
         let n = self.len(1)?;
-        String::from_utf8(self.take(n)?.to_vec())
-            .map_err(|_| "state string is not UTF-8".to_string())
+        String::from_utf8(self.take(n)?.to_vec()).map_err(|_| "state string is not UTF-8".to_string())
     }
     pub fn f64s(&mut self) -> Result<Vec<f64>, String> {
         let n = self.len(8)?;
@@ -129,10 +126,7 @@ impl<'a> Reader<'a> {
         if self.pos == self.buf.len() {
             Ok(())
         } else {
-            Err(format!(
-                "{} unexpected bytes after the state",
-                self.buf.len() - self.pos
-            ))
+            Err(format!("{} unexpected bytes after the state", self.buf.len() - self.pos))
         }
     }
 }
@@ -164,21 +158,15 @@ pub fn open<'a>(bytes: &'a [u8], model: &str, token: &str) -> Result<&'a [u8], S
     r.take(8)?;
     let v = r.u32()?;
     if v != FORMAT_VERSION {
-        return Err(format!(
-            "FMU state format version {v}, this FMU reads version {FORMAT_VERSION}"
-        ));
+        return Err(format!("FMU state format version {v}, this FMU reads version {FORMAT_VERSION}"));
     }
     let m = r.str()?;
     if m != model {
-        return Err(format!(
-            "FMU state is of model '{m}', this instance is '{model}'"
-        ));
+        return Err(format!("FMU state is of model '{m}', this instance is '{model}'"));
     }
     let t = r.str()?;
     if t != token {
-        return Err(format!(
-            "FMU state was made by an FMU with token {t}, this one is {token}"
-        ));
+        return Err(format!("FMU state was made by an FMU with token {t}, this one is {token}"));
     }
     let n = r.len(1)?;
     let payload = r.take(n)?;
@@ -198,24 +186,16 @@ mod tests {
         w.f64s(&[1.0, 2.0]);
         let payload = w.into_bytes();
         let bytes = seal("hotpress_chain", "{tok}", &payload);
-        assert_eq!(
-            open(&bytes, "hotpress_chain", "{tok}").unwrap(),
-            payload.as_slice()
-        );
+        assert_eq!(open(&bytes, "hotpress_chain", "{tok}").unwrap(), payload.as_slice());
         for i in 0..bytes.len() {
             let mut b = bytes.clone();
             b[i] ^= 0x20;
-            assert!(
-                open(&b, "hotpress_chain", "{tok}").is_err(),
-                "flip at {i} accepted"
-            );
+            assert!(open(&b, "hotpress_chain", "{tok}").is_err(), "flip at {i} accepted");
         }
         for n in 0..bytes.len() {
             assert!(open(&bytes[..n], "hotpress_chain", "{tok}").is_err());
         }
-        assert!(open(&bytes, "hotpress_rod", "{tok}")
-            .unwrap_err()
-            .contains("hotpress_rod"));
+        assert!(open(&bytes, "hotpress_rod", "{tok}").unwrap_err().contains("hotpress_rod"));
         assert!(open(&bytes, "hotpress_chain", "{other}").is_err());
     }
 

@@ -77,13 +77,7 @@ pub struct Variable {
 
 impl Variable {
     /// A scalar with no unit, range or dependencies; the builders below fill the rest.
-    pub const fn new(
-        name: &'static str,
-        vr: u32,
-        ty: VarType,
-        causality: Causality,
-        variability: Variability,
-    ) -> Self {
+    pub const fn new(name: &'static str, vr: u32, ty: VarType, causality: Causality, variability: Variability) -> Self {
         Variable {
             name,
             vr,
@@ -141,10 +135,7 @@ impl Variable {
 
     /// The host sets it (parameters and inputs); everything else is computed.
     pub fn settable(&self) -> bool {
-        matches!(
-            self.causality,
-            Causality::Structural | Causality::Parameter | Causality::Input
-        )
+        matches!(self.causality, Causality::Structural | Causality::Parameter | Causality::Input)
     }
 }
 
@@ -255,11 +246,7 @@ impl Values {
     /// Replaces every value from a list in table order (deserialization).
     pub fn replace_all(&mut self, values: Vec<Value>) -> Result<(), String> {
         if values.len() != self.values.len() {
-            return Err(format!(
-                "{} values for a table of {}",
-                values.len(),
-                self.values.len()
-            ));
+            return Err(format!("{} values for a table of {}", values.len(), self.values.len()));
         }
         self.values = values;
         Ok(())

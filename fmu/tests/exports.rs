@@ -142,40 +142,23 @@ fn every_fmi2_and_fmi3_function_is_exported() {
     }
     assert!(missing.is_empty(), "not exported: {missing:?}");
     let distinct: std::collections::BTreeSet<_> = FMI3.iter().collect();
-    assert_eq!(
-        (distinct.len(), FMI3.len()),
-        (75, 75),
-        "the FMI 3.0 API has 75 functions"
-    );
+    assert_eq!((distinct.len(), FMI3.len()), (75, 75), "the FMI 3.0 API has 75 functions");
 }
 
 #[test]
 fn the_packer_entry_point_returns_the_generated_description() {
     let lib = unsafe { libloading::Library::new(library()).unwrap() };
     type Describe = unsafe extern "C" fn(*const std::os::raw::c_char, i32, *mut u8, usize) -> isize;
-    let describe: libloading::Symbol<Describe> =
-        unsafe { lib.get(b"hotpress_fmu_model_description").unwrap() };
+    let describe: libloading::Symbol<Describe> = unsafe { lib.get(b"hotpress_fmu_model_description").unwrap() };
     for m in model::models() {
         let name = std::ffi::CString::new(m.name).unwrap();
         for fmi in [2, 3] {
             let n = unsafe { describe(name.as_ptr(), fmi, std::ptr::null_mut(), 0) };
             let mut buf = vec![0u8; n as usize];
-            assert_eq!(
-                unsafe { describe(name.as_ptr(), fmi, buf.as_mut_ptr(), buf.len()) },
-                n
-            );
-            assert_eq!(
-                String::from_utf8(buf).unwrap(),
-                model_description::generate(m, fmi as u32).0
-            );
+            assert_eq!(unsafe { describe(name.as_ptr(), fmi, buf.as_mut_ptr(), buf.len()) }, n);
+            assert_eq!(String::from_utf8(buf).unwrap(), model_description::generate(m, fmi as u32).0);
         }
-        assert_eq!(
-            unsafe { describe(name.as_ptr(), 4, std::ptr::null_mut(), 0) },
-            -1
-        );
+        assert_eq!(unsafe { describe(name.as_ptr(), 4, std::ptr::null_mut(), 0) }, -1);
     }
-    assert_eq!(
-        unsafe { describe(c"nope".as_ptr(), 2, std::ptr::null_mut(), 0) },
-        -1
-    );
+    assert_eq!(unsafe { describe(c"nope".as_ptr(), 2, std::ptr::null_mut(), 0) }, -1);
 }

@@ -14,35 +14,14 @@ fn guid_mismatch_null_callbacks_and_wrong_type_are_refused_with_a_message() {
     let (c, log) = Fmu2::try_new(c"{00000000-0000-0000-0000-000000000000}", false);
     assert!(c.is_null());
     assert!(
-        log.lock()
-            .unwrap()
-            .iter()
-            .any(|(s, _, m)| *s == 3 && m.contains("GUID mismatch")),
+        log.lock().unwrap().iter().any(|(s, _, m)| *s == 3 && m.contains("GUID mismatch")),
         "{:?}",
         log.lock().unwrap()
     );
     let g = guid(2);
     unsafe {
-        assert!(fmi2Instantiate(
-            c"x".as_ptr(),
-            FMI2_COSIMULATION,
-            g.as_ptr(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
-        assert!(fmi2Instantiate(
-            c"x".as_ptr(),
-            FMI2_COSIMULATION,
-            null(),
-            null(),
-            null(),
-            0,
-            0
-        )
-        .is_null());
+        assert!(fmi2Instantiate(c"x".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), null(), null(), 0, 0).is_null());
+        assert!(fmi2Instantiate(c"x".as_ptr(), FMI2_COSIMULATION, null(), null(), null(), 0, 0).is_null());
     }
     let (c, log) = {
         // model exchange is not offered
@@ -63,30 +42,16 @@ fn wrong_call_order_returns_error_and_leaves_the_instance_usable() {
             Fmi2Status::Error,
             "get before initialization"
         );
-        assert_eq!(
-            fmi2DoStep(f.c, 0.0, 0.1, 1),
-            Fmi2Status::Error,
-            "step before initialization"
-        );
-        assert_eq!(
-            fmi2ExitInitializationMode(f.c),
-            Fmi2Status::Error,
-            "exit before enter"
-        );
+        assert_eq!(fmi2DoStep(f.c, 0.0, 0.1, 1), Fmi2Status::Error, "step before initialization");
+        assert_eq!(fmi2ExitInitializationMode(f.c), Fmi2Status::Error, "exit before enter");
         assert_eq!(fmi2Terminate(f.c), Fmi2Status::Error);
         assert_eq!(fmi2CancelStep(f.c), Fmi2Status::Error);
     }
     assert!(f.logged("not allowed in state Instantiated"));
-    assert_eq!(
-        f.set_real(VR_RIGHT_DISPLACEMENT, 0.005 * L0),
-        Fmi2Status::Ok
-    );
+    assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, 0.005 * L0), Fmi2Status::Ok);
     assert_eq!(f.init(), Fmi2Status::Ok);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::Error);
         assert_eq!(fmi2EnterInitializationMode(f.c), Fmi2Status::Error);
     }
     // fixed parameters cannot change after initialization; inputs can
@@ -98,11 +63,7 @@ fn wrong_call_order_returns_error_and_leaves_the_instance_usable() {
     assert!(f.real(VR_STRESS) > 0.0);
     unsafe {
         assert_eq!(fmi2Terminate(f.c), Fmi2Status::Ok);
-        assert_eq!(
-            fmi2DoStep(f.c, 0.1, 0.1, 1),
-            Fmi2Status::Error,
-            "step after terminate"
-        );
+        assert_eq!(fmi2DoStep(f.c, 0.1, 0.1, 1), Fmi2Status::Error, "step after terminate");
         assert_eq!(fmi2Reset(f.c), Fmi2Status::Ok);
     }
     assert_eq!(f.init(), Fmi2Status::Ok, "usable again after reset");
@@ -118,29 +79,17 @@ fn null_pointers_give_error_never_a_crash() {
         assert_eq!(fmi2DoStep(null_mut(), 0.0, 1.0, 0), Fmi2Status::Error);
         assert_eq!(fmi2SetReal(f.c, null(), 1, &v), Fmi2Status::Error);
         assert_eq!(fmi2SetReal(f.c, &vr, 1, null()), Fmi2Status::Error);
-        assert_eq!(
-            fmi2SetString(f.c, &VR_MATERIAL, 1, &null()),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2SetString(f.c, &VR_MATERIAL, 1, &null()), Fmi2Status::Error);
         assert_eq!(fmi2SetDebugLogging(f.c, 1, 2, null()), Fmi2Status::Error);
         assert_eq!(fmi2GetFMUstate(f.c, null_mut()), Fmi2Status::Error);
         assert_eq!(fmi2SetFMUstate(f.c, null_mut()), Fmi2Status::Error);
         assert_eq!(fmi2FreeFMUstate(f.c, null_mut()), Fmi2Status::Error);
-        assert_eq!(
-            fmi2SerializedFMUstateSize(f.c, null_mut(), null_mut()),
-            Fmi2Status::Error
-        );
-        assert_eq!(
-            fmi2DeSerializeFMUstate(f.c, null(), 0, null_mut()),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2SerializedFMUstateSize(f.c, null_mut(), null_mut()), Fmi2Status::Error);
+        assert_eq!(fmi2DeSerializeFMUstate(f.c, null(), 0, null_mut()), Fmi2Status::Error);
         fmi2FreeInstance(null_mut());
         assert_eq!(f.init(), Fmi2Status::Ok);
         assert_eq!(fmi2GetReal(f.c, &vr, 1, null_mut()), Fmi2Status::Error);
-        assert_eq!(
-            fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, null_mut()),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, null_mut()), Fmi2Status::Error);
         assert_eq!(
             fmi2GetDirectionalDerivative(f.c, &vr, 1, null(), 1, null(), null_mut()),
             Fmi2Status::Error
@@ -159,23 +108,13 @@ fn unknown_value_references_and_wrong_types_are_errors() {
     assert_eq!(f.set_real(VR_TIME, 1.0), Fmi2Status::Error);
     assert_eq!(f.set_int(VR_RADIUS, 1), Fmi2Status::Error);
     assert!(f.logged("is not of type Integer"));
-    assert_eq!(
-        f.set_real(VR_STRESS, 1.0),
-        Fmi2Status::Error,
-        "outputs are not settable"
-    );
+    assert_eq!(f.set_real(VR_STRESS, 1.0), Fmi2Status::Error, "outputs are not settable");
     assert_eq!(f.init(), Fmi2Status::Ok);
     let mut v = 0.0;
     unsafe {
-        assert_eq!(
-            fmi2GetReal(f.c, &VR_POSITIONS, 1, &mut v),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2GetReal(f.c, &VR_POSITIONS, 1, &mut v), Fmi2Status::Error);
         let mut b = 0;
-        assert_eq!(
-            fmi2GetBoolean(f.c, &VR_CONVERGED, 1, &mut b),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2GetBoolean(f.c, &VR_CONVERGED, 1, &mut b), Fmi2Status::Ok);
         assert_eq!(b, FMI2_TRUE);
         let mut p: Fmi2String = null();
         assert_eq!(fmi2GetString(f.c, &VR_MATERIAL, 1, &mut p), Fmi2Status::Ok);
@@ -197,24 +136,14 @@ fn non_finite_and_out_of_range_values_are_refused_and_leave_the_value() {
     assert_eq!(f.set_string(VR_MATERIAL, "unobtainium"), Fmi2Status::Error);
     assert!(f.logged("allowed: ss304, aluminium, teflon"));
     assert_eq!(f.init(), Fmi2Status::Ok);
-    assert_eq!(
-        f.real(VR_RIGHT_TEMPERATURE),
-        293.0,
-        "refused values left the start value"
-    );
+    assert_eq!(f.real(VR_RIGHT_TEMPERATURE), 293.0, "refused values left the start value");
 }
 
 #[test]
 fn bad_step_sizes_and_times_are_errors() {
     let f = Fmu2::new();
     assert_eq!(f.init(), Fmi2Status::Ok);
-    for (t, h) in [
-        (0.0, -0.1),
-        (0.0, 0.0),
-        (0.0, f64::NAN),
-        (f64::INFINITY, 0.1),
-        (0.5, 0.1),
-    ] {
+    for (t, h) in [(0.0, -0.1), (0.0, 0.0), (0.0, f64::NAN), (f64::INFINITY, 0.1), (0.5, 0.1)] {
         assert_eq!(f.step(t, h), Fmi2Status::Error, "t {t} h {h}");
     }
     assert_eq!(f.step(0.0, 0.1), Fmi2Status::Ok);
@@ -231,45 +160,21 @@ fn a_step_without_equilibrium_is_discarded_with_terminated_and_last_successful_t
     // the walls pass through each other: no equilibrium exists
     assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, 1.5 * L0), Fmi2Status::Ok);
     assert_eq!(f.step(0.5, 0.5), Fmi2Status::Discard);
-    assert!(
-        f.logged("no equilibrium at t = 1"),
-        "{:?}",
-        f.log.lock().unwrap()
-    );
+    assert!(f.logged("no equilibrium at t = 1"), "{:?}", f.log.lock().unwrap());
     unsafe {
         let mut term = 0;
-        assert_eq!(
-            fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut term),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut term), Fmi2Status::Ok);
         assert_eq!(term, FMI2_TRUE);
         let mut last = 0.0;
-        assert_eq!(
-            fmi2GetRealStatus(f.c, FMI2_LAST_SUCCESSFUL_TIME, &mut last),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2GetRealStatus(f.c, FMI2_LAST_SUCCESSFUL_TIME, &mut last), Fmi2Status::Ok);
         assert_eq!(last, 0.5);
         let mut st = Fmi2Status::Ok;
-        assert_eq!(
-            fmi2GetStatus(f.c, FMI2_DO_STEP_STATUS, &mut st),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2GetStatus(f.c, FMI2_DO_STEP_STATUS, &mut st), Fmi2Status::Ok);
         assert_eq!(st, Fmi2Status::Discard);
-        assert_eq!(
-            fmi2GetIntegerStatus(f.c, FMI2_DO_STEP_STATUS, &mut 0),
-            Fmi2Status::Discard
-        );
+        assert_eq!(fmi2GetIntegerStatus(f.c, FMI2_DO_STEP_STATUS, &mut 0), Fmi2Status::Discard);
     }
-    assert_eq!(
-        f.real(VR_STRESS),
-        stress,
-        "outputs still those of the last good step"
-    );
-    assert_eq!(
-        f.step(1.0, 0.5),
-        Fmi2Status::Error,
-        "no further steps after a discard"
-    );
+    assert_eq!(f.real(VR_STRESS), stress, "outputs still those of the last good step");
+    assert_eq!(f.step(1.0, 0.5), Fmi2Status::Error, "no further steps after a discard");
     unsafe { assert_eq!(fmi2Terminate(f.c), Fmi2Status::Ok) };
 }
 
@@ -279,17 +184,11 @@ fn unsupported_functions_log_and_return_error() {
     unsafe {
         let vr = VR_RIGHT_DISPLACEMENT;
         let (o, v) = (1, 1.0);
-        assert_eq!(
-            fmi2SetRealInputDerivatives(f.c, &vr, 1, &o, &v),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2SetRealInputDerivatives(f.c, &vr, 1, &o, &v), Fmi2Status::Error);
         assert!(f.logged("canInterpolateInputs"));
         assert_eq!(f.init(), Fmi2Status::Ok);
         let mut out = 0.0;
-        assert_eq!(
-            fmi2GetRealOutputDerivatives(f.c, &VR_STRESS, 1, &o, &mut out),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2GetRealOutputDerivatives(f.c, &VR_STRESS, 1, &o, &mut out), Fmi2Status::Error);
     }
 }
 
@@ -298,15 +197,9 @@ fn debug_logging_categories_are_honoured() {
     let f = Fmu2::new();
     unsafe {
         let cats = [c"logSolver".as_ptr()];
-        assert_eq!(
-            fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()), Fmi2Status::Ok);
         let bad = [c"logNope".as_ptr()];
-        assert_eq!(
-            fmi2SetDebugLogging(f.c, 1, 1, bad.as_ptr()),
-            Fmi2Status::Error
-        );
+        assert_eq!(fmi2SetDebugLogging(f.c, 1, 1, bad.as_ptr()), Fmi2Status::Error);
     }
     f.set_real(VR_RIGHT_DISPLACEMENT, 0.01 * L0);
     assert_eq!(f.init(), Fmi2Status::Ok);
@@ -321,11 +214,7 @@ fn debug_logging_categories_are_honoured() {
     f.set_real(VR_RIGHT_DISPLACEMENT, 0.02 * L0);
     assert_eq!(f.step(0.0, 0.1), Fmi2Status::Ok);
     assert!(
-        !f.log
-            .lock()
-            .unwrap()
-            .iter()
-            .any(|(_, c, _)| c == "logSolver"),
+        !f.log.lock().unwrap().iter().any(|(_, c, _)| c == "logSolver"),
         "debug logging off: no solver chatter"
     );
 }
@@ -338,12 +227,7 @@ fn run_stroke(f: &Fmu2, n: usize, from: usize) -> Vec<Vec<f64>> {
             let (d, t) = stroke(i + 1, n);
             assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, d), Fmi2Status::Ok);
             assert_eq!(f.set_real(VR_RIGHT_TEMPERATURE, t), Fmi2Status::Ok);
-            assert_eq!(
-                f.step(i as f64 * 0.1, 0.1),
-                Fmi2Status::Ok,
-                "{:?}",
-                f.last_log()
-            );
+            assert_eq!(f.step(i as f64 * 0.1, 0.1), Fmi2Status::Ok, "{:?}", f.last_log());
             f.reals(&outs)
         })
         .collect()
@@ -397,10 +281,7 @@ fn a_serialized_state_restored_in_a_fresh_instance_continues_identically() {
             Fmi2Status::Error,
             "buffer too small"
         );
-        assert_eq!(
-            fmi2SerializeFMUstate(a.c, s, b.as_mut_ptr() as *mut Fmi2Byte, n),
-            Fmi2Status::Ok
-        );
+        assert_eq!(fmi2SerializeFMUstate(a.c, s, b.as_mut_ptr() as *mut Fmi2Byte, n), Fmi2Status::Ok);
         assert_eq!(fmi2FreeFMUstate(a.c, &mut s), Fmi2Status::Ok);
         assert!(s.is_null());
         b
@@ -417,12 +298,7 @@ fn a_serialized_state_restored_in_a_fresh_instance_continues_identically() {
         );
         assert!(b.logged("checksum"));
         assert_eq!(
-            fmi2DeSerializeFMUstate(
-                b.c,
-                bytes.as_ptr() as *const Fmi2Byte,
-                bytes.len() - 3,
-                &mut s
-            ),
+            fmi2DeSerializeFMUstate(b.c, bytes.as_ptr() as *const Fmi2Byte, bytes.len() - 3, &mut s),
             Fmi2Status::Error
         );
         assert_eq!(
@@ -490,15 +366,7 @@ fn directional_derivatives_match_finite_differences_through_the_api() {
         unsafe {
             assert_eq!(fmi2SetFMUstate(f.c, s), Fmi2Status::Ok);
             assert_eq!(
-                fmi2GetDirectionalDerivative(
-                    f.c,
-                    outs.as_ptr(),
-                    outs.len(),
-                    &known,
-                    1,
-                    &seed,
-                    d.as_mut_ptr()
-                ),
+                fmi2GetDirectionalDerivative(f.c, outs.as_ptr(), outs.len(), &known, 1, &seed, d.as_mut_ptr()),
                 Fmi2Status::Ok,
                 "{:?}",
                 f.last_log()
@@ -538,15 +406,7 @@ fn directional_derivatives_match_finite_differences_through_the_api() {
             Fmi2Status::Error
         );
         assert_eq!(
-            fmi2GetDirectionalDerivative(
-                f.c,
-                &VR_STRESS,
-                1,
-                &VR_LEFT_TEMPERATURE,
-                1,
-                &f64::NAN,
-                &mut d
-            ),
+            fmi2GetDirectionalDerivative(f.c, &VR_STRESS, 1, &VR_LEFT_TEMPERATURE, 1, &f64::NAN, &mut d),
             Fmi2Status::Error
         );
         assert_eq!(fmi2FreeFMUstate(f.c, &mut s), Fmi2Status::Ok);

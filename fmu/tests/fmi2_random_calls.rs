@@ -63,10 +63,7 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
             let k = rng.pick(16);
             let (got, want): (Fmi2Status, Fmi2Status) = unsafe {
                 match k {
-                    0 => (
-                        fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0),
-                        ok_if(o.phase == P::Instantiated),
-                    ),
+                    0 => (fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), ok_if(o.phase == P::Instantiated)),
                     1 => {
                         let w = ok_if(o.phase == P::Instantiated);
                         if o.phase == P::Instantiated {
@@ -97,10 +94,7 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                         let t = o.time - if w == Fmi2Status::Ok { 0.1 } else { 0.0 };
                         (fmi2DoStep(f.c, t, 0.1, 0), w)
                     }
-                    5 => (
-                        fmi2DoStep(f.c, o.time, -(rng.pick(3) as f64) * 0.1, 0),
-                        Fmi2Status::Error,
-                    ),
+                    5 => (fmi2DoStep(f.c, o.time, -(rng.pick(3) as f64) * 0.1, 0), Fmi2Status::Error),
                     6 => {
                         let d = disps[rng.pick(disps.len())];
                         let w = ok_if(matches!(o.phase, P::Instantiated | P::Init | P::Step));
@@ -111,12 +105,9 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     }
                     7 => {
                         let t = [293.0, 350.0, f64::NAN, -1.0][rng.pick(4)];
-                        let w = ok_if(
-                            matches!(o.phase, P::Instantiated | P::Init | P::Step) && t > 0.0,
-                        );
+                        let w = ok_if(matches!(o.phase, P::Instantiated | P::Init | P::Step) && t > 0.0);
                         (
-                            f.set_real(VR_LEFT_TEMPERATURE, 293.0)
-                                .max_ok(f.set_real(VR_RIGHT_TEMPERATURE, t)),
+                            f.set_real(VR_LEFT_TEMPERATURE, 293.0).max_ok(f.set_real(VR_RIGHT_TEMPERATURE, t)),
                             w.max_ok(Fmi2Status::Ok),
                         )
                     }
@@ -124,10 +115,7 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                         let mut v = 0.0;
                         (
                             fmi2GetReal(f.c, &VR_STRESS, 1, &mut v),
-                            ok_if(matches!(
-                                o.phase,
-                                P::Init | P::Step | P::Failed | P::Terminated
-                            )),
+                            ok_if(matches!(o.phase, P::Init | P::Step | P::Failed | P::Terminated)),
                         )
                     }
                     9 => {
@@ -179,19 +167,8 @@ fn random_call_sequences_always_return_the_status_the_standard_names() {
                     }
                     _ => {
                         let mut d = 0.0;
-                        let st = fmi2GetDirectionalDerivative(
-                            f.c,
-                            &VR_STRESS,
-                            1,
-                            &VR_RIGHT_DISPLACEMENT,
-                            1,
-                            &1.0,
-                            &mut d,
-                        );
-                        (
-                            st,
-                            ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)),
-                        )
+                        let st = fmi2GetDirectionalDerivative(f.c, &VR_STRESS, 1, &VR_RIGHT_DISPLACEMENT, 1, &1.0, &mut d);
+                        (st, ok_if(matches!(o.phase, P::Step | P::Failed | P::Terminated)))
                     }
                 }
             };

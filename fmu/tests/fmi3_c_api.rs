@@ -20,16 +20,7 @@ fn token_mismatch_and_other_interface_types_give_null_with_a_message() {
         .any(|(s, _, m)| *s == 3 && m.contains("instantiationToken mismatch")));
     let g = guid(3);
     unsafe {
-        assert!(fmi3InstantiateModelExchange(
-            c"x".as_ptr(),
-            g.as_ptr(),
-            null(),
-            false,
-            false,
-            null_mut(),
-            None
-        )
-        .is_null());
+        assert!(fmi3InstantiateModelExchange(c"x".as_ptr(), g.as_ptr(), null(), false, false, null_mut(), None).is_null());
     }
     // the FMI 2 GUID is not an FMI 3 token
     let (c, _) = Fmu3::with_token(&guid(2));
@@ -47,10 +38,7 @@ fn structural_parameter_sizes_the_particle_arrays() {
         assert_eq!(f.set_real(VR_RADIUS, 1e-3), Fmi3Status::Error);
         assert_eq!(fmi3ExitConfigurationMode(f.c), Fmi3Status::Ok);
     }
-    assert_eq!(
-        f.set_real(VR_RIGHT_DISPLACEMENT, 0.01 * 50.0 * DEFAULT_RADIUS_M),
-        Fmi3Status::Ok
-    );
+    assert_eq!(f.set_real(VR_RIGHT_DISPLACEMENT, 0.01 * 50.0 * DEFAULT_RADIUS_M), Fmi3Status::Ok);
     assert_eq!(f.init(), Fmi3Status::Ok);
     unsafe {
         let mut x = vec![0.0; 25];
@@ -60,16 +48,10 @@ fn structural_parameter_sizes_the_particle_arrays() {
             "nValues must match"
         );
         assert!(f.logged("nValues = 24"));
-        assert_eq!(
-            fmi3GetFloat64(f.c, &VR_POSITIONS, 1, x.as_mut_ptr(), 25),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3GetFloat64(f.c, &VR_POSITIONS, 1, x.as_mut_ptr(), 25), Fmi3Status::Ok);
         assert!(x.windows(2).all(|w| w[1] > w[0]), "positions left to right");
         let mut fc = vec![0.0; 25];
-        assert_eq!(
-            fmi3GetFloat64(f.c, &VR_CONTACT_FORCES, 1, fc.as_mut_ptr(), 25),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3GetFloat64(f.c, &VR_CONTACT_FORCES, 1, fc.as_mut_ptr(), 25), Fmi3Status::Ok);
         // isothermal chain without body forces: every contact carries the wall force
         let right = f.real(VR_RIGHT_FORCE);
         for v in &fc {
@@ -78,19 +60,13 @@ fn structural_parameter_sizes_the_particle_arrays() {
         // scalars and arrays in one call
         let vrs = [VR_STRESS, VR_TEMPERATURES, VR_TIME];
         let mut all = vec![0.0; 27];
-        assert_eq!(
-            fmi3GetFloat64(f.c, vrs.as_ptr(), 3, all.as_mut_ptr(), 27),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3GetFloat64(f.c, vrs.as_ptr(), 3, all.as_mut_ptr(), 27), Fmi3Status::Ok);
         assert_eq!(all[1], 293.0);
         let mut n = 0u64;
         assert_eq!(fmi3GetUInt64(f.c, &VR_N, 1, &mut n, 1), Fmi3Status::Ok);
         assert_eq!(n, 25);
         // arrays are not settable
-        assert_eq!(
-            fmi3SetFloat64(f.c, &VR_TEMPERATURES, 1, all.as_ptr(), 1),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3SetFloat64(f.c, &VR_TEMPERATURES, 1, all.as_ptr(), 1), Fmi3Status::Error);
     }
 }
 
@@ -99,32 +75,16 @@ fn wrong_state_order_and_bad_arguments_return_error() {
     let f = Fmu3::new();
     unsafe {
         let mut v = 0.0;
-        assert_eq!(
-            fmi3GetFloat64(f.c, &VR_STRESS, 1, &mut v, 1),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3GetFloat64(f.c, &VR_STRESS, 1, &mut v, 1), Fmi3Status::Error);
         assert_eq!(f.step(0.0, 0.1).0, Fmi3Status::Error);
         assert_eq!(fmi3ExitInitializationMode(f.c), Fmi3Status::Error);
         assert_eq!(fmi3EnterStepMode(f.c), Fmi3Status::Error);
-        assert_eq!(
-            fmi3SetFloat64(f.c, &VR_RIGHT_DISPLACEMENT, 1, &f64::NAN, 1),
-            Fmi3Status::Error
-        );
-        assert_eq!(
-            fmi3SetFloat64(f.c, &VR_RIGHT_DISPLACEMENT, 1, &0.0, 2),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3SetFloat64(f.c, &VR_RIGHT_DISPLACEMENT, 1, &f64::NAN, 1), Fmi3Status::Error);
+        assert_eq!(fmi3SetFloat64(f.c, &VR_RIGHT_DISPLACEMENT, 1, &0.0, 2), Fmi3Status::Error);
         assert_eq!(fmi3SetFloat64(f.c, null(), 1, &0.0, 1), Fmi3Status::Error);
-        assert_eq!(
-            fmi3SetFloat64(null_mut(), &VR_RIGHT_DISPLACEMENT, 1, &0.0, 1),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3SetFloat64(null_mut(), &VR_RIGHT_DISPLACEMENT, 1, &0.0, 1), Fmi3Status::Error);
         assert_eq!(fmi3SetInt8(f.c, &VR_N, 1, &1, 1), Fmi3Status::Error);
-        assert_eq!(
-            fmi3SetFloat64(f.c, &VR_TIME, 1, &1.0, 1),
-            Fmi3Status::Error,
-            "time is not settable"
-        );
+        assert_eq!(fmi3SetFloat64(f.c, &VR_TIME, 1, &1.0, 1), Fmi3Status::Error, "time is not settable");
         assert_eq!(fmi3SetFloat64(f.c, &77, 1, &1.0, 1), Fmi3Status::Error);
     }
     assert_eq!(f.init(), Fmi3Status::Ok);
@@ -135,16 +95,8 @@ fn wrong_state_order_and_bad_arguments_return_error() {
             Fmi3Status::Error,
             "structural parameter after init"
         );
-        assert_eq!(
-            fmi3EnterConfigurationMode(f.c),
-            Fmi3Status::Error,
-            "no reconfiguration"
-        );
-        assert_eq!(
-            fmi3EnterEventMode(f.c),
-            Fmi3Status::Error,
-            "event mode not requested"
-        );
+        assert_eq!(fmi3EnterConfigurationMode(f.c), Fmi3Status::Error, "no reconfiguration");
+        assert_eq!(fmi3EnterEventMode(f.c), Fmi3Status::Error, "event mode not requested");
         let (mut a, mut b, mut c2, mut last) = (false, false, false, 0.0);
         assert_eq!(
             fmi3DoStep(f.c, 0.0, 0.1, true, null_mut(), &mut b, &mut c2, &mut last),
@@ -171,43 +123,21 @@ fn unsupported_functions_log_and_return_error() {
         let mut x = 0.0;
         let mut n = 0usize;
         assert_eq!(fmi3GetContinuousStates(f.c, &mut x, 1), Fmi3Status::Error);
-        assert_eq!(
-            fmi3GetNumberOfContinuousStates(f.c, &mut n),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3GetNumberOfContinuousStates(f.c, &mut n), Fmi3Status::Error);
         assert_eq!(fmi3SetTime(f.c, 1.0), Fmi3Status::Error);
         assert_eq!(
-            fmi3GetAdjointDerivative(
-                f.c,
-                &VR_STRESS,
-                1,
-                &VR_RIGHT_DISPLACEMENT,
-                1,
-                &1.0,
-                1,
-                &mut x,
-                1
-            ),
+            fmi3GetAdjointDerivative(f.c, &VR_STRESS, 1, &VR_RIGHT_DISPLACEMENT, 1, &1.0, 1, &mut x, 1),
             Fmi3Status::Error
         );
-        assert_eq!(
-            fmi3GetClock(f.c, &VR_STRESS, 1, &mut false),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3GetClock(f.c, &VR_STRESS, 1, &mut false), Fmi3Status::Error);
         assert_eq!(fmi3ActivateModelPartition(f.c, 0, 0.0), Fmi3Status::Error);
-        assert_eq!(
-            fmi3GetOutputDerivatives(f.c, &VR_STRESS, 1, &1, &mut x, 1),
-            Fmi3Status::Error
-        );
+        assert_eq!(fmi3GetOutputDerivatives(f.c, &VR_STRESS, 1, &1, &mut x, 1), Fmi3Status::Error);
     }
     assert!(f.logged("not supported: model exchange"));
     // dependencies: every output depends on the four inputs
     unsafe {
         let mut n = 0;
-        assert_eq!(
-            fmi3GetNumberOfVariableDependencies(f.c, VR_STRESS, &mut n),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3GetNumberOfVariableDependencies(f.c, VR_STRESS, &mut n), Fmi3Status::Ok);
         assert_eq!(n, 4);
         let (mut e1, mut ind, mut e2, mut k) = ([0usize; 4], [0u32; 4], [0usize; 4], [0i32; 4]);
         assert_eq!(
@@ -246,17 +176,12 @@ fn event_mode_when_requested() {
             None,
         );
         assert!(!c.is_null());
-        assert_eq!(
-            fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), Fmi3Status::Ok);
         assert_eq!(fmi3ExitInitializationMode(c), Fmi3Status::Ok);
         let mut b = [true; 5];
         let mut t = 1.0;
         assert_eq!(
-            fmi3UpdateDiscreteStates(
-                c, &mut b[0], &mut b[1], &mut b[2], &mut b[3], &mut b[4], &mut t
-            ),
+            fmi3UpdateDiscreteStates(c, &mut b[0], &mut b[1], &mut b[2], &mut b[3], &mut b[4], &mut t),
             Fmi3Status::Ok
         );
         assert_eq!(b, [false; 5]);
@@ -267,10 +192,7 @@ fn event_mode_when_requested() {
             "in event mode"
         );
         assert_eq!(fmi3EnterStepMode(c), Fmi3Status::Ok);
-        assert_eq!(
-            fmi3DoStep(c, 0.0, 0.1, true, &mut a, &mut term, &mut e, &mut last),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3DoStep(c, 0.0, 0.1, true, &mut a, &mut term, &mut e, &mut last), Fmi3Status::Ok);
         assert_eq!(fmi3EnterEventMode(c), Fmi3Status::Ok);
         fmi3FreeInstance(c);
     }
@@ -290,11 +212,7 @@ fn discard_sets_terminate_and_last_successful_time_and_rolls_back() {
     let (st, term, last) = f.step(0.25, 0.25);
     assert_eq!((st, term, last), (Fmi3Status::Discard, true, 0.25));
     assert_eq!(f.real(VR_STRESS), stress);
-    assert_eq!(
-        f.step(0.25, 0.25).0,
-        Fmi3Status::Error,
-        "no step after a discard"
-    );
+    assert_eq!(f.step(0.25, 0.25).0, Fmi3Status::Error, "no step after a discard");
     unsafe {
         assert_eq!(fmi3SetFMUState(f.c, s), Fmi3Status::Ok);
         assert_eq!(fmi3FreeFMUState(f.c, &mut s), Fmi3Status::Ok);
@@ -327,10 +245,7 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
         let mut n = 0;
         assert_eq!(fmi3SerializedFMUStateSize(a.c, s, &mut n), Fmi3Status::Ok);
         let mut b = vec![0u8; n];
-        assert_eq!(
-            fmi3SerializeFMUState(a.c, s, b.as_mut_ptr(), n),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3SerializeFMUState(a.c, s, b.as_mut_ptr(), n), Fmi3Status::Ok);
         assert_eq!(fmi3FreeFMUState(a.c, &mut s), Fmi3Status::Ok);
         b
     };
@@ -338,10 +253,7 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
     let b = Fmu3::new();
     unsafe {
         let mut s: Fmi3FmuState = null_mut();
-        assert_eq!(
-            fmi3DeserializeFMUState(b.c, bytes.as_ptr(), bytes.len(), &mut s),
-            Fmi3Status::Ok
-        );
+        assert_eq!(fmi3DeserializeFMUState(b.c, bytes.as_ptr(), bytes.len(), &mut s), Fmi3Status::Ok);
         assert_eq!(fmi3SetFMUState(b.c, s), Fmi3Status::Ok);
         assert_eq!(fmi3FreeFMUState(b.c, &mut s), Fmi3Status::Ok);
     }
@@ -377,31 +289,11 @@ fn directional_derivatives_agree_with_fmi2_and_check_their_arguments() {
     let mut d = [0.0; 3];
     unsafe {
         assert_eq!(
-            fmi3GetDirectionalDerivative(
-                f.c,
-                outs.as_ptr(),
-                3,
-                knowns.as_ptr(),
-                2,
-                seed.as_ptr(),
-                2,
-                d.as_mut_ptr(),
-                3
-            ),
+            fmi3GetDirectionalDerivative(f.c, outs.as_ptr(), 3, knowns.as_ptr(), 2, seed.as_ptr(), 2, d.as_mut_ptr(), 3),
             Fmi3Status::Ok
         );
         assert_eq!(
-            fmi3GetDirectionalDerivative(
-                f.c,
-                outs.as_ptr(),
-                3,
-                knowns.as_ptr(),
-                2,
-                seed.as_ptr(),
-                1,
-                d.as_mut_ptr(),
-                3
-            ),
+            fmi3GetDirectionalDerivative(f.c, outs.as_ptr(), 3, knowns.as_ptr(), 2, seed.as_ptr(), 1, d.as_mut_ptr(), 3),
             Fmi3Status::Error
         );
     }
@@ -413,15 +305,7 @@ fn directional_derivatives_agree_with_fmi2_and_check_their_arguments() {
     assert_eq!(g.init(), hotpress_fmu::fmi2::Fmi2Status::Ok);
     let mut d2 = [0.0; 3];
     unsafe {
-        hotpress_fmu::fmi2::fmi2GetDirectionalDerivative(
-            g.c,
-            outs.as_ptr(),
-            3,
-            knowns.as_ptr(),
-            2,
-            seed.as_ptr(),
-            d2.as_mut_ptr(),
-        );
+        hotpress_fmu::fmi2::fmi2GetDirectionalDerivative(g.c, outs.as_ptr(), 3, knowns.as_ptr(), 2, seed.as_ptr(), d2.as_mut_ptr());
     }
     assert_eq!(d, d2);
 }

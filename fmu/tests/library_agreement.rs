@@ -27,11 +27,7 @@ fn fmu_outputs_equal_the_library_for_three_materials() {
         f.set_real(VR_LEFT_TEMPERATURE, tl);
         f.set_real(VR_RIGHT_TEMPERATURE, tr);
         assert_eq!(f.init(), Fmi2Status::Ok);
-        assert_eq!(
-            f.real(VR_STRESS),
-            lib.stress_pa,
-            "{mat}: same computation, same bits"
-        );
+        assert_eq!(f.real(VR_STRESS), lib.stress_pa, "{mat}: same computation, same bits");
         assert_eq!(f.real(VR_RIGHT_FORCE), lib.wall_force_n);
         assert_eq!(-f.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w);
         // stroke of 40 steps
@@ -53,10 +49,7 @@ fn fmu_outputs_equal_the_library_for_three_materials() {
             lib.stress_pa
         );
         if lib.heat_flow_w != 0.0 {
-            assert!(
-                rel(-g.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w) < 1e-9,
-                "{mat}"
-            );
+            assert!(rel(-g.real(VR_RIGHT_HEAT_FLOW), lib.heat_flow_w) < 1e-9, "{mat}");
         }
     }
 }

@@ -16,8 +16,7 @@ fn model_descriptions_match_their_snapshots() {
                 std::fs::create_dir_all(&dir).unwrap();
                 std::fs::write(&path, &xml).unwrap();
             }
-            let want = std::fs::read_to_string(&path)
-                .unwrap_or_else(|_| panic!("{} missing (UPDATE_SNAPSHOTS=1)", path.display()));
+            let want = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{} missing (UPDATE_SNAPSHOTS=1)", path.display()));
             assert_eq!(
                 xml,
                 want,
@@ -46,10 +45,7 @@ fn fmi2_description_follows_the_schema_rules() {
             "<Outputs>",
             "<InitialUnknowns>",
         ];
-        let pos: Vec<usize> = order
-            .iter()
-            .map(|t| xml.find(t).unwrap_or_else(|| panic!("{t} missing")))
-            .collect();
+        let pos: Vec<usize> = order.iter().map(|t| xml.find(t).unwrap_or_else(|| panic!("{t} missing"))).collect();
         assert!(pos.windows(2).all(|w| w[0] < w[1]), "element order {pos:?}");
         // 1-based indices: the first Unknown of Outputs points at an output variable
         let n_vars = xml.matches("<ScalarVariable").count();

@@ -336,7 +336,8 @@ impl<const D: usize> Bed<D> {
             g.pair_dt.push(temps[m] - temps[n]);
         }
         for (w, wall) in sys.walls.iter().enumerate() {
-            g.wall_dt.push(wall.candidates.iter().map(|&i| temps[i] - self.loads[w].temperature_k).collect());
+            g.wall_dt
+                .push(wall.candidates.iter().map(|&i| temps[i] - self.loads[w].temperature_k).collect());
         }
         self.state.geometry = g;
         self.jac.set_pattern(self.system.n_particles(), &pairs);

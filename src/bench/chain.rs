@@ -3,8 +3,8 @@
 
 use super::{memory, time, BenchRow};
 use crate::chain::{Chain, ChainLoad, ChainSpec};
-use crate::load_path::PathOptions;
 use crate::linear::SparseLu;
+use crate::load_path::PathOptions;
 use crate::material::Material;
 
 fn spec(n: usize) -> ChainSpec {
@@ -26,7 +26,9 @@ pub fn solve_once_sparse(n: usize) -> Result<usize, String> {
     let mut c = Chain::new(s).expect("valid chain");
     let mut lu = SparseLu::<2>::new();
     lu.set_pattern(n, (1..n).map(|i| (i - 1, i)));
-    c.solve_with(load, &PathOptions::default(), &mut lu).map(|r| r.newton_iterations).map_err(|e| e.to_string())
+    c.solve_with(load, &PathOptions::default(), &mut lu)
+        .map(|r| r.newton_iterations)
+        .map_err(|e| e.to_string())
 }
 
 /// Rows for the given sizes; `repeats` timed runs each (fewer for the largest).
@@ -53,7 +55,10 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
         let (ts, it) = time(reps.min(3), || solve_once_sparse(n));
         let ratio = ts.median_s / t.median_s;
         let (it, note) = match it {
-            Ok(i) => (i, "same system, general sparse LU; ratio = sparse / block-tridiagonal time".to_string()),
+            Ok(i) => (
+                i,
+                "same system, general sparse LU; ratio = sparse / block-tridiagonal time".to_string(),
+            ),
             Err(e) => (0, format!("sparse LU path did not converge: {e}")),
         };
         rows.push(BenchRow {
@@ -75,13 +80,19 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
 
 /// Least-squares exponent b of t = a N^b over rows with N >= n_min.
 pub fn fitted_exponent(rows: &[BenchRow], case: &str, n_min: usize) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.size >= n_min && r.case == case).map(|r| ((r.size as f64).ln(), r.median_s.ln())).collect();
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.size >= n_min && r.case == case)
+        .map(|r| ((r.size as f64).ln(), r.median_s.ln()))
+        .collect();
     if pts.len() < 2 {
         return None;
     }
     let n = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
     let (mx, my) = (sx / n, sy / n);
-    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2)));
+    let (num, den) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2)));
     Some(num / den)
 }

@@ -59,6 +59,11 @@ pub fn time<T>(repeats: usize, mut f: impl FnMut() -> T) -> (Timing, T) {
     }
     times.sort_by(|a, b| a.total_cmp(b));
     cpu.sort_by(|a, b| a.total_cmp(b));
-    let t = Timing { median_s: times[times.len() / 2], min_s: times[0], max_s: *times.last().unwrap(), cpu_median_s: cpu[cpu.len() / 2] };
+    let t = Timing {
+        median_s: times[times.len() / 2],
+        min_s: times[0],
+        max_s: *times.last().unwrap(),
+        cpu_median_s: cpu[cpu.len() / 2],
+    };
     (t, last.unwrap())
 }

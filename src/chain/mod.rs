@@ -8,12 +8,12 @@ mod solution;
 pub use solution::{ChainContact, ChainParticle, ChainSolution};
 
 use crate::error::{check_range, Error, Result};
+use crate::geometry::Geometry;
 use crate::laws::{ConductanceModel, ExpansionLaw};
 use crate::linear::{BlockTridiagonal, LinearSystem};
 use crate::load_path::{self, PathOptions, PathReport};
 use crate::material::Material;
 use crate::newton::{State, Workspace};
-use crate::geometry::Geometry;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 
 /// What defines a chain (everything but the load).
@@ -105,13 +105,24 @@ impl ChainLoad {
 
     /// The reference load: walls at rest, both at T_ref.
     pub fn reference(spec: &ChainSpec) -> Self {
-        ChainLoad { left_displacement_m: 0.0, right_displacement_m: 0.0, t_left_k: spec.t_ref_k, t_right_k: spec.t_ref_k }
+        ChainLoad {
+            left_displacement_m: 0.0,
+            right_displacement_m: 0.0,
+            t_left_k: spec.t_ref_k,
+            t_right_k: spec.t_ref_k,
+        }
     }
 
     fn walls(&self) -> [WallLoad; 2] {
         [
-            WallLoad { displacement_m: self.left_displacement_m, temperature_k: self.t_left_k },
-            WallLoad { displacement_m: self.right_displacement_m, temperature_k: self.t_right_k },
+            WallLoad {
+                displacement_m: self.left_displacement_m,
+                temperature_k: self.t_left_k,
+            },
+            WallLoad {
+                displacement_m: self.right_displacement_m,
+                temperature_k: self.t_right_k,
+            },
         ]
     }
 }
@@ -135,13 +146,33 @@ impl Chain {
         spec.validate()?;
         let n = spec.n_particles;
         let r = spec.radius_m;
-        let laws = Laws { conductance: spec.conductance, expansion: spec.expansion, t_ref_k: spec.t_ref_k };
+        let laws = Laws {
+            conductance: spec.conductance,
+            expansion: spec.expansion,
+            t_ref_k: spec.t_ref_k,
+        };
         let particles = (0..n)
-            .map(|i| Particle { position_ref: Vector::<1>::new((2 * i + 1) as f64 * r), radius_ref: r, material: 0 })
+            .map(|i| Particle {
+                position_ref: Vector::<1>::new((2 * i + 1) as f64 * r),
+                radius_ref: r,
+                material: 0,
+            })
             .collect();
-        let thermal = |h: f64| if h > 0.0 { WallThermal::Temperature { h_w: h } } else { WallThermal::Insulated };
+        let thermal = |h: f64| {
+            if h > 0.0 {
+                WallThermal::Temperature { h_w: h }
+            } else {
+                WallThermal::Insulated
+            }
+        };
         let walls = vec![
-            Wall { name: "left".into(), normal: Vector::<1>::new(1.0), offset_ref: 0.0, thermal: thermal(spec.h_wall_left), candidates: vec![0] },
+            Wall {
+                name: "left".into(),
+                normal: Vector::<1>::new(1.0),
+                offset_ref: 0.0,
+                thermal: thermal(spec.h_wall_left),
+                candidates: vec![0],
+            },
             Wall {
                 name: "right".into(),
                 normal: Vector::<1>::new(-1.0),
@@ -155,9 +186,20 @@ impl Chain {
         for i in 1..n {
             system.add_pair(i - 1, i);
         }
-        let state = State { geometry: Geometry::reference(&system), temperatures_k: vec![spec.t_ref_k; n] };
+        let state = State {
+            geometry: Geometry::reference(&system),
+            temperatures_k: vec![spec.t_ref_k; n],
+        };
         let load = ChainLoad::reference(&spec);
-        Ok(Chain { spec, system, state, load, last: None, jac: BlockTridiagonal::new(), ws: Default::default() })
+        Ok(Chain {
+            spec,
+            system,
+            state,
+            load,
+            last: None,
+            jac: BlockTridiagonal::new(),
+            ws: Default::default(),
+        })
     }
 
     pub fn spec(&self) -> &ChainSpec {
@@ -206,7 +248,16 @@ impl Chain {
         load.validate()?;
         let from = self.load.walls();
         let to = load.walls();
-        let r = load_path::solve(&self.system, &mut self.state, &from, &to, opts, &predictor::Affine, jac, &mut self.ws);
+        let r = load_path::solve(
+            &self.system,
+            &mut self.state,
+            &from,
+            &to,
+            opts,
+            &predictor::Affine,
+            jac,
+            &mut self.ws,
+        );
         match r {
             Ok(rep) => {
                 self.load = load;

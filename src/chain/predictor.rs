@@ -9,12 +9,23 @@ use crate::system::{ParticleSystem, Vector, WallLoad};
 pub struct Affine;
 
 impl Predictor<1> for Affine {
-    fn predict(&self, sys: &ParticleSystem<1>, state: &State<1>, from: &[WallLoad], to: &[WallLoad], du: &mut [Vector<1>], temps: &mut [f64]) {
+    fn predict(
+        &self,
+        sys: &ParticleSystem<1>,
+        state: &State<1>,
+        from: &[WallLoad],
+        to: &[WallLoad],
+        du: &mut [Vector<1>],
+        temps: &mut [f64],
+    ) {
         let l0 = -sys.walls[1].offset_ref;
         // left wall moves +x by its displacement, right wall -x.
         let dl = to[0].displacement_m - from[0].displacement_m;
         let dr = -(to[1].displacement_m - from[1].displacement_m);
-        let (tl, tr) = (to[0].temperature_k - from[0].temperature_k, to[1].temperature_k - from[1].temperature_k);
+        let (tl, tr) = (
+            to[0].temperature_k - from[0].temperature_k,
+            to[1].temperature_k - from[1].temperature_k,
+        );
         let first = from[0].temperature_k == sys.laws.t_ref_k && state.temperatures_k.iter().all(|&t| t == sys.laws.t_ref_k);
         for (i, p) in sys.particles.iter().enumerate() {
             let xi = p.position_ref[0] / l0;

@@ -71,10 +71,23 @@ impl ChainSolution {
             };
             match r.kind {
                 // pair heat is m -> n, left to right
-                ContactKind::Pair { .. } => pairs.push(ChainContact { heat_flow_w: -r.heat_w, ..c }),
+                ContactKind::Pair { .. } => pairs.push(ChainContact {
+                    heat_flow_w: -r.heat_w,
+                    ..c
+                }),
                 // into the left wall is towards the left
-                ContactKind::Wall { wall: 0, .. } => left = Some(ChainContact { heat_flow_w: r.heat_w, ..c }),
-                ContactKind::Wall { .. } => right = Some(ChainContact { heat_flow_w: -r.heat_w, ..c }),
+                ContactKind::Wall { wall: 0, .. } => {
+                    left = Some(ChainContact {
+                        heat_flow_w: r.heat_w,
+                        ..c
+                    })
+                }
+                ContactKind::Wall { .. } => {
+                    right = Some(ChainContact {
+                        heat_flow_w: -r.heat_w,
+                        ..c
+                    })
+                }
             }
         }
         let (left, right) = (left.expect("left wall contact"), right.expect("right wall contact"));

@@ -46,19 +46,23 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     if matches!(a.case, BenchCase::All | BenchCase::Bed) {
         let sizes: Vec<usize> = [1_000, 10_000, 100_000].into_iter().filter(|&n| n <= a.max_bed).collect();
-        rows.extend(hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3)).into_iter().map(|r| BenchRow {
-            case: r.case,
-            size: r.size,
-            median_s: r.median_s,
-            min_s: r.min_s,
-            max_s: r.max_s,
-            cpu_median_s: f64::NAN,
-            peak_memory_bytes: r.peak_memory_bytes,
-            iterations: r.iterations,
-            baseline: String::new(),
-            ratio: None,
-            note: r.note,
-        }));
+        rows.extend(
+            hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3))
+                .into_iter()
+                .map(|r| BenchRow {
+                    case: r.case,
+                    size: r.size,
+                    median_s: r.median_s,
+                    min_s: r.min_s,
+                    max_s: r.max_s,
+                    cpu_median_s: f64::NAN,
+                    peak_memory_bytes: r.peak_memory_bytes,
+                    iterations: r.iterations,
+                    baseline: String::new(),
+                    ratio: None,
+                    note: r.note,
+                }),
+        );
     }
     print_table(&rows);
     if let Some(p) = &a.json {
@@ -68,7 +72,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
 }
 
 fn print_table(rows: &[BenchRow]) {
-    println!("| case | size | median (s) | min (s) | max (s) | CPU median (s) | peak memory (MB) | iterations | compared with | ratio | note |");
+    println!(
+        "| case | size | median (s) | min (s) | max (s) | CPU median (s) | peak memory (MB) | iterations | compared with | ratio | note |"
+    );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---|");
     for r in rows {
         println!(
@@ -79,7 +85,9 @@ fn print_table(rows: &[BenchRow]) {
             r.min_s,
             r.max_s,
             r.cpu_median_s,
-            r.peak_memory_bytes.map(|b| format!("{:.1}", b as f64 / 1e6)).unwrap_or_else(|| "-".into()),
+            r.peak_memory_bytes
+                .map(|b| format!("{:.1}", b as f64 / 1e6))
+                .unwrap_or_else(|| "-".into()),
             r.iterations,
             r.baseline,
             r.ratio.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into()),

@@ -71,7 +71,10 @@ impl ChainFlags {
         if self.steps == 0 || self.steps > 100_000 {
             bail!("invalid steps: {} (allowed: 1 to 100000)", self.steps);
         }
-        Ok(PathOptions { steps: self.steps, ..PathOptions::default() })
+        Ok(PathOptions {
+            steps: self.steps,
+            ..PathOptions::default()
+        })
     }
 }
 
@@ -134,7 +137,11 @@ pub fn write_tables(sol: &ChainSolution, path: &Path) -> Result<()> {
     atomic_write::write(path, s.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
     let mut c = String::from("index,overlap_m,force_n,contact_radius_m,heat_flow_w\n");
     for (i, k) in sol.contacts.iter().enumerate() {
-        writeln!(c, "{i},{:e},{:e},{:e},{:e}", k.overlap_m, k.force_n, k.contact_radius_m, k.heat_flow_w)?;
+        writeln!(
+            c,
+            "{i},{:e},{:e},{:e},{:e}",
+            k.overlap_m, k.force_n, k.contact_radius_m, k.heat_flow_w
+        )?;
     }
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("chain");
     let cp = path.with_file_name(format!("{stem}_contacts.csv"));
@@ -149,7 +156,9 @@ pub struct Sweep {
 }
 
 pub fn parse_sweep(s: &str) -> Result<Sweep> {
-    let (name, range) = s.split_once('=').with_context(|| format!("invalid sweep '{s}': expected NAME=START:STOP:COUNT[:log]"))?;
+    let (name, range) = s
+        .split_once('=')
+        .with_context(|| format!("invalid sweep '{s}': expected NAME=START:STOP:COUNT[:log]"))?;
     let parts: Vec<&str> = range.split(':').collect();
     if !(3..=4).contains(&parts.len()) {
         bail!("invalid sweep '{s}': expected NAME=START:STOP:COUNT[:log]");
@@ -187,7 +196,10 @@ fn run_sweep(a: &ChainArgs, s: &str) -> Result<()> {
     if sweep.values.len() < 5 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let mut table = format!("{},stress_pa,heat_flow_w,wall_force_n,converged,newton_iterations,warnings\n", sweep.name.replace('-', "_"));
+    let mut table = format!(
+        "{},stress_pa,heat_flow_w,wall_force_n,converged,newton_iterations,warnings\n",
+        sweep.name.replace('-', "_")
+    );
     let mut rows = Vec::new();
     for &v in &sweep.values {
         let mut f = a.chain.clone();
@@ -209,9 +221,11 @@ fn run_sweep(a: &ChainArgs, s: &str) -> Result<()> {
             sol.newton_iterations,
             sol.warnings.len()
         )?;
-        rows.push(serde_json::json!({ "value": v, "stress_pa": sol.stress_pa, "heat_flow_w": sol.heat_flow_w,
+        rows.push(
+            serde_json::json!({ "value": v, "stress_pa": sol.stress_pa, "heat_flow_w": sol.heat_flow_w,
             "wall_force_n": sol.wall_force_n, "converged": sol.converged, "newton_iterations": sol.newton_iterations,
-            "warnings": sol.warnings }));
+            "warnings": sol.warnings }),
+        );
         bar.inc(1);
     }
     bar.finish_and_clear();

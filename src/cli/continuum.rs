@@ -51,10 +51,8 @@ pub struct RodChainFlags {
 impl RodChainFlags {
     pub fn material(&self) -> Result<Material> {
         if self.material.ends_with(".toml") {
-            let text = std::fs::read_to_string(&self.material)
-                .with_context(|| format!("reading material file {}", self.material))?;
-            Ok(Material::from_toml(&text)
-                .with_context(|| format!("material file {}", self.material))?)
+            let text = std::fs::read_to_string(&self.material).with_context(|| format!("reading material file {}", self.material))?;
+            Ok(Material::from_toml(&text).with_context(|| format!("material file {}", self.material))?)
         } else {
             Ok(Material::preset(&self.material)?)
         }
@@ -129,7 +127,9 @@ pub fn rod_spec(a: &ContinuumArgs) -> Result<RodSpec> {
     match a.chain.expansion {
         ExpansionLaw::Linear => {}
         ExpansionLaw::None => spec.material.expansion_per_k = 0.0,
-        ExpansionLaw::Volumetric => bail!("invalid expansion: volumetric (allowed for the rod: linear, none; alpha~ is derived for the linear law 5.4)"),
+        ExpansionLaw::Volumetric => {
+            bail!("invalid expansion: volumetric (allowed for the rod: linear, none; alpha~ is derived for the linear law 5.4)")
+        }
     }
     spec.packing = Packing {
         definition: a.packing,
@@ -162,8 +162,7 @@ pub fn run(a: ContinuumArgs) -> Result<()> {
         eprintln!("warning: {}", w.message);
     }
     if let Some(p) = a.json {
-        std::fs::write(&p, serde_json::to_string_pretty(&v)?)
-            .with_context(|| format!("writing {}", p.display()))?;
+        std::fs::write(&p, serde_json::to_string_pretty(&v)?).with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
 }

@@ -21,16 +21,10 @@ pub struct CosimArgs {
 }
 
 fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
-    let mut f = std::io::BufWriter::new(
-        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?,
-    );
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?);
     writeln!(f, "time,iterations,residual,converged")?;
     for r in reports {
-        writeln!(
-            f,
-            "{:?},{},{:e},{}",
-            r.time, r.iterations, r.residual, r.converged as u8
-        )?;
+        writeln!(f, "{:?},{},{:e},{}", r.time, r.iterations, r.residual, r.converged as u8)?;
     }
     Ok(())
 }
@@ -48,17 +42,8 @@ pub fn run(args: CosimArgs) -> anyhow::Result<()> {
             }
             let n = result.reports.len().max(1);
             let total: usize = result.reports.iter().map(|r| r.iterations).sum();
-            let max = result
-                .reports
-                .iter()
-                .map(|r| r.iterations)
-                .max()
-                .unwrap_or(0);
-            let worst = result
-                .reports
-                .iter()
-                .map(|r| r.residual)
-                .fold(0.0f64, f64::max);
+            let max = result.reports.iter().map(|r| r.iterations).max().unwrap_or(0);
+            let worst = result.reports.iter().map(|r| r.residual).fold(0.0f64, f64::max);
             println!(
                 "{} steps, iterations per step: mean {:.2}, max {max}; largest final residual {worst:.2e}",
                 result.reports.len(),

@@ -56,13 +56,9 @@ pub fn parse_zones(s: &str, tolerance: f64, start: usize) -> Result<Zones> {
     match parts.as_slice() {
         [a, b] => match (p(a), p(b)) {
             (Some(a), Some(b)) => Ok(Zones::Fixed(a, b)),
-            _ => bail!(
-                "invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"
-            ),
+            _ => bail!("invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"),
         },
-        _ => bail!(
-            "invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"
-        ),
+        _ => bail!("invalid zones: {s} (allowed: auto, or N_LEFT,N_RIGHT with non-negative integers)"),
     }
 }
 
@@ -70,10 +66,7 @@ pub fn parse_zones(s: &str, tolerance: f64, start: usize) -> Result<Zones> {
 pub fn chain_fmu(explicit: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = explicit {
         if !p.is_file() {
-            bail!(
-                "invalid fmu: {} (allowed: an existing .fmu file)",
-                p.display()
-            );
+            bail!("invalid fmu: {} (allowed: an existing .fmu file)", p.display());
         }
         return Ok(p.to_path_buf());
     }
@@ -99,8 +92,8 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     let scheme = Scheme::parse(&args.scheme)?;
     let clock = std::time::Instant::now();
     // the FMUs carry the default contact laws only
-    let default_laws = spec.conductance == hotpress::laws::ConductanceModel::default()
-        && spec.expansion == hotpress::laws::ExpansionLaw::default();
+    let default_laws =
+        spec.conductance == hotpress::laws::ConductanceModel::default() && spec.expansion == hotpress::laws::ExpansionLaw::default();
     let load_fmi = || -> Result<ComponentBackend> {
         if !default_laws {
             bail!("the chain FMU has the default --conductance and --expansion only (use --backend in-process for others)");
@@ -133,12 +126,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         ComponentBackend::Fmi { rod: None, .. } => "fmi (chain zones; rod in-process)",
     };
     let load_s = clock.elapsed().as_secs_f64();
-    let mut case = CaseSpec::new(
-        spec,
-        args.chain.strain,
-        args.chain.t_left,
-        args.chain.t_right,
-    );
+    let mut case = CaseSpec::new(spec, args.chain.strain, args.chain.t_left, args.chain.t_right);
     case.path = path;
     if args.rod_cells == 0 || args.rod_cells > 100_000_000 {
         bail!("invalid rod-cells: {} (allowed: 1 to 1e8)", args.rod_cells);
@@ -173,7 +161,15 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     });
     println!(
         "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s",
-        r.left_particles, r.right_particles, r.continuum_particles, c.stress_pa, c.heat_flow_w, r.interface_iterations, scheme.name(), backend_name, c.wall_time_s
+        r.left_particles,
+        r.right_particles,
+        r.continuum_particles,
+        c.stress_pa,
+        c.heat_flow_w,
+        r.interface_iterations,
+        scheme.name(),
+        backend_name,
+        c.wall_time_s
     );
     if args.check_full {
         let full = setup::run_full(&case)?;
@@ -191,8 +187,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         );
     }
     if let Some(p) = &args.json {
-        atomic_write::write(p, serde_json::to_string_pretty(&out)?.as_bytes())
-            .with_context(|| format!("writing {}", p.display()))?;
+        atomic_write::write(p, serde_json::to_string_pretty(&out)?.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
 }

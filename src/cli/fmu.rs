@@ -52,10 +52,7 @@ fn find_library(explicit: Option<PathBuf>) -> Result<PathBuf> {
     }
     let exe = std::env::current_exe().context("locating the hotpress executable")?;
     let dir = exe.parent().context("executable has no folder")?;
-    for cand in [
-        dir.join("libhotpress_fmu.so"),
-        dir.join("../libhotpress_fmu.so"),
-    ] {
+    for cand in [dir.join("libhotpress_fmu.so"), dir.join("../libhotpress_fmu.so")] {
         if cand.is_file() {
             return Ok(cand);
         }
@@ -76,22 +73,15 @@ struct FmuLibrary {
 impl FmuLibrary {
     fn open(path: &Path) -> Result<Self> {
         // SAFETY: the library is our own cdylib; its initialisers have no side effects.
-        let lib = unsafe { libloading::Library::new(path) }
-            .with_context(|| format!("loading {}", path.display()))?;
+        let lib = unsafe { libloading::Library::new(path) }.with_context(|| format!("loading {}", path.display()))?;
         let (models, describe) = unsafe {
             let names: libloading::Symbol<unsafe extern "C" fn() -> *const c_char> = lib
                 .get(b"hotpress_fmu_models")
                 .context("library lacks hotpress_fmu_models (not a hotpress FMU binary?)")?;
-            let d: libloading::Symbol<
-                unsafe extern "C" fn(*const c_char, c_int, *mut u8, usize) -> isize,
-            > = lib
+            let d: libloading::Symbol<unsafe extern "C" fn(*const c_char, c_int, *mut u8, usize) -> isize> = lib
                 .get(b"hotpress_fmu_model_description")
                 .context("library lacks hotpress_fmu_model_description")?;
-            let m = CStr::from_ptr(names())
-                .to_str()?
-                .split_whitespace()
-                .map(String::from)
-                .collect();
+            let m = CStr::from_ptr(names()).to_str()?.split_whitespace().map(String::from).collect();
             (m, *d)
         };
         Ok(FmuLibrary {
@@ -108,8 +98,7 @@ impl FmuLibrary {
             bail!("the library has no FMI {fmi} description of {model}");
         }
         let mut buf = vec![0u8; n as usize];
-        let m =
-            unsafe { (self.describe)(name.as_ptr(), fmi as c_int, buf.as_mut_ptr(), buf.len()) };
+        let m = unsafe { (self.describe)(name.as_ptr(), fmi as c_int, buf.as_mut_ptr(), buf.len()) };
         if m != n {
             bail!("model description of {model} changed length while reading");
         }
@@ -123,19 +112,14 @@ fn write_fmu(path: &Path, xml: &str, binary: &[u8], model: &str, fmi: u32) -> Re
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
     let tmp = path.with_extension("fmu.tmp");
-    let file =
-        std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let file = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     zip.start_file("modelDescription.xml", opts)?;
     zip.write_all(xml.as_bytes())?;
     zip.add_directory("binaries/", opts)?;
     zip.add_directory(format!("binaries/{}/", platform(fmi)?), opts)?;
-    zip.start_file(
-        format!("binaries/{}/{model}.so", platform(fmi)?),
-        opts.unix_permissions(0o755),
-    )?;
+    zip.start_file(format!("binaries/{}/{model}.so", platform(fmi)?), opts.unix_permissions(0o755))?;
     zip.write_all(binary)?;
     zip.add_directory("documentation/", opts)?;
     zip.start_file("documentation/index.html", opts)?;
@@ -157,15 +141,11 @@ pub fn run(args: FmuArgs) -> Result<()> {
     }
     let lib_path = find_library(args.lib)?;
     let lib = FmuLibrary::open(&lib_path)?;
-    let binary =
-        std::fs::read(&lib_path).with_context(|| format!("reading {}", lib_path.display()))?;
+    let binary = std::fs::read(&lib_path).with_context(|| format!("reading {}", lib_path.display()))?;
     for model in &lib.models {
         for fmi in [2u32, 3] {
             let xml = lib.model_description(model, fmi)?;
-            let path = args
-                .out
-                .join(format!("fmi{fmi}"))
-                .join(format!("{model}.fmu"));
+            let path = args.out.join(format!("fmi{fmi}")).join(format!("{model}.fmu"));
             write_fmu(&path, &xml, &binary, model, fmi)?;
             println!("{}", path.display());
         }

@@ -51,10 +51,7 @@ pub enum Modes {
 
 pub fn run(args: PeerArgs) -> Result<()> {
     let Peer::Liggghts(a) = args.peer;
-    for (name, v) in [
-        ("mech-tolerance", a.mech_tolerance),
-        ("thermal-tolerance", a.thermal_tolerance),
-    ] {
+    for (name, v) in [("mech-tolerance", a.mech_tolerance), ("thermal-tolerance", a.thermal_tolerance)] {
         if !(v > 0.0 && v < 1.0) {
             anyhow::bail!("invalid {name}: {v} (allowed: 0 < tolerance < 1)");
         }

@@ -43,9 +43,7 @@ pub struct SimArgs {
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let mut start_values = Vec::new();
     for s in &args.start {
-        let (name, value) = s
-            .split_once('=')
-            .with_context(|| format!("--start {s:?}: expected NAME=VALUE"))?;
+        let (name, value) = s.split_once('=').with_context(|| format!("--start {s:?}: expected NAME=VALUE"))?;
         start_values.push((name.trim().to_string(), value.to_string()));
     }
     let input = match &args.input {
@@ -56,8 +54,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         preload: args.preload.clone(),
         ..Default::default()
     };
-    let fmu = Fmu::load(&args.fmu, &options)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.fmu.display()))?;
+    let fmu = Fmu::load(&args.fmu, &options).map_err(|e| anyhow::anyhow!("{}: {e}", args.fmu.display()))?;
     let o = SimOptions {
         start_time: args.start_time,
         stop_time: args.stop_time,

@@ -11,13 +11,7 @@ use crate::load_path::PathOptions;
 use crate::Material;
 
 /// Times `f` (after one warm-up run) into a ledger row; `target_s` is the target, if any.
-fn row<F: FnMut()>(
-    case: &str,
-    size: usize,
-    repeats: usize,
-    target_s: Option<f64>,
-    mut f: F,
-) -> BenchRow {
+fn row<F: FnMut()>(case: &str, size: usize, repeats: usize, target_s: Option<f64>, mut f: F) -> BenchRow {
     f(); // warm-up
     let (t, ()) = time(repeats, f);
     BenchRow {
@@ -42,22 +36,17 @@ pub fn reference_chain() -> ChainSpec {
 
 /// A rod of `cells` cells, improved (5.26), eps = 0.02, Delta T = 600 K, solved from its reference state.
 pub fn rod_case(cells: usize) -> BenchRow {
-    let spec = RodSpec::for_chain(
-        &reference_chain(),
-        cells,
-        ExpansionModel::Improved(AlphaForm::Approx),
-    );
+    let spec = RodSpec::for_chain(&reference_chain(), cells, ExpansionModel::Improved(AlphaForm::Approx));
     let bc = RodBoundary::strain(&spec, 0.02, 293.0, 893.0);
     let mut iters = 0;
     let reps = if cells <= 10_000 { 200 } else { 10 };
     let target = (cells == 10_000).then_some(5e-3);
     let mut row = row("rod", cells, reps, target, || {
-        let r = Rod::new(spec.clone())
-            .and_then(|mut r| r.solve(&bc))
-            .expect("rod solves");
+        let r = Rod::new(spec.clone()).and_then(|mut r| r.solve(&bc)).expect("rod solves");
         iters = r.newton_iterations;
     });
-    row.note = format!("improved (5.26), eps 0.02, dT 600 K, both ends displacement + temperature, {iters} Newton iteration(s), incl. Rod::new");
+    row.note =
+        format!("improved (5.26), eps 0.02, dT 600 K, both ends displacement + temperature, {iters} Newton iteration(s), incl. Rod::new");
     row
 }
 
@@ -65,11 +54,7 @@ pub fn rod_case(cells: usize) -> BenchRow {
 /// end (the coupling's Neumann options): Newton iterates on T and s together.
 pub fn rod_mixed_case(cells: usize) -> BenchRow {
     use super::{EndCondition, Mechanical, Thermal};
-    let spec = RodSpec::for_chain(
-        &reference_chain(),
-        cells,
-        ExpansionModel::Improved(AlphaForm::Approx),
-    );
+    let spec = RodSpec::for_chain(&reference_chain(), cells, ExpansionModel::Improved(AlphaForm::Approx));
     let probe = Rod::new(spec.clone())
         .and_then(|mut r| r.solve(&RodBoundary::strain(&spec, 0.02, 293.0, 893.0)))
         .expect("rod solves");
@@ -85,13 +70,10 @@ pub fn rod_mixed_case(cells: usize) -> BenchRow {
     };
     let mut iters = 0;
     let mut row = row("rod (force, heat flow)", cells, 100, Some(5e-3), || {
-        let r = Rod::new(spec.clone())
-            .and_then(|mut r| r.solve(&bc))
-            .expect("rod solves");
+        let r = Rod::new(spec.clone()).and_then(|mut r| r.solve(&bc)).expect("rod solves");
         iters = r.newton_iterations;
     });
-    row.note =
-        format!("left heat flow + right force given, {iters} Newton iterations, incl. Rod::new");
+    row.note = format!("left heat flow + right force given, {iters} Newton iterations, incl. Rod::new");
     row
 }
 
@@ -99,25 +81,20 @@ pub fn rod_mixed_case(cells: usize) -> BenchRow {
 pub fn grid_case(n: usize, cells: usize) -> BenchRow {
     let setup = Setup {
         chain: reference_chain(),
-        models: vec![
-            ExpansionModel::Conventional,
-            ExpansionModel::Improved(AlphaForm::Approx),
-        ],
+        models: vec![ExpansionModel::Conventional, ExpansionModel::Improved(AlphaForm::Approx)],
         cells,
         packing: Packing::default(),
         path: PathOptions::default(),
     };
-    let eps: Vec<f64> = (0..n)
-        .map(|i| 0.004 + 0.096 * i as f64 / (n - 1).max(1) as f64)
-        .collect();
-    let dts: Vec<f64> = (0..n)
-        .map(|i| 1200.0 * i as f64 / (n - 1).max(1) as f64)
-        .collect();
+    let eps: Vec<f64> = (0..n).map(|i| 0.004 + 0.096 * i as f64 / (n - 1).max(1) as f64).collect();
+    let dts: Vec<f64> = (0..n).map(|i| 1200.0 * i as f64 / (n - 1).max(1) as f64).collect();
     let threads = rayon::current_num_threads();
     let mut r = row("comparison grid", n * n, 3, Some(10.0), || {
         comparison::grid(&setup, &eps, &dts).expect("grid solves");
     });
-    r.note = format!("{n}x{n} points, chain N=20 + 2 rods of {cells} cells, rayon over points ({threads} threads; CPU is the calling thread's only)");
+    r.note = format!(
+        "{n}x{n} points, chain N=20 + 2 rods of {cells} cells, rayon over points ({threads} threads; CPU is the calling thread's only)"
+    );
     r
 }
 

@@ -108,9 +108,6 @@ pub fn point(setup: &Setup, eps: f64, delta_t: f64) -> Result<Point> {
 
 /// Every (eps, Delta T) pair, eps varying fastest, in parallel over points (rayon).
 pub fn grid(setup: &Setup, eps: &[f64], delta_t: &[f64]) -> Result<Vec<Point>> {
-    let pairs: Vec<(f64, f64)> = delta_t
-        .iter()
-        .flat_map(|&d| eps.iter().map(move |&e| (e, d)))
-        .collect();
+    let pairs: Vec<(f64, f64)> = delta_t.iter().flat_map(|&d| eps.iter().map(move |&e| (e, d))).collect();
     pairs.par_iter().map(|&(e, d)| point(setup, e, d)).collect()
 }

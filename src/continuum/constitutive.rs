@@ -128,23 +128,13 @@ mod tests {
                     phi_z: PI,
                 };
                 let want = thermal_strain_tilde(form, st).unwrap() - s;
-                assert_relative_eq!(
-                    law.a - law.b * s,
-                    want,
-                    max_relative = 1e-12,
-                    epsilon = 1e-16
-                );
+                assert_relative_eq!(law.a - law.b * s, want, max_relative = 1e-12, epsilon = 1e-16);
                 assert_relative_eq!(k.stress(s), sigma, max_relative = 1e-13);
                 // derivatives against central differences (error ~ h^2: 1e-8 relative)
                 let h = 1e-3;
                 let (p, q) = (k.at(theta + h).unwrap(), k.at(theta - h).unwrap());
                 assert_relative_eq!(law.da, (p.a - q.a) / (2.0 * h), max_relative = 1e-7);
-                assert_relative_eq!(
-                    law.db,
-                    (p.b - q.b) / (2.0 * h),
-                    max_relative = 1e-6,
-                    epsilon = 1e-14
-                );
+                assert_relative_eq!(law.db, (p.b - q.b) / (2.0 * h), max_relative = 1e-6, epsilon = 1e-14);
             }
         }
     }

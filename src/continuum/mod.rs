@@ -320,9 +320,7 @@ impl Rod {
             let mut s = self.compliance;
             let out = solver::solve(spec, &k, bc, &mut t, &mut s, &self.opts)?;
             total_iters += out.iterations;
-            let new_eps = -(out.nodes.last().map_or(0.0, |n| n.displacement_m)
-                - out.nodes[0].displacement_m)
-                / l0;
+            let new_eps = -(out.nodes.last().map_or(0.0, |n| n.displacement_m) - out.nodes[0].displacement_m) / l0;
             let done = known_eps.is_some()
                 || spec.packing.definition == PackingDefinition::Reference
                 || (new_eps - eps).abs() <= 1e-14 * new_eps.abs().max(1e-6);

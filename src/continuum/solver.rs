@@ -31,12 +31,7 @@ pub(super) struct Solved {
 /// Conductance G of one cell and dG/ds at compliance strain s (G ~ sigma^(1/3) ~ s^(1/2)).
 fn conductance(spec: &RodSpec, k: &LawConstants, s: f64) -> Result<(f64, f64)> {
     let sigma = k.stress(s);
-    let kt = effective::conductivity(
-        spec.conductance,
-        spec.material.conductivity_w_per_mk,
-        k.c_n,
-        sigma,
-    )?;
+    let kt = effective::conductivity(spec.conductance, spec.material.conductivity_w_per_mk, k.c_n, sigma)?;
     let g = kt * spec.area_m2 * spec.cells as f64 / spec.length_m;
     Ok((g, if s > 0.0 { g / (2.0 * s) } else { 0.0 }))
 }
@@ -120,13 +115,7 @@ pub(super) struct Problem<'a> {
 }
 
 /// Residual and analytic Jacobian at (t, s); `cl` are the cell laws at t.
-pub(super) fn assemble(
-    p: &Problem,
-    t: &[f64],
-    s: f64,
-    cl: &[CellLaw],
-    lin: &mut Linearised,
-) -> Result<()> {
+pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut Linearised) -> Result<()> {
     let (spec, bc, h) = (p.spec, p.bc, p.h);
     let (t_n, m) = (t.len(), t.len() - 1);
     let Linearised {
@@ -207,9 +196,7 @@ pub(super) fn assemble(
         }
         *rs = sum;
         *dss = -sb;
-        *rs_scale = rs_scale
-            .min(spec.length_m * (s.abs() + amax) + p.shortening.abs())
-            .max(1e-300);
+        *rs_scale = rs_scale.min(spec.length_m * (s.abs() + amax) + p.shortening.abs()).max(1e-300);
     }
     Ok(())
 }
@@ -354,10 +341,7 @@ pub(super) fn solve(
         // only a prescribed heat flow can drive a node below 0 K
         return Err(Error::invalid(
             "heat_flow",
-            format!(
-                "{:?} / {:?} (node {j} at {} K)",
-                bc.left.thermal, bc.right.thermal, t[j]
-            ),
+            format!("{:?} / {:?} (node {j} at {} K)", bc.left.thermal, bc.right.thermal, t[j]),
             "a heat flow that keeps every temperature above 0 K",
         ));
     }
@@ -405,13 +389,7 @@ pub(super) fn solve(
 }
 
 impl Solved {
-    pub(super) fn into_solution(
-        self,
-        spec: &RodSpec,
-        k: &LawConstants,
-        phi_z: f64,
-        iterations: usize,
-    ) -> RodSolution {
+    pub(super) fn into_solution(self, spec: &RodSpec, k: &LawConstants, phi_z: f64, iterations: usize) -> RodSolution {
         let sigma = k.stress(self.s);
         let f = sigma * spec.area_m2;
         let (first, last) = (self.nodes[0], *self.nodes.last().expect("nodes"));
@@ -419,21 +397,20 @@ impl Solved {
         if !self.contact {
             warnings.push(Warning {
                 kind: "no-contact".into(),
-                message: "the rod would be in tension: the bed has lost contact (sigma = 0, no heat flow; temperatures are a placeholder)".into(),
+                message: "the rod would be in tension: the bed has lost contact (sigma = 0, no heat flow; temperatures are a placeholder)"
+                    .into(),
             });
         }
         let ratio = effective::contact_ratio(k.c_n, sigma);
         if ratio > MAX_CONTACT_RATIO {
             warnings.push(Warning {
                 kind: "contact-radius".into(),
-                message: format!("a/R_ref = (6 sigma/C_n)^(1/3) = {ratio:.3} exceeds {MAX_CONTACT_RATIO}: Hertz and the conductance law assume a << R"),
+                message: format!(
+                    "a/R_ref = (6 sigma/C_n)^(1/3) = {ratio:.3} exceeds {MAX_CONTACT_RATIO}: Hertz and the conductance law assume a << R"
+                ),
             });
         }
-        let tmax = self
-            .nodes
-            .iter()
-            .map(|n| n.temperature_k)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let tmax = self.nodes.iter().map(|n| n.temperature_k).fold(f64::NEG_INFINITY, f64::max);
         if tmax > spec.material.max_temperature_k {
             warnings.push(Warning {
                 kind: "temperature".into(),
@@ -452,13 +429,8 @@ impl Solved {
             contact: self.contact,
             converged: self.converged,
             newton_iterations: iterations,
-            conductivity_w_per_mk: effective::conductivity(
-                spec.conductance,
-                spec.material.conductivity_w_per_mk,
-                k.c_n,
-                sigma,
-            )
-            .unwrap_or(0.0),
+            conductivity_w_per_mk: effective::conductivity(spec.conductance, spec.material.conductivity_w_per_mk, k.c_n, sigma)
+                .unwrap_or(0.0),
             p_wave_modulus_pa: effective::p_wave_modulus(k.c_n, phi_z, sigma).unwrap_or(0.0),
             phi_z,
             warnings,
@@ -494,11 +466,7 @@ mod tests {
         laws(p.k, t, p.spec.t_ref_k, &mut cl).unwrap();
         let mut lin = Linearised::new(t.len());
         assemble(p, t, s, &cl, &mut lin).unwrap();
-        lin.rt
-            .iter()
-            .map(|r| -r)
-            .chain(std::iter::once(lin.rs))
-            .collect()
+        lin.rt.iter().map(|r| -r).chain(std::iter::once(lin.rs)).collect()
     }
 
     #[test]
@@ -536,9 +504,7 @@ mod tests {
                     s_target: force.map(|f| k.compliance(f / spec.area_m2)),
                 };
                 // an arbitrary, non-solution state
-                let t: Vec<f64> = (0..7)
-                    .map(|j| 300.0 + 31.0 * j as f64 + 7.0 * ((j * j) % 3) as f64)
-                    .collect();
+                let t: Vec<f64> = (0..7).map(|j| 300.0 + 31.0 * j as f64 + 7.0 * ((j * j) % 3) as f64).collect();
                 let s = 2.5e-3;
                 let mut cl = Vec::new();
                 laws(&k, &t, spec.t_ref_k, &mut cl).unwrap();

@@ -13,7 +13,11 @@ pub struct HertzForce {
 #[inline]
 pub fn force(e_star: f64, r_star: f64, overlap: f64) -> HertzForce {
     if overlap <= 0.0 {
-        return HertzForce { force: 0.0, d_overlap: 0.0, d_radius: 0.0 };
+        return HertzForce {
+            force: 0.0,
+            d_overlap: 0.0,
+            d_radius: 0.0,
+        };
     }
     let s = (r_star * overlap).sqrt();
     let f = 4.0 / 3.0 * e_star * s * overlap;

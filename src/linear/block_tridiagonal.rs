@@ -16,7 +16,11 @@ pub struct BlockTridiagonal<const B: usize> {
 
 impl<const B: usize> BlockTridiagonal<B> {
     pub fn new() -> Self {
-        BlockTridiagonal { lower: Vec::new(), diag: Vec::new(), upper: Vec::new() }
+        BlockTridiagonal {
+            lower: Vec::new(),
+            diag: Vec::new(),
+            upper: Vec::new(),
+        }
     }
 
     pub fn blocks(&self) -> usize {

@@ -50,15 +50,11 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
-    i.set_by_name("n_particles", &p.n_particles.to_string())
-        .map_err(e)?;
+    i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
-    i.set_by_name("radius", &format!("{:e}", p.radius_m))
-        .map_err(e)?;
-    i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12)))
-        .map_err(e)?;
-    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k))
-        .map_err(e)?;
+    i.set_by_name("radius", &format!("{:e}", p.radius_m)).map_err(e)?;
+    i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12))).map_err(e)?;
+    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
     FmiComponent::new(name, i, &PORTS)
 }
@@ -81,14 +77,11 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
-    i.set_by_name("n_particles", &p.n_particles.to_string())
-        .map_err(e)?;
+    i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("cells", &p.cells.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
-    i.set_by_name("radius", &format!("{:e}", p.radius_m))
-        .map_err(e)?;
-    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k))
-        .map_err(e)?;
+    i.set_by_name("radius", &format!("{:e}", p.radius_m)).map_err(e)?;
+    i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
     FmiComponent::new(name, i, &PORTS)

@@ -54,30 +54,20 @@ impl InterfaceComponent for ChainComponent {
             Port::RightDisplacement => self.load.right_displacement_m = v,
             Port::LeftTemperature => self.load.t_left_k = v,
             Port::RightTemperature => self.load.t_right_k = v,
-            p => {
-                return Err(err(
-                    &self.name,
-                    format!("{} is an output of a chain", p.fmi_name()),
-                ))
-            }
+            p => return Err(err(&self.name, format!("{} is an output of a chain", p.fmi_name()))),
         }
         Ok(())
     }
 
     fn step(&mut self) -> Result<()> {
         self.solution = None;
-        self.chain
-            .solve(self.load, &self.opts)
-            .map_err(|e| err(&self.name, e))?;
+        self.chain.solve(self.load, &self.opts).map_err(|e| err(&self.name, e))?;
         self.solution = Some(self.chain.solution());
         Ok(())
     }
 
     fn get(&mut self, port: Port) -> Result<f64> {
-        let s = self
-            .solution
-            .as_ref()
-            .ok_or_else(|| err(&self.name, "no solved state"))?;
+        let s = self.solution.as_ref().ok_or_else(|| err(&self.name, "no solved state"))?;
         Ok(match port {
             Port::LeftForce => s.left_force_n,
             Port::RightForce => s.right_force_n,
@@ -137,10 +127,7 @@ impl RodComponent {
         Ok(RodComponent {
             name: name.into(),
             rod,
-            bc: RodBoundary {
-                left: end,
-                right: end,
-            },
+            bc: RodBoundary { left: end, right: end },
             saved: None,
             solution: None,
         })
@@ -178,10 +165,7 @@ impl InterfaceComponent for RodComponent {
     }
 
     fn get(&mut self, port: Port) -> Result<f64> {
-        let s = self
-            .solution
-            .as_ref()
-            .ok_or_else(|| err(&self.name, "no solved state"))?;
+        let s = self.solution.as_ref().ok_or_else(|| err(&self.name, "no solved state"))?;
         let (l, r) = (s.left, s.right);
         Ok(match port {
             Port::LeftForce => l.force_n,
@@ -211,11 +195,9 @@ impl InterfaceComponent for RodComponent {
     }
 
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
-        Ok(self.solution.as_ref().map(|s| {
-            s.nodes
-                .iter()
-                .map(|n| [n.x_m, n.displacement_m, n.temperature_k])
-                .collect()
-        }))
+        Ok(self
+            .solution
+            .as_ref()
+            .map(|s| s.nodes.iter().map(|n| [n.x_m, n.displacement_m, n.temperature_k]).collect()))
     }
 }

@@ -9,9 +9,7 @@ use crate::continuum::RodSpec;
 use crate::effective::{AlphaForm, ExpansionModel};
 use crate::load_path::PathOptions;
 use hotpress_coupler::multiscale::driver::{Driver, DriverOptions, ZoneKind, Zones};
-use hotpress_coupler::multiscale::{
-    CoupledResult, InterfaceComponent, Result, WallLoads, ZoneFactory,
-};
+use hotpress_coupler::multiscale::{CoupledResult, InterfaceComponent, Result, WallLoads, ZoneFactory};
 use hotpress_coupler::Fmu;
 use serde::Serialize;
 use std::sync::Arc;
@@ -103,9 +101,7 @@ impl ZoneFactory for Factory<'_> {
         }
         let name = format!("{kind:?} zone ({n} particles)").to_lowercase();
         Ok(match &self.backend {
-            ComponentBackend::InProcess => {
-                Box::new(ChainComponent::new(&name, spec, self.case.path)?)
-            }
+            ComponentBackend::InProcess => Box::new(ChainComponent::new(&name, spec, self.case.path)?),
             ComponentBackend::Fmi { chain: fmu, .. } => {
                 let c = &self.case.chain;
                 let p = fmi::ChainParameters {
@@ -123,15 +119,8 @@ impl ZoneFactory for Factory<'_> {
     fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let mut c = self.case.chain.clone();
         c.n_particles = n;
-        let spec = RodSpec::for_chain(
-            &c,
-            n.min(self.case.rod_cells_max).max(1),
-            self.case.expansion,
-        );
-        Ok(Box::new(RodComponent::new(
-            &format!("rod ({n} particles)"),
-            spec,
-        )?))
+        let spec = RodSpec::for_chain(&c, n.min(self.case.rod_cells_max).max(1), self.case.expansion);
+        Ok(Box::new(RodComponent::new(&format!("rod ({n} particles)"), spec)?))
     }
 }
 
@@ -144,19 +133,10 @@ pub struct Coupled {
     pub wall_time_s: f64,
 }
 
-pub fn run_coupled(
-    case: &CaseSpec,
-    backend: ComponentBackend,
-    zones: Zones,
-    options: DriverOptions,
-) -> anyhow::Result<Coupled> {
+pub fn run_coupled(case: &CaseSpec, backend: ComponentBackend, zones: Zones, options: DriverOptions) -> anyhow::Result<Coupled> {
     let start = Instant::now();
     let loads = case.loads()?;
-    let mut f = Factory {
-        case,
-        backend,
-        built: 0,
-    };
+    let mut f = Factory { case, backend, built: 0 };
     let mut d = Driver::new(&mut f, options)?;
     let result = d.run(loads, zones)?;
     let area = case.chain.cell_area();
@@ -180,13 +160,7 @@ pub struct Full {
 /// The full particle chain at the case's load (in-process, the reference).
 pub fn run_full(case: &CaseSpec) -> anyhow::Result<Full> {
     let start = Instant::now();
-    let s = chain::solve(
-        case.chain.clone(),
-        case.eps,
-        case.t_left_k,
-        case.t_right_k,
-        &case.path,
-    )?;
+    let s = chain::solve(case.chain.clone(), case.eps, case.t_left_k, case.t_right_k, &case.path)?;
     Ok(Full {
         stress_pa: s.stress_pa,
         heat_flow_w: s.heat_flow_w,
@@ -217,9 +191,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// interpolated linearly (in reference x) at every particle centre.
 pub fn errors(case: &CaseSpec, c: &Coupled, full: &Full) -> Errors {
     let r = case.chain.radius_m;
-    let stroke = (case.eps * case.chain.length_ref())
-        .abs()
-        .max(f64::MIN_POSITIVE);
+    let stroke = (case.eps * case.chain.length_ref()).abs().max(f64::MIN_POSITIVE);
     let dt = (case.t_right_k - case.t_left_k).abs();
     let dt = if dt > 0.0 { dt } else { 1.0 };
     let mut field = c.result.field.clone();

@@ -52,13 +52,7 @@ pub fn liggghts_conductances(spec: &ChainSpec, sol: &ChainSolution, mode: Conduc
     let mut h = Vec::with_capacity(n + 1);
     h.push(law::wall_conductance(kp, kw, r, sol.contacts[0].overlap_m));
     for i in 1..n {
-        h.push(law::pair_conductance(
-            kp,
-            kp,
-            r,
-            r,
-            sol.particles[i].x_m - sol.particles[i - 1].x_m,
-        ));
+        h.push(law::pair_conductance(kp, kp, r, r, sol.particles[i].x_m - sol.particles[i - 1].x_m));
     }
     h.push(law::wall_conductance(kp, kw, r, sol.contacts[n].overlap_m));
     h
@@ -66,17 +60,8 @@ pub fn liggghts_conductances(spec: &ChainSpec, sol: &ChainSolution, mode: Conduc
 
 /// The steady heat flow (W, right to left) LIGGGHTS's law predicts on the
 /// hotpress geometry: all contacts in series.
-pub fn predicted_heat_flow(
-    spec: &ChainSpec,
-    sol: &ChainSolution,
-    mode: Conduction,
-    t_left: f64,
-    t_right: f64,
-) -> f64 {
-    let resist: f64 = liggghts_conductances(spec, sol, mode)
-        .iter()
-        .map(|h| 1.0 / h)
-        .sum();
+pub fn predicted_heat_flow(spec: &ChainSpec, sol: &ChainSolution, mode: Conduction, t_left: f64, t_right: f64) -> f64 {
+    let resist: f64 = liggghts_conductances(spec, sol, mode).iter().map(|h| 1.0 / h).sum();
     (t_right - t_left) / resist
 }
 
@@ -122,8 +107,7 @@ pub fn deck(
         .map(|c| 1.5 * c.force_n / c.overlap_m)
         .fold(f64::INFINITY, f64::min);
     let k_pair = if k_pair.is_finite() { k_pair } else { k_max };
-    let omega_1 =
-        2.0 * (k_pair / mass).sqrt() * (std::f64::consts::PI / (2.0 * (n as f64 + 1.0))).sin();
+    let omega_1 = 2.0 * (k_pair / mass).sqrt() * (std::f64::consts::PI / (2.0 * (n as f64 + 1.0))).sin();
     let gamma = 2.0 * mass * omega_1;
     let move_steps = ((5.0 * n as f64 / omega_c) / dt).ceil().max(100.0) as u64;
     let check_every = ((0.5 / omega_1) / dt).ceil().clamp(50.0, 5000.0) as u64;
@@ -165,9 +149,7 @@ pub fn deck(
         travel_m: [travel, 0.0, 0.0],
     };
     let max_checks = |every: u64| (opts.max_steps / every).max(1);
-    let q_scale = predicted_heat_flow(spec, sol, mode, t_left, t_right)
-        .abs()
-        .max(1e-300);
+    let q_scale = predicted_heat_flow(spec, sol, mode, t_left, t_right).abs().max(1e-300);
     Ok(Deck {
         title: format!(
             "chain of {n} {} spheres, eps {eps}, {t_left} -> {t_right} K, conduction {}",
@@ -178,10 +160,7 @@ pub fn deck(
         box_hi_m: [l0 + r, 2.0 * r, 2.0 * r],
         materials,
         particles,
-        walls: vec![
-            wall("left", 0.0, t_left, 0.0),
-            wall("right", l0, t_right, -eps * l0),
-        ],
+        walls: vec![wall("left", 0.0, t_left, 0.0), wall("right", l0, t_right, -eps * l0)],
         initial_temperature_k: spec.t_ref_k,
         constraint: Constraint::Line,
         stages: DeckStages {
@@ -317,10 +296,7 @@ pub fn compare(
     push(
         "contact forces, worst pair (N)",
         sol.contacts[n / 2].force_n,
-        lg.pair_force_n
-            .get((n / 2).saturating_sub(1))
-            .copied()
-            .unwrap_or(0.0),
+        lg.pair_force_n.get((n / 2).saturating_sub(1)).copied().unwrap_or(0.0),
         fmax,
         "relative, worst of all pairs (values: middle pair)",
     );

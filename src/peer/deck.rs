@@ -110,11 +110,7 @@ impl Deck {
                 ));
             }
             if !(p.radius_m > 0.0 && p.radius_m.is_finite()) {
-                return Err(Error::invalid(
-                    &format!("particle {i} radius"),
-                    p.radius_m,
-                    "> 0 m",
-                ));
+                return Err(Error::invalid(&format!("particle {i} radius"), p.radius_m, "> 0 m"));
             }
             for a in 0..3 {
                 if !(self.box_lo_m[a] < p.position_m[a] && p.position_m[a] < self.box_hi_m[a]) {
@@ -134,22 +130,13 @@ impl Deck {
                     "axis 0..2, material an index",
                 ));
             }
-            if w.name.is_empty()
-                || !w
-                    .name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
-            {
+            if w.name.is_empty() || !w.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                 return Err(Error::invalid("wall name", &w.name, "letters, digits, _"));
             }
         }
         let s = &self.stages;
         if s.timestep_s.is_nan() || s.timestep_s <= 0.0 || s.check_every == 0 {
-            return Err(Error::invalid(
-                "timestep / check_every",
-                s.timestep_s,
-                "> 0",
-            ));
+            return Err(Error::invalid("timestep / check_every", s.timestep_s, "> 0"));
         }
         if !(0.0 < s.restitution && s.restitution <= 1.0) {
             return Err(Error::invalid("restitution", s.restitution, "(0, 1]"));
@@ -160,24 +147,10 @@ impl Deck {
     /// The `read_data` file: atom_style granular, `id type diameter density x y z`.
     pub fn data_file(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "LIGGGHTS data written by hotpress peer: {}\n",
-            self.title
-        );
-        let _ = writeln!(
-            s,
-            "{} atoms\n{} atom types\n",
-            self.particles.len(),
-            self.materials.len()
-        );
+        let _ = writeln!(s, "LIGGGHTS data written by hotpress peer: {}\n", self.title);
+        let _ = writeln!(s, "{} atoms\n{} atom types\n", self.particles.len(), self.materials.len());
         for (a, ax) in ["x", "y", "z"].iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "{} {} {ax}lo {ax}hi",
-                num(self.box_lo_m[a]),
-                num(self.box_hi_m[a])
-            );
+            let _ = writeln!(s, "{} {} {ax}lo {ax}hi", num(self.box_lo_m[a]), num(self.box_hi_m[a]));
         }
         let _ = writeln!(s, "\nAtoms\n");
         for (i, p) in self.particles.iter().enumerate() {
@@ -207,12 +180,7 @@ impl Deck {
             v[b] += sb * h;
             v
         };
-        let (p0, p1, p2, p3) = (
-            corner(-1.0, -1.0),
-            corner(1.0, -1.0),
-            corner(1.0, 1.0),
-            corner(-1.0, 1.0),
-        );
+        let (p0, p1, p2, p3) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
         let mut n = [0.0; 3];
         n[wall.axis] = 1.0;
         let mut s = format!("solid {}\n", wall.name);
@@ -231,20 +199,10 @@ impl Deck {
     pub fn input(&self) -> String {
         let st = &self.stages;
         let nt = self.materials.len();
-        let per_type = |f: &dyn Fn(&DeckMaterial) -> f64| {
-            self.materials
-                .iter()
-                .map(|m| num(f(m)))
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
+        let per_type = |f: &dyn Fn(&DeckMaterial) -> f64| self.materials.iter().map(|m| num(f(m))).collect::<Vec<_>>().join(" ");
         let mut s = String::new();
         let w = &mut s;
-        let _ = writeln!(
-            w,
-            "# LIGGGHTS 3.8 deck written by `hotpress peer liggghts`: {}",
-            self.title
-        );
+        let _ = writeln!(w, "# LIGGGHTS 3.8 deck written by `hotpress peer liggghts`: {}", self.title);
         let _ = writeln!(
             w,
             "# Stages: 1 wall motion, 2 damping to mechanical equilibrium, 3 heat to steady state."
@@ -253,19 +211,17 @@ impl Deck {
             w,
             "# Lines starting HOTPRESS_STAGE in the log mark the stages for the run driver.\n"
         );
-        let _ = writeln!(w, "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes");
-        let _ = writeln!(w, "units si\n# our walls are rigid: wall types carry a Young's modulus far above 1 GPa\nhard_particles yes\nprocessors 1 1 1");
-        let _ = writeln!(w, "read_data particles.data");
-        let rmin = self
-            .particles
-            .iter()
-            .map(|p| p.radius_m)
-            .fold(f64::INFINITY, f64::min);
         let _ = writeln!(
             w,
-            "neighbor {} bin\nneigh_modify delay 0\n",
-            num(0.2 * rmin)
+            "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes"
         );
+        let _ = writeln!(
+            w,
+            "units si\n# our walls are rigid: wall types carry a Young's modulus far above 1 GPa\nhard_particles yes\nprocessors 1 1 1"
+        );
+        let _ = writeln!(w, "read_data particles.data");
+        let rmin = self.particles.iter().map(|p| p.radius_m).fold(f64::INFINITY, f64::min);
+        let _ = writeln!(w, "neighbor {} bin\nneigh_modify delay 0\n", num(0.2 * rmin));
         let _ = writeln!(
             w,
             "fix m_E all property/global youngsModulus peratomtype {}",
@@ -319,15 +275,17 @@ impl Deck {
         }
         if !self.walls.is_empty() {
             let names: Vec<String> = self.walls.iter().map(|x| format!("w_{}", x.name)).collect();
-            let _ = writeln!(w, "fix walls all wall/gran model hertz tangential no_history mesh n_meshes {} meshes {}", names.len(), names.join(" "));
+            let _ = writeln!(
+                w,
+                "fix walls all wall/gran model hertz tangential no_history mesh n_meshes {} meshes {}",
+                names.len(),
+                names.join(" ")
+            );
         }
         let _ = writeln!(w, "fix integrate all nve/sphere");
         match self.constraint {
             Constraint::Line => {
-                let _ = writeln!(
-                    w,
-                    "# a straight chain: no force across the line, so it cannot buckle"
-                );
+                let _ = writeln!(w, "# a straight chain: no force across the line, so it cannot buckle");
                 let _ = writeln!(w, "fix line all setforce NULL 0.0 0.0");
             }
             Constraint::Plane => {
@@ -342,10 +300,7 @@ impl Deck {
             w,
             "\nvariable fnorm atom sqrt(fx*fx+fy*fy+fz*fz)\ncompute fmax all reduce max v_fnorm"
         );
-        let _ = writeln!(
-            w,
-            "variable qabs atom abs(f_heatFlux)\ncompute qmax all reduce max v_qabs"
-        );
+        let _ = writeln!(w, "variable qabs atom abs(f_heatFlux)\ncompute qmax all reduce max v_qabs");
         let _ = writeln!(
             w,
             "variable rF equal c_fmax/{}\nvariable rQ equal c_qmax/{}",
@@ -357,21 +312,19 @@ impl Deck {
             .iter()
             .map(|x| format!(" f_w_{0}[1] f_w_{0}[2] f_w_{0}[3]", x.name))
             .collect();
-        let _ = writeln!(w, "thermo_style custom step cpu ke v_rF v_rQ{wall_cols}\nthermo {}\nthermo_modify norm no lost error\n", st.check_every);
+        let _ = writeln!(
+            w,
+            "thermo_style custom step cpu ke v_rF v_rQ{wall_cols}\nthermo {}\nthermo_modify norm no lost error\n",
+            st.check_every
+        );
 
         let _ = writeln!(
             w,
             "# per-contact output for the final dumps (LIGGGHTS wants these before the first run)"
         );
-        let _ = writeln!(
-            w,
-            "compute pairs all pair/gran/local id force contactArea heatFlux"
-        );
+        let _ = writeln!(w, "compute pairs all pair/gran/local id force contactArea heatFlux");
         if !self.walls.is_empty() {
-            let _ = writeln!(
-                w,
-                "compute wl all wall/gran/local id force contactArea heatFlux"
-            );
+            let _ = writeln!(w, "compute wl all wall/gran/local id force contactArea heatFlux");
         }
         let _ = writeln!(w);
         let _ = writeln!(w, "# stage 1: wall motion");
@@ -389,70 +342,65 @@ impl Deck {
             );
             moving.push(wall.name.clone());
         }
-        let _ = writeln!(
-            w,
-            "print \"HOTPRESS_STAGE move begin\"\nrun {}",
-            st.move_steps
-        );
+        let _ = writeln!(w, "print \"HOTPRESS_STAGE move begin\"\nrun {}", st.move_steps);
         for m in &moving {
             let _ = writeln!(w, "unfix mv_{m}");
         }
-        let _ = writeln!(w, "# a full set-up after unfix: the loops below skip it (pre no), and a stale fix list crashes");
-        let _ = writeln!(w, "run 0 post no\nprint \"HOTPRESS_STAGE move end\"\n");
         let _ = writeln!(
             w,
-            "# stage 2: mechanical equilibrium, max |f_i| / F_scale < tolerance"
+            "# a full set-up after unfix: the loops below skip it (pre no), and a stale fix list crashes"
         );
+        let _ = writeln!(w, "run 0 post no\nprint \"HOTPRESS_STAGE move end\"\n");
+        let _ = writeln!(w, "# stage 2: mechanical equilibrium, max |f_i| / F_scale < tolerance");
         let _ = writeln!(
             w,
             "print \"HOTPRESS_STAGE mech begin\"\nvariable im loop {}\nlabel mech",
             st.mech_max_checks
         );
         let _ = writeln!(w, "run {} pre no post no", st.check_every);
-        let _ = writeln!(w, "if \"${{rF}} < {}\" then \"jump SELF mech_done\"\nnext im\njump SELF mech\nlabel mech_done", decimal(st.mech_tolerance));
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE mech end rF ${{rF}}\"\n");
         let _ = writeln!(
             w,
-            "# stage 3: thermal steady state, max |q_i| / Q_scale < tolerance"
+            "if \"${{rF}} < {}\" then \"jump SELF mech_done\"\nnext im\njump SELF mech\nlabel mech_done",
+            decimal(st.mech_tolerance)
         );
+        let _ = writeln!(w, "print \"HOTPRESS_STAGE mech end rF ${{rF}}\"\n");
+        let _ = writeln!(w, "# stage 3: thermal steady state, max |q_i| / Q_scale < tolerance");
         let _ = writeln!(
             w,
             "print \"HOTPRESS_STAGE thermal begin\"\nvariable it loop {}\nlabel heat",
             st.thermal_max_checks
         );
         let _ = writeln!(w, "run {} pre no post no", st.check_every);
-        let _ = writeln!(w, "if \"${{rQ}} < {}\" then \"jump SELF heat_done\"\nnext it\njump SELF heat\nlabel heat_done", decimal(st.thermal_tolerance));
         let _ = writeln!(
             w,
-            "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n"
+            "if \"${{rQ}} < {}\" then \"jump SELF heat_done\"\nnext it\njump SELF heat\nlabel heat_done",
+            decimal(st.thermal_tolerance)
         );
+        let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n");
         let _ = writeln!(
             w,
             "# final state: atoms and contacts (wall/gran/local is evaluated alone: it adds the"
         );
+        let _ = writeln!(w, "# wall heat to the per-atom heat flux a second time on the step it runs)");
         let _ = writeln!(
             w,
-            "# wall heat to the per-atom heat flux a second time on the step it runs)"
+            "dump atoms all custom 1 atoms.dump id type x y z radius f_Temp[0] f_heatFlux[0] fx fy fz vx vy vz"
         );
-        let _ = writeln!(w, "dump atoms all custom 1 atoms.dump id type x y z radius f_Temp[0] f_heatFlux[0] fx fy fz vx vy vz");
         let _ = writeln!(
             w,
             "dump pairs all local 1 pairs.dump {}",
-            (1..=8)
-                .map(|i| format!("c_pairs[{i}]"))
-                .collect::<Vec<_>>()
-                .join(" ")
+            (1..=8).map(|i| format!("c_pairs[{i}]")).collect::<Vec<_>>().join(" ")
         );
-        let _ = writeln!(w, "dump_modify atoms format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"");
+        let _ = writeln!(
+            w,
+            "dump_modify atoms format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\""
+        );
         let _ = writeln!(w, "run 0\nundump atoms\nundump pairs");
         if !self.walls.is_empty() {
             let _ = writeln!(
                 w,
                 "dump walls all local 1 walls.dump {}",
-                (1..=8)
-                    .map(|i| format!("c_wl[{i}]"))
-                    .collect::<Vec<_>>()
-                    .join(" ")
+                (1..=8).map(|i| format!("c_wl[{i}]")).collect::<Vec<_>>().join(" ")
             );
             let _ = writeln!(w, "run 0\nundump walls");
         }

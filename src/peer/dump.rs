@@ -16,14 +16,10 @@ pub struct Frame {
 impl Frame {
     /// The values of one column, by name (e.g. `x`, `f_Temp[0]`, `c_cpl[4]`).
     pub fn column(&self, name: &str) -> Result<Vec<f64>> {
-        let j = self
-            .columns
-            .iter()
-            .position(|c| c == name)
-            .ok_or_else(|| Error::Parse {
-                file: "dump".into(),
-                message: format!("no column '{name}' (columns: {})", self.columns.join(" ")),
-            })?;
+        let j = self.columns.iter().position(|c| c == name).ok_or_else(|| Error::Parse {
+            file: "dump".into(),
+            message: format!("no column '{name}' (columns: {})", self.columns.join(" ")),
+        })?;
         Ok(self.rows.iter().map(|r| r[j]).collect())
     }
 
@@ -53,18 +49,9 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Frame>> {
             continue;
         }
         if lines[i].trim() != "ITEM: TIMESTEP" {
-            return Err(err(
-                file,
-                i,
-                format!("expected 'ITEM: TIMESTEP', found '{}'", lines[i]),
-            ));
+            return Err(err(file, i, format!("expected 'ITEM: TIMESTEP', found '{}'", lines[i])));
         }
-        let get = |k: usize| {
-            lines
-                .get(k)
-                .copied()
-                .ok_or_else(|| err(file, k, "unexpected end of dump"))
-        };
+        let get = |k: usize| lines.get(k).copied().ok_or_else(|| err(file, k, "unexpected end of dump"));
         let timestep = get(i + 1)?
             .trim()
             .parse::<u64>()
@@ -98,10 +85,7 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Frame>> {
             bounds.push((v[0], v[1]));
         }
         let head = get(i + 8)?;
-        let columns: Vec<String> = match head
-            .strip_prefix("ITEM: ATOMS")
-            .or_else(|| head.strip_prefix("ITEM: ENTRIES"))
-        {
+        let columns: Vec<String> = match head.strip_prefix("ITEM: ATOMS").or_else(|| head.strip_prefix("ITEM: ENTRIES")) {
             Some(rest) => rest.split_whitespace().map(String::from).collect(),
             None => {
                 return Err(err(
@@ -120,11 +104,7 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Frame>> {
                 .collect::<std::result::Result<_, _>>()
                 .map_err(|e| err(file, i + 9 + k, e))?;
             if v.len() != columns.len() {
-                return Err(err(
-                    file,
-                    i + 9 + k,
-                    format!("{} values for {} columns", v.len(), columns.len()),
-                ));
+                return Err(err(file, i + 9 + k, format!("{} values for {} columns", v.len(), columns.len())));
             }
             rows.push(v);
         }
@@ -170,7 +150,11 @@ mod tests {
     fn bad_input_names_the_line() {
         let e = parse("ITEM: TIMESTEP\nx\n", "d").unwrap_err();
         assert!(e.to_string().contains("line 2"), "{e}");
-        let e = parse("ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ATOMS id x\n1\n", "d").unwrap_err();
+        let e = parse(
+            "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ATOMS id x\n1\n",
+            "d",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("1 values for 2 columns"), "{e}");
     }
 }

@@ -122,12 +122,8 @@ mod tests {
             let q = pair_conductance(k, k, r, r, d) / hotpress_pair_conductance(k, k, r, r, d);
             // the lens area is R g (1 - g/4R): relative deviation g/8R
             assert!((q / CONDUCTANCE_RATIO - 1.0).abs() < g / r, "g {g}: {q}");
-            let w = wall_conductance(k, k * RIGID_FACTOR, r, g / 2.0)
-                / hotpress_wall_conductance(k, f64::INFINITY, r, g / 2.0);
-            assert!(
-                (w / CONDUCTANCE_RATIO - 1.0).abs() < g / r + 2e-6,
-                "wall g {g}: {w}"
-            );
+            let w = wall_conductance(k, k * RIGID_FACTOR, r, g / 2.0) / hotpress_wall_conductance(k, f64::INFINITY, r, g / 2.0);
+            assert!((w / CONDUCTANCE_RATIO - 1.0).abs() < g / r + 2e-6, "wall g {g}: {w}");
         }
     }
 
@@ -136,16 +132,7 @@ mod tests {
         let (r, k, g) = (3.175e-3, 15.0, 1e-7);
         let (kp, kw) = Conduction::Calibrated.conductivities(k);
         let d = 2.0 * r - g;
-        assert!(
-            (pair_conductance(kp, kp, r, r, d) / hotpress_pair_conductance(k, k, r, r, d) - 1.0)
-                .abs()
-                < 1e-4
-        );
-        assert!(
-            (wall_conductance(kp, kw, r, g) / hotpress_wall_conductance(k, f64::INFINITY, r, g)
-                - 1.0)
-                .abs()
-                < 1e-4
-        );
+        assert!((pair_conductance(kp, kp, r, r, d) / hotpress_pair_conductance(k, k, r, r, d) - 1.0).abs() < 1e-4);
+        assert!((wall_conductance(kp, kw, r, g) / hotpress_wall_conductance(k, f64::INFINITY, r, g) - 1.0).abs() < 1e-4);
     }
 }

@@ -64,13 +64,7 @@ pub fn chain_spec(n: usize, expansion: ExpansionLaw, h_wall: f64) -> ChainSpec {
 pub fn hotpress_chain(spec: &ChainSpec, repeats: usize) -> Result<(bench::Timing, ChainSolution)> {
     let opts = PathOptions::default();
     let (t, sol) = bench::time(repeats, || {
-        chain::solve(
-            spec.clone(),
-            CHAIN_STRAIN,
-            CHAIN_T_LEFT,
-            CHAIN_T_RIGHT,
-            &opts,
-        )
+        chain::solve(spec.clone(), CHAIN_STRAIN, CHAIN_T_LEFT, CHAIN_T_RIGHT, &opts)
     });
     Ok((t, sol.context("hotpress chain solve")?))
 }
@@ -158,18 +152,9 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
         };
         let spec = chain_spec(n, ExpansionLaw::None, h_w);
         let (timing, sol) = hotpress_chain(&spec, opts.hotpress_repeats)?;
-        let deck = chain_case::deck(
-            &spec,
-            CHAIN_STRAIN,
-            CHAIN_T_LEFT,
-            CHAIN_T_RIGHT,
-            &sol,
-            mode,
-            &opts.run,
-        )?;
+        let deck = chain_case::deck(&spec, CHAIN_STRAIN, CHAIN_T_LEFT, CHAIN_T_RIGHT, &sol, mode, &opts.run)?;
         let dir = out.join(case.name()).join(mode.label());
-        deck.write(&dir)
-            .with_context(|| format!("writing the deck in {}", dir.display()))?;
+        deck.write(&dir).with_context(|| format!("writing the deck in {}", dir.display()))?;
         eprintln!(
             "{} {}: running liggghts in {} (dt {:.3e} s)",
             case.name(),
@@ -207,10 +192,7 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
         expansion_rows,
     };
     let dir = out.join(case.name());
-    std::fs::write(
-        dir.join("report.json"),
-        serde_json::to_string_pretty(&report)?,
-    )?;
+    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
     std::fs::write(dir.join("report.md"), markdown(&report))?;
     Ok(report)
 }
@@ -228,11 +210,7 @@ pub fn expansion_rows(n: usize) -> Result<Vec<CompareRow>> {
         note: "hotpress: linear expansion; liggghts column: alpha = 0 (all LIGGGHTS can do)".into(),
     };
     Ok(vec![
-        r(
-            "right wall force (N)",
-            none.right_force_n,
-            lin.right_force_n,
-        ),
+        r("right wall force (N)", none.right_force_n, lin.right_force_n),
         r("heat flow (W)", none.heat_flow_w, lin.heat_flow_w),
     ])
 }
@@ -240,11 +218,7 @@ pub fn expansion_rows(n: usize) -> Result<Vec<CompareRow>> {
 /// The tables of a case report in Markdown.
 pub fn markdown(r: &CaseReport) -> String {
     use std::fmt::Write as _;
-    let mut s = format!(
-        "# {} ({} particles) vs LIGGGHTS 3.8\n\n",
-        r.case.name(),
-        r.particles
-    );
+    let mut s = format!("# {} ({} particles) vs LIGGGHTS 3.8\n\n", r.case.name(), r.particles);
     for m in &r.modes {
         let _ = writeln!(
             s,
@@ -252,10 +226,7 @@ pub fn markdown(r: &CaseReport) -> String {
             m.conduction.label(),
             m.hotpress_h_wall
         );
-        let _ = writeln!(
-            s,
-            "| quantity | hotpress | LIGGGHTS | difference | note |\n|---|---|---|---|---|"
-        );
+        let _ = writeln!(s, "| quantity | hotpress | LIGGGHTS | difference | note |\n|---|---|---|---|---|");
         for row in &m.rows {
             let _ = writeln!(
                 s,
@@ -264,20 +235,18 @@ pub fn markdown(r: &CaseReport) -> String {
             );
         }
         let l = &m.liggghts;
-        let _ = writeln!(
-            s,
-            "\n| stage | LIGGGHTS timesteps | LIGGGHTS loop time (s) |\n|---|---|---|"
-        );
+        let _ = writeln!(s, "\n| stage | LIGGGHTS timesteps | LIGGGHTS loop time (s) |\n|---|---|---|");
         for (name, st, tol) in [
             ("wall motion", &l.moving, None),
-            (
-                "mechanical equilibrium",
-                &l.mechanical,
-                Some(m.tolerances.0),
-            ),
+            ("mechanical equilibrium", &l.mechanical, Some(m.tolerances.0)),
             ("thermal steady state", &l.thermal, Some(m.tolerances.1)),
         ] {
-            let extra = tol.and_then(|t| st.extrapolated_steps_to(t)).map_or(String::new(), |e| format!(" (cap reached: {e:.3e} more steps, {:.0} s more, extrapolated from its residual decay)", e * st.per_step_s()));
+            let extra = tol.and_then(|t| st.extrapolated_steps_to(t)).map_or(String::new(), |e| {
+                format!(
+                    " (cap reached: {e:.3e} more steps, {:.0} s more, extrapolated from its residual decay)",
+                    e * st.per_step_s()
+                )
+            });
             let _ = writeln!(s, "| {name} | {}{extra} | {:.4} |", st.steps, st.loop_s);
         }
         let _ = writeln!(
@@ -336,7 +305,10 @@ pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<
                     m.liggghts.thermal.steps
                 ),
                 ratio: Some(m.ratio()),
-                note: format!("alpha = 0; worst relative difference of the static state {:.1e}", m.rows.iter().map(|r| r.difference).fold(0.0, f64::max)),
+                note: format!(
+                    "alpha = 0; worst relative difference of the static state {:.1e}",
+                    m.rows.iter().map(|r| r.difference).fold(0.0, f64::max)
+                ),
             });
         }
     }

@@ -28,16 +28,10 @@ pub fn ensure_installed() -> Result<PathBuf> {
     if let Some(p) = find_binary() {
         return Ok(p);
     }
-    eprintln!(
-        "liggghts not on PATH: apt-get update && apt-get install -y liggghts (may take minutes)"
-    );
+    eprintln!("liggghts not on PATH: apt-get update && apt-get install -y liggghts (may take minutes)");
     let ok = |c: &mut Command| c.status().map(|s| s.success()).unwrap_or(false);
-    if !ok(Command::new("apt-get").arg("update"))
-        || !ok(Command::new("apt-get").args(["install", "-y", "liggghts"]))
-    {
-        bail!(
-            "could not install the Debian package liggghts with apt-get (needs root and network)"
-        );
+    if !ok(Command::new("apt-get").arg("update")) || !ok(Command::new("apt-get").args(["install", "-y", "liggghts"])) {
+        bail!("could not install the Debian package liggghts with apt-get (needs root and network)");
     }
     find_binary().context("liggghts installed but no binary (liggghts or lmp_auto) on PATH")
 }
@@ -129,11 +123,7 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
         // thermo lines: step cpu ke v_rF v_rQ ...
         let w: Vec<&str> = line.split_whitespace().collect();
         if w.len() >= 5 {
-            if let (Ok(step), Ok(rf), Ok(rq)) = (
-                w[0].parse::<u64>(),
-                w[3].parse::<f64>(),
-                w[4].parse::<f64>(),
-            ) {
+            if let (Ok(step), Ok(rf), Ok(rq)) = (w[0].parse::<u64>(), w[3].parse::<f64>(), w[4].parse::<f64>()) {
                 let (st, r) = match stage {
                     Some("mech") => (&mut run.mechanical, rf),
                     Some("thermal") => (&mut run.thermal, rq),
@@ -183,14 +173,7 @@ pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
     let c0 = children_cpu_s();
     let t0 = Instant::now();
     let out = Command::new(binary)
-        .args([
-            "-in",
-            "in.liggghts",
-            "-log",
-            "log.liggghts",
-            "-screen",
-            "screen.liggghts",
-        ])
+        .args(["-in", "in.liggghts", "-log", "log.liggghts", "-screen", "screen.liggghts"])
         .current_dir(dir)
         .env("OMPI_MCA_btl_base_warn_component_unused", "0")
         .output()
@@ -200,12 +183,7 @@ pub fn run_deck(binary: &Path, dir: &Path) -> Result<LiggghtsRun> {
     let log = std::fs::read_to_string(dir.join("log.liggghts")).unwrap_or_default();
     if !out.status.success() || log.contains("ERROR") {
         let err: Vec<&str> = log.lines().filter(|l| l.contains("ERROR")).collect();
-        bail!(
-            "liggghts failed in {} ({}): {}",
-            dir.display(),
-            out.status,
-            err.join("; ")
-        );
+        bail!("liggghts failed in {} ({}): {}", dir.display(), out.status, err.join("; "));
     }
     let mut run = parse_log(&log);
     run.process_s = process_s;
@@ -225,18 +203,10 @@ mod tests {
                    HOTPRESS_STAGE thermal end rQ 2e-6 rF 1e-7\nLoop time of 9 on 1 procs for 0 steps with 3 atoms\n";
         let r = parse_log(log);
         assert_eq!(
-            (
-                r.moving.steps,
-                r.mechanical.steps,
-                r.mechanical.runs,
-                r.thermal.steps
-            ),
+            (r.moving.steps, r.mechanical.steps, r.mechanical.runs, r.thermal.steps),
             (100, 100, 2, 10)
         );
         assert!((r.stages_s() - 2.0).abs() < 1e-12);
-        assert_eq!(
-            (r.mech_residual, r.thermal_residual),
-            (Some(1.5e-7), Some(2e-6))
-        );
+        assert_eq!((r.mech_residual, r.thermal_residual), (Some(1.5e-7), Some(2e-6)));
     }
 }

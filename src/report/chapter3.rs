@@ -32,7 +32,13 @@ fn relative_displacement(sol: &ChainSolution, eps: f64) -> Vec<(f64, f64)> {
 }
 
 fn lin<'a>(t: &'a str, x: &'a str, y: &'a str) -> Chart<'a> {
-    Chart { title: t, x_label: x, y_label: y, x_scale: Scale::Linear, y_scale: Scale::Linear }
+    Chart {
+        title: t,
+        x_label: x,
+        y_label: y,
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+    }
 }
 
 pub fn run(out: &Path) -> Result<()> {
@@ -51,7 +57,12 @@ pub fn run(out: &Path) -> Result<()> {
     let dts = [0.0, 300.0, 600.0, 900.0, 1200.0];
     let epss: Vec<f64> = (1..=20).map(|i| 0.005 * i as f64).collect();
     let mut series = Vec::new();
-    writeln!(md, "## Figure 3.3: stress vs compaction ratio\n\n| eps | {} |\n|---|{}|", dts.map(|d| format!("dT {d} K (MPa)")).join(" | "), "---:|".repeat(dts.len()))?;
+    writeln!(
+        md,
+        "## Figure 3.3: stress vs compaction ratio\n\n| eps | {} |\n|---|{}|",
+        dts.map(|d| format!("dT {d} K (MPa)")).join(" | "),
+        "---:|".repeat(dts.len())
+    )?;
     let mut grid = vec![vec![0.0; dts.len()]; epss.len()];
     for (j, &dt) in dts.iter().enumerate() {
         let mut pts = Vec::new();
@@ -63,9 +74,17 @@ pub fn run(out: &Path) -> Result<()> {
         series.push(Series::line(format!("dT = {dt} K"), pts));
     }
     for (i, e) in epss.iter().enumerate() {
-        writeln!(md, "| {e:.3} | {} |", grid[i].iter().map(|s| format!("{:.2}", s / 1e6)).collect::<Vec<_>>().join(" | "))?;
+        writeln!(
+            md,
+            "| {e:.3} | {} |",
+            grid[i].iter().map(|s| format!("{:.2}", s / 1e6)).collect::<Vec<_>>().join(" | ")
+        )?;
     }
-    plot::chart(&out.join("fig3_3_stress_vs_strain.png"), &lin("Stress vs compaction (SS304)", "eps", "stress (MPa)"), &series)?;
+    plot::chart(
+        &out.join("fig3_3_stress_vs_strain.png"),
+        &lin("Stress vs compaction (SS304)", "eps", "stress (MPa)"),
+        &series,
+    )?;
     let cn = Material::ss304().c_n();
     writeln!(
         md,
@@ -76,7 +95,10 @@ pub fn run(out: &Path) -> Result<()> {
 
     // Fig 3.4: heat vs Delta T for several eps
     let mut series = Vec::new();
-    writeln!(md, "## Figure 3.4: heat vs Delta T\n\n| dT (K) | eps 0.025 (W) | eps 0.05 (W) | eps 0.1 (W) |\n|---|---:|---:|---:|")?;
+    writeln!(
+        md,
+        "## Figure 3.4: heat vs Delta T\n\n| dT (K) | eps 0.025 (W) | eps 0.05 (W) | eps 0.1 (W) |\n|---|---:|---:|---:|"
+    )?;
     let dts4: Vec<f64> = (0..=12).map(|i| 100.0 * i as f64).collect();
     let eps4 = [0.025, 0.05, 0.1];
     let mut tab = vec![vec![0.0; 3]; dts4.len()];
@@ -92,8 +114,15 @@ pub fn run(out: &Path) -> Result<()> {
     for (i, dt) in dts4.iter().enumerate() {
         writeln!(md, "| {dt} | {:.4} | {:.4} | {:.4} |", tab[i][0], tab[i][1], tab[i][2])?;
     }
-    plot::chart(&out.join("fig3_4_heat_vs_dT.png"), &lin("Heat vs Delta T (SS304)", "Delta T (K)", "heat flow (W)"), &series)?;
-    writeln!(md, "\nHeat grows faster than linearly in Delta T: the hot end expands, its contacts grow, and so does their conductance.\n")?;
+    plot::chart(
+        &out.join("fig3_4_heat_vs_dT.png"),
+        &lin("Heat vs Delta T (SS304)", "Delta T (K)", "heat flow (W)"),
+        &series,
+    )?;
+    writeln!(
+        md,
+        "\nHeat grows faster than linearly in Delta T: the hot end expands, its contacts grow, and so does their conductance.\n"
+    )?;
 
     // Fig 3.5: heat vs h_w
     let hs: Vec<f64> = (0..=14).map(|i| 10f64.powf(i as f64 * 0.5)).collect();
@@ -114,7 +143,13 @@ pub fn run(out: &Path) -> Result<()> {
     }
     plot::chart(
         &out.join("fig3_5_heat_vs_hw.png"),
-        &Chart { title: "Heat vs wall conductance (SS304, dT 300 K)", x_label: "h_w (W/m2K)", y_label: "heat flow (W)", x_scale: Scale::Log, y_scale: Scale::Log },
+        &Chart {
+            title: "Heat vs wall conductance (SS304, dT 300 K)",
+            x_label: "h_w (W/m2K)",
+            y_label: "heat flow (W)",
+            x_scale: Scale::Log,
+            y_scale: Scale::Log,
+        },
         &series,
     )?;
     writeln!(
@@ -132,17 +167,39 @@ pub fn run(out: &Path) -> Result<()> {
     let mut s8 = Vec::new();
     for (m, s) in mats.iter().zip(&sols) {
         s6.push(Series::line(m.name.clone(), relative_displacement(s, 0.025)));
-        s7.push(Series::line(m.name.clone(), s.contacts.iter().enumerate().map(|(i, c)| (i as f64, c.contact_radius_m / R)).collect()));
+        s7.push(Series::line(
+            m.name.clone(),
+            s.contacts
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (i as f64, c.contact_radius_m / R))
+                .collect(),
+        ));
         let mut steps = Vec::new();
-        let t: Vec<f64> = std::iter::once(T0).chain(s.particles.iter().map(|p| p.temperature_k)).chain(std::iter::once(T0 + 300.0)).collect();
+        let t: Vec<f64> = std::iter::once(T0)
+            .chain(s.particles.iter().map(|p| p.temperature_k))
+            .chain(std::iter::once(T0 + 300.0))
+            .collect();
         for i in 0..t.len() - 1 {
             steps.push((i as f64, t[i + 1] - t[i]));
         }
         s8.push(Series::line(m.name.clone(), steps));
     }
-    plot::chart(&out.join("fig3_6_relative_displacement.png"), &lin("Relative displacement (eps 0.025, dT 300 K)", "x_ref / L0", "|u| / (eps L0)"), &s6)?;
-    plot::chart(&out.join("fig3_7_contact_radius.png"), &lin("Contact radius per contact (left wall first)", "contact", "a / R_ref"), &s7)?;
-    plot::chart(&out.join("fig3_8_temperature_step.png"), &lin("Temperature step per contact (left wall first)", "contact", "Delta T (K)"), &s8)?;
+    plot::chart(
+        &out.join("fig3_6_relative_displacement.png"),
+        &lin("Relative displacement (eps 0.025, dT 300 K)", "x_ref / L0", "|u| / (eps L0)"),
+        &s6,
+    )?;
+    plot::chart(
+        &out.join("fig3_7_contact_radius.png"),
+        &lin("Contact radius per contact (left wall first)", "contact", "a / R_ref"),
+        &s7,
+    )?;
+    plot::chart(
+        &out.join("fig3_8_temperature_step.png"),
+        &lin("Temperature step per contact (left wall first)", "contact", "Delta T (K)"),
+        &s8,
+    )?;
     writeln!(md, "## Figures 3.6-3.8: three materials at eps = 0.025, Delta T = 300 K\n")?;
     writeln!(md, "| material | stress (MPa) | heat (W) | rel. displacement first / last particle | a/R left wall / right wall | T step left wall / right wall (K) |\n|---|---:|---:|---|---|---|")?;
     for (m, s) in mats.iter().zip(&sols) {
@@ -181,11 +238,22 @@ pub fn run(out: &Path) -> Result<()> {
             let s = solve(Material::ss304(), e, 300.0, h)?;
             let rd = relative_displacement(&s, e);
             let lin_dev = rd.iter().map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
-            writeln!(md, "| {e} | {h:e} | {:.4} | {:.4} | {:.4} | {:.4} |", rd[0].1, rd[N / 2].1, rd[N - 1].1, lin_dev)?;
+            writeln!(
+                md,
+                "| {e} | {h:e} | {:.4} | {:.4} | {:.4} | {:.4} |",
+                rd[0].1,
+                rd[N / 2].1,
+                rd[N - 1].1,
+                lin_dev
+            )?;
             s9.push(Series::line(format!("eps {e}, h_w {h:e}"), rd));
         }
     }
-    plot::chart(&out.join("fig3_9_displacement_walls.png"), &lin("Relative displacement vs position (dT 300 K)", "x_ref / L0", "|u| / (eps L0)"), &s9)?;
+    plot::chart(
+        &out.join("fig3_9_displacement_walls.png"),
+        &lin("Relative displacement vs position (dT 300 K)", "x_ref / L0", "|u| / (eps L0)"),
+        &s9,
+    )?;
     writeln!(
         md,
         "\nWith insulating walls the chain stays near 293 K and the displacement is linear in position (pure mechanical \
@@ -209,11 +277,18 @@ pub fn run(out: &Path) -> Result<()> {
             100.0 * (rd[0].1 - iso[0].1) / iso[0].1,
             100.0 * (rd[N - 1].1 - iso[N - 1].1) / iso[N - 1].1
         )?;
-        dev900 = (100.0 * (rd[0].1 - iso[0].1) / iso[0].1, 100.0 * (rd[N - 1].1 - iso[N - 1].1) / iso[N - 1].1);
+        dev900 = (
+            100.0 * (rd[0].1 - iso[0].1) / iso[0].1,
+            100.0 * (rd[N - 1].1 - iso[N - 1].1) / iso[N - 1].1,
+        );
         s10.push(Series::line(format!("dT = {dt} K"), rd));
     }
     s10.push(Series::line("isothermal", iso));
-    plot::chart(&out.join("fig3_10_displacement_dT.png"), &lin("Relative displacement vs position (eps 0.025)", "x_ref / L0", "|u| / (eps L0)"), &s10)?;
+    plot::chart(
+        &out.join("fig3_10_displacement_dT.png"),
+        &lin("Relative displacement vs position (eps 0.025)", "x_ref / L0", "|u| / (eps L0)"),
+        &s10,
+    )?;
     writeln!(
         md,
         "\nThe text reports the change in position differing by about 30% between the two boundary particles at high \
@@ -235,22 +310,34 @@ pub fn plot_solution(sol: &ChainSolution, dir: &Path) -> Result<()> {
     plot::chart(
         &dir.join("displacement.png"),
         &lin("Particle displacement", "x / L", "u (m)"),
-        &[Series::markers("u", sol.particles.iter().map(|p| (p.x_m / l, p.displacement_m)).collect())],
+        &[Series::markers(
+            "u",
+            sol.particles.iter().map(|p| (p.x_m / l, p.displacement_m)).collect(),
+        )],
     )?;
     plot::chart(
         &dir.join("temperature.png"),
         &lin("Particle temperature", "x / L", "T (K)"),
-        &[Series::markers("T", sol.particles.iter().map(|p| (p.x_m / l, p.temperature_k)).collect())],
+        &[Series::markers(
+            "T",
+            sol.particles.iter().map(|p| (p.x_m / l, p.temperature_k)).collect(),
+        )],
     )?;
     plot::chart(
         &dir.join("contact_radius.png"),
         &lin("Contact radius (left wall first)", "contact", "a (m)"),
-        &[Series::markers("a", sol.contacts.iter().enumerate().map(|(i, c)| (idx(i), c.contact_radius_m)).collect())],
+        &[Series::markers(
+            "a",
+            sol.contacts.iter().enumerate().map(|(i, c)| (idx(i), c.contact_radius_m)).collect(),
+        )],
     )?;
     plot::chart(
         &dir.join("contact_force.png"),
         &lin("Contact force (left wall first)", "contact", "F (N)"),
-        &[Series::markers("F", sol.contacts.iter().enumerate().map(|(i, c)| (idx(i), c.force_n)).collect())],
+        &[Series::markers(
+            "F",
+            sol.contacts.iter().enumerate().map(|(i, c)| (idx(i), c.force_n)).collect(),
+        )],
     )?;
     Ok(())
 }

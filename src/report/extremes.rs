@@ -57,7 +57,10 @@ pub fn imbalance(sol: &ChainSolution) -> f64 {
             worst = worst.max((w[0].heat_flow_w - w[1].heat_flow_w).abs() / q);
         }
     }
-    let finite = sol.particles.iter().all(|p| p.x_m.is_finite() && p.temperature_k.is_finite() && p.radius_m.is_finite())
+    let finite = sol
+        .particles
+        .iter()
+        .all(|p| p.x_m.is_finite() && p.temperature_k.is_finite() && p.radius_m.is_finite())
         && sol.stress_pa.is_finite()
         && sol.heat_flow_w.is_finite();
     if finite {
@@ -114,7 +117,11 @@ pub fn run_cell(material: Material, n: usize, radius_m: f64, eps: f64, dt_k: f64
 /// The matrix: `full` adds the million-particle chains and more strains.
 pub fn matrix(full: bool) -> Vec<Cell> {
     let mut cells = Vec::new();
-    let epss: &[f64] = if full { &[-0.01, 0.0, 1e-9, 1e-6, 1e-3, 0.02, 0.1, 0.2, 0.5] } else { &[-0.01, 0.0, 1e-9, 1e-6, 1e-3, 0.1, 0.5] };
+    let epss: &[f64] = if full {
+        &[-0.01, 0.0, 1e-9, 1e-6, 1e-3, 0.02, 0.1, 0.2, 0.5]
+    } else {
+        &[-0.01, 0.0, 1e-9, 1e-6, 1e-3, 0.1, 0.5]
+    };
     let dts = [0.0, 1e-6, 1200.0, -200.0];
     let hs = [0.0, 1.0, 1e7, 1e12];
     for m in [Material::ss304(), Material::teflon()] {
@@ -140,8 +147,24 @@ pub fn matrix(full: bool) -> Vec<Cell> {
         cells.push(run_cell(Material::ss304(), n, 3.175e-3, 0.02, 300.0, 1e7, ExpansionLaw::Linear));
     }
     if full {
-        cells.push(run_cell(Material::ss304(), 1_000_000, 3.175e-3, 0.02, 300.0, 1e7, ExpansionLaw::Linear));
-        cells.push(run_cell(Material::teflon(), 1_000_000, 3.175e-3, 0.02, 100.0, 1e7, ExpansionLaw::Linear));
+        cells.push(run_cell(
+            Material::ss304(),
+            1_000_000,
+            3.175e-3,
+            0.02,
+            300.0,
+            1e7,
+            ExpansionLaw::Linear,
+        ));
+        cells.push(run_cell(
+            Material::teflon(),
+            1_000_000,
+            3.175e-3,
+            0.02,
+            100.0,
+            1e7,
+            ExpansionLaw::Linear,
+        ));
     }
     cells
 }

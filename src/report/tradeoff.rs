@@ -116,73 +116,49 @@ pub fn run(out: &Path) -> Result<()> {
             let spec = ChainSpec::new(Material::preset(load.material)?, n, 3.175e-3);
             let case = CaseSpec::new(spec, load.eps, 293.0, 293.0 + load.dt);
             let full = setup::run_full(&case)?;
-            let mut push =
-                |kind: &str, tol: Option<f64>, scheme: Scheme, zones: Zones| -> Result<()> {
-                    let tol_if = tol.unwrap_or(DEFAULT_TOLERANCE);
-                    let c = match setup::run_coupled(
-                        &case,
-                        ComponentBackend::InProcess,
-                        zones,
-                        options(scheme, &case, tol_if),
-                    ) {
-                        Ok(c) => c,
-                        // a scheme that fails is a result of the comparison, not an abort
-                        Err(e) if scheme != Scheme::Newton => {
-                            eprintln!(
-                                "{} N={n} {kind} {zones:?} {}: failed: {e:#}",
-                                load.name,
-                                scheme.name()
-                            );
-                            failures.push(format!("{} N={n} {}: {e:#}", load.name, scheme.name()));
-                            return Ok(());
-                        }
-                        Err(e) => {
-                            return Err(e.context(format!(
-                                "{} N={n} {kind} {zones:?} {}",
-                                load.name,
-                                scheme.name()
-                            )))
-                        }
-                    };
-                    let e = setup::errors(&case, &c, &full);
-                    eprintln!(
-                        "{} N={n} {kind} {:?} {}: {:.3e} s, error {:.2e}",
-                        load.name,
-                        zones,
-                        scheme.name(),
-                        c.wall_time_s,
-                        worst(&e)
-                    );
-                    points.push(Point {
-                        load: load.name.into(),
-                        n,
-                        kind: kind.into(),
-                        tolerance: tol,
-                        scheme: scheme.name().into(),
-                        left_particles: c.result.left_particles,
-                        right_particles: c.result.right_particles,
-                        interface_iterations: c.result.interface_iterations,
-                        wall_time_s: c.wall_time_s,
-                        full_wall_time_s: full.wall_time_s,
-                        speedup: full.wall_time_s / c.wall_time_s,
-                        errors: e,
-                    });
-                    Ok(())
+            let mut push = |kind: &str, tol: Option<f64>, scheme: Scheme, zones: Zones| -> Result<()> {
+                let tol_if = tol.unwrap_or(DEFAULT_TOLERANCE);
+                let c = match setup::run_coupled(&case, ComponentBackend::InProcess, zones, options(scheme, &case, tol_if)) {
+                    Ok(c) => c,
+                    // a scheme that fails is a result of the comparison, not an abort
+                    Err(e) if scheme != Scheme::Newton => {
+                        eprintln!("{} N={n} {kind} {zones:?} {}: failed: {e:#}", load.name, scheme.name());
+                        failures.push(format!("{} N={n} {}: {e:#}", load.name, scheme.name()));
+                        return Ok(());
+                    }
+                    Err(e) => return Err(e.context(format!("{} N={n} {kind} {zones:?} {}", load.name, scheme.name()))),
                 };
+                let e = setup::errors(&case, &c, &full);
+                eprintln!(
+                    "{} N={n} {kind} {:?} {}: {:.3e} s, error {:.2e}",
+                    load.name,
+                    zones,
+                    scheme.name(),
+                    c.wall_time_s,
+                    worst(&e)
+                );
+                points.push(Point {
+                    load: load.name.into(),
+                    n,
+                    kind: kind.into(),
+                    tolerance: tol,
+                    scheme: scheme.name().into(),
+                    left_particles: c.result.left_particles,
+                    right_particles: c.result.right_particles,
+                    interface_iterations: c.result.interface_iterations,
+                    wall_time_s: c.wall_time_s,
+                    full_wall_time_s: full.wall_time_s,
+                    speedup: full.wall_time_s / c.wall_time_s,
+                    errors: e,
+                });
+                Ok(())
+            };
             for &z in &FIXED {
                 let z = z.min(n / 4);
                 push("fixed", None, Scheme::Newton, Zones::Fixed(z, z))?;
             }
             for &t in &TOLERANCES {
-                push(
-                    "auto",
-                    Some(t),
-                    Scheme::Newton,
-                    Zones::Auto {
-                        tolerance: t,
-                        start: 16,
-                    },
-                )?;
+                push("auto", Some(t), Scheme::Newton, Zones::Auto { tolerance: t, start: 16 })?;
             }
             for s in [Scheme::IqnIls, Scheme::GaussSeidelAitken] {
                 push(
@@ -225,16 +201,14 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
         )?;
     }
     atomic_write::write(&out.join("tradeoff.csv"), csv.as_bytes())?;
-    atomic_write::write(
-        &out.join("tradeoff.json"),
-        serde_json::to_string_pretty(points)?.as_bytes(),
-    )?;
+    atomic_write::write(&out.join("tradeoff.json"), serde_json::to_string_pretty(points)?.as_bytes())?;
 
     let mut md = String::from("# Speed/accuracy trade of the multiscale chain\n\nWritten by `hotpress report tradeoff --out docs/tradeoff` (components in-process; wall times on the machine of the run, all in the same run). Error = max(stress_rel, heat_flow_rel) against the full chain; displacement error = max |u - u_full| / stroke over the particle centres.\n\n");
     md.push_str("## Auto zones (Newton, tolerance 0.01: the `hotpress couple` default)\n\n| load | N | zones (L,R) | iterations | coupled (s) | full (s) | speedup | stress err | heat err | displ. err |\n|---|---|---|---|---|---|---|---|---|---|\n");
-    for p in points.iter().filter(|p| {
-        p.kind == "auto" && p.tolerance == Some(DEFAULT_TOLERANCE) && p.scheme == "newton"
-    }) {
+    for p in points
+        .iter()
+        .filter(|p| p.kind == "auto" && p.tolerance == Some(DEFAULT_TOLERANCE) && p.scheme == "newton")
+    {
         let e = &p.errors;
         writeln!(
             md,
@@ -258,16 +232,8 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
             let f = |s: &str| {
                 points
                     .iter()
-                    .find(|p| {
-                        p.load == load
-                            && p.n == n
-                            && p.kind == "auto"
-                            && p.tolerance == Some(DEFAULT_TOLERANCE)
-                            && p.scheme == s
-                    })
-                    .map_or("-".to_string(), |p| {
-                        format!("{} / {:.4}", p.interface_iterations, p.wall_time_s)
-                    })
+                    .find(|p| p.load == load && p.n == n && p.kind == "auto" && p.tolerance == Some(DEFAULT_TOLERANCE) && p.scheme == s)
+                    .map_or("-".to_string(), |p| format!("{} / {:.4}", p.interface_iterations, p.wall_time_s))
             };
             writeln!(
                 md,
@@ -287,7 +253,24 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
     md.push_str("\n## Every point\n\n| load | N | kind | tol | scheme | zones | it. | coupled (s) | speedup | stress err | heat err | displ. err | temp. err |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for p in points {
         let e = &p.errors;
-        writeln!(md, "| {} | {} | {} | {} | {} | {},{} | {} | {:.4} | {:.1} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |", p.load, p.n, p.kind, p.tolerance.map_or("-".into(), |t| t.to_string()), p.scheme, p.left_particles, p.right_particles, p.interface_iterations, p.wall_time_s, p.speedup, e.stress_rel, e.heat_flow_rel, e.displacement_max_rel, e.temperature_max_rel)?;
+        writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {},{} | {} | {:.4} | {:.1} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |",
+            p.load,
+            p.n,
+            p.kind,
+            p.tolerance.map_or("-".into(), |t| t.to_string()),
+            p.scheme,
+            p.left_particles,
+            p.right_particles,
+            p.interface_iterations,
+            p.wall_time_s,
+            p.speedup,
+            e.stress_rel,
+            e.heat_flow_rel,
+            e.displacement_max_rel,
+            e.temperature_max_rel
+        )?;
     }
     atomic_write::write(&out.join("tradeoff.md"), md.as_bytes())?;
 
@@ -302,36 +285,19 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
             if pts.is_empty() {
                 continue;
             }
-            series.push(Series::markers(
-                format!("N = {n:.0e} (coupled points)"),
-                pts.clone(),
-            ));
-            series.push(Series::line(
-                format!("N = {n:.0e} Pareto front"),
-                pareto(&pts),
-            ));
+            series.push(Series::markers(format!("N = {n:.0e} (coupled points)"), pts.clone()));
+            series.push(Series::line(format!("N = {n:.0e} Pareto front"), pareto(&pts)));
             if let Some(f) = points.iter().find(|p| p.load == load.name && p.n == n) {
-                series.push(Series::markers(
-                    format!("N = {n:.0e} full chain"),
-                    vec![(f.full_wall_time_s, 1e-9)],
-                ));
+                series.push(Series::markers(format!("N = {n:.0e} full chain"), vec![(f.full_wall_time_s, 1e-9)]));
             }
         }
         let auto: Vec<(f64, f64)> = points
             .iter()
-            .filter(|p| {
-                p.load == load.name
-                    && p.kind == "auto"
-                    && p.tolerance == Some(DEFAULT_TOLERANCE)
-                    && p.scheme == "newton"
-            })
+            .filter(|p| p.load == load.name && p.kind == "auto" && p.tolerance == Some(DEFAULT_TOLERANCE) && p.scheme == "newton")
             .map(|p| (p.wall_time_s, worst(&p.errors).max(1e-9)))
             .collect();
         series.push(Series::markers("auto choice (tolerance 0.01)", auto));
-        let title = format!(
-            "error vs wall time: {} (full chain at error 1e-9)",
-            load.name
-        );
+        let title = format!("error vs wall time: {} (full chain at error 1e-9)", load.name);
         plot::chart(
             &out.join(format!("error_vs_time_{k}.png")),
             &Chart {

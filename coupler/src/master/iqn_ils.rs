@@ -89,10 +89,7 @@ fn least_squares(v: &[Vec<f64>], r: &[f64]) -> Option<Vec<f64>> {
         q.push(a.iter().map(|x| x / n).collect());
     }
     // R c = -Q^T r
-    let rhs: Vec<f64> = q
-        .iter()
-        .map(|qi| -qi.iter().zip(r).map(|(x, y)| x * y).sum::<f64>())
-        .collect();
+    let rhs: Vec<f64> = q.iter().map(|qi| -qi.iter().zip(r).map(|(x, y)| x * y).sum::<f64>()).collect();
     let mut c = vec![0.0; m];
     for i in (0..m).rev() {
         let s: f64 = (i + 1..m).map(|k| rr[i][k] * c[k]).sum();

@@ -23,15 +23,7 @@ pub fn step(
     for inst in &mut cosim.instances {
         states.push(inst.get_state()?);
     }
-    let result = iterate(
-        cosim,
-        t,
-        h,
-        acceleration,
-        tolerance,
-        max_iterations,
-        &states,
-    );
+    let result = iterate(cosim, t, h, acceleration, tolerance, max_iterations, &states);
     for (inst, s) in cosim.instances.iter_mut().zip(states) {
         inst.free_state(s)?;
     }

@@ -67,9 +67,8 @@ impl Cosim {
         };
         let mut fmus: Vec<Arc<Fmu>> = Vec::new();
         for c in &spec.components {
-            let fmu = Fmu::load(&c.fmu, &options).map_err(|e| {
-                Error::Usage(format!("component {:?} ({}): {e}", c.name, c.fmu.display()))
-            })?;
+            let fmu =
+                Fmu::load(&c.fmu, &options).map_err(|e| Error::Usage(format!("component {:?} ({}): {e}", c.name, c.fmu.display())))?;
             fmus.push(fmu);
         }
         let connections = resolve_connections(spec, &fmus)?;
@@ -91,18 +90,14 @@ impl Cosim {
         if spec.outputs.is_empty() {
             for (ci, fmu) in fmus.iter().enumerate() {
                 for (vi, v) in fmu.md.variables.iter().enumerate() {
-                    if v.causality == Causality::Output
-                        && v.dimensions == 0
-                        && v.var_type != crate::VarType::String
-                    {
+                    if v.causality == Causality::Output && v.dimensions == 0 && v.var_type != crate::VarType::String {
                         recorded.push((ci, vi));
                     }
                 }
             }
         } else {
             for port in &spec.outputs {
-                let (c, v) =
-                    crate::system::split_port(port).map_err(|e| Error::Usage(e.to_string()))?;
+                let (c, v) = crate::system::split_port(port).map_err(|e| Error::Usage(e.to_string()))?;
                 let ci = spec
                     .components
                     .iter()
@@ -132,13 +127,7 @@ impl Cosim {
     pub fn column_names(&self) -> Vec<String> {
         self.recorded
             .iter()
-            .map(|&(c, v)| {
-                format!(
-                    "{}.{}",
-                    self.names[c],
-                    self.instances[c].fmu().md.variables[v].name
-                )
-            })
+            .map(|&(c, v)| format!("{}.{}", self.names[c], self.instances[c].fmu().md.variables[v].name))
             .collect()
     }
 
@@ -210,14 +199,7 @@ pub fn run(spec: &SystemSpec) -> Result<CosimResult, Box<CosimFailure>> {
         let step = match spec.algorithm {
             Algorithm::Jacobi => jacobi::step(&mut cosim, time, h),
             Algorithm::GaussSeidel => gauss_seidel::step(&mut cosim, time, h),
-            Algorithm::Iterative => iterative::step(
-                &mut cosim,
-                time,
-                h,
-                spec.acceleration,
-                spec.tolerance,
-                spec.max_iterations,
-            ),
+            Algorithm::Iterative => iterative::step(&mut cosim, time, h, spec.acceleration, spec.tolerance, spec.max_iterations),
         };
         match step {
             Ok(r) => reports.push(r),

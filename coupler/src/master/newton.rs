@@ -42,18 +42,14 @@ pub fn update(z: &mut [f64], r: &[f64], jac: &[Vec<f64>]) -> bool {
     let n = z.len();
     let mut a: Vec<Vec<f64>> = (0..n)
         .map(|i| {
-            let mut row: Vec<f64> = (0..n)
-                .map(|j| if i == j { 1.0 } else { 0.0 } - jac[i][j])
-                .collect();
+            let mut row: Vec<f64> = (0..n).map(|j| if i == j { 1.0 } else { 0.0 } - jac[i][j]).collect();
             row.push(r[i]);
             row
         })
         .collect();
     // Gaussian elimination with partial pivoting.
     for c in 0..n {
-        let p = (c..n)
-            .max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs()))
-            .unwrap_or(c);
+        let p = (c..n).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs())).unwrap_or(c);
         if a[p][c].abs() < 1e-300 {
             return false;
         }

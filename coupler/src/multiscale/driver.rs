@@ -198,9 +198,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     // jump to that many particles (at least x4), shared by the
                     // zones whose discrepancy is within half of the worst
                     let tol = auto_tolerance(zones);
-                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE)))
-                        .max(0.0)
-                        .ceil() as usize;
+                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE))).max(0.0).ceil() as usize;
                     let growing = d.iter().filter(|z| z.worst() >= 0.5 * worst).count().max(1);
                     let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
                         Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(needed / growing).max(1),
@@ -271,18 +269,10 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     // guess: linear between the walls, extrapolated from the last two steps after
                     let mut x = match history.len() {
                         0 | 1 => predictor(self.factory, p, length)?,
-                        h => history[h - 1]
-                            .iter()
-                            .zip(&history[h - 2])
-                            .map(|(a, b)| 2.0 * a - b)
-                            .collect(),
+                        h => history[h - 1].iter().zip(&history[h - 2]).map(|(a, b)| 2.0 * a - b).collect(),
                     };
                     let m = n - nl - nr;
-                    let nz = if nl > 0 && nr > 0 {
-                        nl.min(nr)
-                    } else {
-                        nl.max(nr)
-                    };
+                    let nz = if nl > 0 && nr > 0 { nl.min(nr) } else { nl.max(nr) };
                     let o = SchemeOptions {
                         scheme: self.options.scheme,
                         tolerance: self.options.interface_tolerance,
@@ -341,10 +331,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                 };
                 let (rf, rq) = match p.right.as_mut() {
                     Some(z) => (z.get(Port::RightForce)?, z.get(Port::RightHeatFlow)?),
-                    None => (
-                        p.rod.get(Port::RightForce)?,
-                        p.rod.get(Port::RightHeatFlow)?,
-                    ),
+                    None => (p.rod.get(Port::RightForce)?, p.rod.get(Port::RightHeatFlow)?),
                 };
                 (lf, rf, -rq, field, p.evaluations)
             }
@@ -386,9 +373,7 @@ fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Re
     }
     let mut x = Vec::with_capacity(linear.len());
     for i in &p.interfaces {
-        let k = prof
-            .partition_point(|q| q[0] < i.x_ref_m)
-            .clamp(1, prof.len() - 1);
+        let k = prof.partition_point(|q| q[0] < i.x_ref_m).clamp(1, prof.len() - 1);
         let (a, b) = (prof[k - 1], prof[k]);
         let w = if b[0] > a[0] {
             ((i.x_ref_m - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0)
@@ -424,12 +409,7 @@ fn offset_profile(c: &mut dyn InterfaceComponent, x0: f64) -> Result<Vec<[f64; 3
 }
 
 /// The indicator's measurement: a rod over each zone's span, held where the zone is held.
-fn discrepancies<F: ZoneFactory>(
-    f: &mut F,
-    p: &mut InterfaceProblem,
-    x: &[f64],
-    heat_floor: f64,
-) -> Result<Vec<ZoneDiscrepancy>> {
+fn discrepancies<F: ZoneFactory>(f: &mut F, p: &mut InterfaceProblem, x: &[f64], heat_floor: f64) -> Result<Vec<ZoneDiscrepancy>> {
     let w = p.walls;
     let mut out = Vec::new();
     let mut i = 0;
@@ -440,12 +420,7 @@ fn discrepancies<F: ZoneFactory>(
         let (u, t) = (x[i], x[i + 1]);
         i += 2;
         let (zf, zq) = {
-            let z = if left {
-                p.left.as_mut()
-            } else {
-                p.right.as_mut()
-            }
-            .expect("zone");
+            let z = if left { p.left.as_mut() } else { p.right.as_mut() }.expect("zone");
             let (pf, pq) = if left {
                 (Port::RightForce, Port::RightHeatFlow)
             } else {
@@ -491,9 +466,5 @@ fn zone_particles<F: ZoneFactory>(p: &InterfaceProblem, left: bool, f: &F) -> Re
     let n = f.total_particles();
     let k = if left { 0 } else { p.interfaces.len() - 1 };
     let x = p.interfaces[k].x_ref_m / pitch;
-    Ok(if left {
-        x.round() as usize
-    } else {
-        n - x.round() as usize
-    })
+    Ok(if left { x.round() as usize } else { n - x.round() as usize })
 }

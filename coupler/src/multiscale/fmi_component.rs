@@ -22,18 +22,13 @@ impl FmiComponent {
     pub fn new(name: &str, instance: Instance, ports: &[Port]) -> Result<Self> {
         let mut vrs = HashMap::new();
         for &p in ports {
-            let vr = instance
-                .real_vr(p.fmi_name())
-                .map_err(|e| MultiscaleError::Component {
-                    component: name.to_string(),
-                    message: e.to_string(),
-                })?;
+            let vr = instance.real_vr(p.fmi_name()).map_err(|e| MultiscaleError::Component {
+                component: name.to_string(),
+                message: e.to_string(),
+            })?;
             vrs.insert(p, vr);
         }
-        let use_derivatives = instance
-            .fmu()
-            .capabilities()
-            .provides_directional_derivative;
+        let use_derivatives = instance.fmu().capabilities().provides_directional_derivative;
         Ok(FmiComponent {
             name: name.into(),
             instance,
@@ -55,13 +50,10 @@ impl FmiComponent {
     }
 
     fn vr(&self, p: Port) -> Result<u32> {
-        self.vrs
-            .get(&p)
-            .copied()
-            .ok_or_else(|| MultiscaleError::Component {
-                component: self.name.clone(),
-                message: format!("no port {}", p.fmi_name()),
-            })
+        self.vrs.get(&p).copied().ok_or_else(|| MultiscaleError::Component {
+            component: self.name.clone(),
+            message: format!("no port {}", p.fmi_name()),
+        })
     }
 
     fn err(&self, e: crate::Error) -> MultiscaleError {
@@ -79,9 +71,7 @@ impl InterfaceComponent for FmiComponent {
 
     fn set(&mut self, port: Port, value: f64) -> Result<()> {
         let vr = self.vr(port)?;
-        self.instance
-            .set_real(&[vr], &[value])
-            .map_err(|e| self.err(e))
+        self.instance.set_real(&[vr], &[value]).map_err(|e| self.err(e))
     }
 
     fn step(&mut self) -> Result<()> {
@@ -94,9 +84,7 @@ impl InterfaceComponent for FmiComponent {
     fn get(&mut self, port: Port) -> Result<f64> {
         let vr = self.vr(port)?;
         let mut out = [0.0];
-        self.instance
-            .get_real(&[vr], &mut out)
-            .map_err(|e| self.err(e))?;
+        self.instance.get_real(&[vr], &mut out).map_err(|e| self.err(e))?;
         Ok(out[0])
     }
 
@@ -110,20 +98,15 @@ impl InterfaceComponent for FmiComponent {
     }
 
     fn restore(&mut self) -> Result<()> {
-        let (s, t) = self
-            .saved
-            .as_ref()
-            .ok_or_else(|| MultiscaleError::Component {
-                component: self.name.clone(),
-                message: "restore without a saved state".into(),
-            })?;
+        let (s, t) = self.saved.as_ref().ok_or_else(|| MultiscaleError::Component {
+            component: self.name.clone(),
+            message: "restore without a saved state".into(),
+        })?;
         let t = *t;
-        self.instance
-            .set_state(s)
-            .map_err(|e| MultiscaleError::Component {
-                component: self.name.clone(),
-                message: e.to_string(),
-            })?;
+        self.instance.set_state(s).map_err(|e| MultiscaleError::Component {
+            component: self.name.clone(),
+            message: e.to_string(),
+        })?;
         self.time = t;
         Ok(())
     }
@@ -133,10 +116,7 @@ impl InterfaceComponent for FmiComponent {
             return Ok(None);
         }
         let (o, i) = (self.vr(output)?, self.vr(input)?);
-        let d = self
-            .instance
-            .directional_derivative(&[o], &[i], &[1.0])
-            .map_err(|e| self.err(e))?;
+        let d = self.instance.directional_derivative(&[o], &[i], &[1.0]).map_err(|e| self.err(e))?;
         Ok(Some(d[0]))
     }
 }

@@ -87,10 +87,7 @@ impl InterfaceProblem {
     /// Indices into x of the left and right interface, if present.
     fn slots(&self) -> (Option<usize>, Option<usize>) {
         let l = self.left.as_ref().map(|_| 0);
-        let r = self
-            .right
-            .as_ref()
-            .map(|_| if self.left.is_some() { 2 } else { 0 });
+        let r = self.right.as_ref().map(|_| if self.left.is_some() { 2 } else { 0 });
         (l, r)
     }
 
@@ -110,10 +107,7 @@ impl InterfaceProblem {
             .iter()
             .flat_map(|i| {
                 let f = i.x_ref_m / length_m;
-                [
-                    ul + f * (ur - ul),
-                    w.t_left_k + f * (w.t_right_k - w.t_left_k),
-                ]
+                [ul + f * (ur - ul), w.t_left_k + f * (w.t_right_k - w.t_left_k)]
             })
             .collect()
     }
@@ -181,14 +175,9 @@ impl InterfaceProblem {
         self.rod.step()?;
         self.evaluations += 1;
         let mut o = [0.0; 4];
-        for (k, p) in [
-            Port::LeftForce,
-            Port::LeftHeatFlow,
-            Port::RightForce,
-            Port::RightHeatFlow,
-        ]
-        .into_iter()
-        .enumerate()
+        for (k, p) in [Port::LeftForce, Port::LeftHeatFlow, Port::RightForce, Port::RightHeatFlow]
+            .into_iter()
+            .enumerate()
         {
             o[k] = finite(self.rod.get(p)?, "rod")?;
         }
@@ -281,12 +270,7 @@ impl InterfaceProblem {
                 )
             };
             // the zone's current state is the solve at x (the last evaluation)
-            let c = if left_side {
-                self.left.as_mut()
-            } else {
-                self.right.as_mut()
-            }
-            .expect("zone");
+            let c = if left_side { self.left.as_mut() } else { self.right.as_mut() }.expect("zone");
             let fmi = [
                 c.derivative(pf, pd)?,
                 c.derivative(pf, pt)?,

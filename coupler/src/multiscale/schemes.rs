@@ -64,20 +64,12 @@ pub struct SchemeReport {
 }
 
 fn scaled_max(d: &[f64], s: &[f64]) -> f64 {
-    d.iter()
-        .zip(s)
-        .map(|(a, b)| (a / b).abs())
-        .fold(0.0, f64::max)
+    d.iter().zip(s).map(|(a, b)| (a / b).abs()).fold(0.0, f64::max)
 }
 
 /// Solves the step's interface problem from x (overwritten with the answer).
 /// On return the components hold the solve at the answer.
-pub fn solve(
-    p: &mut InterfaceProblem,
-    x: &mut [f64],
-    o: &SchemeOptions,
-    step: usize,
-) -> Result<SchemeReport> {
+pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: usize) -> Result<SchemeReport> {
     if x.is_empty() {
         p.rod_dirichlet(x)?;
         return Ok(SchemeReport {
@@ -118,12 +110,7 @@ pub fn solve(
                 };
                 good = Some(x.to_vec());
                 // scaled residual and output
-                let r: Vec<f64> = g
-                    .iter()
-                    .zip(x.iter())
-                    .zip(&s)
-                    .map(|((a, b), c)| (a - b) / c)
-                    .collect();
+                let r: Vec<f64> = g.iter().zip(x.iter()).zip(&s).map(|((a, b), c)| (a - b) / c).collect();
                 let gs: Vec<f64> = g.iter().zip(&s).map(|(a, c)| a / c).collect();
                 last = r.iter().map(|a| a.abs()).fold(0.0, f64::max);
                 if !last.is_finite() {
@@ -167,8 +154,7 @@ pub fn solve(
                         match (!v.is_empty()).then(|| least_squares(&v, &r)).flatten() {
                             Some(c) => {
                                 for i in 0..z.len() {
-                                    z[i] = gs[i]
-                                        + w.iter().zip(&c).map(|(wk, ck)| wk[i] * ck).sum::<f64>();
+                                    z[i] = gs[i] + w.iter().zip(&c).map(|(wk, ck)| wk[i] * ck).sum::<f64>();
                                 }
                             }
                             None => {
@@ -191,9 +177,7 @@ pub fn solve(
             let n = x.len();
             let mut good: Option<Vec<f64>> = None;
             for it in 1..=o.max_iterations {
-                let eval = p
-                    .zone_fluxes(x)
-                    .and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
+                let eval = p.zone_fluxes(x).and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
                 let (zone, r) = match eval {
                     Ok(v) => v,
                     // back off half-way to the last iterate that evaluated
@@ -277,9 +261,7 @@ fn finish(p: &mut InterfaceProblem, x: &[f64]) -> Result<()> {
 /// min |V c + r| by the normal equations (V has at most as many columns as rows).
 fn least_squares(v: &[Vec<f64>], r: &[f64]) -> Option<Vec<f64>> {
     let m = v.len();
-    let a: Vec<Vec<f64>> = (0..m)
-        .map(|i| (0..m).map(|k| dot(&v[i], &v[k])).collect())
-        .collect();
+    let a: Vec<Vec<f64>> = (0..m).map(|i| (0..m).map(|k| dot(&v[i], &v[k])).collect()).collect();
     let b: Vec<f64> = (0..m).map(|i| -dot(&v[i], r)).collect();
     gauss(a, b)
 }

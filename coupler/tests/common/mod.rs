@@ -70,12 +70,7 @@ fn compile(source: &str, name: &str) -> PathBuf {
 /// The trivial FMU's shared library.
 pub fn trivial_so() -> &'static Path {
     static SO: OnceLock<PathBuf> = OnceLock::new();
-    SO.get_or_init(|| {
-        compile(
-            concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/trivial_fmu.c"),
-            "trivial.so",
-        )
-    })
+    SO.get_or_init(|| compile(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/trivial_fmu.c"), "trivial.so"))
 }
 
 /// A shared library with no FMI functions at all.
@@ -93,8 +88,7 @@ pub fn pack(name: &str, entries: &[(&str, Vec<u8>)]) -> PathBuf {
     let path = work_dir().join(name);
     let file = std::fs::File::create(&path).unwrap();
     let mut w = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     for (n, data) in entries {
         w.start_file(*n, opts).unwrap();
         w.write_all(data).unwrap();

@@ -36,22 +36,13 @@ extern "C" fn log3(env: *mut c_void, status: Fmi3Status, cat: *const c_char, msg
     log.lock().unwrap().push((status as i32, s(cat), s(msg)));
 }
 
-type VariadicLogger =
-    unsafe extern "C" fn(*mut c_void, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...);
+type VariadicLogger = unsafe extern "C" fn(*mut c_void, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...);
 
 /// `log2` seen through the header's variadic type (see its comment).
 const LOGGER: VariadicLogger = unsafe {
-    std::mem::transmute::<
-        extern "C" fn(
-            *mut c_void,
-            *const c_char,
-            Fmi2Status,
-            *const c_char,
-            *const c_char,
-            *const c_char,
-        ),
-        VariadicLogger,
-    >(log2)
+    std::mem::transmute::<extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, *const c_char), VariadicLogger>(
+        log2,
+    )
 };
 
 pub fn chain_info() -> &'static model::ModelInfo {
@@ -105,22 +96,8 @@ impl Fmu2 {
             component_environment: &*log as *const Log as *mut c_void,
         });
         let g = guid(2);
-        let c = unsafe {
-            fmi2Instantiate(
-                c"test".as_ptr(),
-                FMI2_COSIMULATION,
-                g.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                0,
-                0,
-            )
-        };
-        assert!(
-            !c.is_null(),
-            "instantiate failed: {:?}",
-            log.lock().unwrap()
-        );
+        let c = unsafe { fmi2Instantiate(c"test".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &*callbacks, 0, 0) };
+        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
         Fmu2 { c, log, callbacks }
     }
 
@@ -160,11 +137,7 @@ impl Fmu2 {
         self.log.lock().unwrap().last().cloned()
     }
     pub fn logged(&self, needle: &str) -> bool {
-        self.log
-            .lock()
-            .unwrap()
-            .iter()
-            .any(|(_, _, m)| m.contains(needle))
+        self.log.lock().unwrap().iter().any(|(_, _, m)| m.contains(needle))
     }
 }
 
@@ -205,11 +178,7 @@ impl Fmu3 {
     }
     pub fn new() -> Self {
         let (c, log) = Self::with_token(&guid(3));
-        assert!(
-            !c.is_null(),
-            "instantiate failed: {:?}",
-            log.lock().unwrap()
-        );
+        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
         Fmu3 { c, log }
     }
     pub fn set_real(&self, vr: u32, v: f64) -> Fmi3Status {
@@ -218,38 +187,22 @@ impl Fmu3 {
     pub fn real(&self, vr: u32) -> f64 {
         let mut v = f64::NAN;
         let s = unsafe { fmi3GetFloat64(self.c, &vr, 1, &mut v, 1) };
-        assert_eq!(
-            s,
-            Fmi3Status::Ok,
-            "get {vr}: {:?}",
-            self.log.lock().unwrap().last()
-        );
+        assert_eq!(s, Fmi3Status::Ok, "get {vr}: {:?}", self.log.lock().unwrap().last());
         v
     }
     pub fn init(&self) -> Fmi3Status {
         unsafe {
-            assert_eq!(
-                fmi3EnterInitializationMode(self.c, false, 0.0, 0.0, false, 0.0),
-                Fmi3Status::Ok
-            );
+            assert_eq!(fmi3EnterInitializationMode(self.c, false, 0.0, 0.0, false, 0.0), Fmi3Status::Ok);
             fmi3ExitInitializationMode(self.c)
         }
     }
     pub fn step(&self, t: f64, h: f64) -> (Fmi3Status, bool, f64) {
         let (mut ev, mut term, mut early, mut last) = (false, false, false, f64::NAN);
-        let s = unsafe {
-            fmi3DoStep(
-                self.c, t, h, true, &mut ev, &mut term, &mut early, &mut last,
-            )
-        };
+        let s = unsafe { fmi3DoStep(self.c, t, h, true, &mut ev, &mut term, &mut early, &mut last) };
         (s, term, last)
     }
     pub fn logged(&self, needle: &str) -> bool {
-        self.log
-            .lock()
-            .unwrap()
-            .iter()
-            .any(|(_, _, m)| m.contains(needle))
+        self.log.lock().unwrap().iter().any(|(_, _, m)| m.contains(needle))
     }
 }
 
@@ -266,10 +219,7 @@ pub const L0: f64 = 2.0 * 10.0 * chain::DEFAULT_RADIUS_M;
 pub fn real_outputs() -> Vec<u32> {
     chain::VARIABLES
         .iter()
-        .filter(|v| {
-            v.causality == hotpress_fmu::variables::Causality::Output
-                && v.ty == hotpress_fmu::variables::VarType::Real
-        })
+        .filter(|v| v.causality == hotpress_fmu::variables::Causality::Output && v.ty == hotpress_fmu::variables::VarType::Real)
         .map(|v| v.vr)
         .collect()
 }
