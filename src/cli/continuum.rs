@@ -3,75 +3,12 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use hotpress::chain::ChainSpec;
 use hotpress::continuum::{self, RodBoundary, RodSpec};
 use hotpress::effective::{AlphaForm, ExpansionModel, Packing, PackingDefinition};
-use hotpress::laws::{ConductanceModel, ExpansionLaw};
-use hotpress::Material;
+use hotpress::laws::ExpansionLaw;
 use std::path::PathBuf;
 
-/// The chain flags of design.md (the same names and defaults as `hotpress chain`).
-#[derive(Args, Clone, Debug)]
-pub struct RodChainFlags {
-    /// Preset (ss304, aluminium, teflon) or a TOML file with a material.
-    #[arg(long, default_value = "ss304")]
-    pub material: String,
-    /// Number of particles N of the chain the rod stands for (L0 = 2 N R_ref).
-    #[arg(long, default_value_t = 10)]
-    pub particles: usize,
-    /// Reference radius R_ref (m).
-    #[arg(long, default_value_t = 3.175e-3)]
-    pub radius: f64,
-    /// Compaction ratio eps: the right end moves in by eps L0.
-    #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
-    pub strain: f64,
-    /// Left end temperature (K).
-    #[arg(long, default_value_t = 293.0)]
-    pub t_left: f64,
-    /// Right end temperature (K).
-    #[arg(long, default_value_t = 293.0)]
-    pub t_right: f64,
-    /// Wall surface conductance h_w (W/m2K): used by the chain; the rod has no wall
-    /// resistance (for N >= 10 it changes the chain's heat flow by < 0.1 %, see docs/continuum.md).
-    #[arg(long, default_value_t = 1e7)]
-    pub h_wall: f64,
-    #[arg(long, value_enum, default_value_t = ConductanceModel::BatchelorObrien)]
-    pub conductance: ConductanceModel,
-    /// linear (the rod's law) or none (alpha = 0); volumetric is a chain-only law.
-    #[arg(long, value_enum, default_value_t = ExpansionLaw::Linear)]
-    pub expansion: ExpansionLaw,
-    /// Reference temperature T_ref (K).
-    #[arg(long, default_value_t = 293.0)]
-    pub t_ref: f64,
-    /// Load steps (chain only; the rod is solved directly by Newton).
-    #[arg(long, default_value_t = 1)]
-    pub steps: usize,
-}
-
-impl RodChainFlags {
-    pub fn material(&self) -> Result<Material> {
-        if self.material.ends_with(".toml") {
-            let text = std::fs::read_to_string(&self.material).with_context(|| format!("reading material file {}", self.material))?;
-            Ok(Material::from_toml(&text).with_context(|| format!("material file {}", self.material))?)
-        } else {
-            Ok(Material::preset(&self.material)?)
-        }
-    }
-
-    pub fn chain_spec(&self) -> Result<ChainSpec> {
-        let mut s = ChainSpec::new(self.material()?, self.particles, self.radius);
-        s.h_wall_left = self.h_wall;
-        s.h_wall_right = self.h_wall;
-        s.conductance = self.conductance;
-        s.expansion = self.expansion;
-        s.t_ref_k = self.t_ref;
-        s.validate()?;
-        if self.steps == 0 || self.steps > 100_000 {
-            bail!("invalid steps: {} (allowed: 1 to 100000)", self.steps);
-        }
-        Ok(s)
-    }
-}
+use super::chain::ChainFlags;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelName {
@@ -86,7 +23,7 @@ pub enum ModelName {
 #[derive(Args)]
 pub struct ContinuumArgs {
     #[command(flatten)]
-    pub chain: RodChainFlags,
+    pub chain: ChainFlags,
     #[arg(long, value_enum, default_value_t = ModelName::Improved)]
     pub model: ModelName,
     /// Form of alpha~ for --model improved: full (5.25), approx (5.26), first-order (3/5 alpha).
@@ -110,7 +47,8 @@ pub struct ContinuumArgs {
 }
 
 pub fn rod_spec(a: &ContinuumArgs) -> Result<RodSpec> {
-    let chain = a.chain.chain_spec()?;
+    let chain = a.chain.spec()?;
+    a.chain.path_options()?; // validates --steps, which the rod itself does not use
     let model = match (a.model, a.alpha) {
         (ModelName::Fitted, Some(al)) => ExpansionModel::Fitted(al),
         (ModelName::Fitted, None) => {

@@ -1,7 +1,7 @@
 //! `hotpress fit-alpha`: the optimum thermal expansion of section 4.6 for
 //! one chain, with the chain flags of design.md.
 
-use super::continuum::RodChainFlags;
+use super::chain::ChainFlags;
 use anyhow::{Context, Result};
 use clap::Args;
 use hotpress::chain;
@@ -12,14 +12,15 @@ use std::path::PathBuf;
 #[derive(Args)]
 pub struct FitAlphaArgs {
     #[command(flatten)]
-    pub chain: RodChainFlags,
+    pub chain: ChainFlags,
     /// Write the JSON result here.
     #[arg(long)]
     pub json: Option<PathBuf>,
 }
 
 pub fn run(a: FitAlphaArgs) -> Result<()> {
-    let spec = a.chain.chain_spec()?;
+    let spec = a.chain.spec()?;
+    a.chain.path_options()?;
     let (l0, alpha) = (spec.length_ref(), spec.material.expansion_per_k);
     let opts = PathOptions {
         steps: a.chain.steps,
