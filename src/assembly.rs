@@ -107,6 +107,7 @@ pub fn assemble<const D: usize, M: LinearSystem>(
         j.reset(sys.n_unknowns());
     }
     let mut scales = Scales::default();
+    let all_free = free.iter().all(|&f| f);
 
     for k in 0..sys.pairs.len() {
         let t: PairTerms<D> = contact::pair(&pair_state(sys, geom, k, inc, temps));
@@ -142,6 +143,11 @@ pub fn assemble<const D: usize, M: LinearSystem>(
             }
             nn[D * b + D] = t.dq_dt[1];
             nm[D * b + D] = t.dq_dt[0];
+            if all_free || (free[um] && free[tm] && free[un] && free[tn]) {
+                j.add_pair(m, n, b, &nn[..b * b], &nm[..b * b]);
+                continue;
+            }
+            // fixed unknowns: drop their rows and columns
             let mut mn = [0.0; 16];
             let mut mm = [0.0; 16];
             for x in 0..b * b {
@@ -149,25 +155,22 @@ pub fn assemble<const D: usize, M: LinearSystem>(
                 mm[x] = -nm[x];
             }
             let (fu_m, ft_m, fu_n, ft_n) = (free[um], free[tm], free[un], free[tn]);
-            if !(fu_m && ft_m && fu_n && ft_n) {
-                // fixed unknowns: drop their rows and columns
-                let fm = |x: usize| if x < D { fu_m } else { ft_m };
-                let fnn = |x: usize| if x < D { fu_n } else { ft_n };
-                for r in 0..b {
-                    for c in 0..b {
-                        let x = r * b + c;
-                        if !(fnn(r) && fnn(c)) {
-                            nn[x] = 0.0;
-                        }
-                        if !(fnn(r) && fm(c)) {
-                            nm[x] = 0.0;
-                        }
-                        if !(fm(r) && fnn(c)) {
-                            mn[x] = 0.0;
-                        }
-                        if !(fm(r) && fm(c)) {
-                            mm[x] = 0.0;
-                        }
+            let fm = |x: usize| if x < D { fu_m } else { ft_m };
+            let fnn = |x: usize| if x < D { fu_n } else { ft_n };
+            for r in 0..b {
+                for c in 0..b {
+                    let x = r * b + c;
+                    if !(fnn(r) && fnn(c)) {
+                        nn[x] = 0.0;
+                    }
+                    if !(fnn(r) && fm(c)) {
+                        nm[x] = 0.0;
+                    }
+                    if !(fm(r) && fnn(c)) {
+                        mn[x] = 0.0;
+                    }
+                    if !(fm(r) && fm(c)) {
+                        mm[x] = 0.0;
                     }
                 }
             }

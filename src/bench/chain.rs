@@ -31,6 +31,10 @@ pub fn solve_once_sparse(n: usize) -> Result<usize, String> {
         .map_err(|e| e.to_string())
 }
 
+/// Largest chain the sparse-LU comparison runs on: at 1e6 it does not
+/// converge and takes ~260 s a run (docs/performance.md), so it is left out.
+const SPARSE_MAX_N: usize = 100_000;
+
 /// Rows for the given sizes; `repeats` timed runs each (fewer for the largest).
 pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
     let mut rows = Vec::new();
@@ -51,6 +55,9 @@ pub fn run(sizes: &[usize], repeats: usize) -> Vec<BenchRow> {
             ratio: None,
             note: "SS304, eps 0.02, 293 -> 593 K, R 3.175 mm, build + solve".into(),
         });
+        if n > SPARSE_MAX_N {
+            continue;
+        }
         memory::reset_peak();
         let (ts, it) = time(reps.min(3), || solve_once_sparse(n));
         let ratio = ts.median_s / t.median_s;

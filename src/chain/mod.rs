@@ -254,7 +254,7 @@ impl Chain {
             &from,
             &to,
             opts,
-            &predictor::Affine,
+            &predictor::Series,
             jac,
             &mut self.ws,
         );

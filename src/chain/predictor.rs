@@ -1,10 +1,25 @@
-//! The chain's load-step predictor: the wall increments spread affinely
-//! along the chain, temperatures shifted by the linear interpolation of the
-//! wall temperature increments. Exact for the isothermal identical chain.
+//! The chain's load-step predictors.
+//!
+//! [`Affine`] spreads the wall increments affinely along the chain and shifts
+//! the temperatures by the linear interpolation of the wall temperature
+//! increments: exact for the isothermal identical chain, a few 1e-3 off in
+//! the heat balance of a heated one (the wall contacts' resistance is not
+//! half a pair's, and hot particles are larger).
+//!
+//! [`Series`] uses what makes a chain a chain: at equilibrium every contact
+//! carries the same force F and, in steady state, the same heat flow q. Given
+//! temperatures, Hertz (eq. 2.4) gives each contact's overlap for a trial F,
+//! and the overlaps must add up to the compression the walls impose; the
+//! contact radii (eq. 2.12) then give the conductances (eqs. 2.11, 2.18) and
+//! the series of resistances the temperatures. Two such passes leave Newton
+//! a residual of ~1e-8 instead of ~1e-3, which saves it an iteration or two
+//! (docs/performance.md). Newton still solves the full equations: the
+//! predictor only starts it.
 
+use crate::laws::{hertz, wall};
 use crate::load_path::Predictor;
 use crate::newton::State;
-use crate::system::{ParticleSystem, Vector, WallLoad};
+use crate::system::{ParticleSystem, Vector, WallLoad, WallThermal};
 
 pub struct Affine;
 
@@ -37,5 +52,206 @@ impl Predictor<1> for Affine {
                 state.temperatures_k[i] + tl + (tr - tl) * xi
             };
         }
+    }
+}
+
+/// Uniform force and heat flow through the series of contacts (module docs);
+/// falls back to [`Affine`] where the chain is not compressed.
+pub struct Series;
+
+impl Predictor<1> for Series {
+    fn predict(
+        &self,
+        sys: &ParticleSystem<1>,
+        state: &State<1>,
+        from: &[WallLoad],
+        to: &[WallLoad],
+        du: &mut [Vector<1>],
+        temps: &mut [f64],
+    ) {
+        Affine.predict(sys, state, from, to, du, temps);
+        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
+        let heat = held(0) && held(1) && sys.expansion_couples();
+        let Some(phi) = force_scale(sys, state, to, temps, du) else {
+            return Affine.predict(sys, state, from, to, du, temps);
+        };
+        if heat {
+            series_temperatures(sys, to, temps, phi, du);
+            let Some(phi) = force_scale(sys, state, to, temps, du) else {
+                return Affine.predict(sys, state, from, to, du, temps);
+            };
+            positions(sys, state, to, temps, phi, du);
+        } else {
+            positions(sys, state, to, temps, phi, du);
+        }
+        if du.iter().any(|u| !u[0].is_finite()) || temps.iter().any(|t| !t.is_finite()) {
+            Affine.predict(sys, state, from, to, du, temps);
+        }
+    }
+}
+
+// At a common force F, with phi = (3F/4)^(1/3), a contact of modulus E and
+// radius rho (E*, R* for a pair; E/(1-nu^2), R for a wall, eqs. 2.16-2.17)
+// has overlap phi^2 / (E w) and contact radius phi w, w = (rho/E)^(1/3).
+
+/// x^(1/3) by Newton from a nearby root (the neighbouring contact's):
+/// libm's cbrt costs ~150 instructions, two Newton steps ~20, and the
+/// result is checked against x so a poor guess falls back to cbrt.
+fn cbrt_near(x: f64, guess: f64) -> f64 {
+    let mut w = guess;
+    for _ in 0..2 {
+        w = (2.0 * w + x / (w * w)) / 3.0;
+    }
+    if ((w * w * w - x) / x).abs() < 1e-14 {
+        w
+    } else {
+        x.cbrt()
+    }
+}
+
+fn pair_radius(sys: &ParticleSystem<1>, k: usize, temps: &[f64]) -> f64 {
+    let p = &sys.pairs[k];
+    let r = |i: usize| sys.particles[i].radius_ref + sys.radius_change(i, temps[i]).0;
+    hertz::reduced_radius(r(p.m), r(p.n)).0
+}
+
+fn wall_contact(sys: &ParticleSystem<1>, w: usize, temps: &[f64]) -> (usize, f64, f64) {
+    let i = sys.walls[w].candidates[0];
+    let r = sys.particles[i].radius_ref + sys.radius_change(i, temps[i]).0;
+    (i, r, sys.material_of(i).plane_modulus())
+}
+
+/// The compression the walls impose, shared as one force: phi, or None if the
+/// chain is not compressed. Leaves w of pair k in `scratch[k + 1]`.
+fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], scratch: &mut [Vector<1>]) -> Option<f64> {
+    let g = &state.geometry;
+    // sum of all overlaps = gaps + wall moves + both radius changes of every particle
+    let mut interference = 0.0;
+    let mut compliance = 0.0;
+    for w in 0..2 {
+        let (_, r, e) = wall_contact(sys, w, temps);
+        interference += g.wall_gap[w][0] + (to[w].displacement_m - g.wall_displacement[w]);
+        compliance += 1.0 / (e * (r / e).cbrt());
+    }
+    for i in 0..sys.n_particles() {
+        interference += 2.0 * sys.radius_change(i, temps[i]).0;
+    }
+    let mut w = 0.0;
+    for (k, p) in sys.pairs.iter().enumerate() {
+        let x = pair_radius(sys, k, temps) / p.e_star;
+        w = if k == 0 { x.cbrt() } else { cbrt_near(x, w) };
+        scratch[k + 1][0] = w;
+        interference += g.pair_gap[k];
+        compliance += 1.0 / (p.e_star * w);
+    }
+    (interference > 0.0 && compliance.is_finite()).then(|| (interference / compliance).sqrt())
+}
+
+/// Temperatures from the series of contact resistances at force scale phi.
+fn series_temperatures(sys: &ParticleSystem<1>, to: &[WallLoad], temps: &mut [f64], phi: f64, scratch: &mut [Vector<1>]) {
+    let c = sys.laws.conductance.factor();
+    let wall_resistance = |w: usize, temps: &[f64]| {
+        let (i, r, e) = wall_contact(sys, w, temps);
+        let a = phi * (r / e).cbrt();
+        1.0 / wall::conductance(c, sys.material_of(i).conductivity_w_per_mk, sys.walls[w].thermal.h_w(), a).0
+    };
+    let (r_left, r_right) = (wall_resistance(0, temps), wall_resistance(1, temps));
+    let mut total = r_left + r_right;
+    for (k, p) in sys.pairs.iter().enumerate() {
+        // scratch holds w; replace it by the pair's resistance 1/(c 2 k* a)
+        let r = 1.0 / (c * 2.0 * p.k_star * phi * scratch[k + 1][0]);
+        scratch[k + 1][0] = r;
+        total += r;
+    }
+    let q = (to[1].temperature_k - to[0].temperature_k) / total;
+    temps[0] = to[0].temperature_k + q * r_left;
+    for k in 0..sys.pairs.len() {
+        temps[k + 1] = temps[k] + q * scratch[k + 1][0];
+    }
+}
+
+/// Displacement increments that give every contact the overlap of force scale phi.
+fn positions(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], phi: f64, du: &mut [Vector<1>]) {
+    let g = &state.geometry;
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let (i0, r, e) = wall_contact(sys, 0, temps);
+    let overlap = phi * phi / (e * (r / e).cbrt());
+    du[i0][0] = g.wall_gap[0][0] + (to[0].displacement_m - g.wall_displacement[0]) + dr(i0) - overlap;
+    for (k, p) in sys.pairs.iter().enumerate() {
+        // du[k + 1] holds w of pair k (force_scale)
+        let overlap = phi * phi / (p.e_star * du[k + 1][0]);
+        du[p.n][0] = du[p.m][0] + g.pair_gap[k] + dr(p.m) + dr(p.n) - overlap;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly;
+    use crate::chain::{Chain, ChainLoad, ChainSpec};
+    use crate::linear::BlockTridiagonal;
+    use crate::material::Material;
+
+    /// Scaled force and heat residuals of the predicted state (Newton's measure).
+    fn predicted_residual(p: &dyn Predictor<1>, spec: ChainSpec, eps: f64, t_left: f64, t_right: f64) -> (f64, f64) {
+        let chain = Chain::new(spec.clone()).unwrap();
+        let load = ChainLoad::strain(&spec, eps, t_left, t_right).unwrap();
+        let (sys, mut state) = (chain.system.clone(), chain.state.clone());
+        let (from, to) = (ChainLoad::reference(&spec).walls(), load.walls());
+        let n = sys.n_particles();
+        let (mut du, mut temps) = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
+        p.predict(&sys, &state, &from, &to, &mut du, &mut temps);
+        let dtheta: Vec<f64> = temps.iter().zip(&state.temperatures_k).map(|(t, s)| t - s).collect();
+        state.commit(&sys, &du, &dtheta, &to);
+        let mut res = vec![0.0; sys.n_unknowns()];
+        let free = vec![true; sys.n_unknowns()];
+        let s =
+            assembly::assemble::<1, BlockTridiagonal<2>>(&sys, &state.geometry, None, &state.temperatures_k, &to, &free, &mut res, None);
+        let rf = res.iter().step_by(2).fold(0.0f64, |a, r| a.max(r.abs())) / s.max_force;
+        let rq = res.iter().skip(1).step_by(2).fold(0.0f64, |a, r| a.max(r.abs())) / s.max_heat;
+        (rf, rq)
+    }
+
+    #[test]
+    fn series_prediction_leaves_newton_little_to_do() {
+        // Heated chains of several sizes and materials: the affine guess is
+        // off by ~1e-3 in the heat balance; the series guess must be two
+        // orders of magnitude closer. 1e-5 leaves room for the second-order
+        // coupling of temperatures and radii that two passes do not remove
+        // (1.7e-7 measured at N = 10, 293 -> 593 K).
+        for (m, n, t_right) in [
+            (Material::ss304(), 1, 593.0),
+            (Material::ss304(), 10, 593.0),
+            (Material::ss304(), 1000, 1493.0),
+            (Material::teflon(), 50, 393.0),
+            (Material::aluminium(), 200, 793.0),
+        ] {
+            let spec = ChainSpec::new(m, n, 3.175e-3);
+            let (af, aq) = predicted_residual(&Affine, spec.clone(), 0.02, 293.0, t_right);
+            let (sf, sq) = predicted_residual(&Series, spec, 0.02, 293.0, t_right);
+            assert!(sf < 1e-5 && sq < 1e-5, "N = {n}: series residuals {sf:.2e} {sq:.2e}");
+            // (one particle between identical walls: the affine guess is exact already)
+            let affine_exact = af.max(aq) < 1e-12;
+            assert!(
+                affine_exact || sf.max(sq) < 1e-2 * af.max(aq),
+                "N = {n}: series {sf:.2e}/{sq:.2e} vs affine {af:.2e}/{aq:.2e}"
+            );
+        }
+    }
+
+    #[test]
+    fn walls_pulled_apart_fall_back_to_the_affine_guess() {
+        let spec = ChainSpec::new(Material::ss304(), 10, 3.175e-3);
+        let chain = Chain::new(spec.clone()).unwrap();
+        let (from, to) = (
+            ChainLoad::reference(&spec).walls(),
+            ChainLoad::strain(&spec, -0.01, 293.0, 593.0).unwrap().walls(),
+        );
+        let n = spec.n_particles;
+        let mut a = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
+        let mut s = a.clone();
+        Affine.predict(&chain.system, &chain.state, &from, &to, &mut a.0, &mut a.1);
+        Series.predict(&chain.system, &chain.state, &from, &to, &mut s.0, &mut s.1);
+        assert_eq!(a, s);
     }
 }

@@ -72,6 +72,24 @@ impl<const B: usize> LinearSystem for BlockTridiagonal<B> {
         }
     }
 
+    #[inline]
+    fn add_pair(&mut self, m: usize, n: usize, b: usize, nn: &[f64], nm: &[f64]) {
+        debug_assert_eq!(b, B);
+        let nn = SMatrix::<f64, B, B>::from_row_slice(nn);
+        let nm = SMatrix::<f64, B, B>::from_row_slice(nm);
+        self.diag[n] += nn;
+        self.diag[m] -= nm;
+        if m + 1 == n {
+            self.lower[n] += nm;
+            self.upper[m] -= nn;
+        } else if n + 1 == m {
+            self.upper[n] += nm;
+            self.lower[m] -= nn;
+        } else {
+            panic!("pair ({m}, {n}) outside the block-tridiagonal pattern");
+        }
+    }
+
     fn diagonal(&self, row: usize) -> f64 {
         self.diag[row / B][(row % B, row % B)]
     }

@@ -33,6 +33,24 @@ pub trait LinearSystem {
             }
         }
     }
+    /// Adds a pair contact's four blocks: `nn` = d(r_n)/d(x_n) and
+    /// `nm` = d(r_n)/d(x_m), row-major b x b; the rows of m are their
+    /// negatives (action and reaction). Override where one call can place
+    /// all four without the general block lookup.
+    fn add_pair(&mut self, m: usize, n: usize, b: usize, nn: &[f64], nm: &[f64]) {
+        let neg = |v: &[f64]| {
+            let mut out = [0.0; 16];
+            for (o, x) in out.iter_mut().zip(v) {
+                *o = -x;
+            }
+            out
+        };
+        let (mn, mm) = (neg(nn), neg(nm));
+        self.add_block(n, n, b, nn);
+        self.add_block(n, m, b, nm);
+        self.add_block(m, n, b, &mn[..b * b]);
+        self.add_block(m, m, b, &mm[..b * b]);
+    }
     /// J[row, row] as assembled (before factorisation).
     fn diagonal(&self, row: usize) -> f64;
     /// Factorises J. On a singular pivot returns the row where it was met.
