@@ -14,7 +14,7 @@ use crate::linear::{BlockTridiagonal, LinearSystem};
 use crate::load_path::{self, PathOptions, PathReport};
 use crate::material::Material;
 use crate::newton::{State, Workspace};
-use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
+use crate::system::{Laws, Pair, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 
 /// What defines a chain (everything but the load).
 #[derive(Debug, Clone, PartialEq)]
@@ -183,8 +183,11 @@ impl Chain {
         ];
         let mut system = ParticleSystem::new(vec![spec.material.clone()], particles, walls, laws);
         system.pairs.reserve(n.saturating_sub(1));
-        for i in 1..n {
-            system.add_pair(i - 1, i);
+        if n > 1 {
+            // one material: every pair has the first pair's constants
+            system.add_pair(0, 1);
+            let first = system.pairs[0];
+            system.pairs.extend((2..n).map(|i| Pair { m: i - 1, n: i, ..first }));
         }
         let state = State {
             geometry: Geometry::reference(&system),
