@@ -23,14 +23,18 @@ pub enum SolvePath {
 
 /// Guesses the state at the next load from the current one.
 pub trait Predictor<const D: usize> {
-    /// Fills `du` (displacement increments from the current base) and
-    /// `temps` (absolute temperatures) for the move `from` -> `to`.
+    /// Fills `du` (displacement increments from the current base) for the
+    /// move `from` -> `to`, and `temps` (absolute temperatures) unless
+    /// `temps_given`: then the solve path has fixed them already (uniform,
+    /// or held while the mechanics is solved alone) and `du` must fit them.
+    #[allow(clippy::too_many_arguments)]
     fn predict(
         &self,
         sys: &ParticleSystem<D>,
         state: &State<D>,
         from: &[WallLoad],
         to: &[WallLoad],
+        temps_given: bool,
         du: &mut [Vector<D>],
         temps: &mut [f64],
     );
@@ -154,12 +158,16 @@ pub fn solve<const D: usize, M: LinearSystem>(
             Some(s) => s.clone_from(state),
             None => ws.saved = Some(state.clone()),
         }
-        predictor.predict(sys, state, &current, &target, &mut du, &mut temps);
-        if let Some(t) = uniform {
+        let temps_given = if let Some(t) = uniform {
             temps.fill(t);
+            true
         } else if path != SolvePath::Coupled {
             temps.copy_from_slice(&state.temperatures_k);
-        }
+            true
+        } else {
+            false
+        };
+        predictor.predict(sys, state, &current, &target, temps_given, &mut du, &mut temps);
         for (t, s) in temps.iter_mut().zip(&state.temperatures_k) {
             *t -= s; // absolute guess -> increment
         }

@@ -30,6 +30,7 @@ impl Predictor<1> for Affine {
         state: &State<1>,
         from: &[WallLoad],
         to: &[WallLoad],
+        temps_given: bool,
         du: &mut [Vector<1>],
         temps: &mut [f64],
     ) {
@@ -45,6 +46,9 @@ impl Predictor<1> for Affine {
         for (i, p) in sys.particles.iter().enumerate() {
             let xi = p.position_ref[0] / l0;
             du[i][0] = dl + (dr - dl) * xi;
+            if temps_given {
+                continue;
+            }
             temps[i] = if first {
                 // from the reference state: the conduction profile between the walls
                 to[0].temperature_k + (to[1].temperature_k - to[0].temperature_k) * xi
@@ -66,26 +70,30 @@ impl Predictor<1> for Series {
         state: &State<1>,
         from: &[WallLoad],
         to: &[WallLoad],
+        temps_given: bool,
         du: &mut [Vector<1>],
         temps: &mut [f64],
     ) {
-        Affine.predict(sys, state, from, to, du, temps);
+        Affine.predict(sys, state, from, to, temps_given, du, temps);
+        // Temperatures are predicted only on the coupled path, where both
+        // walls are held at different temperatures (load_path::choose_path).
         let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
-        let heat = held(0) && held(1) && sys.expansion_couples();
+        let heat = !temps_given && held(0) && held(1);
         let Some(phi) = force_scale(sys, state, to, temps, du) else {
-            return Affine.predict(sys, state, from, to, du, temps);
+            return Affine.predict(sys, state, from, to, temps_given, du, temps);
         };
-        if heat {
+        let phi = if heat {
             series_temperatures(sys, to, temps, phi, du);
-            let Some(phi) = force_scale(sys, state, to, temps, du) else {
-                return Affine.predict(sys, state, from, to, du, temps);
-            };
-            positions(sys, state, to, temps, phi, du);
+            match force_scale(sys, state, to, temps, du) {
+                Some(phi) => phi,
+                None => return Affine.predict(sys, state, from, to, temps_given, du, temps),
+            }
         } else {
-            positions(sys, state, to, temps, phi, du);
-        }
+            phi
+        };
+        positions(sys, state, to, temps, phi, du);
         if du.iter().any(|u| !u[0].is_finite()) || temps.iter().any(|t| !t.is_finite()) {
-            Affine.predict(sys, state, from, to, du, temps);
+            Affine.predict(sys, state, from, to, temps_given, du, temps);
         }
     }
 }
@@ -200,7 +208,7 @@ mod tests {
         let (from, to) = (ChainLoad::reference(&spec).walls(), load.walls());
         let n = sys.n_particles();
         let (mut du, mut temps) = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
-        p.predict(&sys, &state, &from, &to, &mut du, &mut temps);
+        p.predict(&sys, &state, &from, &to, false, &mut du, &mut temps);
         let dtheta: Vec<f64> = temps.iter().zip(&state.temperatures_k).map(|(t, s)| t - s).collect();
         state.commit(&sys, &du, &dtheta, &to);
         let mut res = vec![0.0; sys.n_unknowns()];
@@ -250,8 +258,27 @@ mod tests {
         let n = spec.n_particles;
         let mut a = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
         let mut s = a.clone();
-        Affine.predict(&chain.system, &chain.state, &from, &to, &mut a.0, &mut a.1);
-        Series.predict(&chain.system, &chain.state, &from, &to, &mut s.0, &mut s.1);
+        Affine.predict(&chain.system, &chain.state, &from, &to, false, &mut a.0, &mut a.1);
+        Series.predict(&chain.system, &chain.state, &from, &to, false, &mut s.0, &mut s.1);
         assert_eq!(a, s);
+    }
+
+    #[test]
+    fn insulated_walls_keep_the_temperatures_the_path_fixes() {
+        // Both walls insulated: the path holds T_ref, whatever the wall
+        // temperatures say; a guess built on the hot walls' profile would
+        // expand the particles into each other (this failed to converge).
+        for (m, eps) in [(Material::ss304(), 0.0), (Material::teflon(), 0.0), (Material::teflon(), -0.01)] {
+            let mut spec = ChainSpec::new(m, 10, 3.175e-3);
+            spec.h_wall_left = 0.0;
+            spec.h_wall_right = 0.0;
+            let load = ChainLoad::strain(&spec, eps, 293.0, 1493.0).unwrap();
+            let mut chain = Chain::new(spec).unwrap();
+            let r = chain.solve(load, &crate::load_path::PathOptions::default()).unwrap();
+            let sol = chain.solution();
+            assert_eq!(r.newton_iterations, 0, "the touching state needs no iteration");
+            assert_eq!(sol.wall_force_n, 0.0);
+            assert!(sol.particles.iter().all(|p| p.temperature_k == 293.0));
+        }
     }
 }
