@@ -11,9 +11,10 @@
 //! temperatures, Hertz (eq. 2.4) gives each contact's overlap for a trial F,
 //! and the overlaps must add up to the compression the walls impose; the
 //! contact radii (eq. 2.12) then give the conductances (eqs. 2.11, 2.18) and
-//! the series of resistances the temperatures. Two such passes leave Newton
-//! a residual of ~1e-8 instead of ~1e-3, which saves it an iteration or two
-//! (docs/performance.md). Newton still solves the full equations: the
+//! the series of resistances the temperatures. Repeated until the
+//! temperatures settle (round-off, or 4 passes), this leaves Newton a scaled
+//! residual of 1e-12 to 1e-6 (the last at N = 1e6, round-off of the sums)
+//! instead of ~4e-3, which saves it two iterations (docs/performance.md). Newton still solves the full equations: the
 //! predictor only starts it.
 
 use crate::laws::{hertz, wall};
@@ -82,15 +83,22 @@ impl Predictor<1> for Series {
         let Some(phi) = force_scale(sys, state, to, temps, du) else {
             return Affine.predict(sys, state, from, to, temps_given, du, temps);
         };
-        let phi = if heat {
-            series_temperatures(sys, to, temps, phi, du);
-            match force_scale(sys, state, to, temps, du) {
-                Some(phi) => phi,
-                None => return Affine.predict(sys, state, from, to, temps_given, du, temps),
+        let mut phi = phi;
+        if heat {
+            // Fixed point of the two: it contracts by the weak coupling of
+            // radii to temperatures (alpha dT ~ 1e-3 per pass), so a few
+            // passes reach round-off; stop there, the rest is Newton's.
+            for _ in 0..MAX_PASSES {
+                let change = series_temperatures(sys, to, temps, phi, du);
+                phi = match force_scale(sys, state, to, temps, du) {
+                    Some(phi) => phi,
+                    None => return Affine.predict(sys, state, from, to, temps_given, du, temps),
+                };
+                if change <= 1e-13 {
+                    break;
+                }
             }
-        } else {
-            phi
-        };
+        }
         positions(sys, state, to, temps, phi, du);
         if du.iter().any(|u| !u[0].is_finite()) || temps.iter().any(|t| !t.is_finite()) {
             Affine.predict(sys, state, from, to, temps_given, du, temps);
@@ -155,8 +163,13 @@ fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps
     (interference > 0.0 && compliance.is_finite()).then(|| (interference / compliance).sqrt())
 }
 
+/// Heat-and-mechanics passes at most: the first solve from the touching
+/// state needs 3-4 to reach round-off, a warm step 1-2.
+const MAX_PASSES: usize = 4;
+
 /// Temperatures from the series of contact resistances at force scale phi.
-fn series_temperatures(sys: &ParticleSystem<1>, to: &[WallLoad], temps: &mut [f64], phi: f64, scratch: &mut [Vector<1>]) {
+/// Returns the largest change of a temperature relative to the largest temperature.
+fn series_temperatures(sys: &ParticleSystem<1>, to: &[WallLoad], temps: &mut [f64], phi: f64, scratch: &mut [Vector<1>]) -> f64 {
     let c = sys.laws.conductance.factor();
     let wall_resistance = |w: usize, temps: &[f64]| {
         let (i, r, e) = wall_contact(sys, w, temps);
@@ -172,10 +185,17 @@ fn series_temperatures(sys: &ParticleSystem<1>, to: &[WallLoad], temps: &mut [f6
         total += r;
     }
     let q = (to[1].temperature_k - to[0].temperature_k) / total;
-    temps[0] = to[0].temperature_k + q * r_left;
-    for k in 0..sys.pairs.len() {
-        temps[k + 1] = temps[k] + q * scratch[k + 1][0];
+    let (mut change, mut level) = (0.0f64, 0.0f64);
+    let mut t = to[0].temperature_k + q * r_left;
+    for (i, old) in temps.iter_mut().enumerate() {
+        if i > 0 {
+            t += q * scratch[i][0];
+        }
+        change = change.max((t - *old).abs());
+        level = level.max(t.abs());
+        *old = t;
     }
+    change / level
 }
 
 /// Displacement increments that give every contact the overlap of force scale phi.
@@ -224,9 +244,9 @@ mod tests {
     fn series_prediction_leaves_newton_little_to_do() {
         // Heated chains of several sizes and materials: the affine guess is
         // off by ~1e-3 in the heat balance; the series guess must be two
-        // orders of magnitude closer. 1e-5 leaves room for the second-order
-        // coupling of temperatures and radii that two passes do not remove
-        // (1.7e-7 measured at N = 10, 293 -> 593 K).
+        // orders of magnitude closer. 1e-5 leaves room for the coupling of
+        // temperatures and radii the passes leave (1.7e-7 measured after two
+        // passes at N = 10, 293 -> 593 K).
         for (m, n, t_right) in [
             (Material::ss304(), 1, 593.0),
             (Material::ss304(), 10, 593.0),
