@@ -88,15 +88,18 @@ impl Predictor<1> for Series {
             // Fixed point of the two: it contracts by the weak coupling of
             // radii to temperatures (alpha dT ~ 1e-3 per pass), so a few
             // passes reach round-off; stop there, the rest is Newton's.
+            let mut last = f64::INFINITY;
             for _ in 0..MAX_PASSES {
                 let change = series_temperatures(sys, to, temps, phi, du);
                 phi = match force_scale(sys, state, to, temps, du) {
                     Some(phi) => phi,
                     None => return Affine.predict(sys, state, from, to, temps_given, du, temps),
                 };
-                if change <= 1e-13 {
+                // settled, or down to the round-off of the sums along a long chain
+                if change <= 1e-13 || change > 0.5 * last {
                     break;
                 }
+                last = change;
             }
         }
         positions(sys, state, to, temps, phi, du);
@@ -125,12 +128,6 @@ fn cbrt_near(x: f64, guess: f64) -> f64 {
     }
 }
 
-fn pair_radius(sys: &ParticleSystem<1>, k: usize, temps: &[f64]) -> f64 {
-    let p = &sys.pairs[k];
-    let r = |i: usize| sys.particles[i].radius_ref + sys.radius_change(i, temps[i]).0;
-    hertz::reduced_radius(r(p.m), r(p.n)).0
-}
-
 fn wall_contact(sys: &ParticleSystem<1>, w: usize, temps: &[f64]) -> (usize, f64, f64) {
     let i = sys.walls[w].candidates[0];
     let r = sys.particles[i].radius_ref + sys.radius_change(i, temps[i]).0;
@@ -144,21 +141,26 @@ fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps
     // sum of all overlaps = gaps + wall moves + both radius changes of every particle
     let mut interference = 0.0;
     let mut compliance = 0.0;
-    for w in 0..2 {
+    for (w, load) in to.iter().enumerate() {
         let (_, r, e) = wall_contact(sys, w, temps);
-        interference += g.wall_gap[w][0] + (to[w].displacement_m - g.wall_displacement[w]);
+        interference += g.wall_gap[w][0] + (load.displacement_m - g.wall_displacement[w]);
         compliance += 1.0 / (e * (r / e).cbrt());
     }
-    for i in 0..sys.n_particles() {
-        interference += 2.0 * sys.radius_change(i, temps[i]).0;
-    }
+    // pairs run along the chain (k, k + 1): each radius is computed once
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let dr0 = dr(0);
+    interference += 2.0 * dr0;
+    let mut r_m = sys.particles[0].radius_ref + dr0;
     let mut w = 0.0;
     for (k, p) in sys.pairs.iter().enumerate() {
-        let x = pair_radius(sys, k, temps) / p.e_star;
+        let dr_n = dr(p.n);
+        let r_n = sys.particles[p.n].radius_ref + dr_n;
+        let x = hertz::reduced_radius(r_m, r_n).0 / p.e_star;
         w = if k == 0 { x.cbrt() } else { cbrt_near(x, w) };
         scratch[k + 1][0] = w;
-        interference += g.pair_gap[k];
+        interference += g.pair_gap[k] + 2.0 * dr_n;
         compliance += 1.0 / (p.e_star * w);
+        r_m = r_n;
     }
     (interference > 0.0 && compliance.is_finite()).then(|| (interference / compliance).sqrt())
 }
