@@ -201,8 +201,9 @@ pub const INFO: ModelInfo = ModelInfo {
     name: "hotpress_chain",
     description: "1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)",
     variables: &VARIABLES,
-    create: || Box::new(ChainModel::default()),
+    create: |_| Box::new(ChainModel::default()),
     default_experiment: (0.0, 1.0, 0.01),
+    context: None,
 };
 
 #[derive(Default)]

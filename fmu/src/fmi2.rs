@@ -10,8 +10,7 @@
 
 use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
-use crate::model::{self, ModelInfo};
-use crate::model_description;
+use crate::model;
 use crate::resources;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
 use std::ffi::{c_void, CStr, CString};
@@ -240,19 +239,6 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
-/// The model whose GUID is `guid`, with the list of known ones on a mismatch.
-fn model_for_token(guid: &str, fmi: u32) -> Result<(&'static ModelInfo, String), String> {
-    let mut known = Vec::new();
-    for m in model::models() {
-        let t = model_description::token(m, fmi);
-        if t == guid {
-            return Ok((m, t));
-        }
-        known.push(format!("{} {t}", m.name));
-    }
-    Err(format!("GUID mismatch: '{guid}' is not a model of this binary (it provides {}); the FMU's modelDescription.xml and binary do not belong together", known.join(", ")))
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: Fmi2String,
@@ -290,14 +276,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             log.status(Level::Error, "fmi2Instantiate: fmuGUID is null");
             return std::ptr::null_mut();
         };
-        let (info, token) = match model_for_token(guid, 2) {
-            Ok(x) => x,
-            Err(m) => {
-                log.status(Level::Error, &format!("fmi2Instantiate: {m}"));
-                return std::ptr::null_mut();
-            }
-        };
-        // The chain and rod need no resources: a missing or odd location is only worth a warning.
+        // The chain and rod need no resources: a missing or odd location is
+        // only worth a warning (a scene FMU then fails to find its scene below).
         let res = match cstr(resource_location) {
             None => None,
             Some(uri) => match resources::from_fmi2_uri(uri) {
@@ -305,11 +285,18 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 Err(m) => {
                     log.status(
                         Level::Warning,
-                        &format!("fmi2Instantiate: {m}; ignored, this model needs no resources"),
+                        &format!("fmi2Instantiate: {m}; ignored (only scene FMUs read resources)"),
                     );
                     None
                 }
             },
+        };
+        let (info, token) = match model::for_token(guid, 2, res.as_deref(), "GUID") {
+            Ok(x) => x,
+            Err(m) => {
+                log.status(Level::Error, &format!("fmi2Instantiate: {m}"));
+                return std::ptr::null_mut();
+            }
         };
         let core = Core::new(info, token, 2, name, log, res);
         let inst = Box::new(Instance {
@@ -913,7 +900,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_is_caught_logged_and_leaves_the_error_state() {
         let info = model::find("hotpress_chain").unwrap();
-        let guid = CString::new(model_description::token(info, 2)).unwrap();
+        let guid = CString::new(crate::model_description::token(info, 2)).unwrap();
         let cb = Fmi2CallbackFunctions {
             logger: None,
             allocate_memory: None,

@@ -10,8 +10,7 @@
 
 use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
-use crate::model::{self, ModelInfo};
-use crate::model_description;
+use crate::model;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -246,21 +245,6 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(c: Fmi3Instance, on: Fmi3Boolean, n
     })
 }
 
-fn model_for_token(token: &str) -> Result<(&'static ModelInfo, String), String> {
-    let mut known = Vec::new();
-    for m in model::models() {
-        let t = model_description::token(m, 3);
-        if t == token {
-            return Ok((m, t));
-        }
-        known.push(format!("{} {t}", m.name));
-    }
-    Err(format!(
-        "instantiationToken mismatch: '{token}' is not a model of this binary (it provides {})",
-        known.join(", ")
-    ))
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     name: Fmi3String,
@@ -327,15 +311,15 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             logger.status(Level::Error, "fmi3InstantiateCoSimulation: instantiationToken is null");
             return std::ptr::null_mut();
         };
-        let (info, token) = match model_for_token(token) {
+        // FMI 3 passes a native path; only scene FMUs read from it.
+        let res = cstr(resource_path).map(std::path::PathBuf::from);
+        let (info, token) = match model::for_token(token, 3, res.as_deref(), "instantiationToken") {
             Ok(x) => x,
             Err(m) => {
                 logger.status(Level::Error, &format!("fmi3InstantiateCoSimulation: {m}"));
                 return std::ptr::null_mut();
             }
         };
-        // FMI 3 passes a native path; the chain and rod read nothing from it.
-        let res = cstr(resource_path).map(std::path::PathBuf::from);
         let core = Core::new(info, token, 3, name.to_string(), logger, res);
         Box::into_raw(Box::new(Instance {
             magic: MAGIC,
@@ -1082,7 +1066,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_is_caught_and_returns_error() {
         let info = model::find("hotpress_chain").unwrap();
-        let token = CString::new(model_description::token(info, 3)).unwrap();
+        let token = CString::new(crate::model_description::token(info, 3)).unwrap();
         unsafe {
             let c = fmi3InstantiateCoSimulation(
                 c"p".as_ptr(),

@@ -63,7 +63,7 @@ impl Core {
             token,
             fmi,
             name,
-            model: (info.create)(),
+            model: (info.create)(info),
             values: Values::new(info.variables),
             time: 0.0,
             log,
@@ -75,7 +75,7 @@ impl Core {
 
     /// Back to the freshly instantiated model (Reset).
     pub fn reset(&mut self) {
-        self.model = (self.info.create)();
+        self.model = (self.info.create)(self.info);
         self.values = Values::new(self.info.variables);
         self.time = 0.0;
         self.initialized = false;

@@ -70,9 +70,12 @@ pub struct ModelInfo {
     pub name: &'static str,
     pub description: &'static str,
     pub variables: &'static [Variable],
-    pub create: fn() -> Box<dyn Model>,
+    /// A fresh model of this description (scene models read their scene from `context`).
+    pub create: fn(&'static ModelInfo) -> Box<dyn Model>,
     /// Default experiment (start, stop, step) for modelDescription.xml.
     pub default_experiment: (f64, f64, f64),
+    /// What a model built at run time needs beyond its table (a scene FMU's scene).
+    pub context: Option<Box<dyn Any + Send + Sync>>,
 }
 
 /// Every model this library exports.
@@ -84,4 +87,32 @@ static MODELS: [ModelInfo; 2] = [crate::chain::INFO, crate::rod::INFO];
 
 pub fn find(name: &str) -> Option<&'static ModelInfo> {
     models().iter().find(|m| m.name == name)
+}
+
+/// The model whose GUID (FMI 2) / instantiation token (FMI 3) is `token`:
+/// one of the built-in models, or the scene model described by
+/// `resources/scene.toml` when the FMU carries one (a scene FMU). `what`
+/// names the token in messages ("GUID" or "instantiationToken").
+pub fn for_token(token: &str, fmi: u32, resources: Option<&std::path::Path>, what: &str) -> Result<(&'static ModelInfo, String), String> {
+    let mut known = Vec::new();
+    for m in models() {
+        let t = crate::model_description::token(m, fmi);
+        if t == token {
+            return Ok((m, t));
+        }
+        known.push(format!("{} {t}", m.name));
+    }
+    if let Some(scene) = resources.map(|r| r.join(crate::bed::SCENE_FILE)).filter(|p| p.is_file()) {
+        let info = crate::bed::info_for_scene_file(&scene)?;
+        let t = crate::model_description::token(info, fmi);
+        if t == token {
+            return Ok((info, t));
+        }
+        known.push(format!("{} of {} {t}", info.name, scene.display()));
+    }
+    Err(format!(
+        "{what} mismatch: '{token}' is not a model of this binary (it provides {}); the FMU's modelDescription.xml and binary (or resources/{}) do not belong together",
+        known.join(", "),
+        crate::bed::SCENE_FILE
+    ))
 }

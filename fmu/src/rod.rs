@@ -124,8 +124,9 @@ pub const INFO: ModelInfo = ModelInfo {
     name: "hotpress_rod",
     description: "1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)",
     variables: &VARIABLES,
-    create: || Box::new(RodModel::default()),
+    create: |_| Box::new(RodModel::default()),
     default_experiment: (0.0, 1.0, 0.01),
+    context: None,
 };
 
 #[derive(Default)]

@@ -86,6 +86,22 @@ impl Fmu2 {
         (c, log)
     }
 
+    /// An instance of the model with GUID `guid`, resources at the FMI 2 URI `res`.
+    pub fn for_model(guid: &CStr, res: Option<&CStr>) -> Self {
+        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
+        let callbacks = Box::new(Fmi2CallbackFunctions {
+            logger: Some(LOGGER),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Log as *mut c_void,
+        });
+        let r = res.map_or(std::ptr::null(), |r| r.as_ptr());
+        let c = unsafe { fmi2Instantiate(c"test".as_ptr(), FMI2_COSIMULATION, guid.as_ptr(), r, &*callbacks, 0, 0) };
+        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
+        Fmu2 { c, log, callbacks }
+    }
+
     pub fn new() -> Self {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let callbacks = Box::new(Fmi2CallbackFunctions {
@@ -157,12 +173,21 @@ unsafe impl Send for Fmu3 {}
 
 impl Fmu3 {
     pub fn with_token(token: &CStr) -> (Fmi3Instance, Box<Log>) {
+        Self::with_token_and_resources(token, None)
+    }
+    /// An instance of the model with `token`, resources in the folder `res`.
+    pub fn for_model(token: &CStr, res: Option<&CStr>) -> Self {
+        let (c, log) = Self::with_token_and_resources(token, res);
+        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
+        Fmu3 { c, log }
+    }
+    pub fn with_token_and_resources(token: &CStr, res: Option<&CStr>) -> (Fmi3Instance, Box<Log>) {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let c = unsafe {
             fmi3InstantiateCoSimulation(
                 c"test3".as_ptr(),
                 token.as_ptr(),
-                std::ptr::null(),
+                res.map_or(std::ptr::null(), |r| r.as_ptr()),
                 false,
                 false,
                 false,
@@ -228,4 +253,20 @@ pub fn real_outputs() -> Vec<u32> {
 pub fn stroke(i: usize, n: usize) -> (f64, f64) {
     let f = i as f64 / n as f64;
     (0.02 * f * L0, 293.0 + 150.0 * f)
+}
+
+/// A scene FMU's resources: a fresh folder holding `fmu/tests/scenes/<scene>`
+/// as scene.toml. Returns the folder, the FMI 2 URI and the scene's model.
+pub fn scene_resources(scene: &str, tag: &str) -> (std::path::PathBuf, CString, &'static model::ModelInfo) {
+    let dir = std::env::temp_dir().join(format!("hotpress_fmu_test_{}_{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes").join(scene);
+    std::fs::copy(&src, dir.join(hotpress_fmu::bed::SCENE_FILE)).unwrap();
+    let info = hotpress_fmu::bed::info_for_scene_file(&dir.join(hotpress_fmu::bed::SCENE_FILE)).unwrap();
+    let uri = CString::new(format!("file://{}", dir.display())).unwrap();
+    (dir, uri, info)
+}
+
+pub fn token_of(info: &model::ModelInfo, fmi: u32) -> CString {
+    CString::new(model_description::token(info, fmi)).unwrap()
 }
