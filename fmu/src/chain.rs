@@ -42,6 +42,8 @@ pub const PROBE_FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 pub const VR_POSITIONS: u32 = 40;
 pub const VR_TEMPERATURES: u32 = 41;
 pub const VR_CONTACT_FORCES: u32 = 42;
+pub const VR_H_WALL_LEFT: u32 = 43;
+pub const VR_H_WALL_RIGHT: u32 = 44;
 
 /// The inputs in the order of `Load4`.
 pub const INPUTS: [u32; 4] = [
@@ -65,7 +67,7 @@ const fn probe(name: &'static str, vr: u32, unit: &'static str, d: &'static str)
     output(name, vr, unit, d)
 }
 
-pub static VARIABLES: [Variable; 35] = [
+pub static VARIABLES: [Variable; 37] = [
     Variable::new("time", VR_TIME, T::Real, C::Independent, V::Continuous)
         .unit("s")
         .describe("Simulation time")
@@ -86,7 +88,7 @@ pub static VARIABLES: [Variable; 35] = [
         .start(S::Real(1.0e7))
         .unit("W/(m2.K)")
         .range(Some(0.0), Some(1.0e12))
-        .describe("Surface conductance of both walls (0 insulates)"),
+        .describe("Surface conductance of both walls (0 insulates), unless left.h_wall / right.h_wall say otherwise"),
     Variable::new("T_ref", VR_T_REF, T::Real, C::Parameter, V::Fixed)
         .start(S::Real(293.0))
         .unit("K")
@@ -195,6 +197,16 @@ pub static VARIABLES: [Variable; 35] = [
         .unit("N")
         .describe("Force of the contact right of every particle (the last is the right wall)")
         .array(VR_N),
+    Variable::new("left.h_wall", VR_H_WALL_LEFT, T::Real, C::Parameter, V::Fixed)
+        .start(S::Real(-1.0))
+        .unit("W/(m2.K)")
+        .range(Some(-1.0), Some(1.0e12))
+        .describe("Surface conductance of the left wall (0 insulates); negative (the start): h_wall"),
+    Variable::new("right.h_wall", VR_H_WALL_RIGHT, T::Real, C::Parameter, V::Fixed)
+        .start(S::Real(-1.0))
+        .unit("W/(m2.K)")
+        .range(Some(-1.0), Some(1.0e12))
+        .describe("Surface conductance of the right wall (0 insulates); negative (the start): h_wall"),
 ];
 
 pub const INFO: ModelInfo = ModelInfo {
@@ -240,8 +252,10 @@ fn spec(values: &Values) -> Result<ChainSpec, String> {
         return Err(format!("invalid n_particles: {n} (allowed: 1 to 1e6)"));
     }
     let mut s = ChainSpec::new(material, n as usize, values.real(VR_RADIUS));
-    s.h_wall_left = values.real(VR_H_WALL);
-    s.h_wall_right = s.h_wall_left;
+    // a wall's own conductance when set (>= 0), else the common h_wall
+    let h = |vr: u32| Some(values.real(vr)).filter(|h| *h >= 0.0).unwrap_or(values.real(VR_H_WALL));
+    s.h_wall_left = h(VR_H_WALL_LEFT);
+    s.h_wall_right = h(VR_H_WALL_RIGHT);
     s.t_ref_k = values.real(VR_T_REF);
     s.validate().map_err(|e| e.to_string())?;
     Ok(s)
@@ -722,6 +736,36 @@ mod tests {
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);
         assert_eq!(v.real(VR_RIGHT_FORCE), sol.wall_force_n);
         assert_eq!(v.real(VR_RIGHT_HEAT_FLOW), -sol.heat_flow_w);
+    }
+
+    #[test]
+    fn per_wall_conductances_override_h_wall_and_match_the_library() {
+        let run = |h: f64, left: f64, right: f64| {
+            let mut v = Values::new(&VARIABLES);
+            v.put(VR_RIGHT_DISPLACEMENT, crate::variables::Value::Real(0.01 * 20.0 * DEFAULT_RADIUS_M));
+            v.put(VR_RIGHT_TEMPERATURE, crate::variables::Value::Real(400.0));
+            v.put(VR_H_WALL, crate::variables::Value::Real(h));
+            v.put(VR_H_WALL_LEFT, crate::variables::Value::Real(left));
+            v.put(VR_H_WALL_RIGHT, crate::variables::Value::Real(right));
+            let mut m = ChainModel::default();
+            m.initialize(&mut v, &Logger::silent()).unwrap();
+            -v.real(VR_RIGHT_HEAT_FLOW)
+        };
+        let lib = |hl: f64, hr: f64| {
+            let mut spec = ChainSpec::new(Material::ss304(), 10, DEFAULT_RADIUS_M);
+            spec.h_wall_left = hl;
+            spec.h_wall_right = hr;
+            let sol = hotpress::chain::solve(spec, 0.01, 293.0, 400.0, &PathOptions::default()).unwrap();
+            sol.heat_flow_w
+        };
+        // unset (negative): both walls take h_wall, as before the per-wall parameters
+        assert_eq!(run(1e5, -1.0, -1.0), lib(1e5, 1e5));
+        assert_eq!(run(1e5, -1.0, 1e12), lib(1e5, 1e12));
+        assert_eq!(run(1e5, 3e6, -0.5), lib(3e6, 1e5));
+        // an insulated right wall: no steady heat flow
+        assert_eq!(run(1e7, -1.0, 0.0), lib(1e7, 0.0));
+        assert!(run(1e7, -1.0, 0.0).abs() < 1e-12);
+        assert!(lib(1e5, 1e12) > lib(1e5, 1e5));
     }
 
     #[test]

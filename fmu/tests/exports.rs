@@ -162,3 +162,55 @@ fn the_packer_entry_point_returns_the_generated_description() {
     }
     assert_eq!(unsafe { describe(c"nope".as_ptr(), 2, std::ptr::null_mut(), 0) }, -1);
 }
+
+#[test]
+fn the_scene_entry_point_describes_a_scene_or_says_why_not() {
+    let lib = unsafe { libloading::Library::new(library()).unwrap() };
+    type Describe = unsafe extern "C" fn(*const std::os::raw::c_char, i32, *mut u8, usize, *mut u8, usize, *mut usize) -> isize;
+    let describe: libloading::Symbol<Describe> = unsafe { lib.get(b"hotpress_fmu_scene_description").unwrap() };
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/lattice_2d.toml");
+    let path = std::ffi::CString::new(scene.to_str().unwrap()).unwrap();
+    let info = hotpress_fmu::bed::info_for_scene_file(&scene).unwrap();
+    let (mut err, mut err_len) = (vec![0u8; 256], 0usize);
+    for fmi in [2, 3] {
+        let n = unsafe {
+            describe(
+                path.as_ptr(),
+                fmi,
+                std::ptr::null_mut(),
+                0,
+                err.as_mut_ptr(),
+                err.len(),
+                &mut err_len,
+            )
+        };
+        assert!(n > 0);
+        let mut buf = vec![0u8; n as usize];
+        let m = unsafe {
+            describe(
+                path.as_ptr(),
+                fmi,
+                buf.as_mut_ptr(),
+                buf.len(),
+                err.as_mut_ptr(),
+                err.len(),
+                &mut err_len,
+            )
+        };
+        assert_eq!(m, n);
+        assert_eq!(String::from_utf8(buf).unwrap(), model_description::generate(info, fmi as u32).0);
+    }
+    let n = unsafe {
+        describe(
+            c"/nonexistent/scene.toml".as_ptr(),
+            2,
+            std::ptr::null_mut(),
+            0,
+            err.as_mut_ptr(),
+            err.len(),
+            &mut err_len,
+        )
+    };
+    assert_eq!(n, -1);
+    assert!(String::from_utf8_lossy(&err[..err_len]).contains("/nonexistent/scene.toml"));
+}

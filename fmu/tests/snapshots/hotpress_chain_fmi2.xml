@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{2dc3df0d-b290-e714-bfaa-d33af1de495e}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{42ce4062-2131-d689-93bf-868e6c8f223b}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_chain" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="K"><BaseUnit K="1"/></Unit>
@@ -33,7 +33,7 @@
       <Real unit="m" min="0.000000001" max="10" start="0.003175"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="h_wall" valueReference="4" description="Surface conductance of both walls (0 insulates)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="h_wall" valueReference="4" description="Surface conductance of both walls (0 insulates), unless left.h_wall / right.h_wall say otherwise" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/(m2.K)" min="0" max="1000000000000" start="10000000"/>
     </ScalarVariable>
     <!-- index 5 -->
@@ -143,6 +143,14 @@
     <!-- index 31 -->
     <ScalarVariable name="probe_100.force" valueReference="34" description="Force on the right wall (contact right of the last particle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="left.h_wall" valueReference="43" description="Surface conductance of the left wall (0 insulates); negative (the start): h_wall" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/(m2.K)" min="-1" max="1000000000000" start="-1"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="right.h_wall" valueReference="44" description="Surface conductance of the right wall (0 insulates); negative (the start): h_wall" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/(m2.K)" min="-1" max="1000000000000" start="-1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

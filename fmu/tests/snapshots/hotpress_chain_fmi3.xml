@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hotpress_chain" instantiationToken="{19933fe0-db02-57c3-fc9a-02bf12b8eec9}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="hotpress_chain" instantiationToken="{4f4bc5e2-1907-0411-6936-1df39276ac2f}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="hotpress_chain" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="K"><BaseUnit K="1"/></Unit>
@@ -27,7 +27,7 @@
       <Start value="ss304"/>
     </String>
     <Float64 name="radius" valueReference="3" description="Reference particle radius R_ref" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.000000001" max="10" start="0.003175"/>
-    <Float64 name="h_wall" valueReference="4" description="Surface conductance of both walls (0 insulates)" causality="parameter" variability="fixed" initial="exact" unit="W/(m2.K)" min="0" max="1000000000000" start="10000000"/>
+    <Float64 name="h_wall" valueReference="4" description="Surface conductance of both walls (0 insulates), unless left.h_wall / right.h_wall say otherwise" causality="parameter" variability="fixed" initial="exact" unit="W/(m2.K)" min="0" max="1000000000000" start="10000000"/>
     <Float64 name="T_ref" valueReference="5" description="Reference temperature at which the radius is R_ref" causality="parameter" variability="fixed" initial="exact" unit="K" min="0.001" max="10000" start="293"/>
     <Float64 name="left.displacement" valueReference="6" description="Motion of the left wall into the bed" causality="input" variability="continuous" unit="m" min="-1000" max="1000" start="0"/>
     <Float64 name="right.displacement" valueReference="7" description="Motion of the right wall into the bed" causality="input" variability="continuous" unit="m" min="-1000" max="1000" start="0"/>
@@ -64,6 +64,8 @@
     <Float64 name="contact.force" valueReference="42" description="Force of the contact right of every particle (the last is the right wall)" causality="local" variability="continuous" initial="calculated" unit="N">
       <Dimension valueReference="1"/>
     </Float64>
+    <Float64 name="left.h_wall" valueReference="43" description="Surface conductance of the left wall (0 insulates); negative (the start): h_wall" causality="parameter" variability="fixed" initial="exact" unit="W/(m2.K)" min="-1" max="1000000000000" start="-1"/>
+    <Float64 name="right.h_wall" valueReference="44" description="Surface conductance of the right wall (0 insulates); negative (the start): h_wall" causality="parameter" variability="fixed" initial="exact" unit="W/(m2.K)" min="-1" max="1000000000000" start="-1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
