@@ -36,9 +36,63 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn library() -> (Vec<f64>, usize) {
+/// Wall-clock median per warm step, and CPU time per step (the thread's CPU
+/// time over whole runs / steps: getrusage ticks in microseconds, too coarse
+/// for one step; less sensitive than wall time to other jobs on the machine).
+struct Times {
+    wall: Vec<f64>,
+    cpu_s: f64,
+    steps: usize,
+}
+
+impl Times {
+    fn new() -> Self {
+        Times {
+            wall: Vec::new(),
+            cpu_s: 0.0,
+            steps: 0,
+        }
+    }
+    fn extend(&mut self, o: Times) {
+        self.wall.extend(o.wall);
+        self.cpu_s += o.cpu_s;
+        self.steps += o.steps;
+    }
+    fn cpu_per_step(&self) -> f64 {
+        self.cpu_s / self.steps as f64
+    }
+}
+
+/// The library's own split: `Chain::solve` alone and `Chain::solution` alone.
+fn library_split() -> (f64, f64) {
+    let (mut solve, mut solution) = (Vec::new(), Vec::new());
+    for _ in 0..RUNS {
+        let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
+        for i in 1..=STEPS {
+            let (d, t) = load(i);
+            let l = ChainLoad {
+                left_displacement_m: 0.0,
+                right_displacement_m: d,
+                t_left_k: 293.0,
+                t_right_k: t,
+            };
+            let t0 = Instant::now();
+            chain.solve(l, &PathOptions::default()).unwrap();
+            let t1 = Instant::now();
+            std::hint::black_box(chain.solution().stress_pa);
+            if i > WARMUP {
+                solve.push((t1 - t0).as_secs_f64());
+                solution.push(t1.elapsed().as_secs_f64());
+            }
+        }
+    }
+    (median(solve), median(solution))
+}
+
+fn library() -> (Times, usize) {
     let mut times = Vec::new();
     let mut iterations = 0;
+    let c0 = hotpress::bench::thread_cpu_s();
     for _ in 0..RUNS {
         let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
         for i in 1..=STEPS {
@@ -59,12 +113,20 @@ fn library() -> (Vec<f64>, usize) {
             iterations += sol.newton_iterations;
         }
     }
-    (times, iterations)
+    let cpu_s = hotpress::bench::thread_cpu_s() - c0;
+    (
+        Times {
+            wall: times,
+            cpu_s,
+            steps: RUNS * STEPS,
+        },
+        iterations,
+    )
 }
 
 const OUTS: [u32; 5] = [VR_LEFT_FORCE, VR_RIGHT_FORCE, VR_LEFT_HEAT_FLOW, VR_RIGHT_HEAT_FLOW, VR_STRESS];
 
-fn fmi2() -> Vec<f64> {
+fn fmi2() -> Times {
     let info = model::find("hotpress_chain").unwrap();
     let g = CString::new(token(info, 2)).unwrap();
     let cb = Fmi2CallbackFunctions {
@@ -75,6 +137,7 @@ fn fmi2() -> Vec<f64> {
         component_environment: std::ptr::null_mut(),
     };
     let mut times = Vec::new();
+    let mut cpu_s = 0.0;
     unsafe {
         for _ in 0..RUNS {
             let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &cb, 0, 0);
@@ -85,6 +148,7 @@ fn fmi2() -> Vec<f64> {
             fmi2ExitInitializationMode(c);
             let ins = [VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE];
             let mut out = [0.0; 5];
+            let c0 = hotpress::bench::thread_cpu_s();
             for i in 1..=STEPS {
                 let (d, t) = load(i);
                 let t0 = Instant::now();
@@ -97,16 +161,22 @@ fn fmi2() -> Vec<f64> {
                     times.push(t0.elapsed().as_secs_f64());
                 }
             }
+            cpu_s += hotpress::bench::thread_cpu_s() - c0;
             fmi2FreeInstance(c);
         }
     }
-    times
+    Times {
+        wall: times,
+        cpu_s,
+        steps: RUNS * STEPS,
+    }
 }
 
-fn fmi3() -> Vec<f64> {
+fn fmi3() -> Times {
     let info = model::find("hotpress_chain").unwrap();
     let g = CString::new(token(info, 3)).unwrap();
     let mut times = Vec::new();
+    let mut cpu_s = 0.0;
     unsafe {
         for _ in 0..RUNS {
             let c = fmi3InstantiateCoSimulation(
@@ -130,6 +200,7 @@ fn fmi3() -> Vec<f64> {
             let ins = [VR_RIGHT_DISPLACEMENT, VR_RIGHT_TEMPERATURE];
             let mut out = [0.0; 5];
             let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
+            let c0 = hotpress::bench::thread_cpu_s();
             for i in 1..=STEPS {
                 let (d, t) = load(i);
                 let t0 = Instant::now();
@@ -142,15 +213,20 @@ fn fmi3() -> Vec<f64> {
                     times.push(t0.elapsed().as_secs_f64());
                 }
             }
+            cpu_s += hotpress::bench::thread_cpu_s() - c0;
             fmi3FreeInstance(c);
         }
     }
-    times
+    Times {
+        wall: times,
+        cpu_s,
+        steps: RUNS * STEPS,
+    }
 }
 
 fn main() {
     // interleave to share whatever the machine is doing between the three
-    let (mut l, mut f2, mut f3) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut l, mut f2, mut f3) = (Times::new(), Times::new(), Times::new());
     let mut iterations = 0;
     for _ in 0..2 {
         let (t, it) = library();
@@ -159,14 +235,38 @@ fn main() {
         f2.extend(fmi2());
         f3.extend(fmi3());
     }
-    let (ml, m2, m3) = (median(l), median(f2), median(f3));
+    let (solve, solution) = library_split();
+    let (ml, m2, m3) = (median(l.wall.clone()), median(f2.wall.clone()), median(f3.wall.clone()));
     println!(
-        "chain N={N}, {STEPS}-step stroke, median warm step (us), {} runs, {:.2} Newton iterations per step",
+        "chain N={N}, {STEPS}-step stroke, {} runs, {:.2} Newton iterations per step",
         2 * RUNS,
         iterations as f64 / (2 * RUNS * STEPS) as f64
     );
-    println!("{:<10} {:>10} {:>12}", "path", "us/step", "vs library");
-    println!("{:<10} {:>10.2} {:>12}", "library", ml * 1e6, "");
-    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 2", m2 * 1e6, (m2 / ml - 1.0) * 100.0);
-    println!("{:<10} {:>10.2} {:>+11.1}%", "FMI 3", m3 * 1e6, (m3 / ml - 1.0) * 100.0);
+    println!(
+        "{:<10} {:>14} {:>12} {:>16} {:>12}",
+        "path", "wall us/step", "vs library", "CPU us/step", "vs library"
+    );
+    println!(
+        "{:<10} {:>14.2} {:>12} {:>16.2} {:>12}",
+        "library",
+        ml * 1e6,
+        "",
+        l.cpu_per_step() * 1e6,
+        ""
+    );
+    for (name, m, t) in [("FMI 2", m2, &f2), ("FMI 3", m3, &f3)] {
+        println!(
+            "{:<10} {:>14.2} {:>+11.1}% {:>16.2} {:>+11.1}%",
+            name,
+            m * 1e6,
+            (m / ml - 1.0) * 100.0,
+            t.cpu_per_step() * 1e6,
+            (t.cpu_per_step() / l.cpu_per_step() - 1.0) * 100.0
+        );
+    }
+    println!(
+        "library split (wall median): Chain::solve {:.2} us, Chain::solution {:.2} us",
+        solve * 1e6,
+        solution * 1e6
+    );
 }

@@ -8,7 +8,7 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
 use crate::variables::{Causality as C, Start as S, Values, VarType as T, Variability as V, Variable, Versions};
-use hotpress::chain::{Chain, ChainLoad, ChainSolution, ChainSpec};
+use hotpress::chain::{Chain, ChainLoad, ChainSpec};
 use hotpress::geometry::Geometry;
 use hotpress::linear::{BlockTridiagonal, LinearSystem};
 use hotpress::load_path::PathOptions;
@@ -264,63 +264,85 @@ fn spec(values: &Values) -> Result<ChainSpec, String> {
 /// Increments tried in turn before a step is discarded.
 const ATTEMPTS: [usize; 3] = [1, 8, 64];
 
-/// The real outputs of a solution, by value reference.
-fn real_outputs(sol: &ChainSolution) -> [(u32, f64); 20] {
-    let n = sol.particles.len();
+/// The real outputs at the chain's state, by value reference: the two wall
+/// contacts and the probes' contacts evaluated with the library's own
+/// contact terms, the same numbers `Chain::solution` gives for them (tested
+/// bit for bit) without evaluating every contact of the chain each step.
+fn real_outputs(chain: &Chain) -> [(u32, f64); 20] {
+    let sys = chain.system();
+    let st = chain.state();
+    let loads = walls(&chain.load());
+    let wall = |w: usize| {
+        hotpress::contact::wall(&hotpress::assembly::wall_state(
+            sys,
+            &st.geometry,
+            w,
+            0,
+            None,
+            &st.temperatures_k,
+            &loads,
+        ))
+    };
+    let (left, right) = (wall(0), wall(1));
+    let n = sys.n_particles();
     let mut out = [(0u32, 0.0f64); 20];
+    // heat of a wall term runs from the particle into the wall: the FMU's sign at both walls
     out[..5].copy_from_slice(&[
-        (VR_LEFT_FORCE, sol.left_force_n),
-        (VR_RIGHT_FORCE, sol.right_force_n),
-        (VR_LEFT_HEAT_FLOW, sol.left_heat_flow_w),
-        (VR_RIGHT_HEAT_FLOW, sol.right_heat_flow_w),
-        (VR_STRESS, sol.stress_pa),
+        (VR_LEFT_FORCE, left.force),
+        (VR_RIGHT_FORCE, right.force),
+        (VR_LEFT_HEAT_FLOW, left.heat),
+        (VR_RIGHT_HEAT_FLOW, right.heat),
+        (VR_STRESS, right.force / chain.spec().cell_area()),
     ]);
     for (k, f) in PROBE_FRACTIONS.iter().enumerate() {
         let i = (f * (n - 1) as f64).round() as usize;
         let vr = VR_PROBES + 3 * k as u32;
-        out[5 + 3 * k] = (vr, sol.particles[i].temperature_k);
-        out[6 + 3 * k] = (vr + 1, sol.particles[i].displacement_m);
-        out[7 + 3 * k] = (vr + 2, sol.contacts[i + 1].force_n);
+        // pair i joins particles i and i + 1 (the chain adds them left to right)
+        let force = if i + 1 < n {
+            hotpress::contact::pair(&hotpress::assembly::pair_state(sys, &st.geometry, i, None, &st.temperatures_k)).force
+        } else {
+            right.force
+        };
+        out[5 + 3 * k] = (vr, st.temperatures_k[i]);
+        out[6 + 3 * k] = (vr + 1, st.geometry.displacement[i][0]);
+        out[7 + 3 * k] = (vr + 2, force);
     }
     out
 }
 
-fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, solved: bool) {
-    let sol = chain.solution();
-    for (vr, x) in real_outputs(&sol) {
+/// Writes the step's outputs. The FMI 3 arrays are only emptied here: the
+/// glue asks for them (`fill_arrays`) when a host reads one, so a step that
+/// nobody reads the particle fields of does not pay for them.
+fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, newton_iterations: usize) {
+    for (vr, x) in real_outputs(chain) {
         values.put(vr, crate::variables::Value::Real(x));
     }
-    // an unsolved step kept a converged state (or the exact reference state)
-    values.put(VR_CONVERGED, crate::variables::Value::Bool(sol.converged || !solved));
-    let iterations = if solved { sol.newton_iterations as i64 } else { 0 };
-    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(iterations));
-    if let Some(v) = values.reals_mut(VR_POSITIONS) {
-        v.clear();
-        v.extend(sol.particles.iter().map(|p| p.x_m));
-    }
-    if let Some(v) = values.reals_mut(VR_TEMPERATURES) {
-        v.clear();
-        v.extend(sol.particles.iter().map(|p| p.temperature_k));
-    }
-    if let Some(v) = values.reals_mut(VR_CONTACT_FORCES) {
-        v.clear();
-        v.extend(sol.contacts[1..].iter().map(|c| c.force_n));
+    // a step that returns has converged (or kept a converged state, or the exact reference state)
+    values.put(VR_CONVERGED, crate::variables::Value::Bool(true));
+    values.put(VR_NEWTON_ITERATIONS, crate::variables::Value::Int(newton_iterations as i64));
+    for vr in [VR_POSITIONS, VR_TEMPERATURES, VR_CONTACT_FORCES] {
+        if let Some(v) = values.reals_mut(vr) {
+            v.clear();
+        }
     }
     if log.enabled("logValidity") {
-        for w in &sol.warnings {
+        for w in &chain.solution().warnings {
             log.validity(&format!("{}: {}", w.kind, w.message));
         }
     }
 }
 
 /// Moves the chain to `target`, retrying with smaller increments.
-fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f64) -> Result<(), ModelError> {
+/// Returns the Newton iterations of the successful attempt (0 if the inputs did not change).
+fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f64) -> Result<usize, ModelError> {
     if target == chain.load() {
         // Already the equilibrium at these loads (a step with unchanged inputs,
         // or the reference state at the reference load, which the library's
         // load stepping cannot start from: every contact just touches).
-        log.solver(&format!("t = {at}: inputs unchanged, state kept"));
-        return Ok(());
+        if log.enabled("logSolver") {
+            log.solver(&format!("t = {at}: inputs unchanged, state kept"));
+        }
+        return Ok(0);
     }
     let mut last = String::new();
     for steps in ATTEMPTS {
@@ -336,7 +358,7 @@ fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f6
                         rep.path, rep.steps, rep.cuts, rep.newton_iterations, rep.force_residual, rep.heat_residual
                     ));
                 }
-                return Ok(());
+                return Ok(rep.newton_iterations);
             }
             Err(e) => {
                 last = e.to_string();
@@ -363,7 +385,7 @@ impl ChainModel {
     }
 
     /// The chain moved along the linearised solution by `eps`: state x + eps dx at load u + eps du.
-    fn moved(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> Result<ChainSolution, ModelError> {
+    fn moved(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> Result<Chain, ModelError> {
         let mut c = chain.clone();
         let l0 = chain.load();
         let l = ChainLoad {
@@ -378,7 +400,7 @@ impl ChainModel {
         let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
         st.commit(chain.system(), &du, &dtheta, &walls(&l));
         c.set_state(st, l).map_err(|e| ModelError::Error(e.to_string()))?;
-        Ok(c.solution())
+        Ok(c)
     }
 
     /// Sensitivity of the real outputs to the input direction `du`, by the
@@ -395,12 +417,12 @@ impl ChainModel {
         let l0 = chain.load();
         let n_unk = sys.n_unknowns();
         let free = vec![true; n_unk];
-        let sol0 = chain.solution();
-        let mut out = real_outputs(&sol0).map(|(vr, _)| (vr, 0.0));
+        let mut out = real_outputs(chain).map(|(vr, _)| (vr, 0.0));
         if du.iter().all(|s| *s == 0.0) {
             return Ok(Some(out));
         }
-        let min_overlap = sol0
+        let min_overlap = chain
+            .solution()
             .contacts
             .iter()
             .map(|c| c.overlap_m)
@@ -505,7 +527,7 @@ impl ChainModel {
     /// unit), combined linearly along `du`.
     fn by_full_solves(chain: &Chain, du: &[f64; 4]) -> Result<[(u32, f64); 20], ModelError> {
         let l0 = chain.load();
-        let mut out = real_outputs(&chain.solution()).map(|(vr, _)| (vr, 0.0));
+        let mut out = real_outputs(chain).map(|(vr, _)| (vr, 0.0));
         for (j, &s) in du.iter().enumerate() {
             if s == 0.0 {
                 continue;
@@ -527,7 +549,7 @@ impl ChainModel {
                 }
                 solve_with_retries(&mut c, l, &Logger::silent(), 0.0)
                     .map_err(|e| ModelError::Error(format!("directional derivative: {e}")))?;
-                Ok(real_outputs(&c.solution()))
+                Ok(real_outputs(&c))
             };
             let (yp, ym) = (at(eps)?, at(-eps)?);
             for (o, (p, m)) in out.iter_mut().zip(yp.iter().zip(&ym)) {
@@ -558,9 +580,8 @@ impl Model for ChainModel {
         let mut chain = Chain::new(spec).map_err(|e| ModelError::Error(e.to_string()))?;
         let target = load(values);
         target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
-        let solved = target != chain.load();
-        solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
-        write_outputs(&chain, values, log, solved);
+        let its = solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
+        write_outputs(&chain, values, log, its);
         self.chain = Some(chain);
         Ok(())
     }
@@ -569,10 +590,8 @@ impl Model for ChainModel {
         let target = load(values);
         target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
         let chain = self.chain()?;
-        let solved = target != chain.load();
-        solve_with_retries(chain, target, log, t + h)?;
-        let chain = self.chain.as_ref().expect("initialised");
-        write_outputs(chain, values, log, solved);
+        let its = solve_with_retries(chain, target, log, t + h)?;
+        write_outputs(chain, values, log, its);
         Ok(())
     }
 
@@ -710,6 +729,23 @@ impl Model for ChainModel {
     fn array_len(&self, var: &Variable, values: &Values) -> usize {
         var.dimension.map_or(1, |d| values.int(d).max(0) as usize)
     }
+
+    fn fill_arrays(&self, values: &mut Values) {
+        let Some(chain) = &self.chain else { return };
+        let sol = chain.solution();
+        if let Some(v) = values.reals_mut(VR_POSITIONS) {
+            v.clear();
+            v.extend(sol.particles.iter().map(|p| p.x_m));
+        }
+        if let Some(v) = values.reals_mut(VR_TEMPERATURES) {
+            v.clear();
+            v.extend(sol.particles.iter().map(|p| p.temperature_k));
+        }
+        if let Some(v) = values.reals_mut(VR_CONTACT_FORCES) {
+            v.clear();
+            v.extend(sol.contacts[1..].iter().map(|c| c.force_n));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -736,6 +772,51 @@ mod tests {
         assert_eq!(v.real(VR_STRESS), sol.stress_pa);
         assert_eq!(v.real(VR_RIGHT_FORCE), sol.wall_force_n);
         assert_eq!(v.real(VR_RIGHT_HEAT_FLOW), -sol.heat_flow_w);
+    }
+
+    #[test]
+    fn outputs_are_the_library_solution_fields_bit_for_bit() {
+        for (n, strain, tl, tr) in [
+            (10, 0.01, 300.0, 400.0),
+            (1, 0.004, 293.0, 500.0),
+            (2, 0.02, 450.0, 293.0),
+            (7, 0.0, 293.0, 293.0),
+        ] {
+            let mut v = Values::new(&VARIABLES);
+            v.put(VR_N, crate::variables::Value::Int(n));
+            v.put(
+                VR_RIGHT_DISPLACEMENT,
+                crate::variables::Value::Real(strain * 2.0 * n as f64 * DEFAULT_RADIUS_M),
+            );
+            v.put(VR_LEFT_TEMPERATURE, crate::variables::Value::Real(tl));
+            v.put(VR_RIGHT_TEMPERATURE, crate::variables::Value::Real(tr));
+            let mut m = ChainModel::default();
+            m.initialize(&mut v, &Logger::silent()).unwrap();
+            let sol = m.chain.as_ref().unwrap().solution();
+            let mut want = vec![
+                sol.left_force_n,
+                sol.right_force_n,
+                sol.left_heat_flow_w,
+                sol.right_heat_flow_w,
+                sol.stress_pa,
+            ];
+            let nn = sol.particles.len();
+            for f in PROBE_FRACTIONS {
+                let i = (f * (nn - 1) as f64).round() as usize;
+                want.extend([
+                    sol.particles[i].temperature_k,
+                    sol.particles[i].displacement_m,
+                    sol.contacts[i + 1].force_n,
+                ]);
+            }
+            let got: Vec<f64> = real_outputs(m.chain.as_ref().unwrap()).iter().map(|x| x.1).collect();
+            assert_eq!(got, want, "N = {n}");
+            // the arrays, filled on demand, are the solution's too
+            m.fill_arrays(&mut v);
+            let x: Vec<f64> = sol.particles.iter().map(|p| p.x_m).collect();
+            assert_eq!(v.reals_mut(VR_POSITIONS).unwrap().clone(), x);
+            assert_eq!(v.reals_mut(VR_CONTACT_FORCES).unwrap().len(), nn);
+        }
     }
 
     #[test]

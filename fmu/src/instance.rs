@@ -141,11 +141,15 @@ impl Core {
         Ok(())
     }
 
-    /// The value of `vr` for a typed getter.
-    pub fn get(&self, vr: u32, tys: &[VarType], type_name: &str) -> Outcome<&Value> {
+    /// The value of `vr` for a typed getter. An array the last step left
+    /// empty is computed now (models fill them on demand).
+    pub fn get(&mut self, vr: u32, tys: &[VarType], type_name: &str) -> Outcome<&Value> {
         let var = self.typed(vr, tys, type_name)?;
-        if var.causality == Causality::Independent {
-            return Ok(self.values.get(vr).expect("in table"));
+        if var.dimension.is_some() && self.initialized {
+            let want = self.len_of(var);
+            if self.values.reals_mut(vr).is_some_and(|v| v.len() != want) {
+                self.model.fill_arrays(&mut self.values);
+            }
         }
         Ok(self.values.get(vr).expect("in table"))
     }

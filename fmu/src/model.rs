@@ -62,6 +62,12 @@ pub trait Model: Send {
 
     /// Sizes of array variables (FMI 3), from the current structural parameters.
     fn array_len(&self, var: &Variable, values: &Values) -> usize;
+
+    /// Computes the array variables from the current state (called by the
+    /// glue when a host reads an array whose values a step left empty).
+    fn fill_arrays(&self, values: &mut Values) {
+        let _ = values;
+    }
 }
 
 /// A model the library can instantiate.
