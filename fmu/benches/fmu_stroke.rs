@@ -31,6 +31,17 @@ fn load(i: usize) -> (f64, f64) {
     (0.02 * s * 2.0 * N as f64 * R, 293.0 + 157.0 * s)
 }
 
+/// The library's load of step `i`.
+fn chain_load(i: usize) -> ChainLoad {
+    let (d, t) = load(i);
+    ChainLoad {
+        left_displacement_m: 0.0,
+        right_displacement_m: d,
+        t_left_k: 293.0,
+        t_right_k: t,
+    }
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
@@ -69,13 +80,7 @@ fn library_split() -> (f64, f64) {
     for _ in 0..RUNS {
         let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
         for i in 1..=STEPS {
-            let (d, t) = load(i);
-            let l = ChainLoad {
-                left_displacement_m: 0.0,
-                right_displacement_m: d,
-                t_left_k: 293.0,
-                t_right_k: t,
-            };
+            let l = chain_load(i);
             let t0 = Instant::now();
             chain.solve(l, &PathOptions::default()).unwrap();
             let t1 = Instant::now();
@@ -96,13 +101,7 @@ fn library() -> (Times, usize) {
     for _ in 0..RUNS {
         let mut chain = Chain::new(ChainSpec::new(Material::ss304(), N, R)).unwrap();
         for i in 1..=STEPS {
-            let (d, t) = load(i);
-            let l = ChainLoad {
-                left_displacement_m: 0.0,
-                right_displacement_m: d,
-                t_left_k: 293.0,
-                t_right_k: t,
-            };
+            let l = chain_load(i);
             let t0 = Instant::now();
             chain.solve(l, &PathOptions::default()).unwrap();
             let sol = chain.solution();

@@ -335,6 +335,17 @@ fn write_outputs(chain: &Chain, values: &mut Values, log: &Logger, newton_iterat
 /// Moves the chain to `target`, retrying with smaller increments.
 /// Returns the Newton iterations of the successful attempt (0 if the inputs did not change).
 fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f64) -> Result<usize, ModelError> {
+    solve_to(chain, target, log, at, hotpress::newton::NewtonOptions::default())
+}
+
+/// [`solve_with_retries`] with other Newton options.
+fn solve_to(
+    chain: &mut Chain,
+    target: ChainLoad,
+    log: &Logger,
+    at: f64,
+    newton: hotpress::newton::NewtonOptions,
+) -> Result<usize, ModelError> {
     if target == chain.load() {
         // Already the equilibrium at these loads (a step with unchanged inputs,
         // or the reference state at the reference load, which the library's
@@ -348,6 +359,7 @@ fn solve_with_retries(chain: &mut Chain, target: ChainLoad, log: &Logger, at: f6
     for steps in ATTEMPTS {
         let opts = PathOptions {
             steps,
+            newton,
             ..PathOptions::default()
         };
         match chain.solve(target, &opts) {
@@ -547,7 +559,14 @@ impl ChainModel {
                     2 => l.t_left_k += h,
                     _ => l.t_right_k += h,
                 }
-                solve_with_retries(&mut c, l, &Logger::silent(), 0.0)
+                // tighter than a step's 1e-10: the library may accept its series
+                // predictor without a Newton iteration, whose ~1e-9 relative state
+                // error would show over the small difference step
+                let newton = hotpress::newton::NewtonOptions {
+                    tolerance: 1e-13,
+                    ..Default::default()
+                };
+                solve_to(&mut c, l, &Logger::silent(), 0.0, newton)
                     .map_err(|e| ModelError::Error(format!("directional derivative: {e}")))?;
                 Ok(real_outputs(&c))
             };
@@ -863,8 +882,9 @@ mod tests {
             let a = ChainModel::linearised(chain, &du).unwrap().expect("regular Jacobian");
             let b = ChainModel::by_full_solves(chain, &du).unwrap();
             for ((vr, x), (_, y)) in a.iter().zip(&b) {
-                // FD of full solves: truncation ~ (step / overlap)^2 ~ 1e-6 plus
-                // Newton-tolerance noise over the step; 1e-5 relative covers both
+                // FD of full solves (to a 1e-13 residual): truncation ~ (step /
+                // overlap)^2 ~ 1e-6 plus Newton noise over the step; 1e-5 relative
+                // covers both
                 let scale = x.abs().max(y.abs()).max(1e-30);
                 assert!((x - y).abs() <= 1e-5 * scale + 1e-12, "vr {vr} dir {du:?}: IFT {x} vs FD {y}");
             }

@@ -103,18 +103,7 @@ impl Fmu2 {
     }
 
     pub fn new() -> Self {
-        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
-        let callbacks = Box::new(Fmi2CallbackFunctions {
-            logger: Some(LOGGER),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const Log as *mut c_void,
-        });
-        let g = guid(2);
-        let c = unsafe { fmi2Instantiate(c"test".as_ptr(), FMI2_COSIMULATION, g.as_ptr(), std::ptr::null(), &*callbacks, 0, 0) };
-        assert!(!c.is_null(), "instantiate failed: {:?}", log.lock().unwrap());
-        Fmu2 { c, log, callbacks }
+        Self::for_model(&guid(2), None)
     }
 
     pub fn set_real(&self, vr: u32, v: f64) -> Fmi2Status {
@@ -269,4 +258,18 @@ pub fn scene_resources(scene: &str, tag: &str) -> (std::path::PathBuf, CString, 
 
 pub fn token_of(info: &model::ModelInfo, fmi: u32) -> CString {
     CString::new(model_description::token(info, fmi)).unwrap()
+}
+
+/// xorshift64: a reproducible stream of call choices per seed.
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    pub fn pick(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
 }
