@@ -407,7 +407,7 @@ impl<const D: usize> BedModel<D> {
         for c in 0..D {
             let (lo, hi) = (2 * c, 2 * c + 1);
             let extent = bed.wall_coordinate(hi, &loads[hi]) - bed.wall_coordinate(lo, &loads[lo]);
-            if !(extent > 0.0) {
+            if extent.is_nan() || extent <= 0.0 {
                 let names = &bed.system.walls;
                 return Err(ModelError::Error(format!(
                     "walls {} and {} would cross: {}.displacement = {:e} m and {}.displacement = {:e} m leave a box extent of {extent:e} m",

@@ -15,7 +15,7 @@ use crate::resources;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_double, c_int, c_uint};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 
 pub type Fmi2Component = *mut c_void;
 pub type Fmi2ComponentEnvironment = *mut c_void;
@@ -136,13 +136,6 @@ unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
     }
 }
 
-fn status_of(f: &Failure) -> Fmi2Status {
-    match f {
-        Failure::Discard(_) => Fmi2Status::Discard,
-        Failure::Error(_) => Fmi2Status::Error,
-    }
-}
-
 /// Runs `f` on a live instance under catch_unwind; logs failures.
 unsafe fn with(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>) -> Fmi2Status {
     if c.is_null() {
@@ -152,49 +145,24 @@ unsafe fn with(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Ou
     if inst.magic != MAGIC {
         return Fmi2Status::Error;
     }
-    if inst.core.log.enabled("logCalls") {
-        inst.core
-            .log
-            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
-    }
-    let r = catch_unwind(AssertUnwindSafe(|| f(&mut *inst)));
-    match r {
-        Ok(Ok(s)) => s,
-        Ok(Err(e)) => {
-            let msg = match &e {
-                Failure::Discard(m) | Failure::Error(m) => format!("{func}: {m}"),
-            };
-            inst.core.fail(&match &e {
-                Failure::Discard(_) => Failure::Discard(msg),
-                Failure::Error(_) => Failure::Error(msg),
-            });
-            status_of(&e)
-        }
-        Err(p) => {
-            let what = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            inst.phase = Error;
-            inst.core.log.status(
-                Level::Error,
-                &format!(
-                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi2Reset or fmi2FreeInstance"
-                ),
-            );
-            Fmi2Status::Error
-        }
-    }
+    crate::instance::guard(inst, func, "fmi2", Fmi2Status::Discard, Fmi2Status::Error, f)
 }
 
 impl Instance {
     fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
-        }
+        crate::instance::require(self.phase, allowed)
+    }
+}
+
+impl crate::instance::Entry for Instance {
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+    fn phase_name(&self) -> String {
+        format!("{:?}", self.phase)
+    }
+    fn enter_error_state(&mut self) {
+        self.phase = Error;
     }
 }
 

@@ -14,7 +14,7 @@ use crate::model;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 
 pub type Fmi3Instance = *mut c_void;
 pub type Fmi3InstanceEnvironment = *mut c_void;
@@ -129,46 +129,24 @@ unsafe fn with(c: Fmi3Instance, func: &str, f: impl FnOnce(&mut Instance) -> Out
     if inst.magic != MAGIC {
         return Fmi3Status::Error;
     }
-    if inst.core.log.enabled("logCalls") {
-        inst.core
-            .log
-            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-        Ok(Ok(s)) => s,
-        Ok(Err(e)) => {
-            let (st, f) = match e {
-                Failure::Discard(m) => (Fmi3Status::Discard, Failure::Discard(format!("{func}: {m}"))),
-                Failure::Error(m) => (Fmi3Status::Error, Failure::Error(format!("{func}: {m}"))),
-            };
-            inst.core.fail(&f);
-            st
-        }
-        Err(p) => {
-            let what = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            inst.phase = Error;
-            inst.core.log.status(
-                Level::Error,
-                &format!(
-                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi3Reset or fmi3FreeInstance"
-                ),
-            );
-            Fmi3Status::Error
-        }
-    }
+    crate::instance::guard(inst, func, "fmi3", Fmi3Status::Discard, Fmi3Status::Error, f)
 }
 
 impl Instance {
     fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
-        }
+        crate::instance::require(self.phase, allowed)
+    }
+}
+
+impl crate::instance::Entry for Instance {
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+    fn phase_name(&self) -> String {
+        format!("{:?}", self.phase)
+    }
+    fn enter_error_state(&mut self) {
+        self.phase = Error;
     }
 }
 

@@ -8,6 +8,7 @@ use crate::logging::{Level, Logger};
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{self, Reader, Writer};
 use crate::variables::{Causality, Value, Values, VarType, Variable};
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 /// A failed call: the status it returns and the message logged with it.
@@ -284,5 +285,60 @@ pub const FIRST_INITIALIZED_PHASE: u32 = 100;
 impl FmuState {
     fn phase_initialized(&self) -> bool {
         self.phase >= FIRST_INITIALIZED_PHASE
+    }
+}
+
+/// What the entry guard needs from a version's instance.
+pub trait Entry {
+    fn core_mut(&mut self) -> &mut Core;
+    /// The state-machine state, for logCalls.
+    fn phase_name(&self) -> String;
+    /// After a caught panic: only Reset and FreeInstance work then.
+    fn enter_error_state(&mut self);
+}
+
+/// The part every FMI entry point of both versions shares, on a live
+/// instance: logCalls, `catch_unwind`, a failure logged with the function's
+/// name and returned as `discard` / `error`, a caught panic logged and the
+/// instance put into the error state (`prefix` names the version's Reset).
+pub fn guard<I: Entry, S: Copy>(inst: &mut I, func: &str, prefix: &str, discard: S, error: S, f: impl FnOnce(&mut I) -> Outcome<S>) -> S {
+    if inst.core_mut().log.enabled("logCalls") {
+        let msg = format!("{func} (state {})", inst.phase_name());
+        inst.core_mut().log.log(Level::Ok, "logCalls", &msg);
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+        Ok(Ok(s)) => s,
+        Ok(Err(e)) => {
+            let (status, failure) = match e {
+                Failure::Discard(m) => (discard, Failure::Discard(format!("{func}: {m}"))),
+                Failure::Error(m) => (error, Failure::Error(format!("{func}: {m}"))),
+            };
+            inst.core_mut().fail(&failure);
+            status
+        }
+        Err(p) => {
+            let what = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            inst.enter_error_state();
+            inst.core_mut().log.status(
+                Level::Error,
+                &format!(
+                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call {prefix}Reset or {prefix}FreeInstance"
+                ),
+            );
+            error
+        }
+    }
+}
+
+/// The state check of both glues: Ok in an allowed state, else an Error naming both.
+pub fn require<P: PartialEq + std::fmt::Debug>(phase: P, allowed: &[P]) -> Outcome<()> {
+    if allowed.contains(&phase) {
+        Ok(())
+    } else {
+        error(format!("not allowed in state {phase:?} (allowed in: {allowed:?})"))
     }
 }

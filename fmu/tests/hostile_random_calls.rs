@@ -318,8 +318,11 @@ impl Oracle {
 const HOSTILE: [f64; 5] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
 const BAD_STEPS: [f64; 5] = [0.0, -0.1, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
 
-/// Runs `calls` random calls on one instance; returns the transcript of statuses and the last outputs.
-fn run(api: &dyn Api, t: &Target, seed: u64) -> (Vec<i32>, Vec<u64>) {
+/// The statuses of a run's calls, and its last outputs (bits).
+type Transcript = (Vec<i32>, Vec<u64>);
+
+/// Runs the target's random calls on one instance.
+fn run(api: &dyn Api, t: &Target, seed: u64) -> Transcript {
     let calls = t.calls;
     let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
     let mut o = Oracle::fresh(t.inputs.len());
@@ -509,7 +512,7 @@ fn long_random_calls_with_the_bed_at_its_extremes() {
 
 fn random_calls_on_threads(targets: &[Target], seeds: u64) {
     // every (model, version, seed) on its own thread, all at once, each seed twice
-    let results: Vec<((usize, u32, u64), (Vec<i32>, Vec<u64>))> = std::thread::scope(|s| {
+    let results: Vec<((usize, u32, u64), Transcript)> = std::thread::scope(|s| {
         let mut hs = Vec::new();
         for (ti, t) in targets.iter().enumerate() {
             for fmi in [2u32, 3] {
