@@ -8,12 +8,12 @@
 
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
+use crate::instance::{cstr, error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
 use crate::model;
 use crate::resources;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::os::raw::{c_char, c_double, c_int, c_uint};
 use std::panic::catch_unwind;
 
@@ -128,43 +128,15 @@ fn sink(h: HostLogger) -> Sink {
     })
 }
 
-unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
-}
-
 /// Runs `f` on a live instance under catch_unwind; logs failures.
 unsafe fn with(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
-    }
-    let inst = &mut *(c as *mut Instance);
-    if inst.magic != MAGIC {
-        return Fmi2Status::Error;
-    }
-    crate::instance::guard(inst, func, "fmi2", Fmi2Status::Discard, Fmi2Status::Error, f)
-}
-
-impl Instance {
-    fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        crate::instance::require(self.phase, allowed)
+    match Instance::live(c) {
+        Some(inst) => crate::instance::guard(inst, func, "fmi2", Fmi2Status::Discard, Fmi2Status::Error, f),
+        None => Fmi2Status::Error,
     }
 }
 
-impl crate::instance::Entry for Instance {
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
-    fn phase_name(&self) -> String {
-        format!("{:?}", self.phase)
-    }
-    fn enter_error_state(&mut self) {
-        self.phase = Error;
-    }
-}
+crate::instance_plumbing!(Instance, Phase, MAGIC);
 
 const ANY_BUT_ERROR: &[Phase] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated];
 const READABLE: &[Phase] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];

@@ -8,11 +8,11 @@
 
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
+use crate::instance::{cstr, error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
 use crate::model;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::os::raw::c_char;
 use std::panic::catch_unwind;
 
@@ -113,42 +113,15 @@ fn sink(h: HostLogger) -> Sink {
     })
 }
 
-unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
-}
-
+/// Runs `f` on a live instance under catch_unwind; logs failures.
 unsafe fn with(c: Fmi3Instance, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi3Status>) -> Fmi3Status {
-    if c.is_null() {
-        return Fmi3Status::Error;
-    }
-    let inst = &mut *(c as *mut Instance);
-    if inst.magic != MAGIC {
-        return Fmi3Status::Error;
-    }
-    crate::instance::guard(inst, func, "fmi3", Fmi3Status::Discard, Fmi3Status::Error, f)
-}
-
-impl Instance {
-    fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        crate::instance::require(self.phase, allowed)
+    match Instance::live(c) {
+        Some(inst) => crate::instance::guard(inst, func, "fmi3", Fmi3Status::Discard, Fmi3Status::Error, f),
+        None => Fmi3Status::Error,
     }
 }
 
-impl crate::instance::Entry for Instance {
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
-    fn phase_name(&self) -> String {
-        format!("{:?}", self.phase)
-    }
-    fn enter_error_state(&mut self) {
-        self.phase = Error;
-    }
-}
+crate::instance_plumbing!(Instance, Phase, MAGIC);
 
 /// Which variables may be set in which state. Structural parameters are
 /// also accepted in Instantiated, where fmpy and other importers set start values.

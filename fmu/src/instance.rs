@@ -288,6 +288,53 @@ impl FmuState {
     }
 }
 
+/// A NUL-terminated UTF-8 C string, or None for null or invalid UTF-8.
+///
+/// # Safety
+/// `p` is null or points to a NUL-terminated string that outlives `'a`.
+pub unsafe fn cstr<'a>(p: *const std::os::raw::c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        std::ffi::CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// The state check, the entry guard's hooks and the live-instance cast of a
+/// version's `Instance` (fields `magic`, `core`, `phase`; its phase `Error`),
+/// written once for both glues.
+#[macro_export]
+macro_rules! instance_plumbing {
+    ($inst:ident, $phase:ty, $magic:expr) => {
+        impl $inst {
+            fn require(&self, allowed: &[$phase]) -> $crate::instance::Outcome<()> {
+                $crate::instance::require(self.phase, allowed)
+            }
+
+            /// The instance behind a handle the host passed, if it is a live one of ours.
+            unsafe fn live<'a>(c: *mut std::ffi::c_void) -> Option<&'a mut $inst> {
+                if c.is_null() {
+                    return None;
+                }
+                let inst = &mut *(c as *mut $inst);
+                (inst.magic == $magic).then_some(inst)
+            }
+        }
+
+        impl $crate::instance::Entry for $inst {
+            fn core_mut(&mut self) -> &mut Core {
+                &mut self.core
+            }
+            fn phase_name(&self) -> String {
+                format!("{:?}", self.phase)
+            }
+            fn enter_error_state(&mut self) {
+                self.phase = <$phase>::Error;
+            }
+        }
+    };
+}
+
 /// What the entry guard needs from a version's instance.
 pub trait Entry {
     fn core_mut(&mut self) -> &mut Core;
