@@ -8,15 +8,14 @@
 
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
+use crate::instance::{cstr, error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
-use crate::model::{self, ModelInfo};
-use crate::model_description;
+use crate::model;
 use crate::resources;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::os::raw::{c_char, c_double, c_int, c_uint};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 
 pub type Fmi2Component = *mut c_void;
 pub type Fmi2ComponentEnvironment = *mut c_void;
@@ -129,75 +128,15 @@ fn sink(h: HostLogger) -> Sink {
     })
 }
 
-unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
-}
-
-fn status_of(f: &Failure) -> Fmi2Status {
-    match f {
-        Failure::Discard(_) => Fmi2Status::Discard,
-        Failure::Error(_) => Fmi2Status::Error,
-    }
-}
-
 /// Runs `f` on a live instance under catch_unwind; logs failures.
 unsafe fn with(c: Fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>) -> Fmi2Status {
-    if c.is_null() {
-        return Fmi2Status::Error;
-    }
-    let inst = &mut *(c as *mut Instance);
-    if inst.magic != MAGIC {
-        return Fmi2Status::Error;
-    }
-    if inst.core.log.enabled("logCalls") {
-        inst.core
-            .log
-            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
-    }
-    let r = catch_unwind(AssertUnwindSafe(|| f(&mut *inst)));
-    match r {
-        Ok(Ok(s)) => s,
-        Ok(Err(e)) => {
-            let msg = match &e {
-                Failure::Discard(m) | Failure::Error(m) => format!("{func}: {m}"),
-            };
-            inst.core.fail(&match &e {
-                Failure::Discard(_) => Failure::Discard(msg),
-                Failure::Error(_) => Failure::Error(msg),
-            });
-            status_of(&e)
-        }
-        Err(p) => {
-            let what = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            inst.phase = Error;
-            inst.core.log.status(
-                Level::Error,
-                &format!(
-                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi2Reset or fmi2FreeInstance"
-                ),
-            );
-            Fmi2Status::Error
-        }
+    match Instance::live(c) {
+        Some(inst) => crate::instance::guard(inst, func, "fmi2", Fmi2Status::Discard, Fmi2Status::Error, f),
+        None => Fmi2Status::Error,
     }
 }
 
-impl Instance {
-    fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
-        }
-    }
-}
+crate::instance_plumbing!(Instance, Phase, MAGIC);
 
 const ANY_BUT_ERROR: &[Phase] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated];
 const READABLE: &[Phase] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
@@ -240,19 +179,6 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
-/// The model whose GUID is `guid`, with the list of known ones on a mismatch.
-fn model_for_token(guid: &str, fmi: u32) -> Result<(&'static ModelInfo, String), String> {
-    let mut known = Vec::new();
-    for m in model::models() {
-        let t = model_description::token(m, fmi);
-        if t == guid {
-            return Ok((m, t));
-        }
-        known.push(format!("{} {t}", m.name));
-    }
-    Err(format!("GUID mismatch: '{guid}' is not a model of this binary (it provides {}); the FMU's modelDescription.xml and binary do not belong together", known.join(", ")))
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: Fmi2String,
@@ -290,14 +216,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             log.status(Level::Error, "fmi2Instantiate: fmuGUID is null");
             return std::ptr::null_mut();
         };
-        let (info, token) = match model_for_token(guid, 2) {
-            Ok(x) => x,
-            Err(m) => {
-                log.status(Level::Error, &format!("fmi2Instantiate: {m}"));
-                return std::ptr::null_mut();
-            }
-        };
-        // The chain and rod need no resources: a missing or odd location is only worth a warning.
+        // The chain and rod need no resources: a missing or odd location is
+        // only worth a warning (a scene FMU then fails to find its scene below).
         let res = match cstr(resource_location) {
             None => None,
             Some(uri) => match resources::from_fmi2_uri(uri) {
@@ -305,11 +225,18 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 Err(m) => {
                     log.status(
                         Level::Warning,
-                        &format!("fmi2Instantiate: {m}; ignored, this model needs no resources"),
+                        &format!("fmi2Instantiate: {m}; ignored (only scene FMUs read resources)"),
                     );
                     None
                 }
             },
+        };
+        let (info, token) = match model::for_token(guid, 2, res.as_deref(), "GUID") {
+            Ok(x) => x,
+            Err(m) => {
+                log.status(Level::Error, &format!("fmi2Instantiate: {m}"));
+                return std::ptr::null_mut();
+            }
         };
         let core = Core::new(info, token, 2, name, log, res);
         let inst = Box::new(Instance {
@@ -913,7 +840,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_is_caught_logged_and_leaves_the_error_state() {
         let info = model::find("hotpress_chain").unwrap();
-        let guid = CString::new(model_description::token(info, 2)).unwrap();
+        let guid = CString::new(crate::model_description::token(info, 2)).unwrap();
         let cb = Fmi2CallbackFunctions {
             logger: None,
             allocate_memory: None,

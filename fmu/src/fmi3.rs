@@ -8,14 +8,13 @@
 
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::instance::{error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
+use crate::instance::{cstr, error, Core, Failure, FmuState, Outcome, FIRST_INITIALIZED_PHASE};
 use crate::logging::{Level, Logger, Sink};
-use crate::model::{self, ModelInfo};
-use crate::model_description;
+use crate::model;
 use crate::variables::{Causality, Value, VarType, Variability, Variable};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 
 pub type Fmi3Instance = *mut c_void;
 pub type Fmi3InstanceEnvironment = *mut c_void;
@@ -114,64 +113,15 @@ fn sink(h: HostLogger) -> Sink {
     })
 }
 
-unsafe fn cstr<'a>(p: *const c_char) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        CStr::from_ptr(p).to_str().ok()
-    }
-}
-
+/// Runs `f` on a live instance under catch_unwind; logs failures.
 unsafe fn with(c: Fmi3Instance, func: &str, f: impl FnOnce(&mut Instance) -> Outcome<Fmi3Status>) -> Fmi3Status {
-    if c.is_null() {
-        return Fmi3Status::Error;
-    }
-    let inst = &mut *(c as *mut Instance);
-    if inst.magic != MAGIC {
-        return Fmi3Status::Error;
-    }
-    if inst.core.log.enabled("logCalls") {
-        inst.core
-            .log
-            .log(Level::Ok, "logCalls", &format!("{func} (state {:?})", inst.phase));
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-        Ok(Ok(s)) => s,
-        Ok(Err(e)) => {
-            let (st, f) = match e {
-                Failure::Discard(m) => (Fmi3Status::Discard, Failure::Discard(format!("{func}: {m}"))),
-                Failure::Error(m) => (Fmi3Status::Error, Failure::Error(format!("{func}: {m}"))),
-            };
-            inst.core.fail(&f);
-            st
-        }
-        Err(p) => {
-            let what = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            inst.phase = Error;
-            inst.core.log.status(
-                Level::Error,
-                &format!(
-                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call fmi3Reset or fmi3FreeInstance"
-                ),
-            );
-            Fmi3Status::Error
-        }
+    match Instance::live(c) {
+        Some(inst) => crate::instance::guard(inst, func, "fmi3", Fmi3Status::Discard, Fmi3Status::Error, f),
+        None => Fmi3Status::Error,
     }
 }
 
-impl Instance {
-    fn require(&self, allowed: &[Phase]) -> Outcome<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            error(format!("not allowed in state {:?} (allowed in: {:?})", self.phase, allowed))
-        }
-    }
-}
+crate::instance_plumbing!(Instance, Phase, MAGIC);
 
 /// Which variables may be set in which state. Structural parameters are
 /// also accepted in Instantiated, where fmpy and other importers set start values.
@@ -246,21 +196,6 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(c: Fmi3Instance, on: Fmi3Boolean, n
     })
 }
 
-fn model_for_token(token: &str) -> Result<(&'static ModelInfo, String), String> {
-    let mut known = Vec::new();
-    for m in model::models() {
-        let t = model_description::token(m, 3);
-        if t == token {
-            return Ok((m, t));
-        }
-        known.push(format!("{} {t}", m.name));
-    }
-    Err(format!(
-        "instantiationToken mismatch: '{token}' is not a model of this binary (it provides {})",
-        known.join(", ")
-    ))
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     name: Fmi3String,
@@ -327,15 +262,15 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             logger.status(Level::Error, "fmi3InstantiateCoSimulation: instantiationToken is null");
             return std::ptr::null_mut();
         };
-        let (info, token) = match model_for_token(token) {
+        // FMI 3 passes a native path; only scene FMUs read from it.
+        let res = cstr(resource_path).map(std::path::PathBuf::from);
+        let (info, token) = match model::for_token(token, 3, res.as_deref(), "instantiationToken") {
             Ok(x) => x,
             Err(m) => {
                 logger.status(Level::Error, &format!("fmi3InstantiateCoSimulation: {m}"));
                 return std::ptr::null_mut();
             }
         };
-        // FMI 3 passes a native path; the chain and rod read nothing from it.
-        let res = cstr(resource_path).map(std::path::PathBuf::from);
         let core = Core::new(info, token, 3, name.to_string(), logger, res);
         Box::into_raw(Box::new(Instance {
             magic: MAGIC,
@@ -1082,7 +1017,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_is_caught_and_returns_error() {
         let info = model::find("hotpress_chain").unwrap();
-        let token = CString::new(model_description::token(info, 3)).unwrap();
+        let token = CString::new(crate::model_description::token(info, 3)).unwrap();
         unsafe {
             let c = fmi3InstantiateCoSimulation(
                 c"p".as_ptr(),

@@ -8,6 +8,7 @@ use crate::logging::{Level, Logger};
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{self, Reader, Writer};
 use crate::variables::{Causality, Value, Values, VarType, Variable};
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 /// A failed call: the status it returns and the message logged with it.
@@ -63,7 +64,7 @@ impl Core {
             token,
             fmi,
             name,
-            model: (info.create)(),
+            model: (info.create)(info),
             values: Values::new(info.variables),
             time: 0.0,
             log,
@@ -75,7 +76,7 @@ impl Core {
 
     /// Back to the freshly instantiated model (Reset).
     pub fn reset(&mut self) {
-        self.model = (self.info.create)();
+        self.model = (self.info.create)(self.info);
         self.values = Values::new(self.info.variables);
         self.time = 0.0;
         self.initialized = false;
@@ -141,11 +142,15 @@ impl Core {
         Ok(())
     }
 
-    /// The value of `vr` for a typed getter.
-    pub fn get(&self, vr: u32, tys: &[VarType], type_name: &str) -> Outcome<&Value> {
+    /// The value of `vr` for a typed getter. An array the last step left
+    /// empty is computed now (models fill them on demand).
+    pub fn get(&mut self, vr: u32, tys: &[VarType], type_name: &str) -> Outcome<&Value> {
         let var = self.typed(vr, tys, type_name)?;
-        if var.causality == Causality::Independent {
-            return Ok(self.values.get(vr).expect("in table"));
+        if var.dimension.is_some() && self.initialized {
+            let want = self.len_of(var);
+            if self.values.reals_mut(vr).is_some_and(|v| v.len() != want) {
+                self.model.fill_arrays(&mut self.values);
+            }
         }
         Ok(self.values.get(vr).expect("in table"))
     }
@@ -280,5 +285,107 @@ pub const FIRST_INITIALIZED_PHASE: u32 = 100;
 impl FmuState {
     fn phase_initialized(&self) -> bool {
         self.phase >= FIRST_INITIALIZED_PHASE
+    }
+}
+
+/// A NUL-terminated UTF-8 C string, or None for null or invalid UTF-8.
+///
+/// # Safety
+/// `p` is null or points to a NUL-terminated string that outlives `'a`.
+pub unsafe fn cstr<'a>(p: *const std::os::raw::c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        std::ffi::CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// The state check, the entry guard's hooks and the live-instance cast of a
+/// version's `Instance` (fields `magic`, `core`, `phase`; its phase `Error`),
+/// written once for both glues.
+#[macro_export]
+macro_rules! instance_plumbing {
+    ($inst:ident, $phase:ty, $magic:expr) => {
+        impl $inst {
+            fn require(&self, allowed: &[$phase]) -> $crate::instance::Outcome<()> {
+                $crate::instance::require(self.phase, allowed)
+            }
+
+            /// The instance behind a handle the host passed, if it is a live one of ours.
+            unsafe fn live<'a>(c: *mut std::ffi::c_void) -> Option<&'a mut $inst> {
+                if c.is_null() {
+                    return None;
+                }
+                let inst = &mut *(c as *mut $inst);
+                (inst.magic == $magic).then_some(inst)
+            }
+        }
+
+        impl $crate::instance::Entry for $inst {
+            fn core_mut(&mut self) -> &mut Core {
+                &mut self.core
+            }
+            fn phase_name(&self) -> String {
+                format!("{:?}", self.phase)
+            }
+            fn enter_error_state(&mut self) {
+                self.phase = <$phase>::Error;
+            }
+        }
+    };
+}
+
+/// What the entry guard needs from a version's instance.
+pub trait Entry {
+    fn core_mut(&mut self) -> &mut Core;
+    /// The state-machine state, for logCalls.
+    fn phase_name(&self) -> String;
+    /// After a caught panic: only Reset and FreeInstance work then.
+    fn enter_error_state(&mut self);
+}
+
+/// The part every FMI entry point of both versions shares, on a live
+/// instance: logCalls, `catch_unwind`, a failure logged with the function's
+/// name and returned as `discard` / `error`, a caught panic logged and the
+/// instance put into the error state (`prefix` names the version's Reset).
+pub fn guard<I: Entry, S: Copy>(inst: &mut I, func: &str, prefix: &str, discard: S, error: S, f: impl FnOnce(&mut I) -> Outcome<S>) -> S {
+    if inst.core_mut().log.enabled("logCalls") {
+        let msg = format!("{func} (state {})", inst.phase_name());
+        inst.core_mut().log.log(Level::Ok, "logCalls", &msg);
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+        Ok(Ok(s)) => s,
+        Ok(Err(e)) => {
+            let (status, failure) = match e {
+                Failure::Discard(m) => (discard, Failure::Discard(format!("{func}: {m}"))),
+                Failure::Error(m) => (error, Failure::Error(format!("{func}: {m}"))),
+            };
+            inst.core_mut().fail(&failure);
+            status
+        }
+        Err(p) => {
+            let what = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            inst.enter_error_state();
+            inst.core_mut().log.status(
+                Level::Error,
+                &format!(
+                    "{func}: internal error (caught panic: {what}); the instance is in the error state, call {prefix}Reset or {prefix}FreeInstance"
+                ),
+            );
+            error
+        }
+    }
+}
+
+/// The state check of both glues: Ok in an allowed state, else an Error naming both.
+pub fn require<P: PartialEq + std::fmt::Debug>(phase: P, allowed: &[P]) -> Outcome<()> {
+    if allowed.contains(&phase) {
+        Ok(())
+    } else {
+        error(format!("not allowed in state {phase:?} (allowed in: {allowed:?})"))
     }
 }
