@@ -384,17 +384,10 @@ fn directional_derivatives_match_finite_differences_through_the_api() {
         for (i, vr) in outs.iter().enumerate() {
             let fd = (y[0][i] - y[1][i]) / (2.0 * h);
             // FD truncation (step 1e-6 L0 or 0.01 K against overlaps and
-            // temperature differences): 1e-4 relative. Plus the steps' own
-            // error over the step: a step stops at a scaled residual of 1e-10,
-            // often on the library's series predictor with no Newton iteration,
-            // which leaves states to ~1e-11 relative (seen: 3e-10 K at 350 K);
-            // over h that is 1e-11 |y| / h, the floor for weak sensitivities
-            // (probe temperatures per metre of stroke). The IFT itself is checked
-            // against FD of 1e-13 solves to 1e-5 in the library (chain.rs tests).
+            // temperature differences) and Newton-tolerance noise: 1e-4 relative
             let scale = fd.abs().max(d[i].abs());
-            let noise = 1e-11 * y[0][i].abs().max(y[1][i].abs()) / h;
             assert!(
-                (fd - d[i]).abs() <= 1e-4 * scale + noise + 1e-9,
+                (fd - d[i]).abs() <= 1e-4 * scale + 1e-9,
                 "d {vr} / d {known}: API {} vs FD {fd}",
                 d[i]
             );
