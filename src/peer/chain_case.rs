@@ -143,7 +143,7 @@ pub fn deck(
         name: name.into(),
         axis: 0,
         centre_m: [x, 0.0, 0.0],
-        side_m: 3.0 * r,
+        size_m: [3.0 * r; 2],
         temperature_k: t,
         material: 1,
         travel_m: [travel, 0.0, 0.0],
@@ -176,6 +176,7 @@ pub fn deck(
             thermal_tolerance: opts.thermal_tolerance,
             heat_scale_w: q_scale,
         },
+        second_thermal: None,
     })
 }
 

@@ -26,13 +26,14 @@ pub struct DeckParticle {
     pub material: usize,
 }
 
-/// A square planar wall normal to `axis`, centred at `centre_m`, side `side_m`.
+/// A rectangular planar wall normal to `axis`, centred at `centre_m`, of
+/// extents `size_m` along the axes (axis + 1) % 3 and (axis + 2) % 3.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeckWall {
     pub name: String,
     pub axis: usize,
     pub centre_m: [f64; 3],
-    pub side_m: f64,
+    pub size_m: [f64; 2],
     pub temperature_k: f64,
     /// Index into `Deck::materials` (the wall's own type).
     pub material: usize,
@@ -60,6 +61,19 @@ pub struct DeckStages {
     pub heat_scale_w: f64,
 }
 
+/// A second thermal stage after the first one's dumps: the conductivities and
+/// heat capacities of every type are redefined (e.g. as-is after calibrated
+/// conduction) and the heat runs again to steady state from the first stage's
+/// temperatures, on the same mechanical state. Its dumps carry `_<label>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SecondThermal {
+    pub label: String,
+    /// (conductivity, scaled heat capacity) per type, in `Deck::materials` order.
+    pub conductivity_capacity: Vec<(f64, f64)>,
+    pub heat_scale_w: f64,
+    pub max_checks: u64,
+}
+
 /// Which motions the deck forbids: a straight chain, a plane, or none.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Constraint {
@@ -81,6 +95,7 @@ pub struct Deck {
     pub initial_temperature_k: f64,
     pub constraint: Constraint,
     pub stages: DeckStages,
+    pub second_thermal: Option<SecondThermal>,
 }
 
 /// Numbers as LIGGGHTS reads them back bit for bit.
@@ -133,6 +148,21 @@ impl Deck {
             if w.name.is_empty() || !w.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                 return Err(Error::invalid("wall name", &w.name, "letters, digits, _"));
             }
+            if !(w.size_m.iter().all(|&x| x > 0.0 && x.is_finite())) {
+                return Err(Error::invalid(&format!("wall {} size", w.name), format!("{:?}", w.size_m), "> 0 m"));
+            }
+        }
+        if let Some(t) = &self.second_thermal {
+            if t.conductivity_capacity.len() != self.materials.len() {
+                return Err(Error::invalid(
+                    "second thermal stage types",
+                    t.conductivity_capacity.len(),
+                    &format!("one per material ({})", self.materials.len()),
+                ));
+            }
+            if t.label.is_empty() || !t.label.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                return Err(Error::invalid("second thermal stage label", &t.label, "letters, digits, _"));
+            }
         }
         let s = &self.stages;
         if s.timestep_s.is_nan() || s.timestep_s <= 0.0 || s.check_every == 0 {
@@ -173,11 +203,11 @@ impl Deck {
     /// An ASCII STL of a wall: two triangles.
     pub fn stl(wall: &DeckWall) -> String {
         let (a, b) = ((wall.axis + 1) % 3, (wall.axis + 2) % 3);
-        let h = wall.side_m / 2.0;
+        let (ha, hb) = (wall.size_m[0] / 2.0, wall.size_m[1] / 2.0);
         let corner = |sa: f64, sb: f64| {
             let mut v = wall.centre_m;
-            v[a] += sa * h;
-            v[b] += sb * h;
+            v[a] += sa * ha;
+            v[b] += sb * hb;
             v
         };
         let (p0, p1, p2, p3) = (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
@@ -377,6 +407,42 @@ impl Deck {
             decimal(st.thermal_tolerance)
         );
         let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n");
+        self.final_dumps(w, "");
+        if let Some(t) = &self.second_thermal {
+            let _ = writeln!(
+                w,
+                "\n# stage 4: the same mechanical state, conduction '{}': new conductivities and capacities",
+                t.label
+            );
+            let ks: Vec<String> = t.conductivity_capacity.iter().map(|c| num(c.0)).collect();
+            let cs: Vec<String> = t.conductivity_capacity.iter().map(|c| num(c.1)).collect();
+            let _ = writeln!(w, "fix m_k all property/global thermalConductivity peratomtype {}", ks.join(" "));
+            let _ = writeln!(w, "fix m_c all property/global thermalCapacity peratomtype {}", cs.join(" "));
+            let _ = writeln!(w, "variable rQ equal c_qmax/{}", num(t.heat_scale_w));
+            let _ = writeln!(
+                w,
+                "# a full set-up so that the heat fixes read the redefined properties\nrun 0 post no"
+            );
+            let _ = writeln!(
+                w,
+                "print \"HOTPRESS_STAGE thermal2 begin\"\nvariable it2 loop {}\nlabel heat2",
+                t.max_checks
+            );
+            let _ = writeln!(w, "run {} pre no post no", st.check_every);
+            let _ = writeln!(
+                w,
+                "if \"${{rQ}} < {}\" then \"jump SELF heat2_done\"\nnext it2\njump SELF heat2\nlabel heat2_done",
+                decimal(st.thermal_tolerance)
+            );
+            let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal2 end rQ ${{rQ}} rF ${{rF}}\"\n");
+            self.final_dumps(w, &format!("_{}", t.label));
+        }
+        let _ = writeln!(w, "print \"HOTPRESS_STAGE done\"");
+        s
+    }
+
+    /// Dumps of the final state: `atoms{suffix}.dump`, `pairs{suffix}.dump`, `walls{suffix}.dump`.
+    fn final_dumps(&self, w: &mut String, suffix: &str) {
         let _ = writeln!(
             w,
             "# final state: atoms and contacts (wall/gran/local is evaluated alone: it adds the"
@@ -384,28 +450,29 @@ impl Deck {
         let _ = writeln!(w, "# wall heat to the per-atom heat flux a second time on the step it runs)");
         let _ = writeln!(
             w,
-            "dump atoms all custom 1 atoms.dump id type x y z radius f_Temp[0] f_heatFlux[0] fx fy fz vx vy vz"
+            "dump atoms{suffix} all custom 1 atoms{suffix}.dump id type x y z radius f_Temp[0] f_heatFlux[0] fx fy fz vx vy vz"
         );
         let _ = writeln!(
             w,
-            "dump pairs all local 1 pairs.dump {}",
+            "dump pairs{suffix} all local 1 pairs{suffix}.dump {}",
             (1..=8).map(|i| format!("c_pairs[{i}]")).collect::<Vec<_>>().join(" ")
         );
         let _ = writeln!(
             w,
-            "dump_modify atoms format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\""
+            "dump_modify atoms{suffix} format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\""
         );
-        let _ = writeln!(w, "run 0\nundump atoms\nundump pairs");
+        let local_format = format!("\"{}\"", vec!["%.17g"; 8].join(" "));
+        let _ = writeln!(w, "dump_modify pairs{suffix} format {local_format}");
+        let _ = writeln!(w, "run 0\nundump atoms{suffix}\nundump pairs{suffix}");
         if !self.walls.is_empty() {
             let _ = writeln!(
                 w,
-                "dump walls all local 1 walls.dump {}",
+                "dump walls{suffix} all local 1 walls{suffix}.dump {}",
                 (1..=8).map(|i| format!("c_wl[{i}]")).collect::<Vec<_>>().join(" ")
             );
-            let _ = writeln!(w, "run 0\nundump walls");
+            let _ = writeln!(w, "dump_modify walls{suffix} format {local_format}");
+            let _ = writeln!(w, "run 0\nundump walls{suffix}");
         }
-        let _ = writeln!(w, "print \"HOTPRESS_STAGE done\"");
-        s
     }
 
     /// Writes `in.liggghts`, `particles.data` and one STL per wall into `dir`.

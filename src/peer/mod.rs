@@ -4,6 +4,8 @@
 //!
 //! Physics that differs is in `law`; the method is in docs/peers.md.
 
+pub mod bed_case;
+pub mod bed_report;
 pub mod chain_case;
 pub mod deck;
 pub mod dump;
@@ -29,13 +31,17 @@ pub enum PeerCase {
     Chain10,
     /// The same with 1000 spheres.
     Chain1000,
-    /// The 2077-particle 2D bed of chapter 6 (needs the beds work on main).
+    /// The 2077-particle 2D bed of chapter 6, top wall at 493 K, alpha = 0.
     Bed2077,
-    /// A 3D bed of a few thousand spheres (needs the beds work on main).
+    /// A 3D bed of 2000 spheres (R 3-5 mm), top wall at 493 K, alpha = 0.
     Bed3d,
 }
 
 impl PeerCase {
+    pub fn is_bed(self) -> bool {
+        matches!(self, PeerCase::Bed2077 | PeerCase::Bed3d)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             PeerCase::Chain10 => "chain10",
@@ -136,11 +142,7 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
     let n = match case {
         PeerCase::Chain10 => 10,
         PeerCase::Chain1000 => 1000,
-        PeerCase::Bed2077 | PeerCase::Bed3d => bail!(
-            "case {}: not done: the scene -> LIGGGHTS deck conversion and the bed statistics comparison are not written yet \
-             (the bed solver reached main only after this work started)",
-            case.name()
-        ),
+        PeerCase::Bed2077 | PeerCase::Bed3d => bail!("case {}: a bed, run it with peer::run_bed_case", case.name()),
     };
     let binary = run::ensure_installed()?;
     let mut modes = Vec::new();
@@ -195,6 +197,40 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
     std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
     std::fs::write(dir.join("report.md"), markdown(&report))?;
     Ok(report)
+}
+
+/// Default stroke of the bed cases: 18 % for the 2077 bed, the stroke of
+/// examples/scenes/bed_2077_hot.toml (the bed on main jams only past ~16 %:
+/// docs/beds.md), and 16 % for the 3D bed.
+pub fn default_bed_strain(case: PeerCase) -> f64 {
+    match case {
+        PeerCase::Bed3d => 0.16,
+        _ => 0.18,
+    }
+}
+
+/// Runs a bed case in `out/<case>/` and writes report.{json,md} there.
+pub fn run_bed_case(
+    case: PeerCase,
+    out: &Path,
+    modes: &[Conduction],
+    opts: &bed_case::BedRunOptions,
+    repeats: usize,
+    strain: Option<f64>,
+) -> Result<bed_report::BedCaseReport> {
+    let eps = strain.unwrap_or_else(|| default_bed_strain(case));
+    if !(eps > 0.0 && eps < 0.5) {
+        bail!("invalid strain: {eps} (allowed: 0 < strain < 0.5)");
+    }
+    let dir = out.join(case.name());
+    let rep = match case {
+        PeerCase::Bed2077 => bed_report::run_bed::<2>(case.name(), &bed_case::BedCase::bed2077(eps), &dir, modes, opts, repeats)?,
+        PeerCase::Bed3d => bed_report::run_bed::<3>(case.name(), &bed_case::BedCase::bed3d(eps), &dir, modes, opts, repeats)?,
+        _ => bail!("case {} is a chain: run it with peer::run_case", case.name()),
+    };
+    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&rep)?)?;
+    std::fs::write(dir.join("report.md"), bed_report::markdown(&rep))?;
+    Ok(rep)
 }
 
 /// hotpress with and without thermal expansion (linear, SS304 alpha): the

@@ -78,9 +78,12 @@ pub struct LiggghtsRun {
     pub moving: StageTime,
     pub mechanical: StageTime,
     pub thermal: StageTime,
+    /// The second thermal stage of a deck that has one (`SecondThermal`).
+    pub thermal2: StageTime,
     /// The residuals the deck printed when each stage ended.
     pub mech_residual: Option<f64>,
     pub thermal_residual: Option<f64>,
+    pub thermal2_residual: Option<f64>,
 }
 
 impl LiggghtsRun {
@@ -100,12 +103,11 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
             let words: Vec<&str> = rest.split_whitespace().collect();
             match words.as_slice() {
                 [s, "begin", ..] => {
-                    stage = Some(if *s == "move" {
-                        "move"
-                    } else if *s == "mech" {
-                        "mech"
-                    } else {
-                        "thermal"
+                    stage = Some(match *s {
+                        "move" => "move",
+                        "mech" => "mech",
+                        "thermal2" => "thermal2",
+                        _ => "thermal",
                     })
                 }
                 ["mech", "end", "rF", v, ..] => {
@@ -114,6 +116,10 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
                 }
                 ["thermal", "end", "rQ", v, ..] => {
                     run.thermal_residual = v.parse().ok();
+                    stage = None;
+                }
+                ["thermal2", "end", "rQ", v, ..] => {
+                    run.thermal2_residual = v.parse().ok();
                     stage = None;
                 }
                 _ => stage = None,
@@ -127,6 +133,7 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
                 let (st, r) = match stage {
                     Some("mech") => (&mut run.mechanical, rf),
                     Some("thermal") => (&mut run.thermal, rq),
+                    Some("thermal2") => (&mut run.thermal2, rq),
                     _ => continue,
                 };
                 if st.history.last().map(|l| l.0) != Some(step) {
@@ -148,6 +155,7 @@ pub fn parse_log(text: &str) -> LiggghtsRun {
                 Some("move") => &mut run.moving,
                 Some("mech") => &mut run.mechanical,
                 Some("thermal") => &mut run.thermal,
+                Some("thermal2") => &mut run.thermal2,
                 _ => continue,
             };
             st.loop_s += t;
