@@ -8,10 +8,13 @@ fn hotpress(args: &[&str]) -> (bool, String) {
 }
 
 #[test]
-fn beds_are_refused_until_the_bed_solver_lands() {
+fn bad_strains_name_the_flag_and_range() {
     let dir = tempfile::tempdir().unwrap();
-    let (ok, err) = hotpress(&["peer", "liggghts", "--case", "bed2077", "--out", dir.path().to_str().unwrap()]);
-    assert!(!ok && err.contains("bed2077") && err.contains("not done"), "{err}");
+    let d = dir.path().to_str().unwrap();
+    let (ok, err) = hotpress(&["peer", "liggghts", "--case", "bed2077", "--out", d, "--strain", "0.7"]);
+    assert!(!ok && err.contains("strain") && err.contains("0 < strain < 0.5"), "{err}");
+    let (ok, err) = hotpress(&["peer", "liggghts", "--case", "chain10", "--out", d, "--strain", "0.1"]);
+    assert!(!ok && err.contains("--strain is for bed cases"), "{err}");
 }
 
 #[test]
