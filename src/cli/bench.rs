@@ -9,6 +9,8 @@ pub enum BenchCase {
     Chain,
     Continuum,
     Bed,
+    /// LIGGGHTS side by side (`--peer-cases`; LIGGGHTS is installed with apt if missing).
+    Peer,
 }
 
 #[derive(clap::Args)]
@@ -24,6 +26,12 @@ pub struct BenchArgs {
     /// Largest 2D and 3D beds (default 1e3: the beds' FIRE phase makes larger rows take many minutes).
     #[arg(long, default_value_t = 1_000)]
     pub max_bed: usize,
+    /// Peer cases for the `peer` rows (chain1000 takes minutes, bed2077 about a quarter of an hour).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "chain10")]
+    pub peer_cases: Vec<hotpress::peer::PeerCase>,
+    /// Directory for the peer runs' decks, dumps and reports.
+    #[arg(long, default_value = "target/peer")]
+    pub peer_out: std::path::PathBuf,
     /// Also write the rows as JSON.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
@@ -63,6 +71,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
                     note: r.note,
                 }),
         );
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Peer) {
+        let opts = hotpress::peer::PeerOptions {
+            hotpress_repeats: a.repeats,
+            ..Default::default()
+        };
+        rows.extend(hotpress::peer::bench_rows(&a.peer_cases, &a.peer_out, &opts)?);
     }
     print_table(&rows);
     if let Some(p) = &a.json {

@@ -80,7 +80,20 @@ impl BedModeReport {
     /// LIGGGHTS loop time to this mode's static state (motion + damping + this
     /// mode's heat) over hotpress's median.
     pub fn ratio(&self, lg: &LiggghtsRun) -> f64 {
-        (lg.moving.loop_s + lg.mechanical.loop_s + self.liggghts_thermal.loop_s) / self.hotpress.median_s
+        self.liggghts_loop_s(lg) / self.hotpress.median_s
+    }
+
+    /// LIGGGHTS loop time of this mode's stages (s).
+    pub fn liggghts_loop_s(&self, lg: &LiggghtsRun) -> f64 {
+        lg.moving.loop_s + lg.mechanical.loop_s + self.liggghts_thermal.loop_s
+    }
+
+    /// LIGGGHTS CPU time for this mode's stages (the process's CPU time, start-up
+    /// included, shared out by loop time between the modes) over hotpress's CPU
+    /// time: the fair figure on a loaded machine, where wall clocks measure the load.
+    pub fn cpu_ratio(&self, lg: &LiggghtsRun) -> f64 {
+        let all = lg.moving.loop_s + lg.mechanical.loop_s + lg.thermal.loop_s + lg.thermal2.loop_s;
+        lg.process_cpu_s * self.liggghts_loop_s(lg) / all.max(1e-300) / self.hotpress.cpu_s.max(1e-300)
     }
 }
 
@@ -358,7 +371,7 @@ pub fn markdown(r: &BedCaseReport) -> String {
         let _ = writeln!(
             s,
             "\nhotpress: {} increments, {} FIRE + {} Newton iterations, median {:.3} s wall (min {:.3}, max {:.3}), {:.3} s CPU, jammed {}.  \n\
-             LIGGGHTS: dt {:.3e} s; process (all modes) {:.1} s wall, {:.1} s CPU.  \nRatio LIGGGHTS loop time / hotpress median: **{:.2}x**.\n",
+             LIGGGHTS: dt {:.3e} s; process (all modes) {:.1} s wall, {:.1} s CPU.  \nRatio LIGGGHTS / hotpress: **{:.1}x** in CPU time, {:.1}x in wall time (loop time over median).\n",
             hp.increments,
             hp.fire_iterations,
             hp.newton_iterations,
@@ -370,6 +383,7 @@ pub fn markdown(r: &BedCaseReport) -> String {
             r.timestep_s,
             l.process_s,
             l.process_cpu_s,
+            m.cpu_ratio(l),
             m.ratio(l)
         );
     }

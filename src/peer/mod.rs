@@ -199,6 +199,39 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
     Ok(report)
 }
 
+/// Ledger rows of a bed case: hotpress's load path against LIGGGHTS's time to
+/// the same static state (motion + damping + heat), one row per conduction mode.
+pub fn bed_bench_rows(rep: &bed_report::BedCaseReport) -> Vec<BenchRow> {
+    let l = &rep.liggghts;
+    rep.modes
+        .iter()
+        .map(|m| BenchRow {
+            case: format!("peer liggghts {} ({})", rep.case, m.conduction.label()),
+            size: rep.particles,
+            median_s: m.hotpress.median_s,
+            min_s: m.hotpress.min_s,
+            max_s: m.hotpress.max_s,
+            cpu_median_s: m.hotpress.cpu_s,
+            peak_memory_bytes: bench::memory::peak_rss_bytes(),
+            iterations: m.hotpress.newton_iterations,
+            baseline: format!(
+                "LIGGGHTS 3.8 to the same static state: {:.1} s loop, {:.1} s CPU of the process ({} + {} + {} steps), same run; ratio in CPU time (wall-time ratio {:.1})",
+                m.liggghts_loop_s(l),
+                l.process_cpu_s,
+                l.moving.steps,
+                l.mechanical.steps,
+                m.liggghts_thermal.steps,
+                m.ratio(l)
+            ),
+            ratio: Some(m.cpu_ratio(l)),
+            note: format!(
+                "stroke {}, alpha = 0; {} FIRE iterations; equilibria differ (compare statistics: docs/peers.md)",
+                rep.strain, m.hotpress.fire_iterations
+            ),
+        })
+        .collect()
+}
+
 /// Default stroke of the bed cases: 18 % for the 2077 bed, the stroke of
 /// examples/scenes/bed_2077_hot.toml (the bed on main jams only past ~16 %:
 /// docs/beds.md), and 16 % for the 3D bed.
@@ -321,6 +354,11 @@ pub fn markdown(r: &CaseReport) -> String {
 pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for &c in cases {
+        if c.is_bed() {
+            let rep = run_bed_case(c, out, &opts.modes, &bed_case::BedRunOptions::default(), 1, None)?;
+            rows.extend(bed_bench_rows(&rep));
+            continue;
+        }
         let rep = run_case(c, out, opts)?;
         for m in &rep.modes {
             rows.push(BenchRow {
