@@ -461,7 +461,7 @@ impl Deck {
             w,
             "dump_modify atoms{suffix} format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\""
         );
-        let local_format = format!("\"{}\"", vec!["%.17g"; 8].join(" "));
+        let local_format = format!("\"{}\"", ["%.17g"; 8].join(" "));
         let _ = writeln!(w, "dump_modify pairs{suffix} format {local_format}");
         let _ = writeln!(w, "run 0\nundump atoms{suffix}\nundump pairs{suffix}");
         if !self.walls.is_empty() {
