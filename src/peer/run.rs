@@ -216,5 +216,12 @@ mod tests {
         );
         assert!((r.stages_s() - 2.0).abs() < 1e-12);
         assert_eq!((r.mech_residual, r.thermal_residual), (Some(1.5e-7), Some(2e-6)));
+        // a second thermal stage is timed on its own, not added to the first
+        let log2 = format!(
+            "{log}HOTPRESS_STAGE thermal2 begin\nLoop time of 3 on 1 procs for 30 steps with 3 atoms\nHOTPRESS_STAGE thermal2 end rQ 4e-6 rF 1e-7\n"
+        );
+        let r2 = parse_log(&log2);
+        assert_eq!((r2.thermal.steps, r2.thermal2.steps, r2.thermal2_residual), (10, 30, Some(4e-6)));
+        assert!((r2.stages_s() - 2.0).abs() < 1e-12);
     }
 }
