@@ -4,6 +4,8 @@
 //!
 //! Physics that differs is in `law`; the method is in docs/peers.md.
 
+pub mod bed_case;
+pub mod bed_report;
 pub mod chain_case;
 pub mod deck;
 pub mod dump;
@@ -29,13 +31,17 @@ pub enum PeerCase {
     Chain10,
     /// The same with 1000 spheres.
     Chain1000,
-    /// The 2077-particle 2D bed of chapter 6 (needs the beds work on main).
+    /// The 2077-particle 2D bed of chapter 6, top wall at 493 K, alpha = 0.
     Bed2077,
-    /// A 3D bed of a few thousand spheres (needs the beds work on main).
+    /// A 3D bed of 2000 spheres (R 3-5 mm), top wall at 493 K, alpha = 0.
     Bed3d,
 }
 
 impl PeerCase {
+    pub fn is_bed(self) -> bool {
+        matches!(self, PeerCase::Bed2077 | PeerCase::Bed3d)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             PeerCase::Chain10 => "chain10",
@@ -136,11 +142,7 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
     let n = match case {
         PeerCase::Chain10 => 10,
         PeerCase::Chain1000 => 1000,
-        PeerCase::Bed2077 | PeerCase::Bed3d => bail!(
-            "case {}: not done: the scene -> LIGGGHTS deck conversion and the bed statistics comparison are not written yet \
-             (the bed solver reached main only after this work started)",
-            case.name()
-        ),
+        PeerCase::Bed2077 | PeerCase::Bed3d => bail!("case {}: a bed, run it with peer::run_bed_case", case.name()),
     };
     let binary = run::ensure_installed()?;
     let mut modes = Vec::new();
@@ -195,6 +197,73 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
     std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
     std::fs::write(dir.join("report.md"), markdown(&report))?;
     Ok(report)
+}
+
+/// Ledger rows of a bed case: hotpress's load path against LIGGGHTS's time to
+/// the same static state (motion + damping + heat), one row per conduction mode.
+pub fn bed_bench_rows(rep: &bed_report::BedCaseReport) -> Vec<BenchRow> {
+    let l = &rep.liggghts;
+    rep.modes
+        .iter()
+        .map(|m| BenchRow {
+            case: format!("peer liggghts {} ({})", rep.case, m.conduction.label()),
+            size: rep.particles,
+            median_s: m.hotpress.median_s,
+            min_s: m.hotpress.min_s,
+            max_s: m.hotpress.max_s,
+            cpu_median_s: m.hotpress.cpu_s,
+            peak_memory_bytes: bench::memory::peak_rss_bytes(),
+            iterations: m.hotpress.newton_iterations,
+            baseline: format!(
+                "LIGGGHTS 3.8 to the same static state: {:.1} s loop, {:.1} s CPU of the process ({} + {} + {} steps), same run; ratio in CPU time (wall-time ratio {:.1})",
+                m.liggghts_loop_s(l),
+                l.process_cpu_s,
+                l.moving.steps,
+                l.mechanical.steps,
+                m.liggghts_thermal.steps,
+                m.ratio(l)
+            ),
+            ratio: Some(m.cpu_ratio(l)),
+            note: format!(
+                "stroke {}, alpha = 0; {} FIRE iterations; equilibria differ (compare statistics: docs/peers.md)",
+                rep.strain, m.hotpress.fire_iterations
+            ),
+        })
+        .collect()
+}
+
+/// Default stroke of the bed cases: 18 % for the 2077 bed, the stroke of
+/// examples/scenes/bed_2077_hot.toml (the bed on main jams only past ~16 %:
+/// docs/beds.md), and 16 % for the 3D bed.
+pub fn default_bed_strain(case: PeerCase) -> f64 {
+    match case {
+        PeerCase::Bed3d => 0.16,
+        _ => 0.18,
+    }
+}
+
+/// Runs a bed case in `out/<case>/` and writes report.{json,md} there.
+pub fn run_bed_case(
+    case: PeerCase,
+    out: &Path,
+    modes: &[Conduction],
+    opts: &bed_case::BedRunOptions,
+    repeats: usize,
+    strain: Option<f64>,
+) -> Result<bed_report::BedCaseReport> {
+    let eps = strain.unwrap_or_else(|| default_bed_strain(case));
+    if !(eps > 0.0 && eps < 0.5) {
+        bail!("invalid strain: {eps} (allowed: 0 < strain < 0.5)");
+    }
+    let dir = out.join(case.name());
+    let rep = match case {
+        PeerCase::Bed2077 => bed_report::run_bed::<2>(case.name(), &bed_case::BedCase::bed2077(eps), &dir, modes, opts, repeats)?,
+        PeerCase::Bed3d => bed_report::run_bed::<3>(case.name(), &bed_case::BedCase::bed3d(eps), &dir, modes, opts, repeats)?,
+        _ => bail!("case {} is a chain: run it with peer::run_case", case.name()),
+    };
+    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&rep)?)?;
+    std::fs::write(dir.join("report.md"), bed_report::markdown(&rep))?;
+    Ok(rep)
 }
 
 /// hotpress with and without thermal expansion (linear, SS304 alpha): the
@@ -285,6 +354,11 @@ pub fn markdown(r: &CaseReport) -> String {
 pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for &c in cases {
+        if c.is_bed() {
+            let rep = run_bed_case(c, out, &opts.modes, &bed_case::BedRunOptions::default(), 1, None)?;
+            rows.extend(bed_bench_rows(&rep));
+            continue;
+        }
         let rep = run_case(c, out, opts)?;
         for m in &rep.modes {
             rows.push(BenchRow {
