@@ -4,37 +4,34 @@
 
 use super::boundary::BoundaryCondition;
 use super::{wall_names, Bed, BedSetup};
+pub use crate::bench::BenchRow;
 use crate::material::Material;
 use crate::packing::ballistic_deposition::{deposit, DepositionSpec};
 use crate::packing::SizeDistribution;
 use crate::system::Laws;
-use serde::Serialize;
-
-#[derive(Debug, Clone, Serialize)]
-pub struct BenchRow {
-    pub case: String,
-    pub size: usize,
-    pub median_s: f64,
-    pub min_s: f64,
-    pub max_s: f64,
-    /// Peak resident memory of the process so far (bytes), if measurable.
-    pub peak_memory_bytes: Option<u64>,
-    pub iterations: usize,
-    pub note: String,
-}
 
 /// Peak resident set size of this process (Linux /proc), bytes.
 pub fn peak_memory() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
+    crate::bench::memory::peak_rss_bytes()
 }
 
 /// One load path: deposit `n` particles (D = 2 or 3), compress the top wall
 /// to `eps` in `steps` increments with it heated to 493 K (boundary condition 1).
 /// Returns (seconds for the load path, deposition excluded; note).
 pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, eps: f64, steps: usize, t_hot: f64) -> (f64, String) {
+    let (t, _, note) = load_path_timed::<D>(n, sizes, width, eps, steps, t_hot);
+    (t, note)
+}
+
+/// [`load_path`] with the CPU time of the calling thread too: (wall s, CPU s, note).
+pub fn load_path_timed<const D: usize>(
+    n: usize,
+    sizes: SizeDistribution,
+    width: f64,
+    eps: f64,
+    steps: usize,
+    t_hot: f64,
+) -> (f64, f64, String) {
     let widths = vec![width; D - 1];
     let p = match deposit::<D>(&DepositionSpec {
         count: n,
@@ -44,7 +41,7 @@ pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, 
         seed: 1,
     }) {
         Ok(p) => p,
-        Err(e) => return (f64::NAN, format!("deposition failed: {e}")),
+        Err(e) => return (f64::NAN, f64::NAN, format!("deposition failed: {e}")),
     };
     let size: Vec<f64> = p.box_size.iter().copied().collect();
     let bc = BoundaryCondition::TopHot;
@@ -56,71 +53,107 @@ pub fn load_path<const D: usize>(n: usize, sizes: SizeDistribution, width: f64, 
         laws: Laws::default(),
     }) {
         Ok(b) => b,
-        Err(e) => return (f64::NAN, format!("{e}")),
+        Err(e) => return (f64::NAN, f64::NAN, format!("{e}")),
     };
     let t0 = std::time::Instant::now();
+    let c0 = crate::bench::thread_cpu_s();
     let mut newton = 0;
     let mut fire = 0;
+    let (mut tr, mut fact) = (0usize, 0usize);
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
         match bed.advance(&bc.loads(&size, eps * f, 293.0, 293.0 + (t_hot - 293.0) * f), 1, 8) {
             Ok(r) => {
                 newton += r.iter().map(|x| x.newton_iterations).sum::<usize>();
                 fire += r.iter().map(|x| x.fire.iterations).sum::<usize>();
+                tr += r.iter().filter_map(|x| x.trust_region.map(|t| t.iterations)).sum::<usize>();
+                fact += r.iter().filter_map(|x| x.trust_region.map(|t| t.factorizations)).sum::<usize>();
             }
-            Err(e) => return (t0.elapsed().as_secs_f64(), format!("failed at step {k}: {e}")),
+            Err(e) => {
+                return (
+                    t0.elapsed().as_secs_f64(),
+                    crate::bench::thread_cpu_s() - c0,
+                    format!("failed at step {k}: {e}"),
+                )
+            }
         }
     }
     let t = t0.elapsed().as_secs_f64();
+    let cpu = crate::bench::thread_cpu_s() - c0;
     (
         t,
+        cpu,
         format!(
-            "jammed {}, rattlers {}, {} Newton and {} FIRE iterations",
+            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
             newton,
-            fire
+            tr,
+            fire,
+            fact
         ),
     )
 }
 
-/// The bed benchmark rows: 2D polydisperse (R uniform 3-5 mm) beds of the
-/// given sizes in a square-ish box, compacted 12% with the top wall at 493 K;
-/// 3D sizes the same in a cube-ish box. `repeats` runs per case.
+/// The bed benchmark rows: the chapter 6 primary bed (2077 SS304 discs,
+/// R = 4 mm, 0.4 m box) along its thermo-mechanical path (8% in 8
+/// increments with the top wall ramping to 493 K, and on to 18% in 18,
+/// through jamming at ~17%); then 2D polydisperse (R uniform 3-5 mm) beds of
+/// the given sizes in a square-ish box, compacted 12% with the top wall at
+/// 493 K; 3D sizes the same in a cube-ish box. `repeats` runs per case; CPU
+/// time is that of the calling thread (faer and the cell list may use rayon
+/// threads beyond it: wall time shows that).
 pub fn rows(sizes_2d: &[usize], sizes_3d: &[usize], repeats: usize) -> Vec<BenchRow> {
     let mut out = Vec::new();
     let poly = SizeDistribution::Uniform {
         min_radius_m: 3e-3,
         max_radius_m: 5e-3,
     };
-    let mut bench = |case: &str, n: usize, f: &dyn Fn() -> (f64, String)| {
-        let mut ts = Vec::new();
+    let mut bench = |case: &str, n: usize, f: &dyn Fn() -> (f64, f64, String)| {
+        crate::bench::memory::reset_peak();
+        let (mut wall, mut cpu) = (Vec::new(), Vec::new());
         let mut note = String::new();
         for _ in 0..repeats.max(1) {
-            let (t, n) = f();
-            ts.push(t);
-            note = n;
+            let (w, c, m) = f();
+            wall.push(w);
+            cpu.push(c);
+            note = m;
         }
-        ts.sort_by(|a, b| a.total_cmp(b));
+        wall.sort_by(|a, b| a.total_cmp(b));
+        cpu.sort_by(|a, b| a.total_cmp(b));
         out.push(BenchRow {
             case: case.into(),
             size: n,
-            median_s: ts[ts.len() / 2],
-            min_s: ts[0],
-            max_s: ts[ts.len() - 1],
+            median_s: wall[wall.len() / 2],
+            min_s: wall[0],
+            max_s: wall[wall.len() - 1],
+            cpu_median_s: cpu[cpu.len() / 2],
             peak_memory_bytes: peak_memory(),
-            iterations: ts.len(),
+            iterations: wall.len(),
+            baseline: String::new(),
+            ratio: None,
             note,
         });
     };
+    let mono = SizeDistribution::Monodisperse { radius_m: 4e-3 };
+    bench("bed2077_primary_8pct_493K", 2077, &|| {
+        load_path_timed::<2>(2077, mono.clone(), 0.4, 0.08, 8, 493.0)
+    });
+    bench("bed2077_primary_18pct_493K", 2077, &|| {
+        load_path_timed::<2>(2077, mono.clone(), 0.4, 0.18, 18, 493.0)
+    });
     for &n in sizes_2d {
         // area fraction ~0.73 over a square box: width ~ sqrt(n pi r^2 / 0.73)
         let w = (n as f64 * std::f64::consts::PI * 16e-6 / 0.73).sqrt();
-        bench("bed2d_poly_load_path", n, &|| load_path::<2>(n, poly.clone(), w, 0.12, 12, 493.0));
+        bench("bed2d_poly_load_path", n, &|| {
+            load_path_timed::<2>(n, poly.clone(), w, 0.12, 12, 493.0)
+        });
     }
     for &n in sizes_3d {
         let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 64e-9 / 0.55).cbrt();
-        bench("bed3d_poly_load_path", n, &|| load_path::<3>(n, poly.clone(), w, 0.12, 12, 493.0));
+        bench("bed3d_poly_load_path", n, &|| {
+            load_path_timed::<3>(n, poly.clone(), w, 0.12, 12, 493.0)
+        });
     }
     out
 }

@@ -19,10 +19,12 @@
 
 pub mod bench;
 pub mod boundary;
+pub mod energy;
 pub mod fire;
 pub mod picture;
 pub mod rattlers;
 pub mod run;
+pub mod trust_region;
 
 use crate::assembly::{self, ContactKind, ContactRecord};
 use crate::error::{Error, Result};
@@ -36,6 +38,18 @@ use crate::packing::Packing;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 use fire::{FireOptions, FireReport};
 use serde::Serialize;
+use trust_region::{TrustRegionOptions, TrustRegionReport};
+
+/// How the mechanics of an increment is relaxed before Newton.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Relaxation {
+    /// Levenberg-Marquardt on the Hertz energy (`trust_region.rs`): minimal
+    /// motion, no inertia; the default.
+    TrustRegion,
+    /// FIRE (`fire.rs`): inertial, lets floppy beds flow before they jam.
+    Fire,
+}
 
 /// The sparse LU of a bed: blocks of D + 1 unknowns.
 #[derive(Debug, Clone)]
@@ -148,6 +162,10 @@ pub struct IncrementReport {
     pub heat_residual: f64,
     pub path: Option<SolvePath>,
     pub retries: usize,
+    /// The trust-region minimisations of this increment (all sweeps summed), when that relaxation was used.
+    pub trust_region: Option<TrustRegionReport>,
+    /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
+    pub coupling_sweeps: usize,
     /// False when the heat solve of an unjammed increment did not converge
     /// (temperatures left as predicted; no load is carried then).
     pub heat_converged: bool,
@@ -166,9 +184,15 @@ pub struct Bed<const D: usize> {
     /// Neighbour margin relative to the smallest radius.
     pub margin_rel: f64,
     pub jac: BedLu,
+    /// The Hessian of the Hertz energy (blocks of D) for the trust region.
+    pub mech_lu: SparseLu<D>,
     ws: Workspace<D>,
     pub newton: NewtonOptions,
     pub fire: FireOptions,
+    pub relaxation: Relaxation,
+    pub trust_region: TrustRegionOptions,
+    /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
+    pub max_coupling_sweeps: usize,
     /// Whether the last increment ended jammed (load-bearing).
     pub jammed: bool,
     /// Take rattlers out of the solve (default). Off for lattices, whose
@@ -245,14 +269,18 @@ impl<const D: usize> Bed<D> {
             loads,
             rattler: vec![false; n],
             rattlers_without_neighbours: 0,
-            margin_rel: 0.1,
+            margin_rel: 0.25,
             jac: BedLu::for_dimension(D),
+            mech_lu: SparseLu::cholesky(),
             ws: Workspace::default(),
             newton: NewtonOptions {
                 max_iterations: 60,
                 ..Default::default()
             },
             fire: FireOptions::default(),
+            relaxation: Relaxation::TrustRegion,
+            trust_region: TrustRegionOptions::default(),
+            max_coupling_sweeps: 6,
             jammed: false,
             remove_rattlers: true,
         };
@@ -428,6 +456,126 @@ impl<const D: usize> Bed<D> {
         Ok(reports)
     }
 
+    /// Relaxes the mechanics at the current temperatures from `pos` (FIRE or
+    /// the trust region); `pos` ends at the relaxed positions.
+    fn relax(&mut self, pos: &mut Vec<Vector<D>>, target: &[WallLoad], tighten: i32) -> (FireReport, Option<TrustRegionReport>) {
+        match self.relaxation {
+            Relaxation::Fire => {
+                let opts = FireOptions {
+                    force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(tighten),
+                    ..self.fire
+                };
+                let radii = self.radii();
+                let fixed = vec![false; pos.len()];
+                (fire::relax(&self.system, pos, &radii, target, &fixed, &opts), None)
+            }
+            Relaxation::TrustRegion => {
+                self.rebuild(pos, None);
+                let r = self.minimise_energy(&self.trust_region.clone());
+                *pos = self.positions();
+                let fire = FireReport {
+                    iterations: 0,
+                    force_residual: r.force_residual,
+                    max_overlap_rel: r.max_overlap_rel,
+                    jammed: r.jammed,
+                    converged: r.converged,
+                };
+                (fire, Some(r))
+            }
+        }
+    }
+
+    /// Steady heat at fixed contacts: the radii (and with them every overlap
+    /// and conductance) frozen at the current temperatures, so the problem is
+    /// linear. With the radii free to follow the temperatures at fixed
+    /// positions, the expansion of a particle heated by 100 K (1.7e-3 R for
+    /// SS304) opens and closes contacts whose overlaps are far smaller, and
+    /// Newton cannot converge (the heated primary bed failed so).
+    fn heat_at_fixed_contacts(&mut self, target: &[WallLoad], free: &[bool]) -> newton::NewtonReport {
+        let n = self.n_particles();
+        let mut sys = self.system.clone();
+        sys.laws.expansion = crate::laws::ExpansionLaw::None;
+        let dr: Vec<f64> = (0..n)
+            .map(|i| self.system.radius_change(i, self.state.temperatures_k[i]).0)
+            .collect();
+        for (p, d) in sys.particles.iter_mut().zip(&dr) {
+            p.radius_ref += d;
+        }
+        let mut st = self.state.clone();
+        for (k, p) in sys.pairs.iter().enumerate() {
+            st.geometry.pair_gap[k] += dr[p.m] + dr[p.n];
+        }
+        for (w, wall) in sys.walls.iter().enumerate() {
+            for (c, &i) in wall.candidates.iter().enumerate() {
+                st.geometry.wall_gap[w][c] += dr[i];
+            }
+        }
+        let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut self.jac, &mut self.ws);
+        if r.converged {
+            let dtheta: Vec<f64> = st
+                .temperatures_k
+                .iter()
+                .zip(&self.state.temperatures_k)
+                .map(|(a, b)| a - b)
+                .collect();
+            let du = vec![Vector::<D>::zeros(); n];
+            self.state.commit(&self.system, &du, &dtheta, target);
+        }
+        r
+    }
+
+    /// Relaxes the mechanics and, on the coupled path of a jammed bed,
+    /// alternates heat solves (contacts fixed) and relaxations (temperatures
+    /// fixed) until the radii change by less than 1e-3 of the largest
+    /// overlap: thermal expansion of a first-loaded network moves the radii
+    /// by more than its overlaps, which a coupled Newton cannot bridge.
+    fn settle(
+        &mut self,
+        pos: &mut Vec<Vector<D>>,
+        target: &[WallLoad],
+        path: SolvePath,
+        tighten: i32,
+    ) -> (FireReport, Option<TrustRegionReport>, usize) {
+        let n = self.n_particles();
+        let b = D + 1;
+        let (mut fire, mut tr) = self.relax(pos, target, tighten);
+        let mut sweeps = 0;
+        while path == SolvePath::Coupled && fire.jammed && sweeps < self.max_coupling_sweeps {
+            self.rebuild(pos, None);
+            let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
+            let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
+            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && anchored[r / b]).collect();
+            let before = self.radii();
+            let r = self.heat_at_fixed_contacts(target, &heat);
+            sweeps += 1;
+            log::debug!("settle sweep {sweeps}: relax {fire:?}; heat at fixed contacts {r:?}");
+            if !r.converged {
+                break;
+            }
+            let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+            let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
+            // the temperatures moved the base: rebuild from the positions
+            self.rebuild(pos, None);
+            if change <= 1e-3 * fire.max_overlap_rel * r_min {
+                break;
+            }
+            let (f2, t2) = self.relax(pos, target, tighten);
+            fire = f2;
+            tr = match (tr, t2) {
+                (Some(a), Some(c)) => Some(TrustRegionReport {
+                    iterations: a.iterations + c.iterations,
+                    factorizations: a.factorizations + c.factorizations,
+                    rejected_steps: a.rejected_steps + c.rejected_steps,
+                    rebuilds: a.rebuilds + c.rebuilds,
+                    energy_decrease_j: a.energy_decrease_j + c.energy_decrease_j,
+                    ..c
+                }),
+                (_, c) => c,
+            };
+        }
+        (fire, tr, sweeps)
+    }
+
     /// One increment to `target` (see the module comment).
     fn increment(&mut self, target: &[WallLoad]) -> Result<IncrementReport> {
         let n = self.n_particles();
@@ -438,8 +586,7 @@ impl<const D: usize> Bed<D> {
             self.state.temperatures_k.fill(t);
         }
         let radii = self.radii();
-        let fixed = vec![false; n];
-        let mut fire = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &self.fire);
+        let (mut fire, mut tr, mut sweeps) = self.settle(&mut pos, target, path, 0);
         let mut retries = 0;
         loop {
             // rattlers from the load-bearing contacts of the relaxed state
@@ -447,6 +594,7 @@ impl<const D: usize> Bed<D> {
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let (pairs_on, walls_on) = load_bearing(&records, n);
             let jammed = fire.jammed && !pairs_on.is_empty();
+            let no_rattler = vec![false; n];
             let rattler = if !jammed {
                 vec![true; n]
             } else if self.remove_rattlers {
@@ -462,7 +610,9 @@ impl<const D: usize> Bed<D> {
             let b = D + 1;
             let heat_free = path != SolvePath::MechanicsOnly;
             let mech: Vec<bool> = (0..n * b).map(|r| r % b < D && !rattler[r / b]).collect();
-            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && heat_free).collect();
+            // rattlers (jammed) and floating clusters keep their temperature
+            let anchored = heat_anchored(&self.system, &records, if jammed { &rattler } else { &no_rattler });
+            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && heat_free && anchored[r / b]).collect();
             let mut report = IncrementReport {
                 fire,
                 jammed,
@@ -472,6 +622,8 @@ impl<const D: usize> Bed<D> {
                 heat_residual: 0.0,
                 path: Some(path),
                 retries,
+                trust_region: tr,
+                coupling_sweeps: sweeps,
                 heat_converged: true,
             };
             let mut ok = true;
@@ -481,20 +633,30 @@ impl<const D: usize> Bed<D> {
                 (true, _) => vec![&mech, &heat],
                 (false, _) => vec![&heat],
             };
+            let saved_temps = self.state.temperatures_k.clone();
             for free in stages {
                 if !free.iter().any(|&f| f) {
                     continue;
                 }
-                let r = newton::solve(
-                    &self.system,
-                    &mut self.state,
-                    target,
-                    free,
-                    &self.newton,
-                    &mut self.jac,
-                    &mut self.ws,
-                );
+                let r = if jammed {
+                    newton::solve(
+                        &self.system,
+                        &mut self.state,
+                        target,
+                        free,
+                        &self.newton,
+                        &mut self.jac,
+                        &mut self.ws,
+                    )
+                } else {
+                    // no load: the heat through the touching contacts as they are
+                    self.heat_at_fixed_contacts(target, free)
+                };
                 report.newton_iterations += r.iterations;
+                log::debug!(
+                    "stage (jammed {jammed}, rattlers {}, {path:?}, retry {retries}): {r:?}",
+                    report.rattlers
+                );
                 if free.iter().enumerate().any(|(i, &f)| f && i % b < D) {
                     report.force_residual = r.force_residual;
                 }
@@ -531,25 +693,17 @@ impl<const D: usize> Bed<D> {
                 }
                 self.rattler = rattler;
                 let positions = self.positions();
-                let neigh = candidate_pairs(
-                    &positions,
-                    &self.radii(),
-                    self.margin_rel * 4.0 * radii.iter().copied().fold(f64::INFINITY, f64::min),
-                );
+                let neigh = candidate_pairs(&positions, &self.radii(), 0.4 * radii.iter().copied().fold(f64::INFINITY, f64::min));
                 let mut temps = std::mem::take(&mut self.state.temperatures_k);
                 self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
                 self.state.temperatures_k = temps;
                 self.jammed = jammed;
                 return Ok(report);
             }
-            // Newton failed: relax further from the FIRE state and try again
+            // Newton failed: back to the relaxed positions and temperatures, relax further and try again
             retries += 1;
-            let tighter = FireOptions {
-                force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(retries as i32),
-                ..self.fire
-            };
-            let radii = self.radii();
-            fire = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &tighter);
+            self.state.temperatures_k = saved_temps;
+            (fire, tr, sweeps) = self.settle(&mut pos, target, path, retries as i32);
         }
     }
 
@@ -557,6 +711,22 @@ impl<const D: usize> Bed<D> {
     pub fn contacts(&self) -> Vec<ContactRecord> {
         assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, &self.loads)
     }
+}
+
+/// Which particles the heat solve may move: those joined to a held wall by
+/// overlapping contacts (see `rattlers::thermally_anchored`), rattlers excluded.
+fn heat_anchored<const D: usize>(sys: &ParticleSystem<D>, records: &[ContactRecord], rattler: &[bool]) -> Vec<bool> {
+    let n = sys.n_particles();
+    let mut seeds = vec![false; n];
+    let mut pairs = Vec::new();
+    for r in records.iter().filter(|r| r.overlap_m > 0.0) {
+        match r.kind {
+            ContactKind::Pair { m, n } if !rattler[m] && !rattler[n] => pairs.push((m, n)),
+            ContactKind::Wall { wall, particle } if !rattler[particle] && sys.walls[wall].thermal.h_w() > 0.0 => seeds[particle] = true,
+            _ => {}
+        }
+    }
+    rattlers::thermally_anchored(n, &pairs, &seeds)
 }
 
 /// Load-bearing (overlapping) pair contacts and the count of wall contacts per particle.

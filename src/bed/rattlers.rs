@@ -66,6 +66,30 @@ pub fn assign_temperatures(rattler: &[bool], neighbours: &[(usize, usize)], temp
     kept
 }
 
+/// Particles joined to a held (non-insulated) wall through contacts with a
+/// positive overlap. The others form floating clusters whose steady
+/// temperature is undetermined (their heat equations are a singular block),
+/// so they are fixed out of the heat solve and keep their temperature.
+/// `contacts`: pairs with a positive overlap; `seeds[i]`: i touches a held wall.
+pub fn thermally_anchored(n: usize, contacts: &[(usize, usize)], seeds: &[bool]) -> Vec<bool> {
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for &(m, k) in contacts {
+        adj[m].push(k);
+        adj[k].push(m);
+    }
+    let mut on = seeds.to_vec();
+    let mut stack: Vec<usize> = (0..n).filter(|&i| seeds[i]).collect();
+    while let Some(i) = stack.pop() {
+        for &j in &adj[i] {
+            if !on[j] {
+                on[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    on
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +107,12 @@ mod tests {
         assert_eq!(kept, 0);
         assert_eq!(t[3], 320.0);
         assert_eq!(t[4], 300.0);
+    }
+
+    #[test]
+    fn floating_clusters_are_not_anchored() {
+        // 0-1-2 hangs on a held wall through 0; 3-4 touch each other only
+        let a = thermally_anchored(5, &[(0, 1), (1, 2), (3, 4)], &[true, false, false, false, false]);
+        assert_eq!(a, vec![true, true, true, false, false]);
     }
 }

@@ -21,7 +21,7 @@ pub struct BenchArgs {
     /// Largest chain (default 1e6).
     #[arg(long, default_value_t = 1_000_000)]
     pub max_n: usize,
-    /// Largest 2D and 3D beds (default 1e3: the beds' FIRE phase makes larger rows take many minutes).
+    /// Largest 2D and 3D polydisperse beds (default 1e3; 1e4 and 1e5 take minutes).
     #[arg(long, default_value_t = 1_000)]
     pub max_bed: usize,
     /// Also write the rows as JSON.
@@ -46,23 +46,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     if matches!(a.case, BenchCase::All | BenchCase::Bed) {
         let sizes: Vec<usize> = [1_000, 10_000, 100_000].into_iter().filter(|&n| n <= a.max_bed).collect();
-        rows.extend(
-            hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3))
-                .into_iter()
-                .map(|r| BenchRow {
-                    case: r.case,
-                    size: r.size,
-                    median_s: r.median_s,
-                    min_s: r.min_s,
-                    max_s: r.max_s,
-                    cpu_median_s: f64::NAN,
-                    peak_memory_bytes: r.peak_memory_bytes,
-                    iterations: r.iterations,
-                    baseline: String::new(),
-                    ratio: None,
-                    note: r.note,
-                }),
-        );
+        rows.extend(hotpress::bed::bench::rows(&sizes, &sizes, a.repeats.min(3)));
     }
     print_table(&rows);
     if let Some(p) = &a.json {

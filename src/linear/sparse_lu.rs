@@ -15,7 +15,7 @@
 
 use super::LinearSystem;
 use faer::prelude::{Reborrow, Solve};
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use std::collections::HashMap;
 
@@ -33,6 +33,12 @@ pub struct SparseLu<const B: usize> {
     extra: HashMap<(usize, usize), f64>,
     symbolic_lu: Option<SymbolicLu<usize>>,
     lu: Option<Lu<usize, f64>>,
+    /// Cholesky (L L^T, AMD ordering) instead of LU, for symmetric positive
+    /// definite matrices (the damped Hessian of a trust region); a
+    /// non-positive pivot is reported by `factorize` as an error at its row.
+    pub symmetric: bool,
+    symbolic_llt: Option<SymbolicLlt<usize>>,
+    llt: Option<Llt<usize, f64>>,
     /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
     pub symbolic_count: usize,
     pub numeric_count: usize,
@@ -55,6 +61,9 @@ impl<const B: usize> SparseLu<B> {
             extra: HashMap::new(),
             symbolic_lu: None,
             lu: None,
+            symmetric: false,
+            symbolic_llt: None,
+            llt: None,
             symbolic_count: 0,
             numeric_count: 0,
         }
@@ -108,6 +117,42 @@ impl<const B: usize> SparseLu<B> {
         self.symbolic = Some(SymbolicSparseColMat::new_checked(self.n, self.n, col_ptr, None, row_idx));
         self.symbolic_lu = None;
         self.lu = None;
+        self.symbolic_llt = None;
+        self.llt = None;
+    }
+
+    /// A solver for symmetric positive definite matrices (see `symmetric`).
+    pub fn cholesky() -> Self {
+        SparseLu {
+            symmetric: true,
+            ..Self::new()
+        }
+    }
+
+    fn factorize_llt(&mut self) -> Result<(), usize> {
+        let sym = self.symbolic.as_ref().expect("reset before factorize");
+        if self.symbolic_llt.is_none() {
+            let s = SymbolicLlt::try_new(sym.rb(), faer::Side::Lower).map_err(|_| 0usize)?;
+            self.symbolic_llt = Some(s);
+            self.symbolic_count += 1;
+        }
+        let mat = SparseColMatRef::new(sym.rb(), &self.values);
+        let s = self.symbolic_llt.clone().expect("symbolic factorisation");
+        match Llt::try_new_with_symbolic(s, mat, faer::Side::Lower) {
+            Ok(l) => {
+                self.numeric_count += 1;
+                self.llt = Some(l);
+                Ok(())
+            }
+            Err(faer::sparse::linalg::LltError::Numeric(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index })) => {
+                self.llt = None;
+                Err(index)
+            }
+            Err(_) => {
+                self.llt = None;
+                Err(0)
+            }
+        }
     }
 
     /// Stored entries (structural nonzeros of the matrix, not of the factors).
@@ -174,6 +219,7 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
         self.values.fill(0.0);
         self.extra.clear();
         self.lu = None;
+        self.llt = None;
     }
 
     #[inline]
@@ -192,6 +238,9 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
     fn factorize(&mut self) -> Result<(), usize> {
         if !self.extra.is_empty() {
             self.merge_extra();
+        }
+        if self.symmetric {
+            return self.factorize_llt();
         }
         let sym = self.symbolic.as_ref().expect("reset before factorize");
         if self.symbolic_lu.is_none() {
@@ -213,6 +262,11 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
     }
 
     fn solve(&self, b: &mut [f64]) {
+        if self.symmetric {
+            let llt = self.llt.as_ref().expect("factorize before solve");
+            llt.solve_in_place(faer::ColMut::from_slice_mut(b));
+            return;
+        }
         let lu = self.lu.as_ref().expect("factorize before solve");
         let col = faer::ColMut::from_slice_mut(b);
         lu.solve_in_place(col);
@@ -277,6 +331,52 @@ mod tests {
         // rounds 0 and 1 share one symbolic analysis; round 2 changed the pattern
         assert_eq!(sp.symbolic_count, 2);
         assert_eq!(sp.numeric_count, 3);
+    }
+
+    #[test]
+    fn cholesky_matches_dense_lu_and_reports_an_indefinite_matrix() {
+        // symmetric, diagonally dominant: positive definite
+        let nb = 10;
+        let pairs: Vec<(usize, usize)> = vec![(0, 3), (1, 2), (2, 7), (3, 9), (4, 5), (5, 8), (6, 9)];
+        let mut ch = SparseLu::<2>::cholesky();
+        ch.set_pattern(nb, pairs.iter().copied());
+        let mut de = DenseSystem::default();
+        ch.reset(2 * nb);
+        de.reset(2 * nb);
+        let mut seed = 11u64;
+        let mut put = |r: usize, c: usize, v: f64| {
+            ch.add(r, c, v);
+            de.add(r, c, v);
+        };
+        for i in 0..nb {
+            put(2 * i, 2 * i, 8.0);
+            put(2 * i + 1, 2 * i + 1, 8.0);
+            let v = rnd(&mut seed);
+            put(2 * i, 2 * i + 1, v);
+            put(2 * i + 1, 2 * i, v);
+        }
+        for &(m, n) in &pairs {
+            for a in 0..2 {
+                for b in 0..2 {
+                    let v = rnd(&mut seed);
+                    put(2 * m + a, 2 * n + b, v);
+                    put(2 * n + b, 2 * m + a, v);
+                }
+            }
+        }
+        ch.factorize().unwrap();
+        de.factorize().unwrap();
+        let b: Vec<f64> = (0..2 * nb).map(|i| (i as f64 * 0.3).sin()).collect();
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        ch.solve(&mut x1);
+        de.solve(&mut x2);
+        for (a, b) in x1.iter().zip(&x2) {
+            // well conditioned (diagonal 8, off-diagonal sums < 4): round-off
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+        // a negative diagonal entry makes it indefinite: an error, not a wrong answer
+        ch.add(5, 5, -20.0);
+        assert!(ch.factorize().is_err());
     }
 
     #[test]

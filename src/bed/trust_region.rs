@@ -1,0 +1,208 @@
+//! Levenberg-Marquardt (trust-region) Newton on the Hertz energy at fixed
+//! temperatures: the minimal-motion globalisation of the mechanics for
+//! floppy frictionless beds (physics.md section 5).
+//!
+//! Each iteration solves (H + lambda I) dx = -grad U with the sparse Hessian
+//! of `energy.rs` (faer sparse LU, blocks of D, symbolic analysis reused
+//! while the candidate pairs stay the same) and accepts the step when U
+//! falls; lambda follows the ratio rho of actual to predicted decrease
+//! (Nielsen's rule: lambda *= max(1/3, 1 - (2 rho - 1)^3) on success, x2, x4,
+//! ... on failure). With lambda large the step is steepest descent of
+//! length |grad|/lambda (overdamped, no inertia); where the contact network is
+//! rigid lambda falls to ~0 and the step is Newton's, converging
+//! quadratically. Floppy modes are zero modes of H to which the gradient is
+//! orthogonal, so they take no motion: particles move only as far as the
+//! overlaps require. This is unlike FIRE, whose inertia lets a floppy bed flow
+//! and crystallise before it jams (docs/beds.md).
+//!
+//! A step moves no particle by more than `step_cap_rel` R_min (the model is
+//! local: contacts open and close), and the candidate pairs are rebuilt when
+//! a particle has moved 0.4 of the neighbour margin since the last rebuild.
+
+use super::energy::{energy_change, gradient_hessian};
+use super::Bed;
+use crate::geometry::Increment;
+use crate::linear::LinearSystem;
+use crate::system::Vector;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrustRegionOptions {
+    /// Jammed and converged when max |grad U| <= this times the largest contact force.
+    pub tolerance: f64,
+    /// Unjammed when every overlap is below this times its smaller radius (the bed carries no load).
+    pub overlap_tolerance: f64,
+    pub max_iterations: usize,
+    /// lambda at the start, relative to the largest contact stiffness.
+    pub initial_damping: f64,
+    /// Largest motion of one particle in one step, relative to the smallest radius.
+    pub step_cap_rel: f64,
+}
+
+impl Default for TrustRegionOptions {
+    fn default() -> Self {
+        TrustRegionOptions {
+            tolerance: 1e-10,
+            overlap_tolerance: 1e-6,
+            max_iterations: 2000,
+            initial_damping: 1e-2,
+            step_cap_rel: 0.05,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct TrustRegionReport {
+    pub iterations: usize,
+    pub factorizations: usize,
+    pub rejected_steps: usize,
+    /// Candidate-pair rebuilds during the minimisation.
+    pub rebuilds: usize,
+    /// max |grad U| / largest contact force at the end.
+    pub force_residual: f64,
+    /// Largest overlap / radius at the end.
+    pub max_overlap_rel: f64,
+    /// U(start) - U(end) (J; per unit thickness of nothing: the 2D discs are spheres).
+    pub energy_decrease_j: f64,
+    /// lambda / largest stiffness at the end.
+    pub final_damping_rel: f64,
+    pub jammed: bool,
+    pub converged: bool,
+}
+
+impl<const D: usize> Bed<D> {
+    /// Minimises the Hertz energy over the particle positions at the
+    /// current temperatures and wall loads, from the current state; the
+    /// candidate pairs are those of every particle (no rattler excluded).
+    pub fn minimise_energy(&mut self, opts: &TrustRegionOptions) -> TrustRegionReport {
+        let n = self.n_particles();
+        let nd = n * D;
+        let temps = self.state.temperatures_k.clone();
+        let loads = self.loads.clone();
+        let zeros = vec![0.0; n];
+        let r_min = self.system.particles.iter().map(|p| p.radius_ref).fold(f64::INFINITY, f64::min);
+        let margin = self.margin_rel * r_min;
+        let cap = opts.step_cap_rel * r_min;
+        let mut grad = vec![0.0; nd];
+        let mut step = vec![0.0; nd];
+        let mut du = vec![Vector::<D>::zeros(); n];
+        let mut moved = vec![Vector::<D>::zeros(); n];
+        let mut rep = TrustRegionReport::default();
+        self.mech_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
+        let mut sc = gradient_hessian(
+            &self.system,
+            &self.state.geometry,
+            &temps,
+            &loads,
+            &mut grad,
+            Some(&mut self.mech_lu),
+        );
+        let mut lambda = f64::NAN;
+        let mut on_diagonal = 0.0;
+        let mut nu = 2.0;
+        for it in 0..=opts.max_iterations {
+            rep.iterations = it;
+            rep.max_overlap_rel = sc.max_overlap_rel;
+            let gmax = grad.iter().fold(0.0f64, |a, &g| a.max(g.abs()));
+            rep.force_residual = if sc.max_force > 0.0 { gmax / sc.max_force } else { 0.0 };
+            if sc.contacts == 0 || sc.max_overlap_rel <= opts.overlap_tolerance {
+                rep.converged = true;
+                rep.jammed = false;
+                break;
+            }
+            if rep.force_residual <= opts.tolerance {
+                rep.converged = true;
+                rep.jammed = true;
+                break;
+            }
+            if it == opts.max_iterations {
+                break;
+            }
+            let k_scale = sc.max_stiffness.max(f64::MIN_POSITIVE);
+            if !lambda.is_finite() {
+                lambda = opts.initial_damping * k_scale;
+            }
+            // a floor keeps rattler rows (no contact, zero gradient) regular
+            lambda = lambda.max(1e-12 * k_scale);
+            rep.final_damping_rel = lambda / k_scale;
+            if lambda > 1e12 * k_scale {
+                break;
+            }
+            for r in 0..nd {
+                self.mech_lu.add(r, r, lambda - on_diagonal);
+            }
+            on_diagonal = lambda;
+            if self.mech_lu.factorize().is_err() {
+                lambda *= nu;
+                nu *= 2.0;
+                rep.rejected_steps += 1;
+                continue;
+            }
+            rep.factorizations += 1;
+            for (s, g) in step.iter_mut().zip(&grad) {
+                *s = -g;
+            }
+            self.mech_lu.solve(&mut step);
+            if step.iter().any(|v| !v.is_finite()) {
+                lambda *= nu;
+                nu *= 2.0;
+                rep.rejected_steps += 1;
+                continue;
+            }
+            let mut smax = 0.0f64;
+            for i in 0..n {
+                let l2: f64 = (0..D).map(|c| step[i * D + c] * step[i * D + c]).sum();
+                smax = smax.max(l2);
+            }
+            let smax = smax.sqrt();
+            let alpha = if smax > cap { cap / smax } else { 1.0 };
+            let gd: f64 = grad.iter().zip(&step).map(|(g, s)| g * s).sum();
+            let dd: f64 = step.iter().map(|s| s * s).sum();
+            // quadratic model at s = alpha d, with H d = -g - lambda d
+            let pred = -(alpha * gd + 0.5 * alpha * alpha * (-gd - lambda * dd));
+            for i in 0..n {
+                for c in 0..D {
+                    du[i][c] = alpha * step[i * D + c];
+                }
+            }
+            let actual = -energy_change(&self.system, &self.state.geometry, &temps, &loads, &du);
+            let rho = if pred > 0.0 { actual / pred } else { -1.0 };
+            if rho > 1e-4 {
+                self.state
+                    .geometry
+                    .commit(&self.system, Increment { du: &du, dtheta: &zeros }, &loads);
+                rep.energy_decrease_j += actual;
+                let mut far = false;
+                for (m, d) in moved.iter_mut().zip(&du) {
+                    *m += d;
+                    far |= m.norm() > 0.4 * margin;
+                }
+                if far {
+                    let pos = self.positions();
+                    self.rebuild(&pos, None);
+                    self.mech_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
+                    moved.fill(Vector::<D>::zeros());
+                    rep.rebuilds += 1;
+                }
+                sc = gradient_hessian(
+                    &self.system,
+                    &self.state.geometry,
+                    &temps,
+                    &loads,
+                    &mut grad,
+                    Some(&mut self.mech_lu),
+                );
+                on_diagonal = 0.0;
+                if alpha == 1.0 {
+                    lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+                }
+                nu = 2.0;
+            } else {
+                lambda *= nu;
+                nu *= 2.0;
+                rep.rejected_steps += 1;
+            }
+        }
+        rep
+    }
+}
