@@ -3,16 +3,20 @@
 //! with the globalisation physics.md section 5 asks for:
 //!
 //! 1. predictor: the walls' increments spread affinely through the box;
-//! 2. FIRE on the Hertz energy at fixed temperatures, until the bed is in
-//!    equilibrium (jammed) or every overlap has relaxed (unjammed: no load);
-//! 3. candidate pairs rebuilt from the current positions (cell list with a
+//! 2. relaxation of the mechanics at fixed temperatures: the trust-region
+//!    minimisation of the Hertz energy (`trust_region.rs`, default; minimal
+//!    motion) or FIRE (`fire.rs`), until the bed is in equilibrium (jammed)
+//!    or every overlap has relaxed (unjammed: no load);
+//! 3. on the coupled path: heat at fixed contacts alternated with 2 until
+//!    the radii settle (`settle`);
+//! 4. candidate pairs rebuilt from the current positions (cell list with a
 //!    margin) and a new relative [`Geometry`] built from them;
-//! 4. rattlers found (fewer than D + 1 load-bearing contacts, pruned
+//! 5. rattlers found (fewer than D + 1 load-bearing contacts, pruned
 //!    repeatedly) and taken out of the solve: their pairs are dropped and
-//!    their unknowns fixed;
-//! 5. Newton (heat and mechanics together when expansion couples them) on
-//!    the rest, to the tight tolerance of [`NewtonOptions`]; on failure more
-//!    FIRE and Newton again, then the increment is halved.
+//!    their unknowns fixed; floating clusters are fixed out of the heat;
+//! 6. Newton (heat and mechanics together when expansion couples them) on
+//!    the rest, to the tight tolerance of [`NewtonOptions`]; on failure the
+//!    relaxation and Newton again, then the increment is halved.
 //!
 //! Rattlers get the mean temperature of their non-rattler neighbours
 //! (`rattlers::assign_temperatures`).
