@@ -231,7 +231,8 @@ pub(super) fn solve(
         (_, Thermal::Temperature(b)) => (b, b),
         _ => unreachable!("validated"),
     };
-    if s_state.is_none() {
+    // (a state without contact carries placeholder temperatures: start from the linear profile then too)
+    if !matches!(*s_state, Some(s) if s > 0.0) {
         for (j, tj) in t.iter_mut().enumerate() {
             *tj = tl + (tr - tl) * j as f64 / m as f64;
         }

@@ -1,0 +1,159 @@
+//! The reduced extremes matrices of issue 8 for the bed, the rod, the
+//! coupled chain and the FMU path (the chain's are in extremes_chain.rs):
+//! every cell is converged with its balances holding (per particle or cell,
+//! and overall, to 1e-8), flagged with a validity warning, or refused with
+//! an error naming the cause; none panics or is unbalanced. The FMU cells
+//! need `hotpress fmu --out target/fmu` (scripts/test runs it first) and
+//! are skipped, and said so, without it.
+
+use hotpress::report::extremes::{bed, coupled, fmu, rod, Cell, Outcome, Size};
+use std::path::Path;
+
+/// Every cell converged, flagged, refused with a cause, or skipped; all the
+/// offenders are listed at once.
+fn assert_sound(cells: &[Cell]) {
+    let bad: Vec<String> = cells
+        .iter()
+        .filter(|c| {
+            !matches!(
+                c.outcome,
+                Outcome::Converged | Outcome::Flagged | Outcome::Refused | Outcome::Skipped
+            ) || (c.outcome == Outcome::Refused && c.message.is_empty())
+        })
+        .map(|c| format!("{c:?}"))
+        .collect();
+    assert!(bad.is_empty(), "{} unsound cells:\n{}", bad.len(), bad.join("\n"));
+}
+
+fn ok(c: &Cell) -> bool {
+    matches!(c.outcome, Outcome::Converged | Outcome::Flagged)
+}
+
+/// The cells `pick` selects must all converge (or be flagged); all offenders at once.
+fn assert_converge<'a>(cells: impl IntoIterator<Item = &'a Cell>, what: &str) {
+    let bad: Vec<String> = cells.into_iter().filter(|c| !ok(c)).map(|c| format!("{c:?}")).collect();
+    assert!(bad.is_empty(), "{what}: {} cells not converged:\n{}", bad.len(), bad.join("\n"));
+}
+
+/// The 2D square lattices (3x3 steel, 4x4 mixed) at eps 1e-3 with the top
+/// wall 1200 K hotter are refused (see `hot_square_lattice_at_small_strain_converges`).
+fn known_bed_failure(c: &Cell) -> bool {
+    c.case.starts_with("2D Square") && c.eps == 1e-3 && c.dt_k == 1200.0
+}
+
+/// Known failure (reported to the lead, src/bed): a 3x3 square lattice of
+/// ss304 compressed by 1e-3 of its height with the top wall at 1493 K (the
+/// bottom at 293 K, sides insulated, h_w 1e7) is refused: "no convergence at
+/// load step 0 (load fraction 1.000000) after 0 iterations: force residual
+/// 3.3e-10, heat residual 1.0". The same lattice at 0 K or at eps = 0.1
+/// converges, and so does the chain it is made of; the 4x4 teflon/conductor
+/// checkerboard fails the same way at the same load. (The error's step and
+/// fraction are placeholders, not the increment that failed.) Run with --ignored.
+#[test]
+#[ignore = "known failure in src/bed; see the comment"]
+fn hot_square_lattice_at_small_strain_converges() {
+    let case = bed::lattice_case::<2>(hotpress::packing::lattice::LatticeKind::Square, [3, 3], false);
+    let c = bed::run_cell(&case, 1e-3, 1200.0, 1e7);
+    assert!(ok(&c), "{c:?}");
+}
+
+#[test]
+fn bed_cells_balance_or_are_refused() {
+    let cells = bed::matrix(Size::Reduced);
+    assert_sound(&cells);
+    // a lattice compressed by 1e-3, cold or hot, converges in 2D and 3D, pure and mixed
+    for name in [
+        "2D Square 3x3",
+        "2D Square 4x4 mixed",
+        "3D SimpleCubic 2x2x2",
+        "3D SimpleCubic 2x2x2 mixed",
+    ] {
+        assert!(cells.iter().any(|c| c.case == name), "{name}");
+        assert_converge(
+            cells
+                .iter()
+                .filter(|c| c.case == name && c.eps == 1e-3 && c.dt_k >= 0.0 && !known_bed_failure(c)),
+            name,
+        );
+    }
+    // pulled apart: no load, nothing refused
+    assert_converge(cells.iter().filter(|c| c.eps < 0.0 && !c.case.contains("path")), "pulled apart");
+    // every stage of the steel lattices' load paths converges
+    assert_converge(
+        cells.iter().filter(|c| c.case.contains("path") && !c.case.contains("mixed")),
+        "load path",
+    );
+}
+
+#[test]
+fn rod_cells_balance_or_name_the_formula_left() {
+    let cells = rod::matrix(Size::Reduced);
+    assert_sound(&cells);
+    assert_converge(
+        cells
+            .iter()
+            .filter(|c| c.eps > 0.0 && c.eps <= 0.1 && c.dt_k >= 0.0 && c.dt_k <= 1200.0),
+        "rod",
+    );
+    // teflon at 5293 K: alpha theta = 1.25 leaves the domain of 5.26, named in the refusal
+    let past: Vec<_> = cells
+        .iter()
+        .filter(|c| c.material == "teflon" && c.dt_k == 5000.0 && c.case.starts_with("improved approx"))
+        .collect();
+    assert_eq!(past.len(), 1);
+    assert_eq!(past[0].outcome, Outcome::Refused, "{:?}", past[0]);
+    assert!(past[0].message.contains("5.26"), "{:?}", past[0]);
+    assert_converge(cells.iter().filter(|c| c.case.contains("path")), "rod load path");
+}
+
+#[test]
+fn coupled_cells_balance_or_are_refused() {
+    let cells = coupled::matrix(Size::Reduced);
+    assert_sound(&cells);
+    assert_converge(cells.iter().filter(|c| c.eps > 0.0 && c.dt_k >= 0.0), "coupled");
+}
+
+#[test]
+fn fmu_cells_balance_and_equal_the_library() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    let cells = fmu::matrix(Size::Reduced, &dir);
+    assert_sound(&cells);
+    if cells.iter().all(|c| c.outcome == Outcome::Skipped) {
+        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", dir.display());
+        return;
+    }
+    assert!(cells.iter().all(|c| c.outcome != Outcome::Skipped), "some FMUs missing");
+    assert_converge(
+        cells
+            .iter()
+            .filter(|c| c.eps >= 0.0 && c.eps <= 0.1 && c.dt_k >= 0.0 && c.material == "ss304"),
+        "fmu",
+    );
+}
+
+#[test]
+fn a_rod_warm_started_without_contact_finds_the_contact_heating_closes() {
+    // walls 1% apart, right wall +1200 K: expansion closes the gap. From the
+    // no-contact reference state the rod must find the same answer as a
+    // fresh solve (the rod FMU starts every run from that state); it
+    // returned sigma = 0 before the fix in continuum/solver.rs.
+    use hotpress::continuum::{solve, Rod, RodBoundary, RodSpec};
+    use hotpress::effective::{AlphaForm, ExpansionModel};
+    let c = hotpress::chain::ChainSpec::new(hotpress::Material::ss304(), 10, 3.175e-3);
+    let sp = RodSpec::for_chain(&c, 20, ExpansionModel::Improved(AlphaForm::Full));
+    let bc = RodBoundary::strain(&sp, -0.01, 293.0, 1493.0);
+    let fresh = solve(sp.clone(), &bc).unwrap();
+    assert!(fresh.contact && fresh.stress_pa > 0.0);
+    let mut r = Rod::new(sp.clone()).unwrap();
+    let at_rest = r.solve(&RodBoundary::strain(&sp, 0.0, 293.0, 293.0)).unwrap();
+    assert!(!at_rest.contact);
+    let warm = r.solve(&bc).unwrap();
+    // both converge to the rod's 1e-12 tolerance from different starts
+    assert!(
+        (warm.stress_pa - fresh.stress_pa).abs() <= 1e-9 * fresh.stress_pa,
+        "{} vs {}",
+        warm.stress_pa,
+        fresh.stress_pa
+    );
+    assert!((warm.heat_flow_w - fresh.heat_flow_w).abs() <= 1e-9 * fresh.heat_flow_w.abs());
+}
