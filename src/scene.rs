@@ -230,6 +230,17 @@ impl Scene {
         if D != self.dimension {
             return Err(Error::invalid("dimension", self.dimension, &format!("{D}")));
         }
+        // before the packing: a wrong count of fractions would show as a particle's material out of range
+        let n_mat = self.materials.len();
+        if let ParticlesEntry::Deposition { material_fractions, .. } = &self.particles {
+            if !material_fractions.is_empty() && material_fractions.len() != n_mat {
+                return Err(Error::invalid(
+                    "particles.material_fractions",
+                    material_fractions.len(),
+                    &format!("one per material ({n_mat})"),
+                ));
+            }
+        }
         let p = match &self.particles {
             ParticlesEntry::Deposition {
                 count,
@@ -258,18 +269,8 @@ impl Scene {
             }
             ParticlesEntry::Csv { path, box_m } => read_csv::<D>(&self.base_dir.join(path), box_m)?,
         };
-        let n_mat = self.materials.len();
         if let Some((i, m)) = p.materials.iter().enumerate().find(|(_, &m)| m >= n_mat) {
             return Err(Error::invalid(&format!("particle {i} material"), m, &format!("0 to {}", n_mat - 1)));
-        }
-        if let ParticlesEntry::Deposition { material_fractions, .. } = &self.particles {
-            if !material_fractions.is_empty() && material_fractions.len() != n_mat {
-                return Err(Error::invalid(
-                    "particles.material_fractions",
-                    material_fractions.len(),
-                    &format!("one per material ({n_mat})"),
-                ));
-            }
         }
         p.validate()?;
         Ok(p)
