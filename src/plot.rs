@@ -69,7 +69,12 @@ fn bounds(series: &[Series], pick: impl Fn(&(f64, f64)) -> f64, scale: Scale) ->
 
 /// Writes a chart of `series` to `path` (PNG, 900 x 600).
 pub fn chart(path: &Path, c: &Chart, series: &[Series]) -> Result<()> {
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    crate::atomic_write::with_temp_path(path, |tmp| chart_at(tmp, path, c, series))
+}
+
+/// Draws the chart into `tmp` (`path` only names it in errors).
+fn chart_at(tmp: &Path, path: &Path, c: &Chart, series: &[Series]) -> Result<()> {
+    let root = BitMapBackend::new(tmp, (900, 600)).into_drawing_area();
     root.fill(&WHITE)?;
     let (x0, x1) = bounds(series, |p| p.0, c.x_scale);
     let (y0, y1) = bounds(series, |p| p.1, c.y_scale);

@@ -82,7 +82,7 @@ pub fn write<const D: usize>(bed: &Bed<D>, dir: &Path, tag: &str) -> std::io::Re
     for f in &fvec {
         let _ = writeln!(s, "{:.10e} {:.10e} {:.10e}", f[0], f[1], f[2]);
     }
-    std::fs::write(dir.join(format!("particles{tag}.vtk")), s)?;
+    crate::atomic_write::write(&dir.join(format!("particles{tag}.vtk")), s.as_bytes())?;
 
     let lines: Vec<(usize, usize, f64, f64)> = recs
         .iter()
@@ -114,5 +114,5 @@ pub fn write<const D: usize>(bed: &Bed<D>, dir: &Path, tag: &str) -> std::io::Re
     for l in &lines {
         let _ = writeln!(c, "{:.10e}", l.3);
     }
-    std::fs::write(dir.join(format!("contacts{tag}.vtk")), c)
+    crate::atomic_write::write(&dir.join(format!("contacts{tag}.vtk")), c.as_bytes())
 }

@@ -44,7 +44,7 @@ pub fn run(a: BedArgs) -> anyhow::Result<()> {
             (serde_json::to_string_pretty(&r)?, r.error)
         }
     };
-    std::fs::write(&a.json, json.0).with_context(|| format!("writing {}", a.json.display()))?;
+    hotpress::atomic_write::write(&a.json, json.0.as_bytes()).with_context(|| format!("writing {}", a.json.display()))?;
     if let Some(e) = io_err {
         return Err(e);
     }

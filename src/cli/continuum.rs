@@ -100,7 +100,8 @@ pub fn run(a: ContinuumArgs) -> Result<()> {
         eprintln!("warning: {}", w.message);
     }
     if let Some(p) = a.json {
-        std::fs::write(&p, serde_json::to_string_pretty(&v)?).with_context(|| format!("writing {}", p.display()))?;
+        hotpress::atomic_write::write(&p, serde_json::to_string_pretty(&v)?.as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! hotpress_coupler::system for the file format) with Jacobi, Gauss-Seidel
 //! or iterative coupling, and report the iteration per step.
 
-use std::io::Write;
+use std::fmt::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -21,12 +21,11 @@ pub struct CosimArgs {
 }
 
 fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?);
-    writeln!(f, "time,iterations,residual,converged")?;
+    let mut f = String::from("time,iterations,residual,converged\n");
     for r in reports {
         writeln!(f, "{:?},{},{:e},{}", r.time, r.iterations, r.residual, r.converged as u8)?;
     }
-    Ok(())
+    hotpress::atomic_write::write(path, f.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
 }
 
 pub fn run(args: CosimArgs) -> anyhow::Result<()> {

@@ -43,7 +43,8 @@ pub fn run(a: FitAlphaArgs) -> Result<()> {
             "rms_relative": fit.rms_relative, "particles": fit.points,
             "chain_stress_pa": sol.stress_pa, "chain_heat_flow_w": sol.heat_flow_w,
         });
-        std::fs::write(&p, serde_json::to_string_pretty(&v)?).with_context(|| format!("writing {}", p.display()))?;
+        hotpress::atomic_write::write(&p, serde_json::to_string_pretty(&v)?.as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
 }

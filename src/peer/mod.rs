@@ -192,8 +192,8 @@ pub fn run_case(case: PeerCase, out: &Path, opts: &PeerOptions) -> Result<CaseRe
         expansion_rows,
     };
     let dir = out.join(case.name());
-    std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&report)?)?;
-    std::fs::write(dir.join("report.md"), markdown(&report))?;
+    crate::atomic_write::write(&dir.join("report.json"), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    crate::atomic_write::write(&dir.join("report.md"), markdown(&report).as_bytes())?;
     Ok(report)
 }
 

@@ -296,7 +296,7 @@ pub fn run(out: &Path) -> Result<()> {
             let _ = writeln!(md, "| {} | failed: {} |", c.name, e);
         }
         // write as we go: a long report leaves partial results
-        std::fs::write(out.join("README.md"), &md)?;
+        crate::atomic_write::write(&out.join("README.md"), md.as_bytes())?;
     }
     if !pf_series.is_empty() {
         let fit: Vec<(f64, f64)> = (10..40)
@@ -331,6 +331,6 @@ pub fn run(out: &Path) -> Result<()> {
     }
     let _ = writeln!(md, "\nDissertation: beta = 1.3413 athermal (literature 1.4 +/- 0.1); beta falls as the bed is heated; jamming/load from the start of the stroke. Differences are discussed in docs/beds.md.\n");
     let _ = writeln!(md, "Figures: pf_primary.png, beta_vs_compaction.png, <case>_force_chains.png, <case>_heat_chains.png, primary_493K_heat_distribution.png.");
-    std::fs::write(out.join("README.md"), md)?;
+    crate::atomic_write::write(&out.join("README.md"), md.as_bytes())?;
     Ok(())
 }

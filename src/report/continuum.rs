@@ -79,7 +79,12 @@ fn chart(out: &Path, file: &str, title: &str, xl: &str, yl: &str, series: &[Seri
 
 /// A colour map of values on a grid (x fastest), diverging blue-white-red around 0.
 fn heatmap(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[f64], xl: &str, yl: &str) -> Result<()> {
-    let root = BitMapBackend::new(path, (900, 650)).into_drawing_area();
+    crate::atomic_write::with_temp_path(path, |tmp| heatmap_at(tmp, path, title, xs, ys, z, xl, yl))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn heatmap_at(tmp: &Path, path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[f64], xl: &str, yl: &str) -> Result<()> {
+    let root = BitMapBackend::new(tmp, (900, 650)).into_drawing_area();
     root.fill(&WHITE)?;
     let (main, bar) = root.split_horizontally(780);
     let zmax = z.iter().filter(|v| v.is_finite()).fold(0.0f64, |a, v| a.max(v.abs())).max(1e-12);
@@ -761,7 +766,7 @@ pub fn run(out: &Path) -> Result<()> {
         6.0 * (0.02025f64).sqrt()
     )?;
     writeln!(md, "\nReport written in {:.1} s.", start.elapsed().as_secs_f64())?;
-    std::fs::write(out.join("README.md"), md).context("writing README.md")?;
+    crate::atomic_write::write(&out.join("README.md"), md.as_bytes()).context("writing README.md")?;
     println!(
         "report continuum: {} ({:.1} s)",
         out.join("README.md").display(),

@@ -1,0 +1,1 @@
+<?xml version="1.0"?><fmiModelDescription fmiVersion="2.0"><ModelVariables><ScalarVariable name="a" valueReference="4294967296"><Real start="nan"/></ScalarVariable></ModelVariables></fmiModelDescription>

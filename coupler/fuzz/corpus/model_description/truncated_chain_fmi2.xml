@@ -1,0 +1,2 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{2dc3df0d-b290-e714-bfaa-d33af1de495e}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpre
