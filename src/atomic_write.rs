@@ -5,6 +5,17 @@
 use std::io::Write;
 use std::path::Path;
 
+/// Temporary files are created 0600; results are files like any other (0644, as std::fs::write under the usual umask).
+fn readable(f: &std::fs::File) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        f.set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
+    let _ = f;
+    Ok(())
+}
+
 /// Writes `bytes` to `path` atomically (temporary file + rename).
 pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = match path.parent() {
@@ -13,6 +24,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     };
     std::fs::create_dir_all(dir)?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    readable(tmp.as_file())?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
@@ -31,6 +43,7 @@ pub fn with_temp_path<T, E: From<std::io::Error>>(path: &Path, write: impl FnOnc
     std::fs::create_dir_all(dir)?;
     let suffix = path.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
     let tmp = tempfile::Builder::new().prefix(".tmp-").suffix(&suffix).tempfile_in(dir)?;
+    readable(tmp.as_file())?;
     let out = write(tmp.path())?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(out)

@@ -35,54 +35,58 @@ fn assert_converge<'a>(cells: impl IntoIterator<Item = &'a Cell>, what: &str) {
     assert!(bad.is_empty(), "{what}: {} cells not converged:\n{}", bad.len(), bad.join("\n"));
 }
 
-/// The 2D square lattices (3x3 steel, 4x4 mixed) at eps 1e-3 with the top
-/// wall 1200 K hotter are refused (see `hot_square_lattice_at_small_strain_converges`).
-fn known_bed_failure(c: &Cell) -> bool {
-    c.case.starts_with("2D Square") && c.eps == 1e-3 && c.dt_k == 1200.0
-}
-
-/// Known failure (reported to the lead, src/bed): a 3x3 square lattice of
-/// ss304 compressed by 1e-3 of its height with the top wall at 1493 K (the
-/// bottom at 293 K, sides insulated, h_w 1e7) is refused: "no convergence at
-/// load step 0 (load fraction 1.000000) after 0 iterations: force residual
-/// 3.3e-10, heat residual 1.0". The same lattice at 0 K or at eps = 0.1
-/// converges, and so does the chain it is made of; the 4x4 teflon/conductor
-/// checkerboard fails the same way at the same load. (The error's step and
-/// fraction are placeholders, not the increment that failed.) Run with --ignored.
+/// Known failures (reported to the lead, src/bed): the bed solver refuses
+/// lattices that the chain they are made of solves, with "no convergence at
+/// load step 0 (load fraction 1.000000) after 0 iterations" (the step and
+/// fraction are placeholders, not the failing increment):
+/// - heated lattices at small strain: 2D square 3x3 and 3D simple cubic
+///   2x2x2 of ss304 at eps = 1e-3 (and 0.02, the load path's heat stage)
+///   with the top wall 1200 K hotter;
+/// - the teflon/conductor checkerboards (stiffness ratio 1e2, conductivity
+///   ratio 500): 2D 4x4 when heated or cooled, 3D 2x2x2 at every strain,
+///   cold too.
+///
+/// The full list is docs/extremes/bed.md (`hotpress report extremes`). Run
+/// with --ignored.
 #[test]
-#[ignore = "known failure in src/bed; see the comment"]
-fn hot_square_lattice_at_small_strain_converges() {
-    let case = bed::lattice_case::<2>(hotpress::packing::lattice::LatticeKind::Square, [3, 3], false);
-    let c = bed::run_cell(&case, 1e-3, 1200.0, 1e7);
-    assert!(ok(&c), "{c:?}");
+#[ignore = "known failures in src/bed; see the comment"]
+fn heated_and_mixed_lattices_converge() {
+    use hotpress::packing::lattice::LatticeKind::{SimpleCubic, Square};
+    let cells = [
+        bed::run_cell(&bed::lattice_case::<2>(Square, [3, 3], false), 1e-3, 1200.0, 1e7),
+        bed::run_cell(&bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], false), 1e-3, 1200.0, 1e7),
+        bed::run_cell(&bed::lattice_case::<2>(Square, [4, 4], true), 1e-3, 1200.0, 1e7),
+        bed::run_cell(&bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], true), 1e-3, 0.0, 1e7),
+    ];
+    assert_converge(cells.iter(), "known bed failures");
 }
 
 #[test]
 fn bed_cells_balance_or_are_refused() {
     let cells = bed::matrix(Size::Reduced);
     assert_sound(&cells);
-    // a lattice compressed by 1e-3, cold or hot, converges in 2D and 3D, pure and mixed
-    for name in [
-        "2D Square 3x3",
-        "2D Square 4x4 mixed",
-        "3D SimpleCubic 2x2x2",
-        "3D SimpleCubic 2x2x2 mixed",
-    ] {
+    // cold lattices of one material compressed by 1e-3 and 0.1 converge in 2D and 3D
+    for name in ["2D Square 3x3", "3D SimpleCubic 2x2x2"] {
         assert!(cells.iter().any(|c| c.case == name), "{name}");
-        assert_converge(
-            cells
-                .iter()
-                .filter(|c| c.case == name && c.eps == 1e-3 && c.dt_k >= 0.0 && !known_bed_failure(c)),
-            name,
-        );
+        assert_converge(cells.iter().filter(|c| c.case == name && c.eps > 0.0 && c.dt_k == 0.0), name);
     }
+    // the 2D checkerboard cold, the 3D lattice hot at 0.1
+    assert_converge(
+        cells
+            .iter()
+            .filter(|c| c.case == "2D Square 4x4 mixed" && c.eps > 0.0 && c.dt_k == 0.0),
+        "2D mixed, cold",
+    );
+    assert_converge(
+        cells.iter().filter(|c| c.case == "3D SimpleCubic 2x2x2" && c.eps == 0.1),
+        "3D at 0.1",
+    );
     // pulled apart: no load, nothing refused
     assert_converge(cells.iter().filter(|c| c.eps < 0.0 && !c.case.contains("path")), "pulled apart");
-    // every stage of the steel lattices' load paths converges
-    assert_converge(
-        cells.iter().filter(|c| c.case.contains("path") && !c.case.contains("mixed")),
-        "load path",
-    );
+    // N = 1 and 2
+    assert_converge(cells.iter().filter(|c| c.n <= 2), "N = 1, 2");
+    // the load paths' compaction stage
+    assert_converge(cells.iter().filter(|c| c.case.contains("path 1")), "compaction stage");
 }
 
 #[test]

@@ -48,7 +48,11 @@ pub fn run_cell(material: &Material, n: usize, zones: (usize, usize), scheme: Sc
         let residual = r.result.steps.iter().map(|s| s.residual).fold(0.0, f64::max);
         cell.worst_residual = residual;
         let finite = r.stress_pa.is_finite() && r.heat_flow_w.is_finite() && r.result.field.iter().flatten().all(|v| v.is_finite());
-        let f_scale = r.result.left_force_n.abs().max(r.result.right_force_n.abs());
+        // forces below that of a 1e-6 compaction (sigma = C_n/6 eps^1.5) are
+        // compared against it: the interface converges on scaled displacements
+        // and temperatures, and F ~ g^1.5 has no relative accuracy as g -> 0
+        let f_floor = case.chain.material.c_n() / 6.0 * 1e-9 * case.chain.cell_area();
+        let f_scale = r.result.left_force_n.abs().max(r.result.right_force_n.abs()).max(f_floor);
         let mut bad = if finite {
             rel_diff(r.result.left_force_n, r.result.right_force_n, f_scale.max(1e-300))
         } else {

@@ -120,7 +120,7 @@ fn classify(cell: &mut Cell, o: &Outputs, which: Which, material: &Material, h_w
     let mut note = String::new();
     match library(which, material, h_w, eps, t_left, t_right) {
         Some((s, q)) => {
-            let d = rel_diff(o.stress, s, 1e-300).max(rel_diff(o.right_heat, q, 1e-300));
+            let d = rel_diff(o.stress, s, 1e-300).max(rel_diff(o.right_heat, q, contact_1k));
             if d > 1e-8 {
                 note = format!("differs from the library by {d:.3e}");
                 bad = f64::INFINITY;
