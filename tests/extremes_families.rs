@@ -161,3 +161,23 @@ fn a_rod_warm_started_without_contact_finds_the_contact_heating_closes() {
     );
     assert!((warm.heat_flow_w - fresh.heat_flow_w).abs() <= 1e-9 * fresh.heat_flow_w.abs());
 }
+
+/// Known failure (reported to the lead, src/multiscale / coupler
+/// multiscale): the coupled chain with particle zones refuses the unloaded
+/// cases whose answer is zero force and heat (the full chain and the pure
+/// rod return it): ss304, N = 200, zones (20, 20), Newton, walls 1% apart
+/// and isothermal is refused by the rod component ("component rod (160
+/// particles): no convergence ... after 60 iterations"), and eps = 0 with
+/// the right wall 1200 K hotter diverges at the interface (scaled residual
+/// 2.7e6 after 2 iterations). Run with --ignored.
+#[test]
+#[ignore = "known failure in the multiscale driver; see the comment"]
+fn the_coupled_chain_with_zones_returns_the_unloaded_answer() {
+    use hotpress_coupler::multiscale::Scheme;
+    let m = hotpress::Material::ss304();
+    let cells = [
+        coupled::run_cell(&m, 200, (20, 20), Scheme::Newton, -0.01, 0.0),
+        coupled::run_cell(&m, 200, (20, 20), Scheme::Newton, 0.0, 1200.0),
+    ];
+    assert_converge(cells.iter(), "coupled, unloaded");
+}
