@@ -66,7 +66,10 @@ fn bed_run() -> (Vec<u64>, Vec<u64>, Vec<u64>) {
     }
     let s = hotpress::analysis::summarize(&bed);
     (
-        bed.positions().iter().flat_map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect(),
+        bed.positions()
+            .iter()
+            .flat_map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+            .collect(),
         bed.state.temperatures_k.iter().map(|t| t.to_bits()).collect(),
         s.walls.iter().flat_map(|w| [w.force_n.to_bits(), w.heat_w.to_bits()]).collect(),
     )
