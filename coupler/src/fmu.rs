@@ -3,7 +3,8 @@
 use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, LazyLock, Mutex, Weak};
+use std::time::Instant;
 
 use libloading::Library;
 use tempfile::TempDir;
@@ -12,6 +13,7 @@ use crate::error::Error;
 use crate::ffi2::Fmi2Api;
 use crate::ffi3::Fmi3Api;
 use crate::model_description::{self, FmiVersion, ModelDescription, Variable};
+use crate::unpack_cache::{self, CacheOutcome};
 use crate::zip_unpack::{self, UnpackLimits};
 
 /// How an FMU is imported.
@@ -28,6 +30,60 @@ pub struct ImportOptions {
     /// FMU's code may have registered callbacks into them (Python's atexit,
     /// threads), and unloading them under it would crash.
     pub preload: Vec<PathBuf>,
+    /// Unpack into the content-addressed cache at this root (see
+    /// `unpack_cache`) instead of a private temporary folder: an archive
+    /// is then inflated once, and loading it again in this process returns
+    /// the already loaded `Fmu` (one library for every instance).
+    pub cache: Option<PathBuf>,
+}
+
+impl ImportOptions {
+    /// The default options with the cache at `unpack_cache::default_root()`.
+    pub fn cached() -> Self {
+        ImportOptions {
+            cache: Some(unpack_cache::default_root()),
+            ..Default::default()
+        }
+    }
+}
+
+/// What one `load` did and what each part cost (wall time, s).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadReport {
+    /// None: unpacked into a private temporary folder.
+    pub cache: Option<CacheOutcome>,
+    /// The archive was hashed (false: memo, or no cache).
+    pub hashed: bool,
+    /// The `Fmu` was already loaded in this process and is shared.
+    pub reused: bool,
+    pub hash_s: f64,
+    /// Unpacking, or the cache entry's check (plus unpacking on a miss).
+    pub unpack_s: f64,
+    /// Reading and parsing modelDescription.xml.
+    pub parse_s: f64,
+    /// dlopen of the binary and resolving its FMI functions.
+    pub dlopen_s: f64,
+    pub total_s: f64,
+}
+
+/// FMUs loaded from the cache in this process, by content hash.
+static LOADED: LazyLock<Mutex<Vec<(String, Weak<Fmu>)>>> = LazyLock::new(|| Mutex::new(Vec::new()));
+
+/// Where the unpacked files live.
+enum Unpacked {
+    /// Removed when the `Fmu` drops.
+    Private(TempDir),
+    /// A cache entry (kept).
+    Cached(PathBuf),
+}
+
+impl Unpacked {
+    fn path(&self) -> &Path {
+        match self {
+            Unpacked::Private(t) => t.path(),
+            Unpacked::Cached(p) => p,
+        }
+    }
 }
 
 pub(crate) enum Api {
@@ -42,7 +98,7 @@ pub struct Fmu {
     /// The binary; its function pointers in `api` are valid while it lives.
     /// Declared before `dir` so it is unloaded before the folder goes.
     _lib: Library,
-    dir: TempDir,
+    dir: Unpacked,
     source: PathBuf,
 }
 
@@ -72,7 +128,45 @@ fn preload(path: &Path) -> Result<(), Error> {
 impl Fmu {
     /// Unpacks, parses and loads `path`.
     pub fn load(path: &Path, options: &ImportOptions) -> Result<Arc<Fmu>, Error> {
-        let dir = zip_unpack::unpack(path, options.limits)?;
+        Ok(Fmu::load_reported(path, options)?.0)
+    }
+
+    /// `load`, with what it did and cost.
+    pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, LoadReport), Error> {
+        let start = Instant::now();
+        let mut report = LoadReport::default();
+        let (dir, hash) = match &options.cache {
+            None => {
+                let dir = zip_unpack::unpack(path, options.limits)?;
+                report.unpack_s = start.elapsed().as_secs_f64();
+                (Unpacked::Private(dir), None)
+            }
+            Some(root) => {
+                let c = unpack_cache::unpack_cached(path, options.limits, root)?;
+                report.cache = Some(c.outcome);
+                report.hashed = c.hashed;
+                report.hash_s = c.hash_s;
+                report.unpack_s = c.entry_s;
+                let mut loaded = LOADED.lock().unwrap_or_else(|e| e.into_inner());
+                loaded.retain(|(_, w)| w.strong_count() > 0);
+                if let Some(f) = loaded.iter().find(|(h, _)| *h == c.content_hash).and_then(|(_, w)| w.upgrade()) {
+                    report.reused = true;
+                    report.total_s = start.elapsed().as_secs_f64();
+                    return Ok((f, report));
+                }
+                (Unpacked::Cached(c.dir), Some(c.content_hash))
+            }
+        };
+        let fmu = Fmu::open_unpacked(path, dir, options, &mut report)?;
+        if let Some(h) = hash {
+            LOADED.lock().unwrap_or_else(|e| e.into_inner()).push((h, Arc::downgrade(&fmu)));
+        }
+        report.total_s = start.elapsed().as_secs_f64();
+        Ok((fmu, report))
+    }
+
+    fn open_unpacked(path: &Path, dir: Unpacked, options: &ImportOptions, report: &mut LoadReport) -> Result<Arc<Fmu>, Error> {
+        let t_parse = Instant::now();
         let md_path = dir.path().join("modelDescription.xml");
         if !md_path.is_file() {
             return Err(Error::NoModelDescription);
@@ -120,6 +214,8 @@ impl Fmu {
                 found: if found.is_empty() { "none".into() } else { found },
             });
         }
+        report.parse_s = t_parse.elapsed().as_secs_f64();
+        let t_open = Instant::now();
         for p in &options.preload {
             preload(p)?;
         }
@@ -134,6 +230,7 @@ impl Fmu {
             FmiVersion::V3 => Api::V3(Fmi3Api::load(&lib)?),
         };
         let by_name = md.variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
+        report.dlopen_s = t_open.elapsed().as_secs_f64();
         Ok(Arc::new(Fmu {
             md,
             api,
@@ -144,7 +241,7 @@ impl Fmu {
         }))
     }
 
-    /// The unpacked folder (removed when the `Fmu` drops).
+    /// The unpacked folder (removed when the `Fmu` drops, unless it is a cache entry).
     pub fn dir(&self) -> &Path {
         self.dir.path()
     }

@@ -22,6 +22,7 @@ pub mod multiscale;
 pub mod output_csv;
 pub mod simulate;
 pub mod system;
+pub mod unpack_cache;
 pub mod zip_unpack;
 
 pub use error::{Error, Status};

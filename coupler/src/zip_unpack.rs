@@ -48,6 +48,8 @@ pub enum UnpackError {
     Io { name: String, source: io::Error },
     #[error("cannot create a temporary folder for the FMU: {0}")]
     TempDir(io::Error),
+    #[error("FMU cache {path}: {why}")]
+    Cache { path: PathBuf, why: String },
 }
 
 /// Checks one archive entry name and returns the relative path it may be
@@ -82,9 +84,28 @@ pub fn safe_relative_path(name: &str) -> Result<PathBuf, UnpackError> {
     Ok(out)
 }
 
+/// One file written by [`unpack_into`]: its relative path, its size and the
+/// CRC-32 the archive records for it (checked by the zip reader on the way out).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnpackedFile {
+    pub rel: PathBuf,
+    pub size: u64,
+    pub crc32: u32,
+}
+
 /// Unpacks `fmu` into a new temporary folder, which is removed when the
 /// returned `TempDir` drops (also when this function fails part-way).
 pub fn unpack(fmu: &Path, limits: UnpackLimits) -> Result<TempDir, UnpackError> {
+    let dir = tempfile::Builder::new()
+        .prefix("hotpress-fmu-")
+        .tempdir()
+        .map_err(UnpackError::TempDir)?;
+    unpack_into(fmu, limits, dir.path())?;
+    Ok(dir)
+}
+
+/// Unpacks `fmu` into the existing, empty folder `dir`; returns the files written.
+pub fn unpack_into(fmu: &Path, limits: UnpackLimits, dir: &Path) -> Result<Vec<UnpackedFile>, UnpackError> {
     let file = File::open(fmu).map_err(|source| UnpackError::Open {
         path: fmu.to_path_buf(),
         source,
@@ -107,21 +128,18 @@ pub fn unpack(fmu: &Path, limits: UnpackLimits) -> Result<TempDir, UnpackError> 
             source,
         })?;
         let rel = safe_relative_path(entry.name())?;
-        targets.push((rel, entry.is_dir()));
+        targets.push((rel, entry.is_dir(), entry.crc32()));
     }
 
-    let dir = tempfile::Builder::new()
-        .prefix("hotpress-fmu-")
-        .tempdir()
-        .map_err(UnpackError::TempDir)?;
+    let mut written = Vec::with_capacity(targets.len());
     let mut total: u64 = 0;
-    for (i, (rel, is_dir)) in targets.into_iter().enumerate() {
+    for (i, (rel, is_dir, crc32)) in targets.into_iter().enumerate() {
         let name = rel.display().to_string();
         let io_err = |source| UnpackError::Io {
             name: name.clone(),
             source,
         };
-        let target = dir.path().join(&rel);
+        let target = dir.join(&rel);
         if is_dir {
             fs::create_dir_all(&target).map_err(io_err)?;
             continue;
@@ -138,7 +156,8 @@ pub fn unpack(fmu: &Path, limits: UnpackLimits) -> Result<TempDir, UnpackError> 
         // arrives, the archive is over the limit.
         let budget = limits.max_total_bytes - total;
         let mut limited = (&mut entry).take(budget + 1);
-        let mut buf = [0u8; 64 * 1024];
+        let mut buf = vec![0u8; 256 * 1024];
+        let start = total;
         loop {
             let n = limited.read(&mut buf).map_err(io_err)?;
             if n == 0 {
@@ -153,8 +172,13 @@ pub fn unpack(fmu: &Path, limits: UnpackLimits) -> Result<TempDir, UnpackError> 
             }
             out.write_all(&buf[..n]).map_err(io_err)?;
         }
+        written.push(UnpackedFile {
+            rel,
+            size: total - start,
+            crc32,
+        });
     }
-    Ok(dir)
+    Ok(written)
 }
 
 #[cfg(test)]
