@@ -118,13 +118,15 @@ fn prepare_root(root: &Path) -> Result<(), UnpackError> {
     for sub in ["by-file"] {
         let p = root.join(sub);
         if !p.is_dir() {
-            fs::DirBuilder::new().mode(0o700).create(&p).or_else(|e| {
-                if p.is_dir() {
-                    Ok(())
-                } else {
-                    Err(cache_err(&p, e.to_string()))
-                }
-            })?;
+            fs::DirBuilder::new().mode(0o700).create(&p).or_else(
+                |e| {
+                    if p.is_dir() {
+                        Ok(())
+                    } else {
+                        Err(cache_err(&p, e.to_string()))
+                    }
+                },
+            )?;
         }
     }
     Ok(())
@@ -218,11 +220,7 @@ fn check_entry(dir: &Path, hash: &str) -> Result<(), String> {
     let mut files = 0;
     for line in lines {
         if line == "end" {
-            return if files > 0 {
-                Ok(())
-            } else {
-                Err("manifest lists no files".into())
-            };
+            return if files > 0 { Ok(()) } else { Err("manifest lists no files".into()) };
         }
         let mut parts = line.splitn(3, ' ');
         let (Some(size), Some(mtime), Some(rel)) = (parts.next(), parts.next(), parts.next()) else {
@@ -417,23 +415,42 @@ mod tests {
         // truncated file
         fs::write(&so, b"bin").unwrap();
         let b = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
-        assert!(matches!(&b.outcome, CacheOutcome::Replaced(w) if w.contains("bytes")), "{:?}", b.outcome);
+        assert!(
+            matches!(&b.outcome, CacheOutcome::Replaced(w) if w.contains("bytes")),
+            "{:?}",
+            b.outcome
+        );
         assert_eq!(fs::read(&so).unwrap(), b"binary one");
         // same size, rewritten later (the coarse file clock needs a tick to move)
         std::thread::sleep(Duration::from_millis(20));
         fs::write(&so, b"BINARY ONE").unwrap();
         let c = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
-        assert!(matches!(&c.outcome, CacheOutcome::Replaced(w) if w.contains("modified")), "{:?}", c.outcome);
+        assert!(
+            matches!(&c.outcome, CacheOutcome::Replaced(w) if w.contains("modified")),
+            "{:?}",
+            c.outcome
+        );
         assert_eq!(fs::read(&so).unwrap(), b"binary one");
         // an interrupted unpack that somehow got the final name: no manifest
         fs::remove_file(a.dir.join(MANIFEST)).unwrap();
         let d = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
-        assert!(matches!(&d.outcome, CacheOutcome::Replaced(w) if w.contains("manifest")), "{:?}", d.outcome);
+        assert!(
+            matches!(&d.outcome, CacheOutcome::Replaced(w) if w.contains("manifest")),
+            "{:?}",
+            d.outcome
+        );
         // a deleted file
         fs::remove_file(&so).unwrap();
         let e = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
-        assert!(matches!(&e.outcome, CacheOutcome::Replaced(w) if w.contains("missing")), "{:?}", e.outcome);
-        assert_eq!(unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap().outcome, CacheOutcome::Hit);
+        assert!(
+            matches!(&e.outcome, CacheOutcome::Replaced(w) if w.contains("missing")),
+            "{:?}",
+            e.outcome
+        );
+        assert_eq!(
+            unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap().outcome,
+            CacheOutcome::Hit
+        );
         // nothing left behind but the entry and the memo
         let names: Vec<String> = fs::read_dir(&root)
             .unwrap()

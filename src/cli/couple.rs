@@ -5,9 +5,13 @@
 use super::chain::ChainFlags;
 use anyhow::{bail, Context, Result};
 use hotpress::atomic_write;
+use hotpress::multiscale::fmi;
 use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
+use hotpress_coupler::fmu::LoadReport;
 use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
 use hotpress_coupler::multiscale::Scheme;
+use hotpress_coupler::unpack_cache::CacheOutcome;
+use hotpress_coupler::ImportOptions;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -34,6 +38,11 @@ pub struct CoupleArgs {
     /// The chain FMU (default: target/fmu/fmi2/hotpress_chain.fmu, packed with `hotpress fmu` when missing).
     #[arg(long)]
     pub fmu: Option<PathBuf>,
+    /// Where unpacked FMUs are cached: a folder, or `off` (unpack into a
+    /// private temporary folder every run). Default: $HOTPRESS_FMU_CACHE,
+    /// else ~/.cache/hotpress/fmu.
+    #[arg(long)]
+    pub fmu_cache: Option<String>,
     /// Particles per side the auto zones start from.
     #[arg(long, default_value_t = 16)]
     pub zone_start: usize,
@@ -90,19 +99,30 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     let path = args.chain.path_options()?;
     let zones = parse_zones(&args.zones, args.tolerance, args.zone_start)?;
     let scheme = Scheme::parse(&args.scheme)?;
+    let mut import = ImportOptions::cached();
+    match args.fmu_cache.as_deref() {
+        None => {}
+        Some("off") => import.cache = None,
+        Some(dir) => import.cache = Some(PathBuf::from(dir)),
+    }
     let clock = std::time::Instant::now();
+    let cpu0 = hotpress::bench::thread_cpu_s();
+    let mut loads: Vec<(&str, LoadReport)> = Vec::new();
     // the FMUs carry the default contact laws only
     let default_laws =
         spec.conductance == hotpress::laws::ConductanceModel::default() && spec.expansion == hotpress::laws::ExpansionLaw::default();
-    let load_fmi = || -> Result<ComponentBackend> {
+    let mut load_fmi = || -> Result<ComponentBackend> {
         if !default_laws {
             bail!("the chain FMU has the default --conductance and --expansion only (use --backend in-process for others)");
         }
-        let chain = hotpress::multiscale::fmi::load(&chain_fmu(args.fmu.as_deref())?)?;
+        let (chain, report) = fmi::load_reported(&chain_fmu(args.fmu.as_deref())?, &import)?;
+        loads.push(("chain", report));
         // the rod FMU beside it, for the Newton scheme (Dirichlet ends)
         let rod_path = chain.source().with_file_name("hotpress_rod.fmu");
         let rod = if scheme == Scheme::Newton && rod_path.is_file() {
-            Some(hotpress::multiscale::fmi::load(&rod_path)?)
+            let (rod, report) = fmi::load_reported(&rod_path, &import)?;
+            loads.push(("rod", report));
+            Some(rod)
         } else {
             None
         };
@@ -126,6 +146,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         ComponentBackend::Fmi { rod: None, .. } => "fmi (chain zones; rod in-process)",
     };
     let load_s = clock.elapsed().as_secs_f64();
+    let load_cpu_s = hotpress::bench::thread_cpu_s() - cpu0;
     let mut case = CaseSpec::new(spec, args.chain.strain, args.chain.t_left, args.chain.t_right);
     case.path = path;
     if args.rod_cells == 0 || args.rod_cells > 100_000_000 {
@@ -139,10 +160,16 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         steps: 1,
         heat_floor_w: case.heat_floor_w(),
     };
-    // wall_time_s: the coupled solve with every FMI call (instantiation,
-    // set/get, doStep, state save/restore); unpacking and loading the FMU
-    // archives, a one-off per process, is reported beside it
+    // wall_time_s: the coupled run with every FMI call (instantiation,
+    // set/get, doStep, state save/restore); end_to_end_s adds loading the
+    // FMUs (from the unpack cache when warm; the first run of an archive
+    // unpacks it, which fmu_load says)
     let c = setup::run_coupled(&case, backend, zones, options)?;
+    let end_to_end_s = load_s + c.wall_time_s;
+    let end_to_end_cpu_s = load_cpu_s + c.cpu_time_s;
+    let unpacked_now = loads
+        .iter()
+        .any(|(_, r)| !matches!(r.cache, Some(hotpress_coupler::unpack_cache::CacheOutcome::Hit)) && !r.reused);
     let r = &c.result;
     let mut out = json!({
         "stress_pa": c.stress_pa,
@@ -156,8 +183,16 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         "backend": backend_name,
         "error_estimate": r.estimate,
         "wall_time_s": c.wall_time_s,
+        "cpu_time_s": c.cpu_time_s,
+        "setup_s": c.setup_s,
+        "solve_s": c.wall_time_s - c.setup_s,
         "fmu_load_s": load_s,
-        "wall_time_with_fmu_load_s": c.wall_time_s + load_s,
+        "fmu_load_cpu_s": load_cpu_s,
+        "fmu_load": loads.iter().map(|(k, r)| (k.to_string(), load_json(r))).collect::<serde_json::Map<_, _>>(),
+        "fmu_unpacked_this_run": unpacked_now,
+        "end_to_end_s": end_to_end_s,
+        "end_to_end_cpu_s": end_to_end_cpu_s,
+        "wall_time_with_fmu_load_s": end_to_end_s,
     });
     println!(
         "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s",
@@ -171,23 +206,65 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         backend_name,
         c.wall_time_s
     );
+    println!(
+        "timing:  FMU load {:.4} s{}, components {:.4} s, solve {:.4} s; end to end {:.4} s ({:.4} s CPU)",
+        load_s,
+        if loads.is_empty() {
+            ""
+        } else if unpacked_now {
+            " (unpacked now: first use of these archives)"
+        } else {
+            " (from the unpack cache)"
+        },
+        c.setup_s,
+        c.wall_time_s - c.setup_s,
+        end_to_end_s,
+        end_to_end_cpu_s
+    );
     if args.check_full {
         let full = setup::run_full(&case)?;
         let e = setup::errors(&case, &c, &full);
-        out["full"] = json!({"stress_pa": full.stress_pa, "heat_flow_w": full.heat_flow_w, "wall_time_s": full.wall_time_s});
+        out["full"] = json!({"stress_pa": full.stress_pa, "heat_flow_w": full.heat_flow_w, "wall_time_s": full.wall_time_s, "cpu_time_s": full.cpu_time_s});
         out["error"] = serde_json::to_value(e)?;
         out["speedup"] = json!(full.wall_time_s / c.wall_time_s);
+        out["speedup_end_to_end"] = json!(full.wall_time_s / end_to_end_s);
+        out["speedup_end_to_end_cpu"] = json!(full.cpu_time_s / end_to_end_cpu_s);
         println!(
             "full:    {} particles; stress {:.6e} Pa, heat flow {:.6e} W; {:.3} s",
             case.chain.n_particles, full.stress_pa, full.heat_flow_w, full.wall_time_s
         );
         println!(
-            "error:   stress {:.3e}, heat flow {:.3e}, displacement (max, / stroke) {:.3e}, temperature (max, / dT) {:.3e}; coupled is {:.1}x faster",
-            e.stress_rel, e.heat_flow_rel, e.displacement_max_rel, e.temperature_max_rel, full.wall_time_s / c.wall_time_s
+            "error:   stress {:.3e}, heat flow {:.3e}, displacement (max, / stroke) {:.3e}, temperature (max, / dT) {:.3e}",
+            e.stress_rel, e.heat_flow_rel, e.displacement_max_rel, e.temperature_max_rel
+        );
+        println!(
+            "speed:   coupled is {:.1}x faster end to end ({:.1}x in CPU time; {:.1}x without loading the FMUs)",
+            full.wall_time_s / end_to_end_s,
+            full.cpu_time_s / end_to_end_cpu_s,
+            full.wall_time_s / c.wall_time_s
         );
     }
     if let Some(p) = &args.json {
         atomic_write::write(p, serde_json::to_string_pretty(&out)?.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
     }
     Ok(())
+}
+
+fn load_json(r: &LoadReport) -> serde_json::Value {
+    json!({
+        "cache": match &r.cache {
+            None => "off".to_string(),
+            Some(CacheOutcome::Hit) => "hit".to_string(),
+            Some(CacheOutcome::Unpacked) => "unpacked".to_string(),
+            Some(CacheOutcome::Raced) => "raced".to_string(),
+            Some(CacheOutcome::Replaced(why)) => format!("replaced ({why})"),
+        },
+        "reused_in_process": r.reused,
+        "hashed": r.hashed,
+        "hash_s": r.hash_s,
+        "unpack_s": r.unpack_s,
+        "parse_s": r.parse_s,
+        "dlopen_s": r.dlopen_s,
+        "total_s": r.total_s,
+    })
 }

@@ -231,7 +231,12 @@ pub(super) fn solve(
         (_, Thermal::Temperature(b)) => (b, b),
         _ => unreachable!("validated"),
     };
-    if s_state.is_none() {
+    // a previous state without contact (s = 0) holds placeholder temperatures
+    // (linear between its old ends), not a solution: start as a fresh rod does,
+    // or the compatibility guess at those temperatures can miss the thermal
+    // expansion that closes the contact at the new ones
+    let warm = matches!(*s_state, Some(s) if s > 0.0);
+    if !warm {
         for (j, tj) in t.iter_mut().enumerate() {
             *tj = tl + (tr - tl) * j as f64 / m as f64;
         }

@@ -11,6 +11,7 @@
 //! one per interface; at the default h_w = 1e7 it is about 1% of one
 //! contact's resistance 1 / (4 a k) (ss304), i.e. ~1e-2 / N of the column's.
 
+use hotpress_coupler::fmu::LoadReport;
 use hotpress_coupler::multiscale::{FmiComponent, MultiscaleError, Port, Result};
 use hotpress_coupler::{Fmu, ImportOptions, Instance};
 use std::path::Path;
@@ -27,8 +28,15 @@ pub const PORTS: [Port; 8] = [
     Port::RightHeatFlow,
 ];
 
+/// Loads an FMU through the unpack cache (`ImportOptions::cached`: unpacked
+/// once per archive, shared by every instance in this process).
 pub fn load(path: &Path) -> Result<Arc<Fmu>> {
-    Fmu::load(path, &ImportOptions::default()).map_err(|e| MultiscaleError::Component {
+    Ok(load_reported(path, &ImportOptions::cached())?.0)
+}
+
+/// Loads with the given import options, and what the load cost.
+pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, LoadReport)> {
+    Fmu::load_reported(path, options).map_err(|e| MultiscaleError::Component {
         component: path.display().to_string(),
         message: e.to_string(),
     })

@@ -9,7 +9,7 @@ use crate::continuum::RodSpec;
 use crate::effective::{AlphaForm, ExpansionModel};
 use crate::load_path::PathOptions;
 use hotpress_coupler::multiscale::driver::{Driver, DriverOptions, ZoneKind, Zones};
-use hotpress_coupler::multiscale::{CoupledResult, InterfaceComponent, Result, WallLoads, ZoneFactory};
+use hotpress_coupler::multiscale::{CoupledResult, InterfaceComponent, MultiscaleError, Result, WallLoads, ZoneFactory};
 use hotpress_coupler::Fmu;
 use serde::Serialize;
 use std::sync::Arc;
@@ -53,7 +53,12 @@ impl CaseSpec {
     }
 
     pub fn loads(&self) -> crate::Result<WallLoads> {
-        let l = ChainLoad::strain(&self.chain, self.eps, self.t_left_k, self.t_right_k)?;
+        self.loads_at(self.eps, self.t_left_k, self.t_right_k)
+    }
+
+    /// The wall loads of another point of a load path (strain, wall temperatures).
+    pub fn loads_at(&self, eps: f64, t_left_k: f64, t_right_k: f64) -> crate::Result<WallLoads> {
+        let l = ChainLoad::strain(&self.chain, eps, t_left_k, t_right_k)?;
         Ok(WallLoads {
             left_displacement_m: l.left_displacement_m,
             right_displacement_m: l.right_displacement_m,
@@ -74,6 +79,19 @@ pub struct Factory<'a> {
     pub case: &'a CaseSpec,
     pub backend: ComponentBackend,
     pub built: usize,
+    /// Time spent building components (FMI: instantiate, parameters, initialise), s.
+    pub setup_s: f64,
+}
+
+/// The rod FMU's `model` for an expansion model (None: the FMU has no such model).
+fn rod_model_name(e: ExpansionModel) -> Option<&'static str> {
+    match e {
+        ExpansionModel::Improved(AlphaForm::Full) => Some("improved-full"),
+        ExpansionModel::Improved(AlphaForm::Approx) => Some("improved"),
+        ExpansionModel::Improved(AlphaForm::FirstOrder) => Some("first-order"),
+        ExpansionModel::Conventional => Some("conventional"),
+        ExpansionModel::Fitted(_) => None,
+    }
 }
 
 impl ZoneFactory for Factory<'_> {
@@ -90,6 +108,22 @@ impl ZoneFactory for Factory<'_> {
     }
 
     fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let t = Instant::now();
+        let z = self.build_zone(kind, n);
+        self.setup_s += t.elapsed().as_secs_f64();
+        z
+    }
+
+    fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let t = Instant::now();
+        let r = self.build_rod(n);
+        self.setup_s += t.elapsed().as_secs_f64();
+        r
+    }
+}
+
+impl Factory<'_> {
+    fn build_zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         self.built += 1;
         let mut spec = self.case.chain.clone();
         spec.n_particles = n;
@@ -116,11 +150,33 @@ impl ZoneFactory for Factory<'_> {
         })
     }
 
-    fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+    /// The rod: an instance of the rod FMU when the backend has one (it has
+    /// Dirichlet ends only: the caller gives one for the Newton scheme only),
+    /// else in-process.
+    fn build_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let cells = n.min(self.case.rod_cells_max).max(1);
+        let name = format!("rod ({n} particles)");
+        if let ComponentBackend::Fmi { rod: Some(fmu), .. } = &self.backend {
+            let c = &self.case.chain;
+            let model = rod_model_name(self.case.expansion).ok_or_else(|| MultiscaleError::Invalid {
+                field: "expansion model",
+                value: format!("{:?}", self.case.expansion),
+                allowed: "conventional or an improved form through the rod FMU",
+            })?;
+            let p = fmi::RodParameters {
+                n_particles: n,
+                cells,
+                material: &c.material.name,
+                radius_m: c.radius_m,
+                t_ref_k: c.t_ref_k,
+                model,
+            };
+            return Ok(Box::new(fmi::rod(fmu, &name, &p)?));
+        }
         let mut c = self.case.chain.clone();
         c.n_particles = n;
-        let spec = RodSpec::for_chain(&c, n.min(self.case.rod_cells_max).max(1), self.case.expansion);
-        Ok(Box::new(RodComponent::new(&format!("rod ({n} particles)"), spec)?))
+        let spec = RodSpec::for_chain(&c, cells, self.case.expansion);
+        Ok(Box::new(RodComponent::new(&name, spec)?))
     }
 }
 
@@ -130,21 +186,49 @@ pub struct Coupled {
     pub result: CoupledResult,
     pub stress_pa: f64,
     pub heat_flow_w: f64,
+    /// The coupled run: building the components and the solve (every FMI call included).
     pub wall_time_s: f64,
+    /// CPU time of the same (this thread; the FMUs run on it).
+    pub cpu_time_s: f64,
+    /// Of wall_time_s, building the components (FMI: instantiate, set parameters, initialise).
+    pub setup_s: f64,
 }
 
 pub fn run_coupled(case: &CaseSpec, backend: ComponentBackend, zones: Zones, options: DriverOptions) -> anyhow::Result<Coupled> {
+    run_coupled_path(case, backend, None, zones, options)
+}
+
+/// The coupled run along a load path (wall loads at the end of each step;
+/// None: the case's load ramped in `options.steps` steps).
+pub fn run_coupled_path(
+    case: &CaseSpec,
+    backend: ComponentBackend,
+    path: Option<&[WallLoads]>,
+    zones: Zones,
+    options: DriverOptions,
+) -> anyhow::Result<Coupled> {
     let start = Instant::now();
+    let cpu = crate::bench::thread_cpu_s();
     let loads = case.loads()?;
-    let mut f = Factory { case, backend, built: 0 };
+    let mut f = Factory {
+        case,
+        backend,
+        built: 0,
+        setup_s: 0.0,
+    };
     let mut d = Driver::new(&mut f, options)?;
-    let result = d.run(loads, zones)?;
+    let result = match path {
+        Some(p) => d.run_path(p, zones)?,
+        None => d.run(loads, zones)?,
+    };
     let area = case.chain.cell_area();
     Ok(Coupled {
         stress_pa: result.right_force_n / area,
         heat_flow_w: result.heat_flow_w,
         result,
         wall_time_s: start.elapsed().as_secs_f64(),
+        cpu_time_s: crate::bench::thread_cpu_s() - cpu,
+        setup_s: f.setup_s,
     })
 }
 
@@ -153,6 +237,7 @@ pub struct Full {
     pub stress_pa: f64,
     pub heat_flow_w: f64,
     pub wall_time_s: f64,
+    pub cpu_time_s: f64,
     #[serde(skip)]
     pub solution: ChainSolution,
 }
@@ -160,11 +245,13 @@ pub struct Full {
 /// The full particle chain at the case's load (in-process, the reference).
 pub fn run_full(case: &CaseSpec) -> anyhow::Result<Full> {
     let start = Instant::now();
+    let cpu = crate::bench::thread_cpu_s();
     let s = chain::solve(case.chain.clone(), case.eps, case.t_left_k, case.t_right_k, &case.path)?;
     Ok(Full {
         stress_pa: s.stress_pa,
         heat_flow_w: s.heat_flow_w,
         wall_time_s: start.elapsed().as_secs_f64(),
+        cpu_time_s: crate::bench::thread_cpu_s() - cpu,
         solution: s,
     })
 }

@@ -1,10 +1,11 @@
 //! The coupled column over its load path: zones built by a [`ZoneFactory`],
-//! the load ramped in steps, at every step the interface iterated to its
-//! tolerance from the step's saved states (rollback: each iterate restarts
-//! the components from there), and with `--zones auto` the zones grown while
-//! the indicator's error estimate exceeds the user's tolerance (the path is
-//! then restarted with the larger zones, so every answer comes from one
-//! consistent layout).
+//! the load ramped in steps (or any path of wall loads), at every step the
+//! interface iterated to its tolerance from the step's saved states
+//! (rollback: each iterate restarts the components from there), and with
+//! `--zones auto` the zones adapted at every step against the user's
+//! tolerance: grown (the step solved again with the larger zones) while the
+//! indicator's error estimate exceeds it, shrunk when a layout with smaller
+//! zones meets it too (tried when the estimate is below a quarter of it).
 
 use super::component::{InterfaceComponent, Port};
 use super::indicator::{self, ZoneDiscrepancy};
@@ -66,6 +67,19 @@ pub struct StepRecord {
     pub interface_iterations: usize,
     pub residual: f64,
     pub estimate: f64,
+    /// What the zone adaptation did at this step.
+    pub layout: LayoutEvent,
+}
+
+/// The zone adaptation at one step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LayoutEvent {
+    Kept,
+    /// The estimate exceeded the tolerance: the step was solved again with larger zones.
+    Grown,
+    /// The estimate was far within the tolerance: smaller zones met it too and were kept.
+    Shrunk,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -78,7 +92,7 @@ pub struct CoupledResult {
     pub left_force_n: f64,
     /// Heat flow through the column from the right wall towards the left (W).
     pub heat_flow_w: f64,
-    /// Interface iterations of the final layout, summed over the steps.
+    /// Interface iterations of the accepted solves, summed over the steps.
     pub interface_iterations: usize,
     /// All interface iterations spent, including layouts the indicator rejected.
     pub total_iterations: usize,
@@ -168,9 +182,42 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
 
     /// Solves the column under `loads` (ramped from the reference state in `options.steps` steps).
     pub fn run(&mut self, loads: WallLoads, zones: Zones) -> Result<CoupledResult> {
+        let t_ref = self.factory.t_ref_k();
+        let s = self.options.steps;
+        let path: Vec<WallLoads> = (1..=s)
+            .map(|k| {
+                let f = k as f64 / s as f64;
+                WallLoads {
+                    left_displacement_m: f * loads.left_displacement_m,
+                    right_displacement_m: f * loads.right_displacement_m,
+                    t_left_k: t_ref + f * (loads.t_left_k - t_ref),
+                    t_right_k: t_ref + f * (loads.t_right_k - t_ref),
+                }
+            })
+            .collect();
+        self.run_path(&path, zones)
+    }
+
+    /// Solves the column along a load path (the wall loads at the end of each
+    /// step, from the reference state). With `Zones::Auto` the layout adapts
+    /// at every step: when the indicator's estimate E exceeds the tolerance the
+    /// step is solved again with larger zones; when E < tolerance / 4 a layout
+    /// with zones a quarter the size (not below `start`) is tried on the same
+    /// step and kept if its own E is within the tolerance. The 1D static
+    /// problem is path-independent (no friction, no plasticity), so a layout
+    /// built at step k is solved from the reference state straight to step
+    /// k's loads; the components' saved states are then the step's.
+    pub fn run_path(&mut self, path: &[WallLoads], zones: Zones) -> Result<CoupledResult> {
         let n = self.factory.total_particles();
-        let (mut nl, mut nr, auto) = match zones {
-            Zones::Fixed(l, r) => (l, r, None),
+        if path.is_empty() || path.len() > 100_000 {
+            return Err(MultiscaleError::Invalid {
+                field: "load path",
+                value: format!("{} steps", path.len()),
+                allowed: "1 to 100000 steps",
+            });
+        }
+        let (mut nl, mut nr, auto, start) = match zones {
+            Zones::Fixed(l, r) => (l, r, None, 0),
             Zones::Auto { tolerance, start } => {
                 if !(tolerance > 0.0 && tolerance.is_finite()) {
                     return Err(MultiscaleError::Invalid {
@@ -180,130 +227,154 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     });
                 }
                 let s = start.clamp(1, (n / 4).max(1));
-                (s, s, Some(tolerance))
+                (s, s, Some(tolerance), s)
             }
         };
-        let mut spent = 0;
-        loop {
-            match self.path(nl, nr, &loads, auto)? {
-                Ok(mut r) => {
-                    r.total_iterations += spent;
-                    return Ok(r);
+        if nl + nr >= n {
+            (nl, nr) = (n, 0);
+        }
+        let mut layout = self.layout(nl, nr, &path[0])?;
+        let mut history: Vec<Vec<f64>> = Vec::new();
+        let mut records = Vec::with_capacity(path.len());
+        let (mut spent, mut iterations) = (0, 0);
+        let mut last = StepOutcome::default();
+        for (k, loads) in path.iter().enumerate() {
+            let step = k + 1;
+            let mut event = LayoutEvent::Kept;
+            let mut out;
+            let mut tries = 0;
+            loop {
+                out = match self.solve_step(&mut layout, nl, nr, loads, &history, step) {
+                    Ok(o) => o,
+                    // a component could not follow its own path from the last
+                    // step's state (e.g. a chain cooled back: contacts
+                    // unloading from the hot state); the problem is
+                    // path-independent, so solve it again from the reference
+                    // state with fresh components
+                    Err(_) if step > 1 => {
+                        layout = self.layout(nl, nr, loads)?;
+                        history.clear();
+                        self.solve_step(&mut layout, nl, nr, loads, &history, step)?
+                    }
+                    Err(e) => return Err(e),
+                };
+                spent += out.iterations;
+                let Some(tol) = auto else { break };
+                if out.estimate <= tol || nl + nr >= n {
+                    break;
                 }
-                Err((iterations, d)) => {
-                    spent += iterations;
-                    // grow the zone(s) whose discrepancy is the larger, x4
-                    let worst = d.iter().map(|z| z.worst()).fold(0.0, f64::max);
-                    // E = (M / N) d <= tol needs a rod share M / N <= tol / d:
-                    // jump to that many particles (at least x4), shared by the
-                    // zones whose discrepancy is within half of the worst
-                    let tol = auto_tolerance(zones);
-                    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE))).max(0.0).ceil() as usize;
-                    let growing = d.iter().filter(|z| z.worst() >= 0.5 * worst).count().max(1);
-                    let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
-                        Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(needed / growing).max(1),
-                        _ => k,
-                    };
-                    let (dl, dr) = (
-                        d.iter().find(|z| z.particles == nl && nl > 0),
-                        d.iter().rev().find(|z| z.particles == nr && nr > 0),
-                    );
-                    let (gl, gr) = (grow(nl, dl), grow(nr, dr));
-                    if gl + gr >= n {
-                        nl = n;
-                        nr = 0;
-                    } else {
-                        nl = gl;
-                        nr = gr;
+                // grow, and solve this step again with the larger zones
+                tries += 1;
+                if tries > 16 {
+                    return Err(MultiscaleError::Invalid {
+                        field: "zones",
+                        value: format!("{nl},{nr} after {tries} growths at step {step}"),
+                        allowed: "a layout whose estimate meets the tolerance",
+                    });
+                }
+                (nl, nr) = grown(n, nl, nr, &out.discrepancies, tol);
+                layout = self.layout(nl, nr, loads)?;
+                history.clear();
+                event = LayoutEvent::Grown;
+            }
+            save(&mut layout)?;
+            iterations += out.iterations;
+            if let Some(x) = out.x.take() {
+                history.push(x);
+            }
+            // try a smaller layout where this one is far more accurate than asked
+            if let (Some(tol), LayoutEvent::Kept) = (auto, event) {
+                if out.estimate < 0.25 * tol {
+                    if let Some((sl, sr)) = shrunk(n, nl, nr, start) {
+                        let mut candidate = self.layout(sl, sr, loads)?;
+                        let c = self.solve_step(&mut candidate, sl, sr, loads, &[], step)?;
+                        spent += c.iterations;
+                        if c.estimate <= tol {
+                            save(&mut candidate)?;
+                            (layout, nl, nr) = (candidate, sl, sr);
+                            history = c.x.iter().cloned().collect();
+                            iterations += c.iterations;
+                            out = c;
+                            event = LayoutEvent::Shrunk;
+                        }
                     }
                 }
+            }
+            let (l, r) = if nl + nr >= n { (n, 0) } else { (nl, nr) };
+            records.push(StepRecord {
+                step,
+                left_particles: l,
+                right_particles: r,
+                interface_iterations: out.iterations,
+                residual: out.residual,
+                estimate: out.estimate,
+                layout: event,
+            });
+            last = out;
+        }
+        self.finish(layout, nl, nr, iterations, spent, last, records)
+    }
+
+    /// One step with a given layout: the interface iterated to its tolerance
+    /// from the layout's saved states, and the indicator measured there.
+    fn solve_step(
+        &mut self,
+        layout: &mut Layout,
+        nl: usize,
+        nr: usize,
+        loads: &WallLoads,
+        history: &[Vec<f64>],
+        step: usize,
+    ) -> Result<StepOutcome> {
+        let n = self.factory.total_particles();
+        let length = n as f64 * self.factory.pitch_m();
+        match layout {
+            Layout::Full(c) => {
+                c.restore()?;
+                set_walls(c.as_mut(), loads)?;
+                c.step()?;
+                Ok(StepOutcome::default())
+            }
+            Layout::Coupled(p) => {
+                p.walls = *loads;
+                // guess: the rod over the column at the first step, extrapolated from the last two steps after
+                let mut x = match history.len() {
+                    0 | 1 => predictor(self.factory, p, length)?,
+                    h => history[h - 1].iter().zip(&history[h - 2]).map(|(a, b)| 2.0 * a - b).collect(),
+                };
+                let m = n - nl - nr;
+                let nz = if nl > 0 && nr > 0 { nl.min(nr) } else { nl.max(nr) };
+                let o = SchemeOptions {
+                    scheme: self.options.scheme,
+                    tolerance: self.options.interface_tolerance,
+                    max_iterations: self.options.max_iterations,
+                    omega_start: nz as f64 / (nz + m) as f64,
+                };
+                let rep = schemes::solve(p, &mut x, &o, step)?;
+                let d = discrepancies(self.factory, p, &x, self.options.heat_floor_w)?;
+                Ok(StepOutcome {
+                    iterations: rep.iterations,
+                    residual: rep.residual,
+                    estimate: indicator::estimate(m, n, &d),
+                    discrepancies: d,
+                    x: Some(x),
+                })
             }
         }
     }
 
-    /// One load path with a fixed layout. The inner Err carries the iterations
-    /// spent and the discrepancies when the indicator rejects the layout.
-    #[allow(clippy::type_complexity)]
-    fn path(
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
         &mut self,
+        mut layout: Layout,
         nl: usize,
         nr: usize,
-        loads: &WallLoads,
-        auto: Option<f64>,
-    ) -> Result<std::result::Result<CoupledResult, (usize, Vec<ZoneDiscrepancy>)>> {
+        iterations: usize,
+        spent: usize,
+        last: StepOutcome,
+        records: Vec<StepRecord>,
+    ) -> Result<CoupledResult> {
         let n = self.factory.total_particles();
-        let t_ref = self.factory.t_ref_k();
-        let length = n as f64 * self.factory.pitch_m();
-        let mut layout = self.layout(nl, nr, loads)?;
-        let s = self.options.steps;
-        let mut records = Vec::with_capacity(s);
-        let mut iterations = 0;
-        let mut history: Vec<Vec<f64>> = Vec::new();
-        let mut last_d = Vec::new();
-        let mut estimate = 0.0;
-        for k in 1..=s {
-            let f = k as f64 / s as f64;
-            let step_loads = WallLoads {
-                left_displacement_m: f * loads.left_displacement_m,
-                right_displacement_m: f * loads.right_displacement_m,
-                t_left_k: t_ref + f * (loads.t_left_k - t_ref),
-                t_right_k: t_ref + f * (loads.t_right_k - t_ref),
-            };
-            match &mut layout {
-                Layout::Full(c) => {
-                    set_walls(c.as_mut(), &step_loads)?;
-                    c.step()?;
-                    c.save()?;
-                    records.push(StepRecord {
-                        step: k,
-                        left_particles: n,
-                        right_particles: 0,
-                        interface_iterations: 0,
-                        residual: 0.0,
-                        estimate: 0.0,
-                    });
-                }
-                Layout::Coupled(p) => {
-                    p.walls = step_loads;
-                    // guess: linear between the walls at the first step, extrapolated after
-                    // guess: linear between the walls, extrapolated from the last two steps after
-                    let mut x = match history.len() {
-                        0 | 1 => predictor(self.factory, p, length)?,
-                        h => history[h - 1].iter().zip(&history[h - 2]).map(|(a, b)| 2.0 * a - b).collect(),
-                    };
-                    let m = n - nl - nr;
-                    let nz = if nl > 0 && nr > 0 { nl.min(nr) } else { nl.max(nr) };
-                    let o = SchemeOptions {
-                        scheme: self.options.scheme,
-                        tolerance: self.options.interface_tolerance,
-                        max_iterations: self.options.max_iterations,
-                        omega_start: nz as f64 / (nz + m) as f64,
-                    };
-                    let rep = schemes::solve(p, &mut x, &o, k)?;
-                    iterations += rep.iterations;
-                    // the indicator, before the step is accepted
-                    let d = discrepancies(self.factory, p, &x, self.options.heat_floor_w)?;
-                    estimate = indicator::estimate(m, n, &d);
-                    records.push(StepRecord {
-                        step: k,
-                        left_particles: nl,
-                        right_particles: nr,
-                        interface_iterations: rep.iterations,
-                        residual: rep.residual,
-                        estimate,
-                    });
-                    last_d = d;
-                    if let Some(tol) = auto {
-                        if estimate > tol {
-                            return Ok(Err((iterations, last_d)));
-                        }
-                    }
-                    p.save()?;
-                    history.push(x);
-                }
-            }
-        }
-        // results from the final state
         let (left_force_n, right_force_n, heat_flow_w, field, evaluations) = match &mut layout {
             Layout::Full(c) => {
                 let field = offset_profile(c.as_mut(), 0.0)?;
@@ -312,7 +383,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     c.get(Port::RightForce)?,
                     -c.get(Port::RightHeatFlow)?,
                     field,
-                    s,
+                    records.len(),
                 )
             }
             Layout::Coupled(p) => {
@@ -337,7 +408,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
             }
         };
         let (l, r) = if nl + nr >= n { (n, 0) } else { (nl, nr) };
-        Ok(Ok(CoupledResult {
+        Ok(CoupledResult {
             left_particles: l,
             right_particles: r,
             continuum_particles: n - l - r,
@@ -345,14 +416,69 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
             left_force_n,
             heat_flow_w,
             interface_iterations: iterations,
-            total_iterations: iterations,
+            total_iterations: spent,
             evaluations,
-            estimate,
-            discrepancies: last_d,
+            estimate: last.estimate,
+            discrepancies: last.discrepancies,
             steps: records,
             field,
-        }))
+        })
     }
+}
+
+/// A solved step of one layout.
+#[derive(Default)]
+struct StepOutcome {
+    iterations: usize,
+    residual: f64,
+    estimate: f64,
+    discrepancies: Vec<ZoneDiscrepancy>,
+    /// The interface values (None for the full chain).
+    x: Option<Vec<f64>>,
+}
+
+fn save(layout: &mut Layout) -> Result<()> {
+    match layout {
+        Layout::Full(c) => c.save(),
+        Layout::Coupled(p) => p.save(),
+    }
+}
+
+/// Larger zones for an estimate over the tolerance. E = (M / N) d <= tol
+/// needs a rod share M / N <= tol / d: the zone(s) whose discrepancy is
+/// within half of the worst jump to that many particles (at least x4);
+/// zones that would cover the column become the full chain (n, 0).
+fn grown(n: usize, nl: usize, nr: usize, d: &[ZoneDiscrepancy], tol: f64) -> (usize, usize) {
+    let worst = d.iter().map(|z| z.worst()).fold(0.0, f64::max);
+    let needed = (n as f64 * (1.0 - tol / worst.max(f64::MIN_POSITIVE))).max(0.0).ceil() as usize;
+    let growing = d.iter().filter(|z| z.worst() >= 0.5 * worst).count().max(1);
+    let grow = |k: usize, z: Option<&ZoneDiscrepancy>| match z {
+        Some(z) if z.worst() >= 0.5 * worst => (4 * k).max(needed / growing).max(1),
+        _ => k,
+    };
+    let (dl, dr) = (
+        d.iter().find(|z| z.particles == nl && nl > 0),
+        d.iter().rev().find(|z| z.particles == nr && nr > 0),
+    );
+    let (gl, gr) = (grow(nl, dl), grow(nr, dr));
+    if gl + gr >= n {
+        (n, 0)
+    } else {
+        (gl, gr)
+    }
+}
+
+/// The next smaller layout to try: each zone a quarter (not below `start`);
+/// from the full chain, an eighth of the column per side. None when nothing shrinks.
+fn shrunk(n: usize, nl: usize, nr: usize, start: usize) -> Option<(usize, usize)> {
+    let (sl, sr) = if nl + nr >= n {
+        let s = (n / 8).max(start);
+        (s, s)
+    } else {
+        let q = |k: usize| if k > start { (k / 4).max(start) } else { k };
+        (q(nl), q(nr))
+    };
+    ((sl, sr) != (nl, nr) && sl + sr < n).then_some((sl, sr))
 }
 
 /// The first guess at the interfaces: the rod over the whole column (one
@@ -384,13 +510,6 @@ fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Re
         x.push(a[2] + w * (b[2] - a[2]));
     }
     Ok(x)
-}
-
-fn auto_tolerance(z: Zones) -> f64 {
-    match z {
-        Zones::Auto { tolerance, .. } => tolerance,
-        Zones::Fixed(..) => f64::INFINITY,
-    }
 }
 
 fn set_walls(c: &mut dyn InterfaceComponent, w: &WallLoads) -> Result<()> {
