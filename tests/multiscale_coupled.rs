@@ -108,6 +108,7 @@ fn evaluations_restart_from_the_saved_state() {
         case: &c,
         backend: ComponentBackend::InProcess,
         built: 0,
+        setup_s: 0.0,
     };
     let w = c.loads().unwrap();
     let pitch = f.pitch_m();

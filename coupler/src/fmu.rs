@@ -66,8 +66,9 @@ pub struct LoadReport {
     pub total_s: f64,
 }
 
-/// FMUs loaded from the cache in this process, by content hash.
-static LOADED: LazyLock<Mutex<Vec<(String, Weak<Fmu>)>>> = LazyLock::new(|| Mutex::new(Vec::new()));
+/// An FMU loaded from the cache in this process, by content hash.
+type LoadedEntry = (String, Weak<Fmu>);
+static LOADED: LazyLock<Mutex<Vec<LoadedEntry>>> = LazyLock::new(|| Mutex::new(Vec::new()));
 
 /// Where the unpacked files live.
 enum Unpacked {

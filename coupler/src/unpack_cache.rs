@@ -115,8 +115,8 @@ fn prepare_root(root: &Path) -> Result<(), UnpackError> {
     if m.permissions().mode() & 0o022 != 0 {
         return Err(cache_err(root, "is writable by group or others"));
     }
-    for sub in ["by-file"] {
-        let p = root.join(sub);
+    {
+        let p = root.join("by-file");
         if !p.is_dir() {
             fs::DirBuilder::new().mode(0o700).create(&p).or_else(
                 |e| {
@@ -217,8 +217,7 @@ fn check_entry(dir: &Path, hash: &str) -> Result<(), String> {
     if lines.next() != Some(header.as_str()) {
         return Err("manifest header does not name this archive".into());
     }
-    let mut files = 0;
-    for line in lines {
+    for (files, line) in lines.enumerate() {
         if line == "end" {
             return if files > 0 { Ok(()) } else { Err("manifest lists no files".into()) };
         }
@@ -237,7 +236,6 @@ fn check_entry(dir: &Path, hash: &str) -> Result<(), String> {
         if mtime_ns(&m) != mtime {
             return Err(format!("{} was modified after it was unpacked", rel.display()));
         }
-        files += 1;
     }
     Err("manifest is truncated (no end line)".into())
 }

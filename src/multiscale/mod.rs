@@ -17,6 +17,7 @@
 //! radii on both sides of the cut; for unequal (different temperatures) the
 //! difference is second order in alpha times the temperature step of one contact.
 
+pub mod bed_band;
 pub mod fmi;
 pub mod in_process;
 pub mod setup;

@@ -1,0 +1,312 @@
+//! The 2D bed over the rod: the band of particles next to the moving,
+//! heated top wall is a bed (src/bed's public API), the box below it the 1D
+//! rod in uniaxial strain, joined at a flat interface wall. The band's
+//! bottom wall is the interface: its position and temperature come from the
+//! rod's top end, and the rod's top end takes the band's total force and heat
+//! flow (the scheme's Dirichlet-Dirichlet balance). In the column's port
+//! terms the band is a right zone: its left end is the interface wall, its
+//! right end the top wall; the rod's left end is the box's bottom wall.
+//!
+//! The column is counted in layers of one mean diameter (pitch 2 R_mean):
+//! a band of h layers holds the particles whose centres lie in the top h
+//! pitches of the box, shifted down onto a bottom wall of its own. The rod
+//! stands for the layers below: length (layers) x pitch, cross-section the
+//! box width times the slab depth the discs stand for, with the rod's
+//! effective-medium packing (`RodSpec::packing`) given by the caller.
+//!
+//! Verified on the square lattice (tests/multiscale_bed.rs), where the
+//! layers are the lattice rows, the band's cut is a contact plane, and the
+//! rod of W columns of (2R)^2 each is the chain's rod: the answer is then
+//! the 1D multiscale chain's. A random bed needs the rod's effective
+//! properties of that bed (not the chain's), which is the caller's RodSpec.
+
+use crate::bed::{wall_names, Bed, BedSetup};
+use crate::continuum::RodSpec;
+use crate::material::Material;
+use crate::multiscale::in_process::RodComponent;
+use crate::packing::Packing;
+use crate::system::{Laws, Vector, WallLoad, WallThermal};
+use hotpress_coupler::multiscale::driver::{ZoneFactory, ZoneKind};
+use hotpress_coupler::multiscale::{InterfaceComponent, MultiscaleError, Port, Result};
+
+/// Walls of a 2D box: left, right, bottom, top.
+const BOTTOM: usize = 2;
+const TOP: usize = 3;
+
+fn err(name: &str, e: impl std::fmt::Display) -> MultiscaleError {
+    MultiscaleError::Component {
+        component: name.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// A 2D bed as a column component: left ports = its bottom wall, right ports = its top wall.
+pub struct BandComponent {
+    name: String,
+    bed: Bed<2>,
+    loads: Vec<WallLoad>,
+    saved: Option<Bed<2>>,
+    solved: bool,
+    /// Load increments per step (FIRE + Newton each).
+    pub increments: usize,
+}
+
+impl BandComponent {
+    pub fn new(name: &str, setup: BedSetup<2>, remove_rattlers: bool) -> Result<Self> {
+        let mut bed = Bed::new(setup).map_err(|e| err(name, e))?;
+        bed.remove_rattlers = remove_rattlers;
+        let loads = bed.loads.clone();
+        Ok(BandComponent {
+            name: name.into(),
+            bed,
+            loads,
+            saved: None,
+            solved: false,
+            increments: 4,
+        })
+    }
+
+    pub fn bed(&self) -> &Bed<2> {
+        &self.bed
+    }
+
+    /// (force on the wall, compressive positive; heat from the bed into the wall) summed over its contacts.
+    fn wall_totals(&self, wall: usize) -> (f64, f64) {
+        self.bed
+            .contacts()
+            .iter()
+            .filter(|c| matches!(c.kind, crate::assembly::ContactKind::Wall { wall: w, .. } if w == wall) && c.force_n > 0.0)
+            .fold((0.0, 0.0), |(f, q), c| (f + c.force_n, q + c.heat_w))
+    }
+}
+
+impl InterfaceComponent for BandComponent {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn set(&mut self, port: Port, v: f64) -> Result<()> {
+        match port {
+            Port::LeftDisplacement => self.loads[BOTTOM].displacement_m = v,
+            Port::LeftTemperature => self.loads[BOTTOM].temperature_k = v,
+            Port::RightDisplacement => self.loads[TOP].displacement_m = v,
+            Port::RightTemperature => self.loads[TOP].temperature_k = v,
+            p => return Err(err(&self.name, format!("{} is an output of a bed", p.fmi_name()))),
+        }
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<()> {
+        self.solved = false;
+        self.bed.advance(&self.loads, self.increments, 8).map_err(|e| err(&self.name, e))?;
+        if !self.bed.jammed {
+            return Err(err(&self.name, "the bed did not jam (carries no load) at these wall positions"));
+        }
+        self.solved = true;
+        Ok(())
+    }
+
+    fn get(&mut self, port: Port) -> Result<f64> {
+        if !self.solved {
+            return Err(err(&self.name, "no solved state"));
+        }
+        Ok(match port {
+            Port::LeftForce => self.wall_totals(BOTTOM).0,
+            Port::LeftHeatFlow => self.wall_totals(BOTTOM).1,
+            Port::RightForce => self.wall_totals(TOP).0,
+            Port::RightHeatFlow => self.wall_totals(TOP).1,
+            Port::LeftDisplacement => self.loads[BOTTOM].displacement_m,
+            Port::LeftTemperature => self.loads[BOTTOM].temperature_k,
+            Port::RightDisplacement => self.loads[TOP].displacement_m,
+            Port::RightTemperature => self.loads[TOP].temperature_k,
+        })
+    }
+
+    fn save(&mut self) -> Result<()> {
+        self.saved = Some(self.bed.clone());
+        Ok(())
+    }
+
+    fn restore(&mut self) -> Result<()> {
+        let b = self
+            .saved
+            .as_ref()
+            .ok_or_else(|| err(&self.name, "restore without a saved state"))?;
+        self.bed.clone_from(b);
+        self.solved = false;
+        Ok(())
+    }
+
+    /// Every particle: (reference height above the bed's bottom wall, displacement along y, temperature).
+    fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
+        if !self.solved {
+            return Ok(None);
+        }
+        let pos = self.bed.positions();
+        let mut out: Vec<[f64; 3]> = self
+            .bed
+            .system
+            .particles
+            .iter()
+            .zip(&pos)
+            .zip(&self.bed.state.temperatures_k)
+            .map(|((p, x), &t)| [p.position_ref[1], x[1] - p.position_ref[1], t])
+            .collect();
+        out.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        Ok(Some(out))
+    }
+}
+
+/// A 2D bed in a box, pressed by its top wall: what the column factory needs.
+#[derive(Debug, Clone)]
+pub struct BedColumn {
+    /// The full bed's packing; the box is [0, W] x [0, H].
+    pub packing: Packing<2>,
+    pub materials: Vec<Material>,
+    pub laws: Laws,
+    /// h_w of the top and bottom walls (the sides are insulated).
+    pub h_wall: f64,
+    /// The rod standing for the part below a band: its material, packing
+    /// model and expansion; length, cells and cross-section are set per layout.
+    pub rod: RodSpec,
+    /// Cross-section of the whole box width (m^2): W x the slab depth.
+    pub area_m2: f64,
+    /// Layer pitch (m): one mean diameter.
+    pub pitch_m: f64,
+    pub rod_cells_max: usize,
+    /// Take rattlers out of the bed solves (off for lattices).
+    pub remove_rattlers: bool,
+}
+
+impl BedColumn {
+    /// Layers of the column (the box height in pitches, rounded).
+    pub fn layers(&self) -> usize {
+        (self.packing.box_size[1] / self.pitch_m).round() as usize
+    }
+
+    /// The band of the top `h` layers (all of them for h = layers) as a bed of its own.
+    pub fn band(&self, h: usize, interface_h_w: f64) -> Result<BedSetup<2>> {
+        let n = self.layers();
+        let big_h = self.packing.box_size[1];
+        let cut = if h >= n { 0.0 } else { big_h - h as f64 * self.pitch_m };
+        let mut p = Packing {
+            positions: Vec::new(),
+            radii: Vec::new(),
+            materials: Vec::new(),
+            box_size: Vector::<2>::new(self.packing.box_size[0], big_h - cut),
+        };
+        for i in 0..self.packing.len() {
+            let x = self.packing.positions[i];
+            if x[1] >= cut {
+                p.positions.push(Vector::<2>::new(x[0], x[1] - cut));
+                p.radii.push(self.packing.radii[i]);
+                p.materials.push(self.packing.materials[i]);
+            }
+        }
+        if p.positions.is_empty() {
+            return Err(MultiscaleError::Invalid {
+                field: "band layers",
+                value: h.to_string(),
+                allowed: "a band holding at least one particle",
+            });
+        }
+        let held = WallThermal::Temperature { h_w: self.h_wall };
+        let bottom = if h >= n {
+            held
+        } else {
+            WallThermal::Temperature { h_w: interface_h_w }
+        };
+        Ok(BedSetup {
+            packing: p,
+            materials: self.materials.clone(),
+            wall_names: wall_names(2),
+            wall_thermal: vec![WallThermal::Insulated, WallThermal::Insulated, bottom, held],
+            laws: self.laws,
+        })
+    }
+}
+
+/// Builds the column's components: the band (a right zone), the full bed, the rod.
+pub struct BedColumnFactory<'a> {
+    pub column: &'a BedColumn,
+}
+
+impl ZoneFactory for BedColumnFactory<'_> {
+    fn total_particles(&self) -> usize {
+        self.column.layers()
+    }
+
+    fn pitch_m(&self) -> f64 {
+        self.column.pitch_m
+    }
+
+    fn t_ref_k(&self) -> f64 {
+        self.column.laws.t_ref_k
+    }
+
+    fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let c = self.column;
+        let (setup, name) = match kind {
+            // the interface wall is a contact plane: perfect conduction (see mod.rs)
+            ZoneKind::Right => (c.band(n, f64::INFINITY)?, format!("band ({n} layers)")),
+            ZoneKind::Full => (c.band(c.layers(), c.h_wall)?, "full bed".to_string()),
+            ZoneKind::Left => {
+                return Err(MultiscaleError::Invalid {
+                    field: "zones",
+                    value: "a particle zone at the bottom wall".into(),
+                    allowed: "a band next to the top wall only (zones 0,N)",
+                })
+            }
+        };
+        Ok(Box::new(BandComponent::new(&name, setup, c.remove_rattlers)?))
+    }
+
+    fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let c = self.column;
+        let mut spec = c.rod.clone();
+        spec.length_m = n as f64 * c.pitch_m;
+        spec.area_m2 = c.area_m2;
+        spec.cells = n.min(c.rod_cells_max).max(1);
+        spec.t_ref_k = c.laws.t_ref_k;
+        Ok(Box::new(RodComponent::new(&format!("rod ({n} layers)"), spec)?))
+    }
+}
+
+/// Max over the layers of |mean T_coupled - mean T_full| (K): the full bed's
+/// particles binned by reference height into layers of one pitch; in the
+/// coupled field (x from the bottom wall) the band's particles (x >=
+/// `band_from_m`) are averaged in the same layers, and below it the rod's
+/// nodes (which sit on the layer boundaries, the contact planes) are
+/// interpolated at the layer centre.
+pub fn layer_temperature_error(full: &[[f64; 3]], coupled: &[[f64; 3]], pitch: f64, layers: usize, band_from_m: f64) -> f64 {
+    let mean_in = |f: &[[f64; 3]], k: usize| {
+        let (lo, hi) = (k as f64 * pitch, (k + 1) as f64 * pitch);
+        let v: Vec<f64> = f.iter().filter(|p| p[0] >= lo && p[0] < hi).map(|p| p[2]).collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let mut c = coupled.to_vec();
+    c.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let interp = |x: f64| -> Option<f64> {
+        let k = c.partition_point(|p| p[0] < x);
+        if k == 0 || k >= c.len() {
+            return None;
+        }
+        let (a, b) = (c[k - 1], c[k]);
+        let w = if b[0] > a[0] { (x - a[0]) / (b[0] - a[0]) } else { 0.0 };
+        Some(a[2] + w * (b[2] - a[2]))
+    };
+    let mut worst = 0.0f64;
+    for k in 0..layers {
+        let Some(tf) = mean_in(full, k) else { continue };
+        let centre = (k as f64 + 0.5) * pitch;
+        let tc = if centre >= band_from_m {
+            mean_in(coupled, k)
+        } else {
+            interp(centre)
+        };
+        if let Some(tc) = tc {
+            worst = worst.max((tc - tf).abs());
+        }
+    }
+    worst
+}
