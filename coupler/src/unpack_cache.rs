@@ -39,6 +39,10 @@ pub const MANIFEST: &str = ".hotpress-manifest";
 const FORMAT: &str = "hotpress-fmu-cache 1";
 /// Staging folders older than this are leftovers of a crashed run.
 const STALE_STAGING: Duration = Duration::from_secs(24 * 3600);
+/// Entries kept when a new one is unpacked: the most recently used ones...
+const KEEP_ENTRIES: usize = 8;
+/// ...and any used within this time (a running process may still use it).
+const KEEP_RECENT: Duration = Duration::from_secs(3600);
 
 /// How a cached unpack was satisfied.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -281,13 +285,30 @@ fn evict(root: &Path, dir: &Path) -> Result<(), UnpackError> {
     // `trash` drops here and removes the entry with it
 }
 
-/// Removes staging and trash folders left by runs that crashed long ago.
+/// Marks an entry as used now (its manifest's mtime), for the eviction order.
+fn touch(dir: &Path) {
+    if let Ok(f) = File::options().append(true).open(dir.join(MANIFEST)) {
+        let _ = f.set_modified(SystemTime::now());
+    }
+}
+
+/// Removes staging and trash folders left by runs that crashed long ago,
+/// and entries beyond the `KEEP_ENTRIES` most recently used that nobody
+/// used within `KEEP_RECENT` (rebuilt FMUs would otherwise pile up).
 fn sweep(root: &Path) {
     let Ok(entries) = fs::read_dir(root) else { return };
     let now = SystemTime::now();
+    let mut cached: Vec<(SystemTime, PathBuf)> = Vec::new();
     for e in entries.flatten() {
         let name = e.file_name();
         let name = name.to_string_lossy();
+        if is_hash(&name) {
+            let used = fs::metadata(e.path().join(MANIFEST))
+                .and_then(|m| m.modified())
+                .unwrap_or(SystemTime::UNIX_EPOCH);
+            cached.push((used, e.path()));
+            continue;
+        }
         if !(name.starts_with(".staging-") || name.starts_with(".trash-")) {
             continue;
         }
@@ -299,6 +320,12 @@ fn sweep(root: &Path) {
             .is_some_and(|age| age > STALE_STAGING);
         if old {
             let _ = fs::remove_dir_all(e.path());
+        }
+    }
+    cached.sort_by(|a, b| b.0.cmp(&a.0));
+    for (used, dir) in cached.into_iter().skip(KEEP_ENTRIES) {
+        if now.duration_since(used).is_ok_and(|age| age > KEEP_RECENT) {
+            let _ = evict(root, &dir);
         }
     }
 }
@@ -322,7 +349,10 @@ pub fn unpack_cached(fmu: &Path, limits: UnpackLimits, root: &Path) -> Result<Ca
     let mut replaced = None;
     if dir.exists() {
         match check_entry(&dir, &hash) {
-            Ok(()) => return Ok(done(CacheOutcome::Hit)),
+            Ok(()) => {
+                touch(&dir);
+                return Ok(done(CacheOutcome::Hit));
+            }
             Err(why) => {
                 evict(root, &dir)?;
                 replaced = Some(why);
@@ -455,6 +485,35 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names.len(), 2, "{names:?}");
+    }
+
+    #[test]
+    fn old_unused_entries_are_evicted_recent_ones_kept() {
+        let (t, root, _fmu) = setup();
+        let mut dirs = Vec::new();
+        for i in 0..KEEP_ENTRIES + 4 {
+            let p = t.path().join(format!("v{i}.fmu"));
+            archive(&p, format!("binary {i}").as_bytes());
+            dirs.push(unpack_cached(&p, UnpackLimits::default(), &root).unwrap().dir);
+        }
+        // every entry was used just now: none is evicted
+        assert!(dirs.iter().all(|d| d.exists()));
+        // age the first four (last used two hours ago), then unpack one more
+        let old = SystemTime::now() - Duration::from_secs(7200);
+        for d in &dirs[..4] {
+            File::options()
+                .append(true)
+                .open(d.join(MANIFEST))
+                .unwrap()
+                .set_modified(old)
+                .unwrap();
+        }
+        let p = t.path().join("new.fmu");
+        archive(&p, b"binary new");
+        unpack_cached(&p, UnpackLimits::default(), &root).unwrap();
+        // 12 entries before the new one: the 8 most recent stay, the 4 old ones beyond them go
+        assert!(dirs[..4].iter().all(|d| !d.exists()));
+        assert!(dirs[4..].iter().all(|d| d.exists()));
     }
 
     #[test]
