@@ -322,7 +322,7 @@ fn sweep(root: &Path) {
             let _ = fs::remove_dir_all(e.path());
         }
     }
-    cached.sort_by(|a, b| b.0.cmp(&a.0));
+    cached.sort_by_key(|e| std::cmp::Reverse(e.0));
     for (used, dir) in cached.into_iter().skip(KEEP_ENTRIES) {
         if now.duration_since(used).is_ok_and(|age| age > KEEP_RECENT) {
             let _ = evict(root, &dir);
