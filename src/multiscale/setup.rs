@@ -120,6 +120,16 @@ impl ZoneFactory for Factory<'_> {
         self.setup_s += t.elapsed().as_secs_f64();
         r
     }
+
+    /// The first guess comes from the in-process rod, which has a profile
+    /// (the rod FMU exposes its ends and five probes only); it is the same
+    /// model, and the guess never enters the answer.
+    fn guess_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let mut c = self.case.chain.clone();
+        c.n_particles = n;
+        let spec = RodSpec::for_chain(&c, n.min(self.case.rod_cells_max).max(1), self.case.expansion);
+        Ok(Box::new(RodComponent::new(&format!("guess rod ({n} particles)"), spec)?))
+    }
 }
 
 impl Factory<'_> {
@@ -260,9 +270,10 @@ pub fn run_full(case: &CaseSpec) -> anyhow::Result<Full> {
 pub struct Errors {
     pub stress_rel: f64,
     pub heat_flow_rel: f64,
-    /// max over particle centres of |u_coupled - u_full| / wall stroke.
+    /// max over particle centres of |u_coupled - u_full| / wall stroke
+    /// (NaN, null in JSON, when the components expose no profile: FMUs).
     pub displacement_max_rel: f64,
-    /// max over particle centres of |T_coupled - T_full| / |T_right - T_left| (absolute K when equal).
+    /// max over particle centres of |T_coupled - T_full| / |T_right - T_left| (absolute K when equal; NaN as above).
     pub temperature_max_rel: f64,
 }
 
@@ -283,8 +294,12 @@ pub fn errors(case: &CaseSpec, c: &Coupled, full: &Full) -> Errors {
     let dt = if dt > 0.0 { dt } else { 1.0 };
     let mut field = c.result.field.clone();
     field.sort_by(|a, b| a[0].total_cmp(&b[0]));
-    let (mut du, mut dtm) = (0.0f64, 0.0f64);
-    if field.len() >= 2 {
+    let (mut du, mut dtm) = (f64::NAN, f64::NAN);
+    // the field must span the column (an FMI run has the zones' ends only)
+    let n = case.chain.n_particles;
+    let spans = field.len() >= 2 && field[field.len() - 1][0] - field[0][0] >= 0.5 * n as f64 * 2.0 * r;
+    if spans {
+        (du, dtm) = (0.0, 0.0);
         let mut k = 0;
         for (i, p) in full.solution.particles.iter().enumerate() {
             let x = (2 * i + 1) as f64 * r;

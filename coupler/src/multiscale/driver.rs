@@ -36,6 +36,12 @@ pub trait ZoneFactory {
     fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>>;
     /// The continuum standing for n particles.
     fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>>;
+    /// A rod over the whole column for the interfaces' first guess only (it
+    /// never enters an answer); one that gives a `profile` makes the guess
+    /// good. Default: `rod`.
+    fn guess_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        self.rod(n)
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -486,7 +492,7 @@ fn shrunk(n: usize, nl: usize, nr: usize, start: usize) -> Option<(usize, usize)
 /// when the rod gives no profile or fails.
 fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Result<Vec<f64>> {
     let linear = p.linear_guess(length);
-    let mut rod = f.rod(f.total_particles())?;
+    let mut rod = f.guess_rod(f.total_particles())?;
     set_walls(rod.as_mut(), &p.walls)?;
     if rod.step().is_err() {
         return Ok(linear);
