@@ -38,6 +38,14 @@ pub trait Predictor<const D: usize> {
         du: &mut [Vector<D>],
         temps: &mut [f64],
     );
+
+    /// Called once the guess is committed: sets the per-contact quantities
+    /// the guess knows exactly (overlaps, temperature steps), which the
+    /// commit forms as differences of displacements and temperatures and so
+    /// carries only to round-off of their size (in a chain of 1e6 particles
+    /// the far end moves 1e5 overlaps: 1e-10 of an overlap). `scratch` has
+    /// one entry per particle. Default: nothing to refine.
+    fn refine(&self, _sys: &ParticleSystem<D>, _state: &mut State<D>, _to: &[WallLoad], _temps_given: bool, _scratch: &mut [Vector<D>]) {}
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,6 +180,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
             *t -= s; // absolute guess -> increment
         }
         state.commit(sys, &du, &temps, &target);
+        predictor.refine(sys, state, &target, temps_given, &mut du);
         let r: NewtonReport = newton::solve(sys, state, &target, &free, &opts.newton, jac, ws);
         report.force_residual = r.force_residual;
         report.heat_residual = r.heat_residual;

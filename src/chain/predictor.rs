@@ -13,9 +13,12 @@
 //! contact radii (eq. 2.12) then give the conductances (eqs. 2.11, 2.18) and
 //! the series of resistances the temperatures. Repeated until the
 //! temperatures settle (round-off, or 4 passes), this leaves Newton a scaled
-//! residual of 1e-12 to 1e-6 (the last at N = 1e6, round-off of the sums)
-//! instead of ~4e-3, which saves it two iterations (docs/performance.md). Newton still solves the full equations: the
-//! predictor only starts it.
+//! residual of ~1e-12 instead of ~4e-3, which saves it two iterations
+//! (docs/performance.md). Its overlaps and temperature steps are written
+//! into the committed state contact by contact (`refine`), not formed as
+//! differences of the predicted displacements and temperatures, so a chain
+//! of 1e6 particles starts as close as one of 10. Newton still solves the
+//! full equations: the predictor only starts it.
 
 use crate::laws::{hertz, wall};
 use crate::load_path::Predictor;
@@ -105,6 +108,74 @@ impl Predictor<1> for Series {
         positions(sys, state, to, temps, phi, du);
         if du.iter().any(|u| !u[0].is_finite()) || temps.iter().any(|t| !t.is_finite()) {
             Affine.predict(sys, state, from, to, temps_given, du, temps);
+        }
+    }
+
+    /// The committed guess again, contact by contact: one force scale at the
+    /// committed temperatures, each overlap from it, and on the coupled path
+    /// each temperature step from the uniform heat flow. This is what the
+    /// guess means; the commit only approximates it to round-off of the
+    /// displacements (module docs of `load_path::Predictor::refine`).
+    fn refine(&self, sys: &ParticleSystem<1>, state: &mut State<1>, to: &[WallLoad], temps_given: bool, scratch: &mut [Vector<1>]) {
+        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
+        let temps = std::mem::take(&mut state.temperatures_k);
+        if let Some(phi) = force_scale(sys, state, to, &temps, scratch) {
+            let heat = !temps_given && held(0) && held(1);
+            exact_contacts(sys, state, to, &temps, phi, heat, scratch);
+        }
+        state.temperatures_k = temps;
+    }
+}
+
+/// Overlaps (and on the heat path temperature steps) of every contact at
+/// force scale phi, written into the committed base; `scratch[k + 1]` holds
+/// w of pair k (force_scale). Leaves the base as it is if any is not finite.
+fn exact_contacts(
+    sys: &ParticleSystem<1>,
+    state: &mut State<1>,
+    to: &[WallLoad],
+    temps: &[f64],
+    phi: f64,
+    heat: bool,
+    scratch: &[Vector<1>],
+) {
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let c = sys.laws.conductance.factor();
+    let walls: Vec<(usize, f64, f64, f64)> = (0..2)
+        .map(|w| {
+            let (i, r, e) = wall_contact(sys, w, temps);
+            let wr = (r / e).cbrt();
+            let overlap = phi * phi / (e * wr);
+            let resistance = 1.0 / wall::conductance(c, sys.material_of(i).conductivity_w_per_mk, sys.walls[w].thermal.h_w(), phi * wr).0;
+            (i, overlap, resistance, dr(i))
+        })
+        .collect();
+    let mut total = walls[0].2 + walls[1].2;
+    let pair_resistance = |k: usize| 1.0 / (c * 2.0 * sys.pairs[k].k_star * phi * scratch[k + 1][0]);
+    if heat {
+        total += (0..sys.pairs.len()).map(pair_resistance).sum::<f64>();
+    }
+    let q = (to[1].temperature_k - to[0].temperature_k) / total;
+    if !(phi.is_finite() && walls.iter().all(|w| w.1.is_finite()) && (!heat || q.is_finite())) {
+        return;
+    }
+    let g = &mut state.geometry;
+    for (w, &(_, overlap, resistance, dr_i)) in walls.iter().enumerate() {
+        g.wall_gap[w][0] = overlap - dr_i;
+        if heat {
+            // T_particle - T_wall: +q r at the left (heat flows left to right for q > 0), -q r at the right
+            g.wall_dt[w][0] = if w == 0 { q * resistance } else { -q * resistance };
+        }
+    }
+    for (k, p) in sys.pairs.iter().enumerate() {
+        let overlap = phi * phi / (p.e_star * scratch[k + 1][0]);
+        let gap = overlap - dr(p.m) - dr(p.n);
+        let length = sys.particles[p.m].radius_ref + sys.particles[p.n].radius_ref - gap;
+        g.pair_gap[k] = gap;
+        g.pair_length[k] = length;
+        g.pair_vector[k][0] = length;
+        if heat {
+            g.pair_dt[k] = -q * pair_resistance(k);
         }
     }
 }
@@ -233,6 +304,7 @@ mod tests {
         p.predict(&sys, &state, &from, &to, false, &mut du, &mut temps);
         let dtheta: Vec<f64> = temps.iter().zip(&state.temperatures_k).map(|(t, s)| t - s).collect();
         state.commit(&sys, &du, &dtheta, &to);
+        p.refine(&sys, &mut state, &to, false, &mut du);
         let mut res = vec![0.0; sys.n_unknowns()];
         let free = vec![true; sys.n_unknowns()];
         let s =
@@ -267,6 +339,21 @@ mod tests {
                 "N = {n}: series {sf:.2e}/{sq:.2e} vs affine {af:.2e}/{aq:.2e}"
             );
         }
+    }
+
+    #[test]
+    fn a_long_chain_starts_as_close_as_a_short_one() {
+        // Formed from the predicted displacements and temperatures, the
+        // guess of a 3e5 chain was off by 5.7e-7 in force and 2.4e-7 in heat
+        // (round-off of displacements 1e5 overlaps long and of temperatures
+        // 1e4 steps high), against 1.4e-14 at N = 10, and it cost Newton an
+        // iteration. Contact by contact both are at round-off (1.5e-15
+        // measured): 1e-12 and ten times the short chain's allow for the
+        // passes' last change but not for any growth with N.
+        let short = predicted_residual(&Series, ChainSpec::new(Material::ss304(), 10, 3.175e-3), 0.02, 293.0, 593.0);
+        let long = predicted_residual(&Series, ChainSpec::new(Material::ss304(), 300_000, 3.175e-3), 0.02, 293.0, 593.0);
+        let (s, l) = (short.0.max(short.1), long.0.max(long.1));
+        assert!(l < 1e-12 && l <= 10.0 * s.max(1e-14), "N = 3e5: {l:.2e}, N = 10: {s:.2e}");
     }
 
     #[test]
