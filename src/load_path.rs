@@ -39,13 +39,29 @@ pub trait Predictor<const D: usize> {
         temps: &mut [f64],
     );
 
-    /// Called once the guess is committed: sets the per-contact quantities
-    /// the guess knows exactly (overlaps, temperature steps), which the
-    /// commit forms as differences of displacements and temperatures and so
-    /// carries only to round-off of their size (in a chain of 1e6 particles
-    /// the far end moves 1e5 overlaps: 1e-10 of an overlap). `scratch` has
-    /// one entry per particle. Default: nothing to refine.
-    fn refine(&self, _sys: &ParticleSystem<D>, _state: &mut State<D>, _to: &[WallLoad], _temps_given: bool, _scratch: &mut [Vector<D>]) {}
+    /// Moves `state` to the guess at `to`: by default [`Predictor::predict`]
+    /// committed as increments. A predictor that knows each contact's
+    /// overlap and temperature step writes them instead: formed as
+    /// differences of displacements and temperatures they carry only the
+    /// round-off of those (in a chain of 1e6 particles the far end moves
+    /// 1e5 overlaps; 5e-7 of an overlap measured).
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &self,
+        sys: &ParticleSystem<D>,
+        state: &mut State<D>,
+        from: &[WallLoad],
+        to: &[WallLoad],
+        temps_given: bool,
+        du: &mut [Vector<D>],
+        temps: &mut [f64],
+    ) {
+        self.predict(sys, state, from, to, temps_given, du, temps);
+        for (t, s) in temps.iter_mut().zip(&state.temperatures_k) {
+            *t -= s; // absolute guess -> increment
+        }
+        state.commit(sys, du, temps, to);
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -175,12 +191,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
         } else {
             false
         };
-        predictor.predict(sys, state, &current, &target, temps_given, &mut du, &mut temps);
-        for (t, s) in temps.iter_mut().zip(&state.temperatures_k) {
-            *t -= s; // absolute guess -> increment
-        }
-        state.commit(sys, &du, &temps, &target);
-        predictor.refine(sys, state, &target, temps_given, &mut du);
+        predictor.advance(sys, state, &current, &target, temps_given, &mut du, &mut temps);
         let r: NewtonReport = newton::solve(sys, state, &target, &free, &opts.newton, jac, ws);
         report.force_residual = r.force_residual;
         report.heat_residual = r.heat_residual;

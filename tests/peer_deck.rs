@@ -61,7 +61,43 @@ fn deck_matches_its_snapshot() {
         std::fs::write(&path, deck.input()).unwrap();
     }
     let want = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(deck.input(), want);
+    let got = deck.input();
+    // Text equal, numbers to 1e-12 relative: some (the timestep, the
+    // capacities, force scales) come from a solved chain, whose last digits
+    // move with the solver's path (a predictor change moved them in the
+    // 16th digit).
+    let (gl, wl): (Vec<&str>, Vec<&str>) = (got.lines().collect(), want.lines().collect());
+    assert_eq!(gl.len(), wl.len(), "line count\n{got}");
+    for (g, w) in gl.iter().zip(&wl) {
+        let ((gs, gn), (ws, wn)) = (skeleton(g), skeleton(w));
+        let same = gs == ws && gn.iter().zip(&wn).all(|(x, y)| (x - y).abs() <= 1e-12 * x.abs().max(y.abs()));
+        assert!(same, "deck line differs from the snapshot:\n  got  {g}\n  want {w}");
+    }
+}
+
+/// A line with every number replaced by '#', and the numbers.
+fn skeleton(line: &str) -> (String, Vec<f64>) {
+    let (mut text, mut numbers, mut run) = (String::new(), Vec::new(), String::new());
+    let mut flush = |run: &mut String, text: &mut String| {
+        match run.parse::<f64>() {
+            Ok(x) if run.chars().any(|c| c.is_ascii_digit()) => {
+                numbers.push(x);
+                text.push('#');
+            }
+            _ => text.push_str(run),
+        }
+        run.clear();
+    };
+    for c in line.chars() {
+        if c.is_ascii_digit() || ".eE+-".contains(c) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut text);
+            text.push(c);
+        }
+    }
+    flush(&mut run, &mut text);
+    (text, numbers)
 }
 
 #[test]

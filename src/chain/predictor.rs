@@ -15,7 +15,7 @@
 //! temperatures settle (round-off, or 4 passes), this leaves Newton a scaled
 //! residual of ~1e-12 instead of ~4e-3, which saves it two iterations
 //! (docs/performance.md). Its overlaps and temperature steps are written
-//! into the committed state contact by contact (`refine`), not formed as
+//! into the state contact by contact (`advance`), not formed as
 //! differences of the predicted displacements and temperatures, so a chain
 //! of 1e6 particles starts as close as one of 10. Newton still solves the
 //! full equations: the predictor only starts it.
@@ -78,106 +78,184 @@ impl Predictor<1> for Series {
         du: &mut [Vector<1>],
         temps: &mut [f64],
     ) {
-        Affine.predict(sys, state, from, to, temps_given, du, temps);
-        // Temperatures are predicted only on the coupled path, where both
-        // walls are held at different temperatures (load_path::choose_path).
-        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
-        let heat = !temps_given && held(0) && held(1);
-        let Some(phi) = force_scale(sys, state, to, temps, du) else {
-            return Affine.predict(sys, state, from, to, temps_given, du, temps);
+        let Some((phi, _)) = passes(sys, state, from, to, temps_given, du, temps) else {
+            return;
         };
-        let mut phi = phi;
-        if heat {
-            // Fixed point of the two: it contracts by the weak coupling of
-            // radii to temperatures (alpha dT ~ 1e-3 per pass), so a few
-            // passes reach round-off; stop there, the rest is Newton's.
-            let mut last = f64::INFINITY;
-            for _ in 0..MAX_PASSES {
-                let change = series_temperatures(sys, to, temps, phi, du);
-                phi = match force_scale(sys, state, to, temps, du) {
-                    Some(phi) => phi,
-                    None => return Affine.predict(sys, state, from, to, temps_given, du, temps),
-                };
-                // settled, or down to the round-off of the sums along a long chain
-                if change <= 1e-13 || change > 0.5 * last {
-                    break;
-                }
-                last = change;
-            }
-        }
         positions(sys, state, to, temps, phi, du);
         if du.iter().any(|u| !u[0].is_finite()) || temps.iter().any(|t| !t.is_finite()) {
             Affine.predict(sys, state, from, to, temps_given, du, temps);
         }
     }
 
-    /// The committed guess again, contact by contact: one force scale at the
-    /// committed temperatures, each overlap from it, and on the coupled path
-    /// each temperature step from the uniform heat flow. This is what the
-    /// guess means; the commit only approximates it to round-off of the
-    /// displacements (module docs of `load_path::Predictor::refine`).
-    fn refine(&self, sys: &ParticleSystem<1>, state: &mut State<1>, to: &[WallLoad], temps_given: bool, scratch: &mut [Vector<1>]) {
-        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
-        let temps = std::mem::take(&mut state.temperatures_k);
-        if let Some(phi) = force_scale(sys, state, to, &temps, scratch) {
-            let heat = !temps_given && held(0) && held(1);
-            exact_contacts(sys, state, to, &temps, phi, heat, scratch);
+    /// Writes the guess contact by contact (overlaps from the common force,
+    /// temperature steps from the common heat flow) rather than as
+    /// increments: a chain of 1e6 particles then starts as close to
+    /// equilibrium as one of 10 (`load_path::Predictor::advance`).
+    fn advance(
+        &self,
+        sys: &ParticleSystem<1>,
+        state: &mut State<1>,
+        from: &[WallLoad],
+        to: &[WallLoad],
+        temps_given: bool,
+        du: &mut [Vector<1>],
+        temps: &mut [f64],
+    ) {
+        let written = match passes(sys, state, from, to, temps_given, du, temps) {
+            Some((phi, heat)) => write_exact(sys, state, to, temps, phi, heat, du),
+            None => false,
+        };
+        if !written {
+            Affine.predict(sys, state, from, to, temps_given, du, temps);
+            for (t, s) in temps.iter_mut().zip(&state.temperatures_k) {
+                *t -= s;
+            }
+            state.commit(sys, du, temps, to);
         }
-        state.temperatures_k = temps;
     }
 }
 
-/// Overlaps (and on the heat path temperature steps) of every contact at
-/// force scale phi, written into the committed base; `scratch[k + 1]` holds
-/// w of pair k (force_scale). Leaves the base as it is if any is not finite.
-fn exact_contacts(
+/// The heat/mechanics passes: Some((phi, heat)) with the last pass's
+/// temperatures in `temps` and w of pair k in `scratch[k + 1]` (force_scale),
+/// `heat` whether the temperatures were predicted; None with the affine
+/// guess in `scratch` and `temps` where the chain is not compressed.
+fn passes(
+    sys: &ParticleSystem<1>,
+    state: &State<1>,
+    from: &[WallLoad],
+    to: &[WallLoad],
+    temps_given: bool,
+    scratch: &mut [Vector<1>],
+    temps: &mut [f64],
+) -> Option<(f64, bool)> {
+    Affine.predict(sys, state, from, to, temps_given, scratch, temps);
+    // Temperatures are predicted only on the coupled path, where both
+    // walls are held at different temperatures (load_path::choose_path).
+    let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
+    let heat = !temps_given && held(0) && held(1);
+    let Some(mut phi) = force_scale(sys, state, to, temps, scratch) else {
+        Affine.predict(sys, state, from, to, temps_given, scratch, temps);
+        return None;
+    };
+    if heat {
+        // Fixed point of the two: it contracts by the weak coupling of
+        // radii to temperatures (alpha dT ~ 1e-3 per pass), so a few
+        // passes reach round-off; stop there, the rest is Newton's.
+        let mut last = f64::INFINITY;
+        for _ in 0..MAX_PASSES {
+            let change = series_temperatures(sys, to, temps, phi, scratch);
+            phi = match force_scale(sys, state, to, temps, scratch) {
+                Some(phi) => phi,
+                None => {
+                    Affine.predict(sys, state, from, to, temps_given, scratch, temps);
+                    return None;
+                }
+            };
+            // settled, or down to the round-off of the sums along a long chain
+            if change <= 1e-13 || change > 0.5 * last {
+                break;
+            }
+            last = change;
+        }
+    }
+    Some((phi, heat))
+}
+
+/// Writes the state at force scale phi into `state`, contact by contact:
+/// on the heat path first the temperatures from the common heat flow
+/// through the resistances at phi (one more half pass: the radii in w are
+/// those of the temperatures before it, within the passes' last change),
+/// then every overlap phi^2 / (E w) as the base gap, and the displacements
+/// (output only) as their running sum. `scratch[k + 1]` holds w of pair k.
+/// Returns false, with `state` untouched, if the guess is not finite.
+fn write_exact(
     sys: &ParticleSystem<1>,
     state: &mut State<1>,
     to: &[WallLoad],
-    temps: &[f64],
+    temps: &mut [f64],
     phi: f64,
     heat: bool,
     scratch: &[Vector<1>],
-) {
-    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+) -> bool {
+    let n = sys.n_particles();
+    debug_assert!(sys.walls[0].candidates[0] == 0 && sys.walls[1].candidates[0] == n - 1);
     let c = sys.laws.conductance.factor();
-    let walls: Vec<(usize, f64, f64, f64)> = (0..2)
-        .map(|w| {
-            let (i, r, e) = wall_contact(sys, w, temps);
-            let wr = (r / e).cbrt();
-            let overlap = phi * phi / (e * wr);
-            let resistance = 1.0 / wall::conductance(c, sys.material_of(i).conductivity_w_per_mk, sys.walls[w].thermal.h_w(), phi * wr).0;
-            (i, overlap, resistance, dr(i))
-        })
-        .collect();
-    let mut total = walls[0].2 + walls[1].2;
     let pair_resistance = |k: usize| 1.0 / (c * 2.0 * sys.pairs[k].k_star * phi * scratch[k + 1][0]);
+    let wall_resistance = |w: usize, temps: &[f64]| {
+        let (i, r, e) = wall_contact(sys, w, temps);
+        1.0 / wall::conductance(
+            c,
+            sys.material_of(i).conductivity_w_per_mk,
+            sys.walls[w].thermal.h_w(),
+            phi * (r / e).cbrt(),
+        )
+        .0
+    };
+    if !(phi.is_finite() && phi > 0.0) {
+        return false;
+    }
+    let (mut q, mut r_left, mut r_right) = (0.0, 0.0, 0.0);
     if heat {
-        total += (0..sys.pairs.len()).map(pair_resistance).sum::<f64>();
-    }
-    let q = (to[1].temperature_k - to[0].temperature_k) / total;
-    if !(phi.is_finite() && walls.iter().all(|w| w.1.is_finite()) && (!heat || q.is_finite())) {
-        return;
-    }
-    let g = &mut state.geometry;
-    for (w, &(_, overlap, resistance, dr_i)) in walls.iter().enumerate() {
-        g.wall_gap[w][0] = overlap - dr_i;
-        if heat {
-            // T_particle - T_wall: +q r at the left (heat flows left to right for q > 0), -q r at the right
-            g.wall_dt[w][0] = if w == 0 { q * resistance } else { -q * resistance };
+        (r_left, r_right) = (wall_resistance(0, temps), wall_resistance(1, temps));
+        let total = r_left + r_right + (0..sys.pairs.len()).map(pair_resistance).sum::<f64>();
+        q = (to[1].temperature_k - to[0].temperature_k) / total;
+        if !(q.is_finite() && total.is_finite()) {
+            return false;
+        }
+        let mut t = to[0].temperature_k + q * r_left;
+        temps[0] = t;
+        for k in 0..sys.pairs.len() {
+            t += q * pair_resistance(k);
+            temps[k + 1] = t;
         }
     }
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let wall_overlap = |w: usize| {
+        let (i, r, e) = wall_contact(sys, w, temps);
+        (i, phi * phi / (e * (r / e).cbrt()))
+    };
+    let g = &mut state.geometry;
+    let old = &state.temperatures_k;
+    // the displacement of each particle, as positions() forms it, for output
+    let (i0, ov0) = wall_overlap(0);
+    let mut u = g.wall_gap[0][0] + (to[0].displacement_m - g.wall_displacement[0]) + dr(i0) - ov0;
+    g.wall_gap[0][0] = ov0 - dr(i0);
+    g.displacement[i0][0] += u;
     for (k, p) in sys.pairs.iter().enumerate() {
         let overlap = phi * phi / (p.e_star * scratch[k + 1][0]);
-        let gap = overlap - dr(p.m) - dr(p.n);
+        let (dr_m, dr_n) = (dr(p.m), dr(p.n));
+        u += g.pair_gap[k] + dr_m + dr_n - overlap;
+        let gap = overlap - dr_m - dr_n;
         let length = sys.particles[p.m].radius_ref + sys.particles[p.n].radius_ref - gap;
         g.pair_gap[k] = gap;
         g.pair_length[k] = length;
         g.pair_vector[k][0] = length;
-        if heat {
-            g.pair_dt[k] = -q * pair_resistance(k);
-        }
+        g.displacement[p.n][0] += u;
+        g.pair_dt[k] = if heat {
+            // T_m - T_n of the heat flow q through the pair's resistance
+            -q * pair_resistance(k)
+        } else {
+            g.pair_dt[k] + (temps[p.m] - old[p.m]) - (temps[p.n] - old[p.n])
+        };
     }
+    let (i1, ov1) = wall_overlap(1);
+    g.wall_gap[1][0] = ov1 - dr(i1);
+    for (w, i) in [(0, i0), (1, i1)] {
+        g.wall_dt[w][0] = if heat {
+            // T_particle - T_wall: heat q enters at the left wall and leaves at the right
+            if w == 0 {
+                q * r_left
+            } else {
+                -q * r_right
+            }
+        } else {
+            g.wall_dt[w][0] + (temps[i] - old[i]) - (to[w].temperature_k - g.wall_temperature[w])
+        };
+        g.wall_displacement[w] = to[w].displacement_m;
+        g.wall_temperature[w] = to[w].temperature_k;
+    }
+    state.temperatures_k.copy_from_slice(temps);
+    true
 }
 
 // At a common force F, with phi = (3F/4)^(1/3), a contact of modulus E and
@@ -301,10 +379,7 @@ mod tests {
         let (from, to) = (ChainLoad::reference(&spec).walls(), load.walls());
         let n = sys.n_particles();
         let (mut du, mut temps) = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
-        p.predict(&sys, &state, &from, &to, false, &mut du, &mut temps);
-        let dtheta: Vec<f64> = temps.iter().zip(&state.temperatures_k).map(|(t, s)| t - s).collect();
-        state.commit(&sys, &du, &dtheta, &to);
-        p.refine(&sys, &mut state, &to, false, &mut du);
+        p.advance(&sys, &mut state, &from, &to, false, &mut du, &mut temps);
         let mut res = vec![0.0; sys.n_unknowns()];
         let free = vec![true; sys.n_unknowns()];
         let s =
@@ -354,6 +429,44 @@ mod tests {
         let long = predicted_residual(&Series, ChainSpec::new(Material::ss304(), 300_000, 3.175e-3), 0.02, 293.0, 593.0);
         let (s, l) = (short.0.max(short.1), long.0.max(long.1));
         assert!(l < 1e-12 && l <= 10.0 * s.max(1e-14), "N = 3e5: {l:.2e}, N = 10: {s:.2e}");
+    }
+
+    #[test]
+    fn the_written_guess_is_one_state() {
+        // Overlaps and temperature steps are written per contact, the
+        // displacements and temperatures as running sums: they must describe
+        // the same state, to round-off of the sums (1e-12 of the chain's
+        // length and of its temperature level: 1e3 terms of ~1e-16 each).
+        let spec = ChainSpec::new(Material::aluminium(), 1000, 3.175e-3);
+        let chain = Chain::new(spec.clone()).unwrap();
+        let (sys, mut state) = (chain.system.clone(), chain.state.clone());
+        let (from, to) = (
+            ChainLoad::reference(&spec).walls(),
+            ChainLoad::strain(&spec, 0.02, 293.0, 793.0).unwrap().walls(),
+        );
+        let n = sys.n_particles();
+        let (mut du, mut temps) = (vec![Vector::<1>::zeros(); n], vec![0.0; n]);
+        Series.advance(&sys, &mut state, &from, &to, false, &mut du, &mut temps);
+        let g = &state.geometry;
+        let (length, t_level) = (spec.length_ref(), 793.0);
+        for (k, p) in sys.pairs.iter().enumerate() {
+            let (xm, xn) = (g.position(&sys, p.m)[0], g.position(&sys, p.n)[0]);
+            let gap = sys.particles[p.m].radius_ref + sys.particles[p.n].radius_ref - (xn - xm);
+            assert!(
+                (gap - g.pair_gap[k]).abs() <= 1e-12 * length,
+                "pair {k}: gap {gap:e} vs {:e}",
+                g.pair_gap[k]
+            );
+            let dt = state.temperatures_k[p.m] - state.temperatures_k[p.n];
+            assert!(
+                (dt - g.pair_dt[k]).abs() <= 1e-12 * t_level,
+                "pair {k}: dT {dt:e} vs {:e}",
+                g.pair_dt[k]
+            );
+        }
+        let right = sys.walls[1].candidates[0];
+        assert!((state.temperatures_k[right] - 793.0 - g.wall_dt[1][0]).abs() <= 1e-12 * t_level);
+        assert!((state.temperatures_k[0] - 293.0 - g.wall_dt[0][0]).abs() <= 1e-12 * t_level);
     }
 
     #[test]
