@@ -8,7 +8,15 @@ pub fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// Resets the peak so the next case measures its own (Linux >= 4.0: write 5 to clear_refs).
+/// Resets the peak so the next case measures its own (Linux >= 4.0: write 5
+/// to clear_refs). The peak restarts from the current resident set, so the
+/// allocator first returns what the last case freed (glibc keeps freed heap
+/// otherwise: the rows after a 1e6 chain read 166 MB for N = 10).
 pub fn reset_peak() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only releases free memory of the process's own heap.
+    unsafe {
+        libc::malloc_trim(0);
+    }
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }

@@ -2,7 +2,7 @@
 //! wall at x = 0 and a right wall at x = L0 (1 - eps), simple cubic, so the
 //! chain stands for a column of cross-section A_cell = (2 R_ref)^2.
 
-mod predictor;
+pub mod predictor;
 mod solution;
 
 pub use solution::{ChainContact, ChainParticle, ChainSolution};
@@ -248,19 +248,23 @@ impl Chain {
 
     /// [`Chain::solve`] with another linear solver (the benchmark's general sparse LU).
     pub fn solve_with<M: LinearSystem>(&mut self, load: ChainLoad, opts: &PathOptions, jac: &mut M) -> Result<PathReport> {
+        self.solve_guessed(load, opts, jac, &predictor::Series)
+    }
+
+    /// [`Chain::solve_with`] from another first guess: the benchmark starts
+    /// Newton from [`predictor::Affine`] so that the linear solvers are
+    /// compared over real iterations (the series guess leaves none).
+    pub fn solve_guessed<M: LinearSystem>(
+        &mut self,
+        load: ChainLoad,
+        opts: &PathOptions,
+        jac: &mut M,
+        guess: &dyn crate::load_path::Predictor<1>,
+    ) -> Result<PathReport> {
         load.validate()?;
         let from = self.load.walls();
         let to = load.walls();
-        let r = load_path::solve(
-            &self.system,
-            &mut self.state,
-            &from,
-            &to,
-            opts,
-            &predictor::Series,
-            jac,
-            &mut self.ws,
-        );
+        let r = load_path::solve(&self.system, &mut self.state, &from, &to, opts, guess, jac, &mut self.ws);
         match r {
             Ok(rep) => {
                 self.load = load;

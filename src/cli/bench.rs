@@ -42,7 +42,12 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if matches!(a.case, BenchCase::All | BenchCase::Chain) {
         let sizes: Vec<usize> = [10, 1_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
         let r = bench::chain::run(&sizes, a.repeats);
-        for case in ["chain (block-tridiagonal)", "chain (faer sparse LU)"] {
+        for case in [
+            "chain (block-tridiagonal)",
+            "chain (faer sparse LU)",
+            "chain from the affine guess (block-tridiagonal)",
+            "chain from the affine guess (faer sparse LU)",
+        ] {
             if let Some(b) = bench::chain::fitted_exponent(&r, case, 1000) {
                 eprintln!("{case}: fitted exponent of time vs N over N >= 1e3: {b:.3}");
             }
