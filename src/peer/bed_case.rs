@@ -219,7 +219,21 @@ pub fn deck<const D: usize>(case: &BedCase, start: &Bed<D>, bed: &Bed<D>, modes:
     let g_mean = pair_recs.iter().map(|c| c.overlap_m).sum::<f64>() / pair_recs.len() as f64;
     let speed = g_mean * omega_c / 5.0;
     let travel = bed.loads[top].displacement_m;
-    let move_steps = ((travel / speed) / dt).ceil().max(100.0) as u64;
+    // A barely jammed bed has tiny overlaps and so a tiny quasi-static speed:
+    // bed3d's asked for 1.5e10 steps. Cap the motion at max_steps (the wall
+    // then moves faster than quasi-static, and the title says so); the
+    // damping stage that follows brings the bed to rest either way.
+    let quasi_static_steps = ((travel / speed) / dt).ceil().max(100.0);
+    let move_steps = quasi_static_steps.min(opts.max_steps.max(100) as f64) as u64;
+    let speed_note = if (move_steps as f64) < quasi_static_steps {
+        format!(
+            "; wall at {:.3e} m/s, {:.1}x the quasi-static speed (motion capped at {move_steps} steps)",
+            travel / (move_steps as f64 * dt),
+            quasi_static_steps / move_steps as f64
+        )
+    } else {
+        String::new()
+    };
     let check_every = ((0.5 / omega_1) / dt).ceil().clamp(50.0, 5000.0) as u64;
     let summary = summarize(bed);
     let f_scale = summary.force_distribution.mean_force_n;
@@ -340,7 +354,7 @@ pub fn deck<const D: usize>(case: &BedCase, start: &Bed<D>, bed: &Bed<D>, modes:
     }
     Ok(Deck {
         title: format!(
-            "{}D bed of {n} {} spheres, stroke {} of the height, top wall {} K, conduction {}",
+            "{}D bed of {n} {} spheres, stroke {} of the height, top wall {} K, conduction {}{speed_note}",
             D,
             mat.name,
             case.strain,

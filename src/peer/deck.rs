@@ -116,6 +116,13 @@ impl Deck {
         if self.materials.is_empty() {
             return Err(Error::invalid("materials", 0, "at least 1"));
         }
+        // LIGGGHTS reads `run N` as a 32-bit integer
+        let st = &self.stages;
+        for (name, v) in [("stages.move_steps", st.move_steps), ("stages.check_every", st.check_every)] {
+            if v > i32::MAX as u64 {
+                return Err(Error::invalid(name, v, "<= 2147483647 (LIGGGHTS's run N is a 32-bit integer)"));
+            }
+        }
         for (i, p) in self.particles.iter().enumerate() {
             if p.material >= self.materials.len() {
                 return Err(Error::invalid(
