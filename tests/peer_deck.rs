@@ -109,6 +109,11 @@ fn bad_decks_are_refused_with_the_field() {
     let (_, _, mut deck) = tiny(3, Conduction::AsIs);
     deck.stages.restitution = 0.0;
     assert!(deck.validate().unwrap_err().to_string().contains("restitution"));
+    // LIGGGHTS's `run N` is 32-bit: a count past it failed inside LIGGGHTS ("Invalid run command N value")
+    let (_, _, mut deck) = tiny(3, Conduction::AsIs);
+    deck.stages.move_steps = 15_071_698_823;
+    let e = deck.validate().unwrap_err().to_string();
+    assert!(e.contains("stages.move_steps") && e.contains("2147483647"), "{e}");
     let spec = peer::chain_spec(3, ExpansionLaw::None, 1e7);
     let sol = chain::solve(spec.clone(), 0.0, 293.0, 293.0, &PathOptions::default()).unwrap();
     let e = chain_case::deck(&spec, 0.0, 293.0, 293.0, &sol, Conduction::AsIs, &ChainRunOptions::default()).unwrap_err();
