@@ -126,8 +126,10 @@ pub fn solve<const D: usize, M: LinearSystem>(
     ws.dtheta.resize(sys.n_particles(), 0.0);
     let mut report = NewtonReport::default();
     // The residual and Jacobian of an accepted trial point are those of the
-    // next iterate: assemble once per iteration, not twice.
-    let mut scales = assembly::assemble(
+    // next iterate: assemble once per iteration, not twice. The start is
+    // checked on its residual alone: a good guess (the chain's) leaves
+    // nothing to do, and then no Jacobian is needed.
+    let mut scales = assembly::assemble::<D, M>(
         sys,
         &state.geometry,
         None,
@@ -135,8 +137,9 @@ pub fn solve<const D: usize, M: LinearSystem>(
         loads,
         free,
         &mut ws.residual,
-        Some(&mut *jac),
+        None,
     );
+    let mut jacobian_current = false;
 
     for it in 0..=opts.max_iterations {
         let (rf, rq, worst, merit0) = measure::<D>(&ws.residual, free, &scales);
@@ -152,6 +155,19 @@ pub fn solve<const D: usize, M: LinearSystem>(
         log::trace!("newton iteration {it}: force {rf:.3e} heat {rq:.3e} worst particle {worst}");
         if report.converged || it == opts.max_iterations {
             return report;
+        }
+        if !jacobian_current {
+            assembly::assemble(
+                sys,
+                &state.geometry,
+                None,
+                &state.temperatures_k,
+                loads,
+                free,
+                &mut ws.residual,
+                Some(&mut *jac),
+            );
+            jacobian_current = true;
         }
         // Levenberg shift on near-empty rows: keeps rattlers and touching
         // contacts (zero stiffness, physics.md section 1) solvable.
