@@ -167,7 +167,8 @@ fn passes(
 /// those of the temperatures before it, within the passes' last change),
 /// then every overlap phi^2 / (E w) as the base gap, and the displacements
 /// (output only) as their running sum. `scratch[k + 1]` holds w of pair k.
-/// Returns false, with `state` untouched, if the guess is not finite.
+/// Returns false, with `state` untouched, if the guess is not finite or has
+/// an overlap past the centres.
 fn write_exact(
     sys: &ParticleSystem<1>,
     state: &mut State<1>,
@@ -212,12 +213,27 @@ fn write_exact(
     let dr = |i: usize| sys.radius_change(i, temps[i]).0;
     let wall_overlap = |w: usize| {
         let (i, r, e) = wall_contact(sys, w, temps);
-        (i, phi * phi / (e * (r / e).cbrt()))
+        (i, phi * phi / (e * (r / e).cbrt()), r)
     };
+    // A common force with an overlap past the centres (walls driven through
+    // each other) solves the equations but no geometry: not a guess. Newton
+    // from the affine guess then reports that no equilibrium exists.
+    let radius = |i: usize| sys.particles[i].radius_ref + dr(i);
+    let crossed = (0..2).any(|w| {
+        let (_, overlap, r) = wall_overlap(w);
+        overlap >= r
+    }) || sys
+        .pairs
+        .iter()
+        .enumerate()
+        .any(|(k, p)| phi * phi / (p.e_star * scratch[k + 1][0]) >= radius(p.m) + radius(p.n));
+    if crossed {
+        return false;
+    }
     let g = &mut state.geometry;
     let old = &state.temperatures_k;
     // the displacement of each particle, as positions() forms it, for output
-    let (i0, ov0) = wall_overlap(0);
+    let (i0, ov0, _) = wall_overlap(0);
     let mut u = g.wall_gap[0][0] + (to[0].displacement_m - g.wall_displacement[0]) + dr(i0) - ov0;
     g.wall_gap[0][0] = ov0 - dr(i0);
     g.displacement[i0][0] += u;
@@ -238,7 +254,7 @@ fn write_exact(
             g.pair_dt[k] + (temps[p.m] - old[p.m]) - (temps[p.n] - old[p.n])
         };
     }
-    let (i1, ov1) = wall_overlap(1);
+    let (i1, ov1, _) = wall_overlap(1);
     g.wall_gap[1][0] = ov1 - dr(i1);
     for (w, i) in [(0, i0), (1, i1)] {
         g.wall_dt[w][0] = if heat {
@@ -467,6 +483,23 @@ mod tests {
         let right = sys.walls[1].candidates[0];
         assert!((state.temperatures_k[right] - 793.0 - g.wall_dt[1][0]).abs() <= 1e-12 * t_level);
         assert!((state.temperatures_k[0] - 293.0 - g.wall_dt[0][0]).abs() <= 1e-12 * t_level);
+    }
+
+    #[test]
+    fn walls_driven_through_each_other_have_no_equilibrium() {
+        // One force shared by every contact solves the equations at any
+        // compression, even with overlaps past the centres; that is no
+        // geometry, and the solve must say that no equilibrium exists (the
+        // FMU then discards the step) rather than return it.
+        let spec = ChainSpec::new(Material::ss304(), 10, 3.175e-3);
+        let mut chain = Chain::new(spec.clone()).unwrap();
+        let load = ChainLoad {
+            left_displacement_m: 0.0,
+            right_displacement_m: 1.5 * spec.length_ref(),
+            t_left_k: 293.0,
+            t_right_k: 293.0,
+        };
+        assert!(chain.solve(load, &crate::load_path::PathOptions::default()).is_err());
     }
 
     #[test]
