@@ -89,10 +89,22 @@ pub fn models() -> &'static [ModelInfo] {
     &MODELS
 }
 
-static MODELS: [ModelInfo; 2] = [crate::chain::INFO, crate::rod::INFO];
+const N_MODELS: usize = 2;
+static MODELS: [ModelInfo; N_MODELS] = [crate::chain::INFO, crate::rod::INFO];
 
 pub fn find(name: &str) -> Option<&'static ModelInfo> {
     models().iter().find(|m| m.name == name)
+}
+
+/// The token of built-in model `k` for FMI 2 / 3, made once per process
+/// and only when asked: each is a hash of the whole generated
+/// modelDescription.xml, ~1e6 instructions per model, which every
+/// instantiation paid before.
+fn builtin_token(k: usize, fmi: u32) -> &'static str {
+    #[allow(clippy::declare_interior_mutable_const)] // only as the array's initialiser
+    const EMPTY: [std::sync::OnceLock<String>; 2] = [std::sync::OnceLock::new(), std::sync::OnceLock::new()];
+    static TOKENS: [[std::sync::OnceLock<String>; 2]; N_MODELS] = [EMPTY; N_MODELS];
+    TOKENS[k][usize::from(fmi != 2)].get_or_init(|| crate::model_description::token(&models()[k], fmi))
 }
 
 /// The model whose GUID (FMI 2) / instantiation token (FMI 3) is `token`:
@@ -101,10 +113,10 @@ pub fn find(name: &str) -> Option<&'static ModelInfo> {
 /// names the token in messages ("GUID" or "instantiationToken").
 pub fn for_token(token: &str, fmi: u32, resources: Option<&std::path::Path>, what: &str) -> Result<(&'static ModelInfo, String), String> {
     let mut known = Vec::new();
-    for m in models() {
-        let t = crate::model_description::token(m, fmi);
+    for (k, m) in models().iter().enumerate() {
+        let t = builtin_token(k, fmi);
         if t == token {
-            return Ok((m, t));
+            return Ok((m, t.to_string()));
         }
         known.push(format!("{} {t}", m.name));
     }

@@ -47,7 +47,10 @@ pub struct CoupleArgs {
     #[arg(long, default_value_t = 16)]
     pub zone_start: usize,
     /// Cells of the rod at most (one per particle it stands for, up to this).
-    #[arg(long, default_value_t = 500)]
+    /// (100: the stress and heat-flow errors against the full chain are
+    /// those of 2000 cells to 4 digits, the displacement field's 2.8e-4 of
+    /// the stroke instead of 2.3e-4; docs/multiscale.md)
+    #[arg(long, default_value_t = 100)]
     pub rod_cells: usize,
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -106,7 +109,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         Some(dir) => import.cache = Some(PathBuf::from(dir)),
     }
     let clock = std::time::Instant::now();
-    let cpu0 = hotpress::bench::thread_cpu_s();
+    let cpu0 = setup::thread_cpu_s();
     let mut loads: Vec<(&str, LoadReport)> = Vec::new();
     // the FMUs carry the default contact laws only
     let default_laws =
@@ -146,7 +149,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         ComponentBackend::Fmi { rod: None, .. } => "fmi (chain zones; rod in-process)",
     };
     let load_s = clock.elapsed().as_secs_f64();
-    let load_cpu_s = hotpress::bench::thread_cpu_s() - cpu0;
+    let load_cpu_s = setup::thread_cpu_s() - cpu0;
     let mut case = CaseSpec::new(spec, args.chain.strain, args.chain.t_left, args.chain.t_right);
     case.path = path;
     if args.rod_cells == 0 || args.rod_cells > 100_000_000 {
@@ -193,6 +196,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         "end_to_end_s": end_to_end_s,
         "end_to_end_cpu_s": end_to_end_cpu_s,
         "wall_time_with_fmu_load_s": end_to_end_s,
+        "warnings": r.warnings,
     });
     println!(
         "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s",
@@ -221,6 +225,9 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         end_to_end_s,
         end_to_end_cpu_s
     );
+    for w in &r.warnings {
+        println!("warning: {w}");
+    }
     if args.check_full {
         let full = setup::run_full(&case)?;
         let e = setup::errors(&case, &c, &full);
@@ -237,6 +244,11 @@ pub fn run(args: CoupleArgs) -> Result<()> {
             "error:   stress {:.3e}, heat flow {:.3e}, displacement (max, / stroke) {:.3e}, temperature (max, / dT) {:.3e}",
             e.stress_rel, e.heat_flow_rel, e.displacement_max_rel, e.temperature_max_rel
         );
+        if e.field_reconstructed {
+            println!(
+                "         (the field errors: zones and rod made again in-process at this run's interface values; its FMUs expose no field)"
+            );
+        }
         println!(
             "speed:   coupled is {:.1}x faster end to end ({:.1}x in CPU time; {:.1}x without loading the FMUs)",
             full.wall_time_s / end_to_end_s,

@@ -95,6 +95,15 @@ impl InterfaceComponent for ChainComponent {
         Ok(())
     }
 
+    fn warnings(&mut self) -> Result<Vec<String>> {
+        Ok(self
+            .solution
+            .iter()
+            .flat_map(|s| &s.warnings)
+            .map(|w| format!("{}: {}", w.kind, w.message))
+            .collect())
+    }
+
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
         let r = self.chain.spec().radius_m;
         Ok(self.solution.as_ref().map(|s| {
@@ -192,6 +201,15 @@ impl InterfaceComponent for RodComponent {
         self.rod.clone_from(c);
         self.solution = None;
         Ok(())
+    }
+
+    fn warnings(&mut self) -> Result<Vec<String>> {
+        Ok(self
+            .solution
+            .iter()
+            .flat_map(|s| &s.warnings)
+            .map(|w| format!("{}: {}", w.kind, w.message))
+            .collect())
     }
 
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {

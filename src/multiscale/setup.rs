@@ -9,7 +9,7 @@ use crate::continuum::RodSpec;
 use crate::effective::{AlphaForm, ExpansionModel};
 use crate::load_path::PathOptions;
 use hotpress_coupler::multiscale::driver::{Driver, DriverOptions, ZoneKind, Zones};
-use hotpress_coupler::multiscale::{CoupledResult, InterfaceComponent, MultiscaleError, Result, WallLoads, ZoneFactory};
+use hotpress_coupler::multiscale::{CoupledResult, InterfaceComponent, MultiscaleError, Port, Result, WallLoads, ZoneFactory};
 use hotpress_coupler::Fmu;
 use serde::Serialize;
 use std::sync::Arc;
@@ -107,6 +107,14 @@ impl ZoneFactory for Factory<'_> {
         self.case.chain.t_ref_k
     }
 
+    /// alpha L times the larger wall's distance from T_ref, halved (the mean
+    /// of a linear profile from T_ref): the order of the blocked expansion.
+    fn expansion_m(&self, loads: &WallLoads) -> f64 {
+        let c = &self.case.chain;
+        let dt = (loads.t_left_k - c.t_ref_k).abs().max((loads.t_right_k - c.t_ref_k).abs());
+        0.5 * c.material.expansion_per_k * c.length_ref() * dt
+    }
+
     fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let t = Instant::now();
         let z = self.build_zone(kind, n);
@@ -190,6 +198,19 @@ impl Factory<'_> {
     }
 }
 
+/// CPU time of this thread (s), to the nanosecond: a coupled run takes a
+/// few ms, below getrusage's tick (`bench::thread_cpu_s`), so the coupled
+/// and full runs are both timed with this clock.
+pub fn thread_cpu_s() -> f64 {
+    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes into the struct we own.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+}
+
 /// The coupled answer with its wall time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Coupled {
@@ -218,7 +239,7 @@ pub fn run_coupled_path(
     options: DriverOptions,
 ) -> anyhow::Result<Coupled> {
     let start = Instant::now();
-    let cpu = crate::bench::thread_cpu_s();
+    let cpu = thread_cpu_s();
     let loads = case.loads()?;
     let mut f = Factory {
         case,
@@ -237,7 +258,7 @@ pub fn run_coupled_path(
         heat_flow_w: result.heat_flow_w,
         result,
         wall_time_s: start.elapsed().as_secs_f64(),
-        cpu_time_s: crate::bench::thread_cpu_s() - cpu,
+        cpu_time_s: thread_cpu_s() - cpu,
         setup_s: f.setup_s,
     })
 }
@@ -255,13 +276,13 @@ pub struct Full {
 /// The full particle chain at the case's load (in-process, the reference).
 pub fn run_full(case: &CaseSpec) -> anyhow::Result<Full> {
     let start = Instant::now();
-    let cpu = crate::bench::thread_cpu_s();
+    let cpu = thread_cpu_s();
     let s = chain::solve(case.chain.clone(), case.eps, case.t_left_k, case.t_right_k, &case.path)?;
     Ok(Full {
         stress_pa: s.stress_pa,
         heat_flow_w: s.heat_flow_w,
         wall_time_s: start.elapsed().as_secs_f64(),
-        cpu_time_s: crate::bench::thread_cpu_s() - cpu,
+        cpu_time_s: thread_cpu_s() - cpu,
         solution: s,
     })
 }
@@ -275,6 +296,57 @@ pub struct Errors {
     pub displacement_max_rel: f64,
     /// max over particle centres of |T_coupled - T_full| / |T_right - T_left| (absolute K when equal; NaN as above).
     pub temperature_max_rel: f64,
+    /// The coupled field was made again in-process at the run's interface
+    /// values (an FMI run: its FMUs expose no field), after the timing.
+    pub field_reconstructed: bool,
+}
+
+/// The coupled field of a run whose components gave none (FMUs): in-process
+/// zones and rod, each solved from the reference state at the run's wall
+/// loads and interface values (the same library code as the FMUs'; the
+/// in-process zone's interface wall conducts perfectly where the FMU's has
+/// the real wall's h_w, a 1e-2 / N difference in the column's resistance,
+/// mod.rs). None when the run had no interfaces (full chain, slack column).
+pub fn field_in_process(case: &CaseSpec, r: &CoupledResult) -> anyhow::Result<Option<Vec<[f64; 3]>>> {
+    let n = case.chain.n_particles;
+    let (nl, nr) = (r.left_particles, r.right_particles);
+    if r.interfaces.is_empty() || nl + nr >= n {
+        return Ok(None);
+    }
+    let w = case.loads()?;
+    let pitch = 2.0 * case.chain.radius_m;
+    let mut f = Factory {
+        case,
+        backend: ComponentBackend::InProcess,
+        built: 0,
+        setup_s: 0.0,
+    };
+    let mut it = r.interfaces.iter();
+    let left = if nl > 0 { it.next().copied() } else { None };
+    let right = if nr > 0 { it.next().copied() } else { None };
+    let mut field = Vec::new();
+    let mut solve = |c: &mut dyn InterfaceComponent, l: (f64, f64), rt: (f64, f64), x0: f64| -> anyhow::Result<()> {
+        c.set(Port::LeftDisplacement, l.0)?;
+        c.set(Port::LeftTemperature, l.1)?;
+        c.set(Port::RightDisplacement, rt.0)?;
+        c.set(Port::RightTemperature, rt.1)?;
+        c.step()?;
+        field.extend(c.profile()?.unwrap_or_default().into_iter().map(|[x, u, t]| [x + x0, u, t]));
+        Ok(())
+    };
+    let wall_l = (w.left_displacement_m, w.t_left_k);
+    let wall_r = (w.right_displacement_m, w.t_right_k);
+    // the rod's ends: the interfaces (right end: motion into the rod is -u), or the walls
+    let rod_l = left.map_or(wall_l, |i| (i[1], i[2]));
+    let rod_r = right.map_or(wall_r, |i| (-i[1], i[2]));
+    if let Some(i) = left {
+        solve(f.zone(ZoneKind::Left, nl)?.as_mut(), wall_l, (-i[1], i[2]), 0.0)?;
+    }
+    solve(f.rod(n - nl - nr)?.as_mut(), rod_l, rod_r, nl as f64 * pitch)?;
+    if let Some(i) = right {
+        solve(f.zone(ZoneKind::Right, nr)?.as_mut(), (i[1], i[2]), wall_r, (n - nr) as f64 * pitch)?;
+    }
+    Ok(Some(field))
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -289,15 +361,37 @@ fn rel(a: f64, b: f64) -> f64 {
 /// interpolated linearly (in reference x) at every particle centre.
 pub fn errors(case: &CaseSpec, c: &Coupled, full: &Full) -> Errors {
     let r = case.chain.radius_m;
-    let stroke = (case.eps * case.chain.length_ref()).abs().max(f64::MIN_POSITIVE);
+    // the wall stroke; with walls that do not move, the blocked thermal expansion
+    let stroke = match (case.eps * case.chain.length_ref()).abs() {
+        s if s > 0.0 => s,
+        _ => {
+            let w = case.loads().ok();
+            let f = Factory {
+                case,
+                backend: ComponentBackend::InProcess,
+                built: 0,
+                setup_s: 0.0,
+            };
+            w.map_or(0.0, |w| f.expansion_m(&w)).max(f64::MIN_POSITIVE)
+        }
+    };
     let dt = (case.t_right_k - case.t_left_k).abs();
     let dt = if dt > 0.0 { dt } else { 1.0 };
+    let n = case.chain.n_particles;
+    // the field must span the column (an FMI run has none: made again in-process)
+    let spans = |f: &[[f64; 3]]| f.len() >= 2 && f[f.len() - 1][0] - f[0][0] >= 0.5 * n as f64 * 2.0 * r;
     let mut field = c.result.field.clone();
     field.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let mut field_reconstructed = false;
+    if !spans(&field) {
+        if let Ok(Some(mut f)) = field_in_process(case, &c.result) {
+            f.sort_by(|a, b| a[0].total_cmp(&b[0]));
+            field = f;
+            field_reconstructed = true;
+        }
+    }
     let (mut du, mut dtm) = (f64::NAN, f64::NAN);
-    // the field must span the column (an FMI run has the zones' ends only)
-    let n = case.chain.n_particles;
-    let spans = field.len() >= 2 && field[field.len() - 1][0] - field[0][0] >= 0.5 * n as f64 * 2.0 * r;
+    let spans = spans(&field);
     if spans {
         (du, dtm) = (0.0, 0.0);
         let mut k = 0;
@@ -321,10 +415,16 @@ pub fn errors(case: &CaseSpec, c: &Coupled, full: &Full) -> Errors {
             dtm = dtm.max((t - p.temperature_k).abs() / dt);
         }
     }
+    if full.stress_pa == 0.0 {
+        // a slack column: its particles may sit anywhere in their gaps, the
+        // displacement field is not determined
+        du = f64::NAN;
+    }
     Errors {
         stress_rel: rel(c.stress_pa, full.stress_pa),
         heat_flow_rel: rel(c.heat_flow_w, full.heat_flow_w),
         displacement_max_rel: du,
         temperature_max_rel: dtm,
+        field_reconstructed,
     }
 }

@@ -56,10 +56,28 @@ pub trait InterfaceComponent {
     fn derivative(&mut self, _output: Port, _input: Port) -> Result<Option<f64>> {
         Ok(None)
     }
+    /// d outputs / d input (one column of the sensitivities), if provided;
+    /// an FMU answers it in one fmiGetDirectionalDerivative call.
+    fn derivatives(&mut self, outputs: &[Port], input: Port) -> Result<Option<Vec<f64>>> {
+        let mut col = Vec::with_capacity(outputs.len());
+        for &o in outputs {
+            match self.derivative(o, input)? {
+                Some(d) => col.push(d),
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(col))
+    }
     /// (reference x from the component's left end, displacement along x,
     /// temperature) at its particle centres or nodes, if it exposes them
     /// (for the field errors against the full chain).
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
         Ok(None)
+    }
+    /// The validity warnings of the last solve (contact radius beyond the
+    /// small-contact range, temperatures outside the material's range, ...),
+    /// "kind: message" each. Default: none.
+    fn warnings(&mut self) -> Result<Vec<String>> {
+        Ok(Vec::new())
     }
 }

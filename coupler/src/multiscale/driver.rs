@@ -42,6 +42,13 @@ pub trait ZoneFactory {
     fn guess_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         self.rod(n)
     }
+    /// The column's free thermal expansion at these wall temperatures (m,
+    /// an estimate): with the wall stroke, the displacement scale of the
+    /// interfaces. Walls that do not move (eps = 0) still compress a heated
+    /// column by its expansion. Default 0.
+    fn expansion_m(&self, _loads: &WallLoads) -> f64 {
+        0.0
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +116,12 @@ pub struct CoupledResult {
     /// (reference x from the left wall, displacement along x, temperature) of
     /// the zones' particle centres and the rod's nodes, left to right.
     pub field: Vec<[f64; 3]>,
+    /// The components' validity warnings at the answer, "component: kind: message".
+    pub warnings: Vec<String>,
+    /// (reference x from the left wall, displacement along x, temperature)
+    /// of each interface at the answer, left to right (none for the full
+    /// chain or a slack column).
+    pub interfaces: Vec<[f64; 3]>,
 }
 
 pub struct Driver<'a, F: ZoneFactory> {
@@ -149,8 +162,8 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
         }
         let m = n - nl - nr;
         let pitch = self.factory.pitch_m();
-        let stroke = (loads.left_displacement_m + loads.right_displacement_m)
-            .abs()
+        // what compresses the column: the walls' stroke and its blocked expansion
+        let stroke = ((loads.left_displacement_m + loads.right_displacement_m).abs() + self.factory.expansion_m(loads))
             .max(1e-12 * pitch * n as f64);
         let dt = (loads.t_right_k - loads.t_left_k).abs().max(1.0);
         let iface = |k: usize, x: f64| Interface {
@@ -345,7 +358,17 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                 p.walls = *loads;
                 // guess: the rod over the column at the first step, extrapolated from the last two steps after
                 let mut x = match history.len() {
-                    0 | 1 => predictor(self.factory, p, length)?,
+                    0 | 1 => match predictor(self.factory, p, length)? {
+                        Guess::At(x) => x,
+                        // no contact anywhere: nothing for the interfaces to balance
+                        Guess::Slack(field) => {
+                            return Ok(StepOutcome {
+                                x: Some(p.linear_guess(length)),
+                                slack: Some(field),
+                                ..StepOutcome::default()
+                            })
+                        }
+                    },
                     h => history[h - 1].iter().zip(&history[h - 2]).map(|(a, b)| 2.0 * a - b).collect(),
                 };
                 let m = n - nl - nr;
@@ -364,6 +387,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                     estimate: indicator::estimate(m, n, &d),
                     discrepancies: d,
                     x: Some(x),
+                    slack: None,
                 })
             }
         }
@@ -382,6 +406,8 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
     ) -> Result<CoupledResult> {
         let n = self.factory.total_particles();
         let (left_force_n, right_force_n, heat_flow_w, field, evaluations) = match &mut layout {
+            // a slack column: no force, and no heat without a contact to carry it
+            Layout::Coupled(p) if last.slack.is_some() => (0.0, 0.0, 0.0, last.slack.clone().unwrap_or_default(), p.evaluations),
             Layout::Full(c) => {
                 let field = offset_profile(c.as_mut(), 0.0)?;
                 (
@@ -413,6 +439,39 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                 (lf, rf, -rq, field, p.evaluations)
             }
         };
+        let mut interfaces = Vec::new();
+        if let (Layout::Coupled(p), None) = (&mut layout, &last.slack) {
+            let pitch = self.factory.pitch_m();
+            if let Some(z) = p.left.as_mut() {
+                interfaces.push([nl as f64 * pitch, -z.get(Port::RightDisplacement)?, z.get(Port::RightTemperature)?]);
+            }
+            if let Some(z) = p.right.as_mut() {
+                interfaces.push([
+                    (n - nr) as f64 * pitch,
+                    z.get(Port::LeftDisplacement)?,
+                    z.get(Port::LeftTemperature)?,
+                ]);
+            }
+        }
+        let mut warnings = Vec::new();
+        let mut collect = |c: &mut dyn InterfaceComponent| -> Result<()> {
+            let name = c.name().to_string();
+            warnings.extend(c.warnings()?.into_iter().map(|w| format!("{name}: {w}")));
+            Ok(())
+        };
+        match &mut layout {
+            Layout::Full(c) => collect(c.as_mut())?,
+            Layout::Coupled(_) if last.slack.is_some() => {}
+            Layout::Coupled(p) => {
+                if let Some(z) = p.left.as_mut() {
+                    collect(z.as_mut())?;
+                }
+                collect(p.rod.as_mut())?;
+                if let Some(z) = p.right.as_mut() {
+                    collect(z.as_mut())?;
+                }
+            }
+        }
         let (l, r) = if nl + nr >= n { (n, 0) } else { (nl, nr) };
         Ok(CoupledResult {
             left_particles: l,
@@ -428,6 +487,8 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
             discrepancies: last.discrepancies,
             steps: records,
             field,
+            warnings,
+            interfaces,
         })
     }
 }
@@ -441,6 +502,9 @@ struct StepOutcome {
     discrepancies: Vec<ZoneDiscrepancy>,
     /// The interface values (None for the full chain).
     x: Option<Vec<f64>>,
+    /// The column is slack (the rod over it touches no wall): its answer is
+    /// zero force and heat flow, with this field (the rod's).
+    slack: Option<Vec<[f64; 3]>>,
 }
 
 fn save(layout: &mut Layout) -> Result<()> {
@@ -487,21 +551,38 @@ fn shrunk(n: usize, nl: usize, nr: usize, start: usize) -> Option<(usize, usize)
     ((sl, sr) != (nl, nr) && sl + sr < n).then_some((sl, sr))
 }
 
+/// What the rod over the whole column says about a step.
+enum Guess {
+    /// The interface values to start from.
+    At(Vec<f64>),
+    /// The column carries no force: with the rod's field.
+    Slack(Vec<[f64; 3]>),
+}
+
 /// The first guess at the interfaces: the rod over the whole column (one
 /// cheap solve), interpolated at the interfaces; linear between the walls
-/// when the rod gives no profile or fails.
-fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Result<Vec<f64>> {
+/// when the rod gives no profile or fails. When that rod carries no force
+/// at either wall the column is slack: in 1D the force is the same at every
+/// contact, so one open contact unloads all of them, and with no path for
+/// heat the heat flow is zero too. The rod's free length is the chain's
+/// (exactly so at uniform temperature; within the rod's expansion error,
+/// ~1e-3 of the thermal strain, when heated), so only a column within that
+/// of touching can be judged differently from the full chain.
+fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Result<Guess> {
     let linear = p.linear_guess(length);
     let mut rod = f.guess_rod(f.total_particles())?;
     set_walls(rod.as_mut(), &p.walls)?;
     if rod.step().is_err() {
-        return Ok(linear);
+        return Ok(Guess::At(linear));
+    }
+    if rod.get(Port::LeftForce)? == 0.0 && rod.get(Port::RightForce)? == 0.0 {
+        return Ok(Guess::Slack(rod.profile()?.unwrap_or_default()));
     }
     let Some(prof) = rod.profile()? else {
-        return Ok(linear);
+        return Ok(Guess::At(linear));
     };
     if prof.len() < 2 {
-        return Ok(linear);
+        return Ok(Guess::At(linear));
     }
     let mut x = Vec::with_capacity(linear.len());
     for i in &p.interfaces {
@@ -515,7 +596,7 @@ fn predictor<F: ZoneFactory>(f: &mut F, p: &InterfaceProblem, length: f64) -> Re
         x.push(a[1] + w * (b[1] - a[1]));
         x.push(a[2] + w * (b[2] - a[2]));
     }
-    Ok(x)
+    Ok(Guess::At(x))
 }
 
 fn set_walls(c: &mut dyn InterfaceComponent, w: &WallLoads) -> Result<()> {

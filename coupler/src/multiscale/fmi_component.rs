@@ -119,6 +119,16 @@ impl InterfaceComponent for FmiComponent {
         let d = self.instance.directional_derivative(&[o], &[i], &[1.0]).map_err(|e| self.err(e))?;
         Ok(Some(d[0]))
     }
+
+    fn derivatives(&mut self, outputs: &[Port], input: Port) -> Result<Option<Vec<f64>>> {
+        if !self.use_derivatives {
+            return Ok(None);
+        }
+        let o = outputs.iter().map(|&p| self.vr(p)).collect::<Result<Vec<u32>>>()?;
+        let i = self.vr(input)?;
+        let d = self.instance.directional_derivative(&o, &[i], &[1.0]).map_err(|e| self.err(e))?;
+        Ok(Some(d))
+    }
 }
 
 impl Drop for FmiComponent {

@@ -271,14 +271,9 @@ impl InterfaceProblem {
             };
             // the zone's current state is the solve at x (the last evaluation)
             let c = if left_side { self.left.as_mut() } else { self.right.as_mut() }.expect("zone");
-            let fmi = [
-                c.derivative(pf, pd)?,
-                c.derivative(pf, pt)?,
-                c.derivative(pq, pd)?,
-                c.derivative(pq, pt)?,
-            ];
-            if let [Some(a), Some(b), Some(cc), Some(d)] = fmi {
-                out.push([a * sign, b, cc * sign, d]);
+            // one column per input (an FMU gives both outputs in one call)
+            if let (Some(du), Some(dt)) = (c.derivatives(&[pf, pq], pd)?, c.derivatives(&[pf, pq], pt)?) {
+                out.push([du[0] * sign, dt[0], du[1] * sign, dt[1]]);
                 continue;
             }
             let mut j = [0.0; 4];

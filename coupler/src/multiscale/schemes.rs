@@ -10,7 +10,7 @@
 //!   inverse of (dH/dx - I) from this step's iterations.
 //! - Newton on the Dirichlet-Dirichlet balance residual, with the zones'
 //!   sensitivities from their directional derivatives (FMI) or differences,
-//!   the rod's by differences (it is cheap).
+//!   the rod's by differences, held across iterations that contract fast.
 
 use super::interface::InterfaceProblem;
 use super::{MultiscaleError, Result};
@@ -176,6 +176,15 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
         Scheme::Newton => {
             let n = x.len();
             let mut good: Option<Vec<f64>> = None;
+            // The rod's part of the Jacobian (differences: n rod solves, the
+            // dearest part of an iteration) is held across iterations while
+            // they contract at least 4x per iteration, and made again when
+            // they do not or an iterate fails; the zones' part (their
+            // derivatives) is new at every iteration. A step that contracts
+            // 4x bounds the error left after it by a third of the step, so the
+            // convergence test on the step stays a test on the error.
+            let mut rod_j: Option<Vec<Vec<f64>>> = None;
+            let mut last_step = f64::INFINITY;
             for it in 1..=o.max_iterations {
                 let eval = p.zone_fluxes(x).and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
                 let (zone, r) = match eval {
@@ -186,6 +195,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                             for (xi, gi) in x.iter_mut().zip(gx) {
                                 *xi = 0.5 * (*xi + gi);
                             }
+                            rod_j = None;
                             continue;
                         }
                         None => return Err(e),
@@ -193,25 +203,29 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                 };
                 good = Some(x.to_vec());
                 let jz = p.zone_jacobian(x, &zone)?;
+                let fresh = rod_j.is_none();
+                if fresh {
+                    let mut jr = vec![vec![0.0; n]; n];
+                    for k in 0..n {
+                        let h = 1e-6 * s[k];
+                        let mut xp = x.to_vec();
+                        xp[k] += h;
+                        // r(x + h e_k) with the zone part held: only the rod moves
+                        let rp = p.residual_parts(&zone, &xp)?;
+                        for (i, row) in jr.iter_mut().enumerate() {
+                            row[k] = (rp[i] - r[i]) / h;
+                        }
+                    }
+                    rod_j = Some(jr);
+                }
                 // J = d zone / dx (block diagonal) - d rod / dx (differences)
-                let mut j = vec![vec![0.0; n]; n];
+                let mut j = rod_j.clone().expect("made above");
                 for (b, m) in jz.iter().enumerate() {
                     let i = 2 * b;
-                    j[i][i] = m[0];
-                    j[i][i + 1] = m[1];
-                    j[i + 1][i] = m[2];
-                    j[i + 1][i + 1] = m[3];
-                }
-                for k in 0..n {
-                    let h = 1e-6 * s[k];
-                    let mut xp = x.to_vec();
-                    xp[k] += h;
-                    // r(x + h e_k) with the zone part held: only the rod moves
-                    let rp = p.residual_parts(&zone, &xp)?;
-                    for i in 0..n {
-                        // rod part's derivative is (rp - r) minus the zone part (unchanged here)
-                        j[i][k] += (rp[i] - r[i]) / h;
-                    }
+                    j[i][i] += m[0];
+                    j[i][i + 1] += m[1];
+                    j[i + 1][i] += m[2];
+                    j[i + 1][i + 1] += m[3];
                 }
                 // columns in the unknowns' scales, rows equilibrated (forces and
                 // heat flows differ by many orders of magnitude)
@@ -238,13 +252,18 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                         step,
                     });
                 }
-                if last <= o.tolerance {
+                let contracted = last <= 0.25 * last_step;
+                if last <= o.tolerance && (fresh || contracted) {
                     finish(p, x)?;
                     return Ok(SchemeReport {
                         iterations: it,
                         residual: last,
                     });
                 }
+                if !contracted {
+                    rod_j = None;
+                }
+                last_step = last;
             }
             Err(fail(o.max_iterations, last))
         }
