@@ -162,17 +162,19 @@ fn a_rod_warm_started_without_contact_finds_the_contact_heating_closes() {
     assert!((warm.heat_flow_w - fresh.heat_flow_w).abs() <= 1e-9 * fresh.heat_flow_w.abs());
 }
 
-/// Known failure (reported to the lead, src/multiscale / coupler
-/// multiscale): the coupled chain with particle zones refuses the unloaded
-/// cases whose answer is zero force and heat (the full chain and the pure
-/// rod return it): ss304, N = 200, zones (20, 20), Newton, walls 1% apart
-/// and isothermal is refused by the rod component ("component rod (160
-/// particles): no convergence ... after 60 iterations"), and eps = 0 with
-/// the right wall 1200 K hotter diverges at the interface (scaled residual
-/// 2.7e6 after 2 iterations). Run with --ignored.
+/// The coupled chain with particle zones on the unloaded cases (ss304,
+/// N = 200, zones 20,20, Newton), once refused: walls 1% apart and
+/// isothermal (the rod held at interface values of a slack column did not
+/// converge) and eps = 0 with the right wall 1200 K hotter (the interface
+/// displacement scale was the zero stroke). The slack column returns zero
+/// force and heat exactly, as the full chain does; the heated one converges
+/// and agrees with the full chain to the rod's own error at 20 + 20 of 200
+/// particles (8.8e-4 in stress, 3.0e-3 in heat flow measured; 1e-2 is the
+/// issue's accuracy target).
 #[test]
-#[ignore = "known failure in the multiscale driver; see the comment"]
 fn the_coupled_chain_with_zones_returns_the_unloaded_answer() {
+    use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
+    use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
     use hotpress_coupler::multiscale::Scheme;
     let m = hotpress::Material::ss304();
     let cells = [
@@ -180,4 +182,24 @@ fn the_coupled_chain_with_zones_returns_the_unloaded_answer() {
         coupled::run_cell(&m, 200, (20, 20), Scheme::Newton, 0.0, 1200.0),
     ];
     assert_converge(cells.iter(), "coupled, unloaded");
+    let options = DriverOptions {
+        scheme: Scheme::Newton,
+        interface_tolerance: 1e-8,
+        max_iterations: 50,
+        steps: 1,
+        heat_floor_w: 0.0,
+    };
+    for (eps, dt) in [(-0.01, 0.0), (0.0, 1200.0)] {
+        let case = CaseSpec::new(hotpress::chain::ChainSpec::new(m.clone(), 200, 3.175e-3), eps, 293.0, 293.0 + dt);
+        let c = setup::run_coupled(&case, ComponentBackend::InProcess, Zones::Fixed(20, 20), options).unwrap();
+        let full = setup::run_full(&case).unwrap();
+        assert!(c.stress_pa.is_finite() && c.heat_flow_w.is_finite());
+        if full.stress_pa == 0.0 {
+            // slack: exactly the full chain's zero
+            assert_eq!((c.stress_pa, c.heat_flow_w), (0.0, 0.0), "eps {eps}, dT {dt}");
+        } else {
+            let e = setup::errors(&case, &c, &full);
+            assert!(e.stress_rel <= 1e-2 && e.heat_flow_rel <= 1e-2, "eps {eps}, dT {dt}: {e:?}");
+        }
+    }
 }

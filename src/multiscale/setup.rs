@@ -132,15 +132,25 @@ impl ZoneFactory for Factory<'_> {
     /// The first guess comes from the in-process rod, which has a profile
     /// (the rod FMU exposes its ends and five probes only); it is the same
     /// model, and the guess never enters the answer.
+    /// In-process as the guess (the same model as the rod FMU): through FMI
+    /// it was two more instances per layout, ~0.2 ms of a 2.5 ms run.
+    fn indicator_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        self.in_process_rod(&format!("indicator rod ({n} particles)"), n)
+    }
+
     fn guess_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
-        let mut c = self.case.chain.clone();
-        c.n_particles = n;
-        let spec = RodSpec::for_chain(&c, n.min(self.case.rod_cells_max).max(1), self.case.expansion);
-        Ok(Box::new(RodComponent::new(&format!("guess rod ({n} particles)"), spec)?))
+        self.in_process_rod(&format!("guess rod ({n} particles)"), n)
     }
 }
 
 impl Factory<'_> {
+    fn in_process_rod(&self, name: &str, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let mut c = self.case.chain.clone();
+        c.n_particles = n;
+        let spec = RodSpec::for_chain(&c, n.min(self.case.rod_cells_max).max(1), self.case.expansion);
+        Ok(Box::new(RodComponent::new(name, spec)?))
+    }
+
     fn build_zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         self.built += 1;
         let mut spec = self.case.chain.clone();

@@ -42,6 +42,11 @@ pub trait ZoneFactory {
     fn guess_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         self.rod(n)
     }
+    /// The rod the indicator lays over a zone's span (a measurement that
+    /// decides zone sizes, never part of an answer). Default: `rod`.
+    fn indicator_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        self.rod(n)
+    }
     /// The column's free thermal expansion at these wall temperatures (m,
     /// an estimate): with the wall stroke, the displacement scale of the
     /// interfaces. Walls that do not move (eps = 0) still compress a heated
@@ -635,7 +640,7 @@ fn discrepancies<F: ZoneFactory>(f: &mut F, p: &mut InterfaceProblem, x: &[f64],
             (z.get(pf)?, z.get(pq)?)
         };
         let nz = zone_particles(p, left, f)?;
-        let mut rod = f.rod(nz)?;
+        let mut rod = f.indicator_rod(nz)?;
         let loads = if left {
             WallLoads {
                 left_displacement_m: w.left_displacement_m,
