@@ -36,6 +36,11 @@ pub struct Point {
     pub wall_time_s: f64,
     pub full_wall_time_s: f64,
     pub speedup: f64,
+    /// Thread CPU time of the coupled run and of the full chain (s): the
+    /// figure to compare on a loaded machine.
+    pub cpu_time_s: f64,
+    pub full_cpu_time_s: f64,
+    pub speedup_cpu: f64,
     pub errors: Errors,
 }
 
@@ -114,7 +119,10 @@ pub fn run(out: &Path) -> Result<()> {
     for load in &LOADS {
         for &n in &SIZES {
             let spec = ChainSpec::new(Material::preset(load.material)?, n, 3.175e-3);
-            let case = CaseSpec::new(spec, load.eps, 293.0, 293.0 + load.dt);
+            let mut case = CaseSpec::new(spec, load.eps, 293.0, 293.0 + load.dt);
+            // `hotpress couple`'s default rod (docs/multiscale.md: 100 cells
+            // give 2000 cells' stress and heat-flow errors to 4 digits)
+            case.rod_cells_max = 100;
             let full = setup::run_full(&case)?;
             let mut push = |kind: &str, tol: Option<f64>, scheme: Scheme, zones: Zones| -> Result<()> {
                 let tol_if = tol.unwrap_or(DEFAULT_TOLERANCE);
@@ -149,6 +157,9 @@ pub fn run(out: &Path) -> Result<()> {
                     wall_time_s: c.wall_time_s,
                     full_wall_time_s: full.wall_time_s,
                     speedup: full.wall_time_s / c.wall_time_s,
+                    cpu_time_s: c.cpu_time_s,
+                    full_cpu_time_s: full.cpu_time_s,
+                    speedup_cpu: full.cpu_time_s / c.cpu_time_s,
                     errors: e,
                 });
                 Ok(())
@@ -177,12 +188,12 @@ pub fn run(out: &Path) -> Result<()> {
 }
 
 fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()> {
-    let mut csv = String::from("load,n,kind,tolerance,scheme,left_particles,right_particles,interface_iterations,wall_time_s,full_wall_time_s,speedup,stress_rel,heat_flow_rel,displacement_max_rel,temperature_max_rel\n");
+    let mut csv = String::from("load,n,kind,tolerance,scheme,left_particles,right_particles,interface_iterations,wall_time_s,full_wall_time_s,speedup,cpu_time_s,full_cpu_time_s,speedup_cpu,stress_rel,heat_flow_rel,displacement_max_rel,temperature_max_rel\n");
     for p in points {
         let e = &p.errors;
         writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.3},{:.4e},{:.4e},{:.4e},{:.4e}",
+            "{},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.3},{:.6e},{:.6e},{:.3},{:.4e},{:.4e},{:.4e},{:.4e}",
             p.load,
             p.n,
             p.kind,
@@ -194,6 +205,9 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
             p.wall_time_s,
             p.full_wall_time_s,
             p.speedup,
+            p.cpu_time_s,
+            p.full_cpu_time_s,
+            p.speedup_cpu,
             e.stress_rel,
             e.heat_flow_rel,
             e.displacement_max_rel,
@@ -203,8 +217,8 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
     atomic_write::write(&out.join("tradeoff.csv"), csv.as_bytes())?;
     atomic_write::write(&out.join("tradeoff.json"), serde_json::to_string_pretty(points)?.as_bytes())?;
 
-    let mut md = String::from("# Speed/accuracy trade of the multiscale chain\n\nWritten by `hotpress report tradeoff --out docs/tradeoff` (components in-process; wall times on the machine of the run, all in the same run). Error = max(stress_rel, heat_flow_rel) against the full chain; displacement error = max |u - u_full| / stroke over the particle centres.\n\n");
-    md.push_str("## Auto zones (Newton, tolerance 0.01: the `hotpress couple` default)\n\n| load | N | zones (L,R) | iterations | coupled (s) | full (s) | speedup | stress err | heat err | displ. err |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut md = String::from("# Speed/accuracy trade of the multiscale chain\n\nWritten by `hotpress report tradeoff --out docs/tradeoff` (components in-process, rod of at most 100 cells as `hotpress couple`; wall and thread CPU times on the machine of the run, all in the same run: on a loaded machine compare the CPU columns). Error = max(stress_rel, heat_flow_rel) against the full chain; displacement error = max |u - u_full| / stroke over the particle centres.\n\n");
+    md.push_str("## Auto zones (Newton, tolerance 0.01: the `hotpress couple` default)\n\n| load | N | zones (L,R) | iterations | coupled (s) | full (s) | speedup | coupled CPU (s) | full CPU (s) | speedup (CPU) | stress err | heat err | displ. err |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for p in points
         .iter()
         .filter(|p| p.kind == "auto" && p.tolerance == Some(DEFAULT_TOLERANCE) && p.scheme == "newton")
@@ -212,7 +226,7 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
         let e = &p.errors;
         writeln!(
             md,
-            "| {} | {} | {},{} | {} | {:.4} | {:.4} | {:.1} | {:.2e} | {:.2e} | {:.2e} |",
+            "| {} | {} | {},{} | {} | {:.4} | {:.4} | {:.1} | {:.4} | {:.4} | {:.1} | {:.2e} | {:.2e} | {:.2e} |",
             p.load,
             p.n,
             p.left_particles,
@@ -221,6 +235,9 @@ fn write_outputs(out: &Path, points: &[Point], failures: &[String]) -> Result<()
             p.wall_time_s,
             p.full_wall_time_s,
             p.speedup,
+            p.cpu_time_s,
+            p.full_cpu_time_s,
+            p.speedup_cpu,
             e.stress_rel,
             e.heat_flow_rel,
             e.displacement_max_rel
