@@ -184,24 +184,48 @@ impl BedColumn {
         (self.packing.box_size[1] / self.pitch_m).round() as usize
     }
 
+    /// The cut of a band of the top `h` layers: the discs whose centres lie
+    /// in the top h pitches, and the height of its bottom wall in the box:
+    /// the lowest of their bottoms (a flat wall through a random packing
+    /// would cut discs; on a lattice this is the row boundary, h pitches
+    /// below the top).
+    fn cut(&self, h: usize) -> (Vec<usize>, f64) {
+        let big_h = self.packing.box_size[1];
+        if h >= self.layers() {
+            return ((0..self.packing.len()).collect(), 0.0);
+        }
+        let cut = big_h - h as f64 * self.pitch_m;
+        let kept: Vec<usize> = (0..self.packing.len()).filter(|&i| self.packing.positions[i][1] >= cut).collect();
+        let base = kept
+            .iter()
+            .map(|&i| self.packing.positions[i][1] - self.packing.radii[i])
+            .fold(big_h, f64::min)
+            .max(0.0);
+        (kept, base)
+    }
+
+    /// Height of the bottom wall of the band of the top `h` layers (m): the
+    /// length of the rod below it.
+    pub fn band_base_m(&self, h: usize) -> f64 {
+        self.cut(h).1
+    }
+
     /// The band of the top `h` layers (all of them for h = layers) as a bed of its own.
     pub fn band(&self, h: usize, interface_h_w: f64) -> Result<BedSetup<2>> {
         let n = self.layers();
         let big_h = self.packing.box_size[1];
-        let cut = if h >= n { 0.0 } else { big_h - h as f64 * self.pitch_m };
+        let (kept, base) = self.cut(h);
         let mut p = Packing {
             positions: Vec::new(),
             radii: Vec::new(),
             materials: Vec::new(),
-            box_size: Vector::<2>::new(self.packing.box_size[0], big_h - cut),
+            box_size: Vector::<2>::new(self.packing.box_size[0], big_h - base),
         };
-        for i in 0..self.packing.len() {
+        for i in kept {
             let x = self.packing.positions[i];
-            if x[1] >= cut {
-                p.positions.push(Vector::<2>::new(x[0], x[1] - cut));
-                p.radii.push(self.packing.radii[i]);
-                p.materials.push(self.packing.materials[i]);
-            }
+            p.positions.push(Vector::<2>::new(x[0], x[1] - base));
+            p.radii.push(self.packing.radii[i]);
+            p.materials.push(self.packing.materials[i]);
         }
         if p.positions.is_empty() {
             return Err(MultiscaleError::Invalid {
@@ -261,10 +285,25 @@ impl ZoneFactory for BedColumnFactory<'_> {
         Ok(Box::new(BandComponent::new(&name, setup, c.remove_rattlers)?))
     }
 
+    /// The rod below the band of the other layers: up to that band's bottom wall.
     fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let c = self.column;
+        let len = c.band_base_m(c.layers().saturating_sub(n));
+        self.rod_of_length(n, len)
+    }
+
+    /// The indicator's rod over a band of n layers: n pitches.
+    fn indicator_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
+        let len = n as f64 * self.column.pitch_m;
+        self.rod_of_length(n, len)
+    }
+}
+
+impl BedColumnFactory<'_> {
+    fn rod_of_length(&self, n: usize, length_m: f64) -> Result<Box<dyn InterfaceComponent>> {
+        let c = self.column;
         let mut spec = c.rod.clone();
-        spec.length_m = n as f64 * c.pitch_m;
+        spec.length_m = length_m;
         spec.area_m2 = c.area_m2;
         spec.cells = n.min(c.rod_cells_max).max(1);
         spec.t_ref_k = c.laws.t_ref_k;
