@@ -107,13 +107,35 @@ fn builtin_token(k: usize, fmi: u32) -> &'static str {
     TOKENS[k][usize::from(fmi != 2)].get_or_init(|| crate::model_description::token(&models()[k], fmi))
 }
 
+/// The built-in model a binary in `root/binaries/*/` is named after, if any.
+fn binary_model(root: &std::path::Path) -> Option<usize> {
+    for platform in std::fs::read_dir(root.join("binaries")).ok()?.flatten() {
+        for file in std::fs::read_dir(platform.path()).ok()?.flatten() {
+            let path = file.path();
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+            if let Some(k) = models().iter().position(|m| m.name == stem) {
+                return Some(k);
+            }
+        }
+    }
+    None
+}
+
 /// The model whose GUID (FMI 2) / instantiation token (FMI 3) is `token`:
 /// one of the built-in models, or the scene model described by
 /// `resources/scene.toml` when the FMU carries one (a scene FMU). `what`
 /// names the token in messages ("GUID" or "instantiationToken").
 pub fn for_token(token: &str, fmi: u32, resources: Option<&std::path::Path>, what: &str) -> Result<(&'static ModelInfo, String), String> {
     let mut known = Vec::new();
-    for (k, m) in models().iter().enumerate() {
+    // the model the FMU's binary is named after first (binaries/<platform>/<model>.so
+    // beside resources/): the others' tokens need not be made at all
+    let hint = resources.and_then(|r| r.parent()).and_then(binary_model);
+    let mut order: Vec<usize> = (0..models().len()).collect();
+    if let Some(h) = hint {
+        order.sort_by_key(|&k| k != h);
+    }
+    for k in order {
+        let m = &models()[k];
         let t = builtin_token(k, fmi);
         if t == token {
             return Ok((m, t.to_string()));
