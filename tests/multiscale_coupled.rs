@@ -166,3 +166,23 @@ fn auto_zones_meet_the_tolerance_or_take_every_particle() {
         assert!(r.result.estimate <= tol);
     }
 }
+
+/// The coupled answer carries its components' validity warnings: teflon
+/// compacted 1% has contact radii a/R ~ 0.21-0.22, past the 0.2 the small
+/// contact laws assume, in both zones and the rod; ss304 at 0.5% (a/R ~
+/// 0.03) has none.
+#[test]
+fn validity_warnings_reach_the_coupled_result() {
+    let c = case("teflon", 1000, 0.01, 300.0);
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(16, 16), opts(Scheme::Newton)).unwrap();
+    for who in ["left zone", "rod", "right zone"] {
+        assert!(
+            r.result.warnings.iter().any(|w| w.starts_with(who) && w.contains("contact-radius")),
+            "{who}: {:?}",
+            r.result.warnings
+        );
+    }
+    let c = case("ss304", 1000, 0.005, 0.0);
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(16, 16), opts(Scheme::Newton)).unwrap();
+    assert!(r.result.warnings.is_empty(), "{:?}", r.result.warnings);
+}
