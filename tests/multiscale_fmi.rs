@@ -57,5 +57,19 @@ fn fmi_components_give_the_in_process_answer() {
             a.heat_flow_w,
             b.heat_flow_w
         );
+        if zones == Zones::Fixed(40, 40) {
+            // the FMI run's field is made again in-process at its interface
+            // values: its field errors are the in-process run's, up to the
+            // same h_w difference (~1e-5 of the column's resistance, so ~1e-5
+            // of dT in temperature and less in displacement)
+            let full = setup::run_full(&case).unwrap();
+            let (ea, eb) = (setup::errors(&case, &a, &full), setup::errors(&case, &b, &full));
+            assert!(!ea.field_reconstructed && eb.field_reconstructed);
+            assert!(
+                (ea.displacement_max_rel - eb.displacement_max_rel).abs() <= 1e-5,
+                "{ea:?} vs {eb:?}"
+            );
+            assert!((ea.temperature_max_rel - eb.temperature_max_rel).abs() <= 1e-4, "{ea:?} vs {eb:?}");
+        }
     }
 }
