@@ -89,10 +89,36 @@ pub fn models() -> &'static [ModelInfo] {
     &MODELS
 }
 
-static MODELS: [ModelInfo; 2] = [crate::chain::INFO, crate::rod::INFO];
+const N_MODELS: usize = 2;
+static MODELS: [ModelInfo; N_MODELS] = [crate::chain::INFO, crate::rod::INFO];
 
 pub fn find(name: &str) -> Option<&'static ModelInfo> {
     models().iter().find(|m| m.name == name)
+}
+
+/// The token of built-in model `k` for FMI 2 / 3, made once per process
+/// and only when asked: each is a hash of the whole generated
+/// modelDescription.xml, ~1e6 instructions per model, which every
+/// instantiation paid before.
+fn builtin_token(k: usize, fmi: u32) -> &'static str {
+    #[allow(clippy::declare_interior_mutable_const)] // only as the array's initialiser
+    const EMPTY: [std::sync::OnceLock<String>; 2] = [std::sync::OnceLock::new(), std::sync::OnceLock::new()];
+    static TOKENS: [[std::sync::OnceLock<String>; 2]; N_MODELS] = [EMPTY; N_MODELS];
+    TOKENS[k][usize::from(fmi != 2)].get_or_init(|| crate::model_description::token(&models()[k], fmi))
+}
+
+/// The built-in model a binary in `root/binaries/*/` is named after, if any.
+fn binary_model(root: &std::path::Path) -> Option<usize> {
+    for platform in std::fs::read_dir(root.join("binaries")).ok()?.flatten() {
+        for file in std::fs::read_dir(platform.path()).ok()?.flatten() {
+            let path = file.path();
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+            if let Some(k) = models().iter().position(|m| m.name == stem) {
+                return Some(k);
+            }
+        }
+    }
+    None
 }
 
 /// The model whose GUID (FMI 2) / instantiation token (FMI 3) is `token`:
@@ -101,10 +127,18 @@ pub fn find(name: &str) -> Option<&'static ModelInfo> {
 /// names the token in messages ("GUID" or "instantiationToken").
 pub fn for_token(token: &str, fmi: u32, resources: Option<&std::path::Path>, what: &str) -> Result<(&'static ModelInfo, String), String> {
     let mut known = Vec::new();
-    for m in models() {
-        let t = crate::model_description::token(m, fmi);
+    // the model the FMU's binary is named after first (binaries/<platform>/<model>.so
+    // beside resources/): the others' tokens need not be made at all
+    let hint = resources.and_then(|r| r.parent()).and_then(binary_model);
+    let mut order: Vec<usize> = (0..models().len()).collect();
+    if let Some(h) = hint {
+        order.sort_by_key(|&k| k != h);
+    }
+    for k in order {
+        let m = &models()[k];
+        let t = builtin_token(k, fmi);
         if t == token {
-            return Ok((m, t));
+            return Ok((m, t.to_string()));
         }
         known.push(format!("{} {t}", m.name));
     }
