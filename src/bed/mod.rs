@@ -288,8 +288,7 @@ impl<const D: usize> Bed<D> {
             jammed: false,
             remove_rattlers: true,
         };
-        let pos = bed.positions();
-        bed.rebuild(&pos, None);
+        bed.rebuild(None);
         Ok(bed)
     }
 
@@ -319,84 +318,143 @@ impl<const D: usize> Bed<D> {
         (wall.offset_ref + load.displacement_m) / wall.normal[c]
     }
 
-    /// Rebuilds candidate pairs and wall candidates at `positions` (absolute)
+    /// Rebuilds candidate pairs and wall candidates at the current positions
     /// and the relative geometry from them; pairs touching an `excluded`
-    /// particle are left out.
-    fn rebuild(&mut self, positions: &[Vector<D>], excluded: Option<&[bool]>) {
+    /// particle are left out. A contact that was a candidate before keeps
+    /// its relative geometry (centre vector, gap, temperature step), which
+    /// the commits carry to round-off of their increments: recomputed from
+    /// absolute positions and temperatures, a gap would carry an error of
+    /// ~1e-18 m (an ulp of the coordinates) and a temperature step ~6e-14 K,
+    /// 1e-9 of the force of a 1e-6 R overlap and 6e-8 of the heat across
+    /// 1e-6 K, above Newton's 1e-10 (the lattice at strain 1e-6 and the
+    /// checkerboard 1e-6 K hotter failed so). New contacts start from the
+    /// absolute values, a gap within 1e-12 of the radii snapped to touching
+    /// as in `Geometry::reference`.
+    fn rebuild(&mut self, excluded: Option<&[bool]>) {
+        let positions = self.positions();
         let radii = self.radii();
         let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
         let margin = self.margin_rel * r_min;
-        let all = candidate_pairs(positions, &radii, margin);
+        let all = candidate_pairs(&positions, &radii, margin);
         let keep = |i: usize| excluded.is_none_or(|e| !e[i]);
         let pairs: Vec<(usize, usize)> = all.into_iter().filter(|&(m, n)| keep(m) && keep(n)).collect();
+        let old_pairs: Vec<(usize, usize)> = self.system.pairs.iter().map(|p| (p.m, p.n)).collect();
+        let old_walls: Vec<Vec<usize>> = self.system.walls.iter().map(|w| w.candidates.clone()).collect();
+        let old = std::mem::replace(&mut self.state.geometry, empty_geometry());
         self.system.pairs.clear();
         for &(m, n) in &pairs {
             self.system.add_pair(m, n);
         }
         let sys = &mut self.system;
-        let mut wall_gap = Vec::with_capacity(sys.walls.len());
+        let temps = &self.state.temperatures_k;
+        let snap = |gap: f64, size: f64| if gap.abs() < 1e-12 * size { 0.0 } else { gap };
+        let mut g = Geometry {
+            pair_vector: Vec::with_capacity(pairs.len()),
+            pair_length: Vec::with_capacity(pairs.len()),
+            pair_gap: Vec::with_capacity(pairs.len()),
+            wall_gap: Vec::with_capacity(sys.walls.len()),
+            wall_displacement: self.loads.iter().map(|l| l.displacement_m).collect(),
+            displacement: old.displacement,
+            pair_dt: Vec::with_capacity(pairs.len()),
+            wall_dt: Vec::with_capacity(sys.walls.len()),
+            wall_temperature: self.loads.iter().map(|l| l.temperature_k).collect(),
+        };
+        // old and new pairs are both sorted (m < n, lexicographic): merge
+        let mut k_old = 0;
+        for &(m, n) in &pairs {
+            while k_old < old_pairs.len() && old_pairs[k_old] < (m, n) {
+                k_old += 1;
+            }
+            if k_old < old_pairs.len() && old_pairs[k_old] == (m, n) {
+                g.pair_vector.push(old.pair_vector[k_old]);
+                g.pair_length.push(old.pair_length[k_old]);
+                g.pair_gap.push(old.pair_gap[k_old]);
+                g.pair_dt.push(old.pair_dt[k_old]);
+            } else {
+                let d = positions[n] - positions[m];
+                let len = d.norm();
+                let size = sys.particles[m].radius_ref + sys.particles[n].radius_ref;
+                g.pair_vector.push(d);
+                g.pair_length.push(len);
+                g.pair_gap.push(snap(size - len, size));
+                g.pair_dt.push(temps[m] - temps[n]);
+            }
+        }
         for (w, wall) in sys.walls.iter_mut().enumerate() {
             let plane = wall.offset_ref + self.loads[w].displacement_m;
             wall.candidates = (0..positions.len())
                 .filter(|&i| keep(i) && radii[i] - (wall.normal.dot(&positions[i]) - plane) > -margin)
                 .collect();
-            wall_gap.push(
-                wall.candidates
-                    .iter()
-                    .map(|&i| sys.particles[i].radius_ref - (wall.normal.dot(&positions[i]) - plane))
-                    .collect::<Vec<f64>>(),
-            );
-        }
-        let mut g = Geometry {
-            pair_vector: Vec::with_capacity(pairs.len()),
-            pair_length: Vec::with_capacity(pairs.len()),
-            pair_gap: Vec::with_capacity(pairs.len()),
-            wall_gap,
-            wall_displacement: self.loads.iter().map(|l| l.displacement_m).collect(),
-            displacement: positions.iter().zip(&sys.particles).map(|(x, p)| x - p.position_ref).collect(),
-            pair_dt: Vec::with_capacity(pairs.len()),
-            wall_dt: Vec::with_capacity(sys.walls.len()),
-            wall_temperature: self.loads.iter().map(|l| l.temperature_k).collect(),
-        };
-        let temps = &self.state.temperatures_k;
-        for &(m, n) in &pairs {
-            let d = positions[n] - positions[m];
-            let len = d.norm();
-            g.pair_vector.push(d);
-            g.pair_length.push(len);
-            g.pair_gap.push(sys.particles[m].radius_ref + sys.particles[n].radius_ref - len);
-            g.pair_dt.push(temps[m] - temps[n]);
-        }
-        for (w, wall) in sys.walls.iter().enumerate() {
-            g.wall_dt
-                .push(wall.candidates.iter().map(|&i| temps[i] - self.loads[w].temperature_k).collect());
+            // the old base's gaps moved to the current wall position
+            let shift = self.loads[w].displacement_m - old.wall_displacement[w];
+            let shift_t = self.loads[w].temperature_k - old.wall_temperature[w];
+            let (mut gaps, mut dts) = (Vec::with_capacity(wall.candidates.len()), Vec::with_capacity(wall.candidates.len()));
+            let mut c_old = 0;
+            for &i in &wall.candidates {
+                let prev = &old_walls[w];
+                while c_old < prev.len() && prev[c_old] < i {
+                    c_old += 1;
+                }
+                if c_old < prev.len() && prev[c_old] == i {
+                    gaps.push(old.wall_gap[w][c_old] + shift);
+                    dts.push(old.wall_dt[w][c_old] - shift_t);
+                } else {
+                    let r = sys.particles[i].radius_ref;
+                    gaps.push(snap(r - (wall.normal.dot(&positions[i]) - plane), r));
+                    dts.push(temps[i] - self.loads[w].temperature_k);
+                }
+            }
+            g.wall_gap.push(gaps);
+            g.wall_dt.push(dts);
         }
         self.state.geometry = g;
         self.jac.set_pattern(self.system.n_particles(), &pairs);
     }
 
-    /// Affine predictor: every coordinate along axis c is mapped from the
-    /// current [low wall, high wall] interval to the target one.
-    fn predict(&self, to: &[WallLoad]) -> Vec<Vector<D>> {
-        let mut pos = self.positions();
-        for c in 0..D {
-            let (lo0, hi0) = (
-                self.wall_coordinate(2 * c, &self.loads[2 * c]),
-                self.wall_coordinate(2 * c + 1, &self.loads[2 * c + 1]),
-            );
-            let (lo1, hi1) = (
-                self.wall_coordinate(2 * c, &to[2 * c]),
-                self.wall_coordinate(2 * c + 1, &to[2 * c + 1]),
-            );
-            if lo0 == lo1 && hi0 == hi1 {
-                continue;
-            }
-            let s = (hi1 - lo1) / (hi0 - lo0);
-            for x in pos.iter_mut() {
-                x[c] = lo1 + (x[c] - lo0) * s;
+    /// Sets the temperatures (absolute); the temperature steps of the
+    /// contacts of particles whose temperature changed are recomputed from
+    /// them, the others keep their committed precision.
+    fn set_temperatures(&mut self, t: &[f64]) {
+        let changed: Vec<bool> = t.iter().zip(&self.state.temperatures_k).map(|(a, b)| a != b).collect();
+        self.state.temperatures_k.copy_from_slice(t);
+        let g = &mut self.state.geometry;
+        for (k, p) in self.system.pairs.iter().enumerate() {
+            if changed[p.m] || changed[p.n] {
+                g.pair_dt[k] = t[p.m] - t[p.n];
             }
         }
-        pos
+        for (w, wall) in self.system.walls.iter().enumerate() {
+            for (c, &i) in wall.candidates.iter().enumerate() {
+                if changed[i] {
+                    g.wall_dt[w][c] = t[i] - g.wall_temperature[w];
+                }
+            }
+        }
+    }
+
+    /// Affine predictor: every coordinate along axis c is mapped from the
+    /// current [low wall, high wall] interval to the target one. Returns the
+    /// displacement increments, formed from the walls' moves (small) so that
+    /// committing them keeps the overlaps exact.
+    fn predict(&self, to: &[WallLoad]) -> Vec<Vector<D>> {
+        let pos = self.positions();
+        let mut du = vec![Vector::<D>::zeros(); pos.len()];
+        for c in 0..D {
+            let (lo, hi) = (2 * c, 2 * c + 1);
+            let lo0 = self.wall_coordinate(lo, &self.loads[lo]);
+            let hi0 = self.wall_coordinate(hi, &self.loads[hi]);
+            // wall coordinate = (offset_ref + displacement) / normal[c], normal = +-1
+            let d_lo = (to[lo].displacement_m - self.loads[lo].displacement_m) / self.system.walls[lo].normal[c];
+            let d_hi = (to[hi].displacement_m - self.loads[hi].displacement_m) / self.system.walls[hi].normal[c];
+            if d_lo == 0.0 && d_hi == 0.0 {
+                continue;
+            }
+            let rate = (d_hi - d_lo) / (hi0 - lo0);
+            for (u, x) in du.iter_mut().zip(&pos) {
+                u[c] = d_lo + (x[c] - lo0) * rate;
+            }
+        }
+        du
     }
 
     /// Moves the bed to `to` in `increments` equal steps (halved on failure,
@@ -446,13 +504,33 @@ impl<const D: usize> Bed<D> {
                     self.loads = saved.1;
                     self.system = saved.2;
                     self.rattler = saved.3;
-                    let pos = self.positions();
                     let ex = self.rattler.clone();
-                    self.rebuild(&pos, Some(&ex));
+                    self.rebuild(Some(&ex));
                     cuts += 1;
                     dlam *= 0.5;
                     if cuts > max_cuts {
-                        return Err(e);
+                        // name the increment that failed: its number on this
+                        // move, the load fraction tried and the one reached
+                        return Err(match e {
+                            Error::NoConvergence {
+                                iterations,
+                                force_residual,
+                                heat_residual,
+                                tolerance,
+                                worst_particle,
+                                ..
+                            } => Error::NoConvergence {
+                                step: reports.len() + 1,
+                                fraction: lam_try,
+                                reached: lam,
+                                iterations,
+                                force_residual,
+                                heat_residual,
+                                tolerance,
+                                worst_particle,
+                            },
+                            other => other,
+                        });
                     }
                 }
             }
@@ -460,9 +538,9 @@ impl<const D: usize> Bed<D> {
         Ok(reports)
     }
 
-    /// Relaxes the mechanics at the current temperatures from `pos` (FIRE or
-    /// the trust region); `pos` ends at the relaxed positions.
-    fn relax(&mut self, pos: &mut Vec<Vector<D>>, target: &[WallLoad], tighten: i32) -> (FireReport, Option<TrustRegionReport>) {
+    /// Relaxes the mechanics at the current temperatures and loads from the
+    /// current state (FIRE or the trust region), the state left relaxed.
+    fn relax(&mut self, target: &[WallLoad], tighten: i32) -> (FireReport, Option<TrustRegionReport>) {
         match self.relaxation {
             Relaxation::Fire => {
                 let opts = FireOptions {
@@ -470,13 +548,22 @@ impl<const D: usize> Bed<D> {
                     ..self.fire
                 };
                 let radii = self.radii();
+                let start = self.positions();
+                let mut pos = start.clone();
                 let fixed = vec![false; pos.len()];
-                (fire::relax(&self.system, pos, &radii, target, &fixed, &opts), None)
+                let rep = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts);
+                let du: Vec<Vector<D>> = pos.iter().zip(&start).map(|(a, b)| a - b).collect();
+                let zeros = vec![0.0; du.len()];
+                self.rebuild(None);
+                self.state
+                    .geometry
+                    .commit(&self.system, crate::geometry::Increment { du: &du, dtheta: &zeros }, target);
+                self.rebuild(None);
+                (rep, None)
             }
             Relaxation::TrustRegion => {
-                self.rebuild(pos, None);
+                self.rebuild(None);
                 let r = self.minimise_energy(&self.trust_region.clone());
-                *pos = self.positions();
                 let fire = FireReport {
                     iterations: 0,
                     force_residual: r.force_residual,
@@ -516,39 +603,38 @@ impl<const D: usize> Bed<D> {
         }
         let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut self.jac, &mut self.ws);
         if r.converged {
-            let dtheta: Vec<f64> = st
-                .temperatures_k
-                .iter()
-                .zip(&self.state.temperatures_k)
-                .map(|(a, b)| a - b)
-                .collect();
-            let du = vec![Vector::<D>::zeros(); n];
-            self.state.commit(&self.system, &du, &dtheta, target);
+            // the temperature steps as Newton committed them (a difference of
+            // absolute temperatures would lose 6e-14 K of each)
+            let g = &mut self.state.geometry;
+            g.pair_dt = st.geometry.pair_dt;
+            g.wall_dt = st.geometry.wall_dt;
+            g.wall_temperature = st.geometry.wall_temperature;
+            self.state.temperatures_k = st.temperatures_k;
         }
         r
     }
 
-    /// Relaxes the mechanics and, on the coupled path of a jammed bed,
-    /// alternates heat solves (contacts fixed) and relaxations (temperatures
-    /// fixed) until the radii change by less than 1e-3 of the largest
-    /// overlap: thermal expansion of a first-loaded network moves the radii
-    /// by more than its overlaps, which a coupled Newton cannot bridge.
-    fn settle(
-        &mut self,
-        pos: &mut Vec<Vector<D>>,
-        target: &[WallLoad],
-        path: SolvePath,
-        tighten: i32,
-    ) -> (FireReport, Option<TrustRegionReport>, usize) {
+    /// Relaxes the mechanics and, on the coupled path, alternates heat
+    /// solves (contacts fixed) and relaxations (temperatures fixed) until
+    /// the radii change by less than 1e-3 of the largest overlap (of the
+    /// unjammed tolerance when the bed carries no load): thermal expansion
+    /// of a first-loaded network moves the radii by more than its overlaps,
+    /// which a coupled Newton cannot bridge, and in an unjammed bed the heat
+    /// through touching contacts closes them (relaxed at the old radii, an
+    /// unjammed deposit heated by 200 K carried 190 N).
+    fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
-        let (mut fire, mut tr) = self.relax(pos, target, tighten);
+        let (mut fire, mut tr) = self.relax(target, tighten);
         let mut sweeps = 0;
-        while path == SolvePath::Coupled && fire.jammed && sweeps < self.max_coupling_sweeps {
-            self.rebuild(pos, None);
+        while path == SolvePath::Coupled && sweeps < self.max_coupling_sweeps {
+            self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
             let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && anchored[r / b]).collect();
+            if !heat.iter().any(|&h| h) {
+                break;
+            }
             let before = self.radii();
             let r = self.heat_at_fixed_contacts(target, &heat);
             sweeps += 1;
@@ -558,12 +644,15 @@ impl<const D: usize> Bed<D> {
             }
             let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
             let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
-            // the temperatures moved the base: rebuild from the positions
-            self.rebuild(pos, None);
-            if change <= 1e-3 * fire.max_overlap_rel * r_min {
+            let overlap = if fire.jammed {
+                fire.max_overlap_rel
+            } else {
+                self.trust_region.overlap_tolerance
+            };
+            if change <= 1e-3 * overlap * r_min {
                 break;
             }
-            let (f2, t2) = self.relax(pos, target, tighten);
+            let (f2, t2) = self.relax(target, tighten);
             fire = f2;
             tr = match (tr, t2) {
                 (Some(a), Some(c)) => Some(TrustRegionReport {
@@ -580,24 +669,43 @@ impl<const D: usize> Bed<D> {
         (fire, tr, sweeps)
     }
 
+    /// Largest overlap over its smaller radius at the current state.
+    fn max_overlap_rel(&self) -> f64 {
+        let mut grad = vec![0.0; self.n_particles() * D];
+        energy::gradient_hessian::<D, SparseLu<D>>(
+            &self.system,
+            &self.state.geometry,
+            &self.state.temperatures_k,
+            &self.loads,
+            &mut grad,
+            None,
+        )
+        .max_overlap_rel
+    }
+
     /// One increment to `target` (see the module comment).
     fn increment(&mut self, target: &[WallLoad]) -> Result<IncrementReport> {
         let n = self.n_particles();
-        let mut pos = self.predict(target);
+        let du = self.predict(target);
         self.loads = target.to_vec();
+        let zeros = vec![0.0; n];
+        self.state
+            .geometry
+            .commit(&self.system, crate::geometry::Increment { du: &du, dtheta: &zeros }, target);
         let (path, uniform) = choose_path(&self.system, target);
         if let Some(t) = uniform {
-            self.state.temperatures_k.fill(t);
+            self.set_temperatures(&vec![t; n]);
         }
         let radii = self.radii();
-        let (mut fire, mut tr, mut sweeps) = self.settle(&mut pos, target, path, 0);
+        let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0);
         let mut retries = 0;
         loop {
             // rattlers from the load-bearing contacts of the relaxed state
-            self.rebuild(&pos, None);
+            self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let (pairs_on, walls_on) = load_bearing(&records, n);
-            let jammed = fire.jammed && !pairs_on.is_empty();
+            // load-bearing: a pair contact, or a particle held between walls
+            let jammed = fire.jammed && (!pairs_on.is_empty() || walls_on.iter().any(|&w| w >= 2));
             let no_rattler = vec![false; n];
             let rattler = if !jammed {
                 vec![true; n]
@@ -609,7 +717,7 @@ impl<const D: usize> Bed<D> {
             // the solve system without rattlers (an unjammed bed keeps every
             // touching contact for the heat)
             if jammed {
-                self.rebuild(&pos, Some(&rattler));
+                self.rebuild(Some(&rattler));
             }
             let b = D + 1;
             let heat_free = path != SolvePath::MechanicsOnly;
@@ -630,14 +738,15 @@ impl<const D: usize> Bed<D> {
                 coupling_sweeps: sweeps,
                 heat_converged: true,
             };
-            let mut ok = true;
+            let mut failure = None;
+            let mut closed_by_heat = false;
             let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
             let stages: Vec<&[bool]> = match (jammed, path) {
                 (true, SolvePath::Coupled) => vec![&both],
                 (true, _) => vec![&mech, &heat],
                 (false, _) => vec![&heat],
             };
-            let saved_temps = self.state.temperatures_k.clone();
+            let saved = self.state.clone();
             for free in stages {
                 if !free.iter().any(|&f| f) {
                     continue;
@@ -675,45 +784,73 @@ impl<const D: usize> Bed<D> {
                     continue;
                 }
                 if !r.converged {
-                    ok = false;
-                    if retries >= 2 {
-                        return Err(Error::NoConvergence {
-                            step: 0,
-                            fraction: 1.0,
-                            reached: 0.0,
-                            iterations: r.iterations,
-                            force_residual: r.force_residual,
-                            heat_residual: r.heat_residual,
-                            tolerance: self.newton.tolerance,
-                            worst_particle: r.worst_particle,
-                        });
-                    }
+                    failure = Some((r.iterations, r.force_residual, r.heat_residual, r.worst_particle));
                     break;
                 }
             }
-            if ok {
+            // an unjammed bed whose heat expanded particles into contact is
+            // not relaxed at its temperatures: relax again (the retry)
+            if failure.is_none() && !jammed && path == SolvePath::Coupled {
+                let overlap = self.max_overlap_rel();
+                if overlap > self.trust_region.overlap_tolerance {
+                    log::debug!("unjammed increment: heat closed contacts to overlap {overlap:.3e} R");
+                    failure = Some((report.newton_iterations, overlap, report.heat_residual, 0));
+                    closed_by_heat = true;
+                }
+            }
+            let Some((iterations, force_residual, heat_residual, worst_particle)) = failure else {
                 if !jammed {
                     report.force_residual = 0.0;
                 }
                 self.rattler = rattler;
                 let positions = self.positions();
                 let neigh = candidate_pairs(&positions, &self.radii(), 0.4 * radii.iter().copied().fold(f64::INFINITY, f64::min));
-                let mut temps = std::mem::take(&mut self.state.temperatures_k);
+                let mut temps = self.state.temperatures_k.clone();
                 self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
-                self.state.temperatures_k = temps;
+                self.set_temperatures(&temps);
                 self.jammed = jammed;
                 return Ok(report);
+            };
+            if retries >= 2 {
+                // step, fraction and reached are filled in by `advance`
+                return Err(Error::NoConvergence {
+                    step: 0,
+                    fraction: 0.0,
+                    reached: 0.0,
+                    iterations,
+                    force_residual,
+                    heat_residual,
+                    tolerance: self.newton.tolerance,
+                    worst_particle,
+                });
             }
-            // Newton failed: back to the relaxed positions and temperatures, relax further and try again
+            // Newton failed: back to the relaxed state, relax further and try
+            // again; heat closed contacts: relax at the new temperatures
             retries += 1;
-            self.state.temperatures_k = saved_temps;
-            (fire, tr, sweeps) = self.settle(&mut pos, target, path, retries as i32);
+            if !closed_by_heat {
+                self.state = saved;
+            }
+            (fire, tr, sweeps) = self.settle(target, path, retries as i32);
         }
     }
 
     /// Every candidate contact of the current state.
     pub fn contacts(&self) -> Vec<ContactRecord> {
         assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, &self.loads)
+    }
+}
+
+fn empty_geometry<const D: usize>() -> Geometry<D> {
+    Geometry {
+        pair_vector: Vec::new(),
+        pair_length: Vec::new(),
+        pair_gap: Vec::new(),
+        wall_gap: Vec::new(),
+        wall_displacement: Vec::new(),
+        displacement: Vec::new(),
+        pair_dt: Vec::new(),
+        wall_dt: Vec::new(),
+        wall_temperature: Vec::new(),
     }
 }
 

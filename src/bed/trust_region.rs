@@ -178,8 +178,7 @@ impl<const D: usize> Bed<D> {
                     far |= m.norm() > 0.4 * margin;
                 }
                 if far {
-                    let pos = self.positions();
-                    self.rebuild(&pos, None);
+                    self.rebuild(None);
                     self.mech_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
                     moved.fill(Vector::<D>::zeros());
                     rep.rebuilds += 1;
