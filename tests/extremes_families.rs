@@ -35,30 +35,43 @@ fn assert_converge<'a>(cells: impl IntoIterator<Item = &'a Cell>, what: &str) {
     assert!(bad.is_empty(), "{what}: {} cells not converged:\n{}", bad.len(), bad.join("\n"));
 }
 
-/// Known failures (reported to the lead, src/bed): the bed solver refuses
-/// lattices that the chain they are made of solves, with "no convergence at
-/// load step 0 (load fraction 1.000000) after 0 iterations" (the step and
-/// fraction are placeholders, not the failing increment):
+/// Former failures of src/bed, all converged and balanced now (to the
+/// matrix's 1e-8 per particle and overall, `assert_converge`):
 /// - heated lattices at small strain: 2D square 3x3 and 3D simple cubic
-///   2x2x2 of ss304 at eps = 1e-3 (and 0.02, the load path's heat stage)
-///   with the top wall 1200 K hotter;
+///   2x2x2 of ss304 at eps = 1e-3 and 0.02 with the top wall 1200 K hotter
+///   (refused once with "no convergence at load step 0 ...");
 /// - the teflon/conductor checkerboards (stiffness ratio 1e2, conductivity
-///   ratio 500): 2D 4x4 when heated or cooled, 3D 2x2x2 at every strain,
-///   cold too.
-///
-/// The full list is docs/extremes/bed.md (`hotpress report extremes`). Run
-/// with --ignored.
+///   ratio 500), 2D 4x4 heated or cooled, 3D 2x2x2 at every strain, cold
+///   and hot; cooled, the 2D one was reported unjammed while carrying 2.9 kN
+///   (its heat shrank particles after the relaxation);
+/// - strain 1e-6 and a wall 1e-6 K hotter: gaps and temperature steps
+///   recomputed from absolute positions and temperatures at every rebuild
+///   left a residual of 6e-10 of the force and 1e-5 of the heat, above
+///   Newton's 1e-10 (src/bed now keeps them relative).
 #[test]
-#[ignore = "known failures in src/bed; see the comment"]
 fn heated_and_mixed_lattices_converge() {
     use hotpress::packing::lattice::LatticeKind::{SimpleCubic, Square};
-    let cells = [
-        bed::run_cell(&bed::lattice_case::<2>(Square, [3, 3], false), 1e-3, 1200.0, 1e7),
-        bed::run_cell(&bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], false), 1e-3, 1200.0, 1e7),
-        bed::run_cell(&bed::lattice_case::<2>(Square, [4, 4], true), 1e-3, 1200.0, 1e7),
-        bed::run_cell(&bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], true), 1e-3, 0.0, 1e7),
-    ];
-    assert_converge(cells.iter(), "known bed failures");
+    let square = bed::lattice_case::<2>(Square, [3, 3], false);
+    let cube = bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], false);
+    let board = bed::lattice_case::<2>(Square, [4, 4], true);
+    let cube_board = bed::lattice_case::<3>(SimpleCubic, [2, 2, 2], true);
+    let mut cells = Vec::new();
+    for eps in [1e-6, 1e-3, 0.02] {
+        cells.push(bed::run_cell(&square, eps, 1200.0, 1e7));
+        cells.push(bed::run_cell(&cube, eps, 1200.0, 1e7));
+    }
+    for eps in [1e-6, 1e-3, 0.02, 0.1] {
+        for dt in [1e-6, 1200.0, -200.0] {
+            cells.push(bed::run_cell(&board, eps, dt, 1e7));
+        }
+    }
+    for eps in [-0.01, 0.0, 1e-6, 1e-3, 0.02, 0.1] {
+        for dt in [0.0, 1e-6, 1200.0] {
+            cells.push(bed::run_cell(&cube_board, eps, dt, 1e7));
+        }
+    }
+    assert_eq!(cells.len(), 36);
+    assert_converge(cells.iter(), "heated and mixed lattices");
 }
 
 #[test]

@@ -155,6 +155,14 @@ pub fn wall_names(d: usize) -> Vec<String> {
     names.iter().map(|s| s.to_string()).collect()
 }
 
+/// An unjammed bed relaxed to overlaps below this times the minimisation's
+/// tolerance at the radii of its heat solve is consistent with it (1e-6 R at
+/// the default 1e-10: a force 3e-5 of a 1e-3 R contact's). Heat through
+/// touching contacts moves the radii by more than the tolerance itself:
+/// relaxing again until it did not would only chase the conductances of
+/// contacts that carry no load.
+const UNJAMMED_CONSISTENT: f64 = 1e4;
+
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
 pub struct IncrementReport {
@@ -540,7 +548,9 @@ impl<const D: usize> Bed<D> {
 
     /// Relaxes the mechanics at the current temperatures and loads from the
     /// current state (FIRE or the trust region), the state left relaxed.
-    fn relax(&mut self, target: &[WallLoad], tighten: i32) -> (FireReport, Option<TrustRegionReport>) {
+    /// `damping`: the trust region's initial lambda (relative), to resume
+    /// where the last minimisation ended instead of from overdamped.
+    fn relax(&mut self, target: &[WallLoad], tighten: i32, damping: Option<f64>) -> (FireReport, Option<TrustRegionReport>) {
         match self.relaxation {
             Relaxation::Fire => {
                 let opts = FireOptions {
@@ -563,7 +573,11 @@ impl<const D: usize> Bed<D> {
             }
             Relaxation::TrustRegion => {
                 self.rebuild(None);
-                let r = self.minimise_energy(&self.trust_region.clone());
+                let mut opts = self.trust_region;
+                if let Some(d) = damping {
+                    opts.initial_damping = d.clamp(1e-12, opts.initial_damping);
+                }
+                let r = self.minimise_energy(&opts);
                 let fire = FireReport {
                     iterations: 0,
                     force_residual: r.force_residual,
@@ -625,8 +639,9 @@ impl<const D: usize> Bed<D> {
     fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
-        let (mut fire, mut tr) = self.relax(target, tighten);
+        let (mut fire, mut tr) = self.relax(target, tighten, None);
         let mut sweeps = 0;
+        let unjammed_consistent = UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance;
         while path == SolvePath::Coupled && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
@@ -642,23 +657,24 @@ impl<const D: usize> Bed<D> {
             if !r.converged {
                 break;
             }
-            let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
-            let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
-            let overlap = if fire.jammed {
-                fire.max_overlap_rel
-            } else {
-                self.trust_region.overlap_tolerance
-            };
-            if change <= 1e-3 * overlap * r_min {
+            if fire.jammed {
+                let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+                let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
+                if change <= 1e-3 * fire.max_overlap_rel * r_min {
+                    break;
+                }
+            } else if self.max_overlap_rel() <= unjammed_consistent {
+                // unjammed and still relaxed at the new radii: consistent
                 break;
             }
-            let (f2, t2) = self.relax(target, tighten);
+            let (f2, t2) = self.relax(target, tighten, None);
             fire = f2;
             tr = match (tr, t2) {
                 (Some(a), Some(c)) => Some(TrustRegionReport {
                     iterations: a.iterations + c.iterations,
                     factorizations: a.factorizations + c.factorizations,
                     rejected_steps: a.rejected_steps + c.rejected_steps,
+                    extended_steps: a.extended_steps + c.extended_steps,
                     rebuilds: a.rebuilds + c.rebuilds,
                     energy_decrease_j: a.energy_decrease_j + c.energy_decrease_j,
                     ..c
@@ -792,7 +808,7 @@ impl<const D: usize> Bed<D> {
             // not relaxed at its temperatures: relax again (the retry)
             if failure.is_none() && !jammed && path == SolvePath::Coupled {
                 let overlap = self.max_overlap_rel();
-                if overlap > self.trust_region.overlap_tolerance {
+                if overlap > UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance {
                     log::debug!("unjammed increment: heat closed contacts to overlap {overlap:.3e} R");
                     failure = Some((report.newton_iterations, overlap, report.heat_residual, 0));
                     closed_by_heat = true;

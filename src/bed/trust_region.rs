@@ -37,16 +37,24 @@ pub struct TrustRegionOptions {
     pub initial_damping: f64,
     /// Largest motion of one particle in one step, relative to the smallest radius.
     pub step_cap_rel: f64,
+    /// An accepted step is also tried this many times as long (1 = never),
+    /// and taken when it lowers U more: 3/2 is exact for contacts unloading
+    /// to touching (see `minimise_energy`).
+    pub extension: f64,
 }
 
 impl Default for TrustRegionOptions {
     fn default() -> Self {
         TrustRegionOptions {
             tolerance: 1e-10,
-            overlap_tolerance: 1e-6,
+            // the force of a 1e-10 R overlap is 3e-11 of a 1e-3 R one's: an
+            // unloaded lattice is back at touching to ~1e-10 of its load
+            // (at 1e-6 R, 3e-5: the extremes' unloading check failed)
+            overlap_tolerance: 1e-10,
             max_iterations: 2000,
             initial_damping: 1e-2,
             step_cap_rel: 0.05,
+            extension: 1.5,
         }
     }
 }
@@ -56,6 +64,8 @@ pub struct TrustRegionReport {
     pub iterations: usize,
     pub factorizations: usize,
     pub rejected_steps: usize,
+    /// Accepted steps taken extended (`TrustRegionOptions::extension`).
+    pub extended_steps: usize,
     /// Candidate-pair rebuilds during the minimisation.
     pub rebuilds: usize,
     /// max |grad U| / largest contact force at the end.
@@ -86,6 +96,7 @@ impl<const D: usize> Bed<D> {
         let mut grad = vec![0.0; nd];
         let mut step = vec![0.0; nd];
         let mut du = vec![Vector::<D>::zeros(); n];
+        let mut du_ext = vec![Vector::<D>::zeros(); n];
         let mut moved = vec![Vector::<D>::zeros(); n];
         let mut rep = TrustRegionReport::default();
         self.mech_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
@@ -165,8 +176,24 @@ impl<const D: usize> Bed<D> {
                     du[i][c] = alpha * step[i * D + c];
                 }
             }
-            let actual = -energy_change(&self.system, &self.state.geometry, &temps, &loads, &du);
+            let mut actual = -energy_change(&self.system, &self.state.geometry, &temps, &loads, &du);
             let rho = if pred > 0.0 { actual / pred } else { -1.0 };
+            // the extended step: where the contacts unload towards touching
+            // the energy is homogeneous of degree 5/2 about the relaxed state,
+            // H (x - x*) = 3/2 grad U, and 3/2 of the Newton step lands on it
+            // (the Newton step alone only divides every overlap by 3)
+            let ext = opts.extension;
+            if ext > 1.0 && rho > 1e-4 && alpha * ext * smax <= cap {
+                for (e, d) in du_ext.iter_mut().zip(&du) {
+                    *e = d * ext;
+                }
+                let ae = -energy_change(&self.system, &self.state.geometry, &temps, &loads, &du_ext);
+                if ae > actual {
+                    actual = ae;
+                    std::mem::swap(&mut du, &mut du_ext);
+                    rep.extended_steps += 1;
+                }
+            }
             if rho > 1e-4 {
                 self.state
                     .geometry
