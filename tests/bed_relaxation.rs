@@ -87,15 +87,15 @@ fn energy_gradient_and_hessian_match_finite_differences() {
     let zero = vec![Vector::<2>::zeros(); n];
     let step = 1e-9 * 3e-3;
     let (mut gmax, mut gerr, mut herr, mut hmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for col in 0..2 * n {
+    for (col, &g_col) in g.iter().enumerate() {
         let (i, c) = (col / 2, col % 2);
         let (mut p, mut m) = (zero.clone(), zero.clone());
         p[i][c] += step;
         m[i][c] -= step;
         let u_p = energy(&b.system, &b.state.geometry, &temps, &loads, &p);
         let u_m = energy(&b.system, &b.state.geometry, &temps, &loads, &m);
-        gerr = gerr.max(((u_p - u_m) / (2.0 * step) - g[col]).abs());
-        gmax = gmax.max(g[col].abs());
+        gerr = gerr.max(((u_p - u_m) / (2.0 * step) - g_col).abs());
+        gmax = gmax.max(g_col.abs());
         // the Hessian column from differences of the gradient: move the base and come back
         let mut gp = vec![0.0; 2 * n];
         let mut gm = vec![0.0; 2 * n];

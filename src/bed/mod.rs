@@ -810,7 +810,16 @@ impl<const D: usize> Bed<D> {
                 let overlap = self.max_overlap_rel();
                 if overlap > UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance {
                     log::debug!("unjammed increment: heat closed contacts to overlap {overlap:.3e} R");
-                    failure = Some((report.newton_iterations, overlap, report.heat_residual, 0));
+                    let worst = self
+                        .contacts()
+                        .iter()
+                        .max_by(|a, b| a.overlap_m.total_cmp(&b.overlap_m))
+                        .map_or(0, |r| match r.kind {
+                            ContactKind::Pair { m, .. } => m,
+                            ContactKind::Wall { particle, .. } => particle,
+                        });
+                    // reported as the force residual: the overlap left (relative)
+                    failure = Some((report.newton_iterations, overlap, report.heat_residual, worst));
                     closed_by_heat = true;
                 }
             }
