@@ -32,9 +32,12 @@ pub struct DepositionSpec {
     pub seed: u64,
 }
 
+/// Most particles one deposition may place.
+const MAX_COUNT: usize = 10_000_000;
+
 impl DepositionSpec {
     pub fn validate(&self, d: usize) -> Result<()> {
-        if self.count == 0 || self.count > 10_000_000 {
+        if self.count == 0 || self.count > MAX_COUNT {
             return Err(Error::invalid("count", self.count, "1 to 1e7"));
         }
         if self.width_m.len() != d - 1 {
@@ -49,6 +52,16 @@ impl DepositionSpec {
             if !(w.is_finite() && w >= 2.0 * self.sizes.max_radius()) {
                 return Err(Error::invalid("width_m", w, "finite, at least one particle diameter"));
             }
+        }
+        // the deposition bins the floor by one diameter: a floor of more bins than
+        // the most particles allowed only wastes memory (or overflows the allocation)
+        let bins: f64 = self.width_m.iter().map(|w| w / (2.0 * self.sizes.max_radius())).product();
+        if bins > MAX_COUNT as f64 {
+            return Err(Error::invalid(
+                "width_m",
+                format!("{:?} ({bins:.3e} particle diameters of floor)", self.width_m),
+                "at most 1e7 particle diameters of floor",
+            ));
         }
         Ok(())
     }
