@@ -33,8 +33,8 @@ fn example_scenes_parse() {
 #[test]
 fn unknown_keys_and_wrong_types_name_the_key_and_line() {
     let e = err(&GOOD.replace("radius_m = 0.004", "radius_m = 0.004\nradus = 3"));
-    // inside an internally tagged table (particles.kind) toml reports the table's line
-    assert!(e.contains("radus") && e.contains("line 4"), "{e}");
+    // the key's own line (9), not the [particles] header's (4)
+    assert!(e.contains("radus") && e.contains("line 9"), "{e}");
     let e = err(&GOOD.replace("dimension = 2", "dimension = \"two\""));
     assert!(e.contains("dimension") || e.contains("line 2"), "{e}");
     assert!(e.contains("line 2"), "{e}");

@@ -247,56 +247,28 @@ fn load(text: &str) -> Result<(), String> {
     }
 }
 
-/// The bed at its reference state, and the load path's targets: a target
-/// that is not finite (or a temperature <= 0 K) must be refused by the bed
-/// before it solves anything (valid targets are not solved here: too slow).
+/// The bed at its reference state, and the load path's targets: every
+/// target is checked when the scene is read, so none that reaches the path
+/// may be non-finite (or a temperature <= 0 K); valid targets are not solved
+/// here (too slow).
 fn bed_and_loads<const D: usize>(scene: &Scene) -> Result<(), String> {
-    let mut bed = scene.bed::<D>().map_err(|e| e.to_string())?;
+    scene.bed::<D>().map_err(|e| e.to_string())?;
     let p = scene.packing::<D>().map_err(|e| e.to_string())?;
-    for (loads, increments) in scene.load_path::<D>(&p.box_size) {
+    for (loads, _) in scene.load_path::<D>(&p.box_size) {
         let bad = loads
             .iter()
             .any(|l| !(l.displacement_m.is_finite() && l.temperature_k.is_finite() && l.temperature_k > 0.0));
         if bad {
-            bed.advance(&loads, increments, 0).map_err(|e| e.to_string())?;
-            return Err("a non-finite load target was solved".into());
+            return Err(format!("a non-finite load target passed the scene's checks: {loads:?}"));
         }
     }
     Ok(())
-}
-
-/// Known gap (reported to the lead, src/scene.rs): a `[[load]]` step keeps
-/// its wall names beside `increments` through `serde(flatten)`, and serde
-/// loses the position inside a flattened map: any bad value or unknown key
-/// in a load step is reported at the `[[load]]` line ("invalid type:
-/// integer `3`, expected struct WallTarget", "invalid length 1000, expected
-/// 3 elements"), without the key's name (see
-/// `an_unknown_key_in_a_load_step_is_named`).
-///
-/// Second known gap (src/scene.rs): an inline material is one variant of
-/// the untagged `MaterialEntry`, so a missing or mistyped field of it is
-/// "data did not match any variant of untagged enum MaterialEntry", without
-/// the field's name (see `a_missing_field_of_an_inline_material_is_named`).
-///
-/// Both are one case of serde buffering a table before it knows its type
-/// (flatten, untagged and internally tagged enums: `[[load]]`,
-/// `[[materials]]`, `[particles]` with its `kind`): the error then points at
-/// the table's header line, and names the value's type but not its key.
-///
-/// Third known gap (src/scene.rs): load targets (`strain`, `displacement_m`,
-/// `temperature_k` of a `[[load]]` step) are not checked when the scene is
-/// read; a NaN or infinite one is refused by the bed when the run reaches
-/// that step ("invalid wall top load: WallLoad { displacement_m: NaN, .. }"),
-/// naming the wall but not the key, after the earlier steps have been solved.
-fn known_gap(e: &str) -> bool {
-    e.contains("| [[load]]") || e.contains("untagged enum MaterialEntry") || e.contains("| [particles]") || e.starts_with("invalid wall ")
 }
 
 fn check(original: &str, text: &str, key: &str, m: &Mutation, run: impl Fn(&str) -> Result<(), String>) -> Result<(), TestCaseError> {
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(text)));
     let r = r.map_err(|_| TestCaseError::fail(format!("panic on {m:?} of `{key}`:\n{text}")))?;
     match r {
-        Err(e) if known_gap(&e) => {}
         Err(e) => {
             // (an array's element may be named in the singular: "particle 0 material")
             // (a value replaced by the table {x = 1} may be refused at its inner key x)
@@ -363,6 +335,52 @@ proptest! {
     }
 }
 
+/// Every mutation kind (the huge array at its smallest and largest size) at
+/// every key of every scene, deterministically: the properties above sample
+/// this space; this covers it (about 2 000 cases, well under a second).
+#[test]
+fn every_mutation_of_every_key_is_refused_with_the_key_named() {
+    let mut all_mutations = vec![
+        Mutation::Delete,
+        Mutation::UnknownKey,
+        Mutation::HugeArray(1000),
+        Mutation::HugeArray(100_000),
+    ];
+    all_mutations.extend((0..5).map(Mutation::Retype));
+    for x in [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -1.0,
+        1e300,
+        -1e300,
+        1e-300,
+        9.3e18,
+        -9.3e18,
+        0.5,
+    ] {
+        all_mutations.push(Mutation::Number(x));
+    }
+    let mut failures = Vec::new();
+    for original in SCENES {
+        let doc: Value = toml::from_str(original).unwrap();
+        let mut all = Vec::new();
+        paths(&doc, &mut Vec::new(), "", &mut all);
+        for (path, leaf) in &all {
+            for m in &all_mutations {
+                let mut doc = doc.clone();
+                let key = mutate(&mut doc, path, leaf, m);
+                let text = toml::to_string(&doc).unwrap();
+                if let Err(e) = check(original, &text, &key, m, load) {
+                    failures.push(format!("{m:?} at {path:?}: {}", e.to_string().lines().next().unwrap_or_default()));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
+
 #[test]
 fn the_unmutated_files_load() {
     for s in SCENES {
@@ -372,7 +390,6 @@ fn the_unmutated_files_load() {
 }
 
 #[test]
-#[ignore = "known gap in src/scene.rs: see known_gap"]
 fn an_unknown_key_in_a_load_step_is_named() {
     let text = SCENES[0].replace("increments = 4", "increments = 4\nno_such_key = 3");
     let e = load(&text).unwrap_err();
@@ -380,7 +397,6 @@ fn an_unknown_key_in_a_load_step_is_named() {
 }
 
 #[test]
-#[ignore = "known gap in src/scene.rs: see known_gap"]
 fn a_missing_field_of_an_inline_material_is_named() {
     let text = SCENES[1].replacen("conductivity_w_per_mk = 15.0\n", "", 1);
     let e = load(&text).unwrap_err();
@@ -388,7 +404,6 @@ fn a_missing_field_of_an_inline_material_is_named() {
 }
 
 #[test]
-#[ignore = "known gap in src/scene.rs: see known_gap"]
 fn a_mistyped_particles_key_is_named() {
     let text = SCENES[1].replace("material_fractions = [0.5, 0.5]", "material_fractions = \"half\"");
     let e = load(&text).unwrap_err();

@@ -111,7 +111,7 @@ impl Cell {
     /// Classifies a converged state from its worst relative imbalance
     /// (infinite when an output is not finite) and its validity warnings.
     pub fn classify(&mut self, imbalance: f64, warnings: &[String]) {
-        self.outcome = if !(imbalance <= BALANCE_TOLERANCE) {
+        self.outcome = if imbalance.is_nan() || imbalance > BALANCE_TOLERANCE {
             self.message = format!("imbalance {imbalance:.3e}");
             if !warnings.is_empty() {
                 self.message = format!("{}; {}", self.message, warnings.join("; "));
