@@ -29,13 +29,9 @@ pub const fmi2False: fmi2Boolean = 0;
 pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
 pub const fmi2Terminated: fmi2StatusKind = 3;
 
-/// The C logger is variadic (`const char* message, ...`). Stable Rust cannot
-/// define a variadic function, but on the x86-64 System V and AArch64 ABIs
-/// a variadic caller passes the fixed arguments exactly as for a plain call,
-/// so a callee with the five fixed parameters reads them correctly; the
-/// printf-style arguments are not expanded (fmpy's ctypes logger does the
-/// same).
-pub type fmi2CallbackLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
+/// The C logger is variadic (`const char* message, ...`, a printf format):
+/// the importer's is a C trampoline (see `logger::hotpress_coupler_fmi2_logger`).
+pub type fmi2CallbackLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
 pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
 pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type fmi2StepFinished = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status);

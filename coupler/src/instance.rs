@@ -68,7 +68,7 @@ impl Instance {
         let (raw, callbacks, function) = match &fmu.api {
             Api::V2(api) => {
                 let callbacks = Box::new(fmi2CallbackFunctions {
-                    logger: Some(logger::fmi2_logger),
+                    logger: Some(logger::hotpress_coupler_fmi2_logger),
                     allocateMemory: Some(logger::fmi2_allocate),
                     freeMemory: Some(logger::fmi2_free),
                     stepFinished: None,

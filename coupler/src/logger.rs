@@ -10,7 +10,11 @@ use std::sync::Mutex;
 /// How many recent messages are kept per instance.
 const KEEP: usize = 200;
 
+/// `repr(C)` with `push_c` first: the FMI 2.0 trampoline (csrc/fmi2_logger.c)
+/// reads that field from the environment pointer to hand back the formatted text.
+#[repr(C)]
 pub struct LogSink {
+    push_c: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
     pub instance_name: String,
     records: Mutex<VecDeque<String>>,
 }
@@ -18,6 +22,7 @@ pub struct LogSink {
 impl LogSink {
     pub fn new(instance_name: &str) -> LogSink {
         LogSink {
+            push_c: fmi3_log_message,
             instance_name: instance_name.to_string(),
             records: Mutex::new(VecDeque::new()),
         }
@@ -68,40 +73,33 @@ unsafe fn text(p: *const c_char) -> String {
     }
 }
 
-/// FMI 2.0 logger (see `ffi2::fmi2CallbackLogger` for why it has five
-/// parameters). No panic may unwind into C, hence `catch_unwind`.
+extern "C" {
+    /// FMI 2.0 logger (csrc/fmi2_logger.c): formats the printf-style message
+    /// with vsnprintf and passes the text to the sink's `push_c`
+    /// (`fmi3_log_message`, which has the same parameters once formatted).
+    pub fn hotpress_coupler_fmi2_logger(
+        env: *mut c_void,
+        instance_name: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
+}
+
+/// FMI 3.0 logMessage callback, and the FMI 2.0 trampoline's sink. No panic
+/// may unwind into C, hence `catch_unwind`.
 ///
 /// # Safety
 /// Called by the FMU: `env` is null or the instance's `LogSink`, the
 /// strings are null or NUL-terminated.
-pub unsafe extern "C" fn fmi2_logger(
-    env: *mut c_void,
-    _instance_name: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    let _ = std::panic::catch_unwind(|| {
-        if env.is_null() {
-            return;
-        }
-        // SAFETY: env is the `LogSink` the instance registered and keeps
-        // alive until after fmi2FreeInstance.
-        let sink = unsafe { &*(env as *const LogSink) };
-        sink.push(status, &unsafe { text(category) }, &unsafe { text(message) });
-    });
-}
-
-/// FMI 3.0 logMessage callback.
-///
-/// # Safety
-/// As for `fmi2_logger`.
 pub unsafe extern "C" fn fmi3_log_message(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
     let _ = std::panic::catch_unwind(|| {
         if env.is_null() {
             return;
         }
-        // SAFETY: as for fmi2_logger.
+        // SAFETY: env is the `LogSink` the instance registered and keeps
+        // alive until after the instance is freed.
         let sink = unsafe { &*(env as *const LogSink) };
         sink.push(status, &unsafe { text(category) }, &unsafe { text(message) });
     });

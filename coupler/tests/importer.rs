@@ -240,3 +240,21 @@ fn preload_of_a_missing_library_is_a_clear_error() {
     };
     assert!(Fmu::load(&common::trivial_fmu(2), &opts).is_ok());
 }
+
+/// FMI 2.0 messages are printf formats with variadic arguments: the
+/// importer's C trampoline expands them (before it, the log kept "%s").
+#[test]
+fn fmi2_log_messages_are_formatted() {
+    let fmu = load(2);
+    let inst = Instance::new(&fmu, "fmt", true).unwrap();
+    let wide = "w".repeat(3000);
+    let want = format!("[OK] logEvents: instantiated fmt: 10 variables, k = 1.5, 100% z {wide}|");
+    let log = inst.log();
+    assert!(log.iter().any(|l| *l == want), "{:?}", log.iter().map(|l| &l[..l.len().min(120)]).collect::<Vec<_>>());
+    // a message with one "%s" argument, as hotpress's FMUs send theirs
+    let mut inst = Instance::new(&fmu, "f", false).unwrap();
+    inst.set_real_by_name("fail_at", 0.0).unwrap();
+    inst.initialize(0.0, None).unwrap();
+    let e = inst.do_step(0.0, 0.1).unwrap_err();
+    assert!(e.to_string().contains("fail_at reached") && !e.to_string().contains("%s"), "{e}");
+}
