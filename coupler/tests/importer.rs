@@ -250,7 +250,11 @@ fn fmi2_log_messages_are_formatted() {
     let wide = "w".repeat(3000);
     let want = format!("[OK] logEvents: instantiated fmt: 10 variables, k = 1.5, 100% z {wide}|");
     let log = inst.log();
-    assert!(log.iter().any(|l| *l == want), "{:?}", log.iter().map(|l| &l[..l.len().min(120)]).collect::<Vec<_>>());
+    assert!(
+        log.contains(&want),
+        "{:?}",
+        log.iter().map(|l| &l[..l.len().min(120)]).collect::<Vec<_>>()
+    );
     // a message with one "%s" argument, as hotpress's FMUs send theirs
     let mut inst = Instance::new(&fmu, "f", false).unwrap();
     inst.set_real_by_name("fail_at", 0.0).unwrap();
