@@ -95,6 +95,14 @@ pub enum Error {
         instance: String,
         log: Vec<String>,
     },
+    /// An output read back as NaN: garbage from the FMU, so the run stops there.
+    #[error("output {variable:?} is NaN at t = {time} (instance {instance:?}){}", LogTail(log))]
+    NanOutput {
+        variable: String,
+        time: f64,
+        instance: String,
+        log: Vec<String>,
+    },
     #[error("the FMU has no variable named {0:?}")]
     UnknownVariable(String),
     #[error("variable {name:?} is of type {actual}, not {expected}")]
@@ -115,7 +123,7 @@ impl Error {
     /// The FMU's log attached to this error, if it has one.
     pub fn fmu_log(&self) -> &[String] {
         match self {
-            Error::Fmi { log, .. } | Error::InstantiateFailed { log, .. } => log,
+            Error::Fmi { log, .. } | Error::InstantiateFailed { log, .. } | Error::NanOutput { log, .. } => log,
             _ => &[],
         }
     }

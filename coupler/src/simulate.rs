@@ -86,14 +86,14 @@ pub fn output_variables(fmu: &Fmu) -> Result<Vec<&Variable>, Error> {
 /// The inputs fed from the table: (variable, column, discrete?). As in
 /// fmpy: inputs and tunable parameters whose name is a column; float
 /// variables that are not discrete/tunable are interpolated.
-fn input_bindings<'a>(fmu: &'a Fmu, table: &InputTable) -> Vec<(&'a Variable, usize, bool)> {
+fn input_bindings<'a>(fmu: &'a Fmu, table: &InputTable, warn_missing: bool) -> Vec<(&'a Variable, usize, bool)> {
     let mut out = Vec::new();
     for v in &fmu.md.variables {
         if v.causality != Causality::Input && v.variability != Variability::Tunable {
             continue;
         }
         let Some(j) = table.column(&v.name) else {
-            if v.causality == Causality::Input {
+            if warn_missing && v.causality == Causality::Input {
                 log::warn!("missing input for variable {:?}", v.name);
             }
             continue;
@@ -117,11 +117,24 @@ fn apply_inputs(
     Ok(())
 }
 
+/// Records the outputs at `time`. A NaN output is garbage, not a result:
+/// the run stops there with the variable and time, and the row is not kept
+/// (the rows before it are). Infinities are kept: an output may be one
+/// legitimately (a perfect conductance), and they compare and print.
 fn sample(inst: &mut Instance, outs: &[&Variable], time: f64, table: &mut Table) -> Result<(), Error> {
     let mut row = Vec::with_capacity(outs.len() + 1);
     row.push(time);
     for v in outs {
-        row.push(inst.get_as_f64(v)?);
+        let x = inst.get_as_f64(v)?;
+        if x.is_nan() {
+            return Err(Error::NanOutput {
+                variable: v.name.clone(),
+                time,
+                instance: inst.name().to_string(),
+                log: inst.log(),
+            });
+        }
+        row.push(x);
     }
     table.rows.push(row);
     Ok(())
@@ -168,7 +181,8 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
         columns: vec![],
     };
     let input = o.input.as_ref().unwrap_or(&empty);
-    let bindings = input_bindings(fmu, input);
+    // without an input table the inputs keep their start values: nothing is missing
+    let bindings = input_bindings(fmu, input, o.input.is_some());
     let discrete_cols: Vec<usize> = bindings.iter().filter(|b| b.2).map(|b| b.1).collect();
     let events = if o.input.is_some() {
         input.events(&discrete_cols)

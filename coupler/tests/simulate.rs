@@ -84,3 +84,38 @@ fn an_fmi2_discard_with_terminated_ends_the_run_normally_as_in_fmpy() {
     assert_relative_eq!(t.rows[5][0], 0.4, epsilon = 1e-12);
     assert_relative_eq!(t.column("y").unwrap()[5], 0.4, epsilon = 1e-12);
 }
+
+/// An FMU whose output turns NaN mid-run: the run stops there, naming the
+/// output and the time, and keeps the samples before it. Here y = x + d u
+/// with k = 1e308, d = -1e308, u = 1e308: y(0) = -inf (kept: infinities are
+/// values), then x = inf after the first step and y = inf - inf = NaN.
+#[test]
+fn a_nan_output_stops_the_run_and_keeps_the_samples_before_it() {
+    for version in [2u8, 3] {
+        let fmu = Fmu::load(&common::trivial_fmu(version), &ImportOptions::default()).unwrap();
+        let o = SimOptions {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step: 0.1,
+            start_values: vec![
+                ("k".into(), "1e308".into()),
+                ("d".into(), "-1e308".into()),
+                ("u".into(), "1e308".into()),
+            ],
+            input: None,
+            logging_on: false,
+        };
+        let f = simulate(&fmu, &o).unwrap_err();
+        match &f.error {
+            Error::NanOutput { variable, time, .. } => {
+                assert_eq!(variable, "y");
+                assert_relative_eq!(*time, 0.1, epsilon = 1e-15);
+            }
+            other => panic!("FMI {version}: {other}"),
+        }
+        assert_eq!(f.partial.rows.len(), 1, "only the sample at t = 0");
+        assert_eq!(f.partial.column("y").unwrap()[0], f64::NEG_INFINITY);
+        let msg = f.to_string();
+        assert!(msg.contains("\"y\" is NaN at t = 0.1") && msg.contains("1 samples kept"), "{msg}");
+    }
+}

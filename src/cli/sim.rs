@@ -40,7 +40,34 @@ pub struct SimArgs {
     pub log: bool,
 }
 
+/// Prints what the FMU logs on stderr: the importer hands its messages to
+/// the `log` crate (target "fmu", level from the FMI status), and without a
+/// logger its warnings (validity, retries) would be lost.
+struct Stderr;
+
+impl log::Log for Stderr {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        m.level() <= log::max_level()
+    }
+    fn log(&self, r: &log::Record) {
+        if self.enabled(r.metadata()) {
+            eprintln!("{} {}: {}", r.target(), r.level().as_str().to_lowercase(), r.args());
+        }
+    }
+    fn flush(&self) {}
+}
+
+static STDERR: Stderr = Stderr;
+
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
+    // warnings and errors always; every message with --log
+    if log::set_logger(&STDERR).is_ok() {
+        log::set_max_level(if args.log {
+            log::LevelFilter::Debug
+        } else {
+            log::LevelFilter::Warn
+        });
+    }
     let mut start_values = Vec::new();
     for s in &args.start {
         let (name, value) = s.split_once('=').with_context(|| format!("--start {s:?}: expected NAME=VALUE"))?;
