@@ -84,7 +84,15 @@ impl Predictor<1> for Series {
         let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
         let heat = !temps_given && held(0) && held(1);
         let Some(phi) = force_scale(sys, state, to, temps, du) else {
-            return Affine.predict(sys, state, from, to, temps_given, du, temps);
+            // Not compressed: the affine guess, unless it leaves contacts
+            // loaded (cooling a hot chain back to touching: the cold end keeps
+            // its overlaps while the hot end shrinks away); then the slack
+            // shared along the chain, every contact open or just touching.
+            Affine.predict(sys, state, from, to, temps_given, du, temps);
+            if loaded_contact(sys, state, to, temps, du) {
+                slack_positions(sys, state, to, temps, du);
+            }
+            return;
         };
         let mut phi = phi;
         if heat {
@@ -122,6 +130,15 @@ impl Predictor<1> for Series {
         if let Some(phi) = force_scale(sys, state, to, &temps, scratch) {
             let heat = !temps_given && held(0) && held(1);
             exact_contacts(sys, state, to, &temps, phi, heat, scratch);
+        } else {
+            scratch.iter_mut().for_each(|u| u[0] = 0.0);
+            if loaded_contact(sys, state, to, &temps, scratch) {
+                // a slack chain whose commit left a contact overlapping by
+                // round-off (1e-19 m at touching): that contact would carry a
+                // force of its own scale, which Newton's scaled residual cannot
+                // resolve; the shares of the slack again, exactly
+                slack_contacts(sys, state, to, &temps);
+            }
         }
         state.temperatures_k = temps;
     }
@@ -233,7 +250,93 @@ fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps
         compliance += 1.0 / (p.e_star * w);
         r_m = r_n;
     }
-    (interference > 0.0 && compliance.is_finite()).then(|| (interference / compliance).sqrt())
+    (interference > round_off(sys, state, to, temps) && compliance.is_finite()).then(|| (interference / compliance).sqrt())
+}
+
+/// What the sum of overlaps (`force_scale`'s interference) carries of
+/// round-off: 64 ulps of the sum of its terms' sizes. A chain compressed by
+/// less is touching: its force, (interference / compliance)^(3/2), would be
+/// below the round-off of any force Newton can balance (1e-18 N at 1e-18 m).
+fn round_off(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64]) -> f64 {
+    let g = &state.geometry;
+    let mut size = 0.0;
+    for (w, load) in to.iter().enumerate() {
+        size += g.wall_gap[w][0].abs() + load.displacement_m.abs() + g.wall_displacement[w].abs();
+    }
+    for (k, p) in sys.pairs.iter().enumerate() {
+        size += g.pair_gap[k].abs() + 2.0 * sys.radius_change(p.n, temps[p.n]).0.abs();
+    }
+    size += 2.0 * sys.radius_change(0, temps[0]).0.abs();
+    64.0 * f64::EPSILON * size
+}
+
+/// The overlap of every contact for displacement increments `du` from the
+/// committed state, in chain order: left wall, pairs, right wall.
+fn overlaps(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], du: &[Vector<1>]) -> Vec<f64> {
+    let g = &state.geometry;
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let (i0, i1) = (sys.walls[0].candidates[0], sys.walls[1].candidates[0]);
+    let mut out = Vec::with_capacity(sys.pairs.len() + 2);
+    out.push(g.wall_gap[0][0] + (to[0].displacement_m - g.wall_displacement[0]) + dr(i0) - du[i0][0]);
+    for (k, p) in sys.pairs.iter().enumerate() {
+        out.push(g.pair_gap[k] + dr(p.m) + dr(p.n) - (du[p.n][0] - du[p.m][0]));
+    }
+    out.push(g.wall_gap[1][0] + (to[1].displacement_m - g.wall_displacement[1]) + dr(i1) + du[i1][0]);
+    out
+}
+
+/// Does any contact overlap at increments `du`?
+fn loaded_contact(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], du: &[Vector<1>]) -> bool {
+    overlaps(sys, state, to, temps, du).iter().any(|&o| o > 0.0)
+}
+
+/// The opening of each contact (chain order, as `overlaps`) of a chain that
+/// is not compressed: the slack, minus the sum of the overlaps (>= 0 up to
+/// round-off, taken as 0 below it), shared in proportion to the contact's
+/// length (a wall contact its particle's radius, a pair both radii), as the
+/// affine guess shares a wall's move from the reference state.
+fn slack_shares(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], du: &[Vector<1>]) -> Vec<f64> {
+    let slack = -overlaps(sys, state, to, temps, du).iter().sum::<f64>();
+    let slack = if slack > 0.0 { slack } else { 0.0 };
+    let r = |i: usize| sys.particles[i].radius_ref + sys.radius_change(i, temps[i]).0;
+    let (i0, i1) = (sys.walls[0].candidates[0], sys.walls[1].candidates[0]);
+    let mut lengths = vec![r(i0)];
+    lengths.extend(sys.pairs.iter().map(|p| r(p.m) + r(p.n)));
+    lengths.push(r(i1));
+    let total: f64 = lengths.iter().sum();
+    lengths.iter().map(|l| slack * l / total).collect()
+}
+
+/// Displacement increments that open every contact by its share of the slack.
+fn slack_positions(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], du: &mut [Vector<1>]) {
+    let open = slack_shares(sys, state, to, temps, du);
+    let g = &state.geometry;
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let i0 = sys.walls[0].candidates[0];
+    du[i0][0] = g.wall_gap[0][0] + (to[0].displacement_m - g.wall_displacement[0]) + dr(i0) + open[0];
+    for (k, p) in sys.pairs.iter().enumerate() {
+        du[p.n][0] = du[p.m][0] + g.pair_gap[k] + dr(p.m) + dr(p.n) + open[k + 1];
+    }
+}
+
+/// The shares of the slack written into the committed base contact by
+/// contact (as `exact_contacts` writes the overlaps of a compressed chain),
+/// so a touching contact has overlap exactly 0, not round-off.
+fn slack_contacts(sys: &ParticleSystem<1>, state: &mut State<1>, to: &[WallLoad], temps: &[f64]) {
+    let zero = vec![Vector::<1>::zeros(); sys.n_particles()];
+    let open = slack_shares(sys, state, to, temps, &zero);
+    let dr = |i: usize| sys.radius_change(i, temps[i]).0;
+    let (i0, i1) = (sys.walls[0].candidates[0], sys.walls[1].candidates[0]);
+    let g = &mut state.geometry;
+    g.wall_gap[0][0] = -open[0] - dr(i0);
+    g.wall_gap[1][0] = -open[open.len() - 1] - dr(i1);
+    for (k, p) in sys.pairs.iter().enumerate() {
+        let gap = -open[k + 1] - dr(p.m) - dr(p.n);
+        let length = sys.particles[p.m].radius_ref + sys.particles[p.n].radius_ref - gap;
+        g.pair_gap[k] = gap;
+        g.pair_length[k] = length;
+        g.pair_vector[k][0] = length;
+    }
 }
 
 /// Heat-and-mechanics passes at most: the first solve from the touching
