@@ -64,23 +64,47 @@ fn teflon_past_its_range_is_flagged() {
     }
 }
 
-/// Known failure (reported to the lead, src/load_path.rs / newton.rs): a
-/// chain unloaded while hot and then cooled back to T_ref at eps = 0 must
-/// return to the touching state (zero force and heat), which a fresh solve
-/// gives at once. Warm-started from the loaded state, Newton meets the Hertz
-/// singularity (dF/dg = 0 at g = 0) as every contact opens to exactly
-/// touching, and the load path gives up after 16 cuts. Run with --ignored.
+/// A chain compacted, heated, unloaded while hot to eps = 0 and cooled back
+/// to T_ref returns to the touching state (zero force and heat), which a
+/// fresh solve gives at once. This was the chain's known failure (Newton met
+/// the Hertz singularity dF/dg = 0 at g = 0 as every contact opened to
+/// exactly touching, and the load path gave up after 16 cuts: the cold end
+/// kept its overlaps in the affine guess while the hot end shrank away, and
+/// touching contacts overlapped by round-off carry forces of their own
+/// scale, which Newton's scaled residual cannot resolve). The chain predictor
+/// now shares the slack of an uncompressed chain along it and writes each
+/// contact's opening exactly (src/chain/predictor.rs). Tolerance: the final wall
+/// force and heat flow below 1e-8 of the loaded state's (the matrix's
+/// balance tolerance; Newton's scaled one is 1e-10), for three materials and
+/// N = 2, 10, 100.
 #[test]
-#[ignore = "known failure: unloading to the exactly touching state; see the comment"]
 fn cooling_back_to_the_touching_state_converges() {
     use hotpress::chain::{Chain, ChainLoad, ChainSpec};
     use hotpress::load_path::PathOptions;
-    let spec = ChainSpec::new(hotpress::Material::ss304(), 10, 3.175e-3);
-    let mut ch = Chain::new(spec.clone()).unwrap();
-    for (eps, t_right) in [(0.02, 293.0), (0.02, 1493.0), (0.0, 1493.0), (0.0, 293.0)] {
-        ch.solve(ChainLoad::strain(&spec, eps, 293.0, t_right).unwrap(), &PathOptions::default())
-            .unwrap_or_else(|e| panic!("eps {eps}, T_right {t_right}: {e}"));
+    use hotpress::Material;
+    for (m, t_hot) in [
+        (Material::ss304(), 1493.0),
+        (Material::aluminium(), 793.0),
+        (Material::teflon(), 493.0),
+    ] {
+        for n in [2, 10, 100] {
+            let spec = ChainSpec::new(m.clone(), n, 3.175e-3);
+            let mut ch = Chain::new(spec.clone()).unwrap();
+            let mut loaded = (0.0f64, 0.0f64);
+            for (eps, t_right) in [(0.02, 293.0), (0.02, t_hot), (0.0, t_hot), (0.0, 293.0)] {
+                ch.solve(ChainLoad::strain(&spec, eps, 293.0, t_right).unwrap(), &PathOptions::default())
+                    .unwrap_or_else(|e| panic!("{} N = {n}, eps {eps}, T_right {t_right}: {e}", m.name));
+                let s = ch.solution();
+                loaded = (loaded.0.max(s.wall_force_n.abs()), loaded.1.max(s.heat_flow_w.abs()));
+            }
+            let s = ch.solution();
+            let what = format!(
+                "{} N = {n}: force {:e} N of {:e}, heat {:e} W of {:e}",
+                m.name, s.wall_force_n, loaded.0, s.heat_flow_w, loaded.1
+            );
+            assert!(s.converged, "{what}");
+            assert!(s.wall_force_n.abs() <= 1e-8 * loaded.0, "{what}");
+            assert!(s.heat_flow_w.abs() <= 1e-8 * loaded.1, "{what}");
+        }
     }
-    let s = ch.solution();
-    assert!(s.wall_force_n.abs() < 1e-6, "{}", s.wall_force_n);
 }

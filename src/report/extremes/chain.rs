@@ -74,8 +74,9 @@ pub fn run_cell(material: Material, n: usize, radius_m: f64, eps: f64, dt_k: f64
     })
 }
 
-/// Compact (cold), heat the right wall, unload to eps/4 (hot), cool back to
-/// T_ref, cool both walls below it, release the walls to eps = 0. Each stage
+/// Compact (cold), heat the right wall, unload to eps/4 and then to eps = 0
+/// (hot), cool back to T_ref (the exactly touching state), cool both walls
+/// below it (a slack chain). Each stage
 /// warm-starts from the last, and must equal a solve from the reference
 /// state at the same load (1D elasticity with one equilibrium: no path
 /// dependence) to 1e-8.
@@ -85,9 +86,9 @@ pub fn load_path(material: Material, n: usize, eps: f64, dt_k: f64) -> Vec<Cell>
         ("path 1 compact", eps, t0, t0),
         ("path 2 heat", eps, t0, t0 + dt_k),
         ("path 3 unload", eps / 4.0, t0, t0 + dt_k),
-        ("path 4 cool", eps / 4.0, t0, t0),
-        ("path 5 cool below T_ref", eps / 4.0, t0 - 100.0, t0 - 100.0),
-        ("path 6 release", 0.0, t0 - 100.0, t0 - 100.0),
+        ("path 4 unload to touching", 0.0, t0, t0 + dt_k),
+        ("path 5 cool to touching", 0.0, t0, t0),
+        ("path 6 cool below T_ref", 0.0, t0 - 100.0, t0 - 100.0),
     ];
     let spec = ChainSpec::new(material.clone(), n, 3.175e-3);
     let mut chain = Chain::new(spec.clone()).ok();

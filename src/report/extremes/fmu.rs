@@ -162,9 +162,9 @@ pub fn run_cell(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, e
     })
 }
 
-/// Four doSteps on one instance: compact, heat, unload to eps/4, cool to
-/// T_ref (as the chain's path; unloading to exactly eps = 0 is the chain's
-/// known failure, `cooling_back_to_the_touching_state_converges`).
+/// Five doSteps on one instance: compact, heat, unload to eps/4 and to
+/// eps = 0 (hot), cool to T_ref: the exactly touching state, as the chain's
+/// path (`cooling_back_to_the_touching_state_converges`).
 pub fn load_path(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, eps: f64, dt_k: f64) -> Vec<Cell> {
     let h_w = 1e7;
     let mut inst = instance(fmu, which, &material.name, h_w);
@@ -172,7 +172,8 @@ pub fn load_path(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, 
         ("path 1 compact", eps, 0.0),
         ("path 2 heat", eps, dt_k),
         ("path 3 unload", eps / 4.0, dt_k),
-        ("path 4 cool", eps / 4.0, 0.0),
+        ("path 4 unload to touching", 0.0, dt_k),
+        ("path 5 cool to touching", 0.0, 0.0),
     ];
     let mut out = Vec::new();
     for (k, (stage, e, dt)) in stages.into_iter().enumerate() {
