@@ -135,7 +135,7 @@ pub fn check<const D: usize>(bed: &Bed<D>, last: Option<&IncrementReport>) -> (f
     for i in 0..n {
         let row = &res[i * b..(i + 1) * b];
         // rattlers are out of the solve (no pairs, no walls); in an unjammed
-        // bed FIRE leaves overlaps below 1e-6 R and Newton does not solve
+        // bed the relaxation leaves overlaps below 1e-6 R and Newton does not solve
         // the mechanics: the bed carries no load, checked below instead
         // (an unjammed bed that still carries load, e.g. one particle
         // between two walls and no pair contact, is checked like a jammed one)
@@ -157,11 +157,11 @@ pub fn check<const D: usize>(bed: &Bed<D>, last: Option<&IncrementReport>) -> (f
         worst = worst.max(s.force_balance_rel);
     } else {
         // no load-bearing network: every force is at most that of a 1e-6 R
-        // overlap (FIRE's tolerance), i.e. ~1e-9 of a 1e-3 R contact's
+        // overlap (the relaxation's unjammed tolerance), i.e. ~1e-9 of a 1e-3 R contact's
         let f_tol = unjammed_force_tolerance(bed);
         if scales.max_force > 10.0 * f_tol {
             warnings.push(format!(
-                "reported unjammed but carries {:.3e} N (more than 10x the force of FIRE's overlap tolerance, {f_tol:.3e} N): mechanics from FIRE, not Newton",
+                "reported unjammed but carries {:.3e} N (more than 10x the force of the relaxation's overlap tolerance, {f_tol:.3e} N): mechanics from the relaxation, not Newton",
                 scales.max_force
             ));
         } else {
@@ -179,7 +179,8 @@ pub fn check<const D: usize>(bed: &Bed<D>, last: Option<&IncrementReport>) -> (f
     (worst, warnings)
 }
 
-/// The force of a 1e-6 R overlap (FIRE's unjammed tolerance) of the stiffest material.
+/// The force of a 1e-6 R overlap (the relaxation's unjammed tolerance, trust
+/// region or FIRE) of the stiffest material.
 fn unjammed_force_tolerance<const D: usize>(bed: &Bed<D>) -> f64 {
     let r_min = bed.radii().iter().copied().fold(f64::INFINITY, f64::min);
     let e_max = bed.system.materials.iter().map(|m| m.plane_modulus()).fold(0.0, f64::max);
