@@ -93,6 +93,8 @@ pub fn load_path(material: Material, n: usize, eps: f64, dt_k: f64) -> Vec<Cell>
     let spec = ChainSpec::new(material.clone(), n, 3.175e-3);
     let mut chain = Chain::new(spec.clone()).ok();
     let mut cells = Vec::new();
+    // the largest wall force of the path so far (see the fresh-solve check)
+    let mut path_force = 0.0f64;
     for (name, e, tl, tr) in stages {
         let cell = Cell::new(Family::Chain, name, &material.name, n, spec.radius_m, e, tr - tl, spec.h_wall_left);
         cells.push(guarded(cell, |cell| {
@@ -110,10 +112,15 @@ pub fn load_path(material: Material, n: usize, eps: f64, dt_k: f64) -> Vec<Cell>
                 return;
             }
             let sol = ch.solution();
+            path_force = path_force.max(sol.wall_force_n.abs());
             record(cell, &sol, material.conductivity_w_per_mk);
             if matches!(cell.outcome, Outcome::Converged | Outcome::Flagged) {
                 if let Ok(fresh) = chain::solve(spec.clone(), e, tl, tr, &PathOptions::default()) {
-                    let scale_f = fresh.wall_force_n.abs().max(sol.wall_force_n.abs());
+                    // relative to the larger force, but not below 1e-8 of the
+                    // path's largest: the touching state's forces (1e-20 N
+                    // warm, 0 fresh) are round-off of the overlaps the path
+                    // left and have no scale of their own (as the heat floor)
+                    let scale_f = fresh.wall_force_n.abs().max(sol.wall_force_n.abs()).max(1e-8 * path_force);
                     let a = sol.contacts.iter().map(|c| c.contact_radius_m).fold(0.0, f64::max);
                     let q_floor = (2.0 * a * material.conductivity_w_per_mk).max(1e-300);
                     let d = rel_diff(sol.wall_force_n, fresh.wall_force_n, scale_f.max(1e-300)).max(rel_diff(

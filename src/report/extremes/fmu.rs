@@ -103,7 +103,18 @@ fn library(which: Which, material: &Material, h_w: f64, eps: f64, t_left: f64, t
 }
 
 #[allow(clippy::too_many_arguments)]
-fn classify(cell: &mut Cell, o: &Outputs, which: Which, material: &Material, h_w: f64, eps: f64, t_left: f64, t_right: f64) {
+/// `stress_floor`: the smallest stress compared at its own scale (see `load_path`).
+fn classify(
+    cell: &mut Cell,
+    o: &Outputs,
+    which: Which,
+    material: &Material,
+    h_w: f64,
+    eps: f64,
+    t_left: f64,
+    t_right: f64,
+    stress_floor: f64,
+) {
     cell.iterations = o.iterations;
     cell.worst_residual = 0.0;
     let vals = [o.left_force, o.right_force, o.left_heat, o.right_heat, o.stress];
@@ -120,7 +131,7 @@ fn classify(cell: &mut Cell, o: &Outputs, which: Which, material: &Material, h_w
     let mut note = String::new();
     match library(which, material, h_w, eps, t_left, t_right) {
         Some((s, q)) => {
-            let d = rel_diff(o.stress, s, 1e-300).max(rel_diff(o.right_heat, q, contact_1k));
+            let d = rel_diff(o.stress, s, stress_floor).max(rel_diff(o.right_heat, q, contact_1k));
             if d > 1e-8 {
                 note = format!("differs from the library by {d:.3e}");
                 bad = f64::INFINITY;
@@ -156,7 +167,7 @@ pub fn run_cell(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, e
             Err(e) => return cell.refuse(e),
         };
         match step(&mut i, 0.0, eps, 293.0, 293.0 + dt_k) {
-            Ok(o) => classify(cell, &o, which, material, h_w, eps, 293.0, 293.0 + dt_k),
+            Ok(o) => classify(cell, &o, which, material, h_w, eps, 293.0, 293.0 + dt_k, 1e-300),
             Err(e) => cell.refuse(e),
         }
     })
@@ -176,6 +187,11 @@ pub fn load_path(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, 
         ("path 5 cool to touching", 0.0, 0.0),
     ];
     let mut out = Vec::new();
+    // the largest stress of the path so far: stresses are compared relative
+    // to the larger of the two, but not below 1e-8 of it, since the
+    // touching state's (1e-15 Pa through the FMU, 0 fresh) are round-off of
+    // the overlaps the path left, with no scale of their own (as the chain's)
+    let mut path_stress = 0.0f64;
     for (k, (stage, e, dt)) in stages.into_iter().enumerate() {
         let cell = Cell::new(Family::Fmu, format!("{case} {stage}"), &material.name, N, R, e, dt, h_w);
         out.push(guarded(cell, |cell| {
@@ -184,7 +200,20 @@ pub fn load_path(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, 
                 Err(err) => return cell.refuse(format!("{err}")),
             };
             match step(i, k as f64, e, 293.0, 293.0 + dt) {
-                Ok(o) => classify(cell, &o, which, material, h_w, e, 293.0, 293.0 + dt),
+                Ok(o) => {
+                    path_stress = path_stress.max(o.stress.abs());
+                    classify(
+                        cell,
+                        &o,
+                        which,
+                        material,
+                        h_w,
+                        e,
+                        293.0,
+                        293.0 + dt,
+                        (1e-8 * path_stress).max(1e-300),
+                    )
+                }
                 Err(err) => cell.refuse(err),
             }
         }));
