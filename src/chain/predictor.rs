@@ -85,11 +85,14 @@ impl Predictor<1> for Series {
         let heat = !temps_given && held(0) && held(1);
         let Some(phi) = force_scale(sys, state, to, temps, du) else {
             // Not compressed: the affine guess, unless it leaves contacts
-            // loaded (cooling a hot chain back to touching: the cold end keeps
-            // its overlaps while the hot end shrinks away); then the slack
-            // shared along the chain, every contact open or just touching.
+            // loaded at temperatures the path has fixed (cooling a hot chain
+            // back to touching: the cold end keeps its overlaps while the hot
+            // end shrinks away); then the slack shared along the chain, every
+            // contact open or just touching. Not on the coupled path: there an
+            // open chain's temperatures are undetermined (no contact conducts),
+            // and the affine guess's would be reported as a steady state.
             Affine.predict(sys, state, from, to, temps_given, du, temps);
-            if loaded_contact(sys, state, to, temps, du) {
+            if temps_given && loaded_contact(sys, state, to, temps, du) {
                 slack_positions(sys, state, to, temps, du);
             }
             return;
@@ -130,7 +133,7 @@ impl Predictor<1> for Series {
         if let Some(phi) = force_scale(sys, state, to, &temps, scratch) {
             let heat = !temps_given && held(0) && held(1);
             exact_contacts(sys, state, to, &temps, phi, heat, scratch);
-        } else {
+        } else if temps_given {
             scratch.iter_mut().for_each(|u| u[0] = 0.0);
             if loaded_contact(sys, state, to, &temps, scratch) {
                 // a slack chain whose commit left a contact overlapping by
