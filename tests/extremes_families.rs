@@ -135,6 +135,61 @@ fn fmu_cells_balance_and_equal_the_library() {
     );
 }
 
+/// The FMI 2.0 and 3.0 chain FMUs wrap one model: every cell must have the
+/// same outcome, and the converged and flagged ones the same message: the
+/// validity warnings. FMI 2.0's arrive as
+/// "%s" with a variadic argument, which the importer kept literally before
+/// its C trampoline (the FMI 2.0 cells were "converged" where FMI 3.0's were
+/// "flagged").
+#[test]
+fn fmi2_and_fmi3_chain_cells_carry_the_same_warnings() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    let cells = fmu::matrix(Size::Reduced, &dir);
+    if cells.iter().any(|c| c.outcome == Outcome::Skipped) {
+        eprintln!("skipped: FMUs missing in {} (run hotpress fmu --out target/fmu)", dir.display());
+        return;
+    }
+    let of = |v: &str| -> Vec<(String, Outcome, String)> {
+        cells
+            .iter()
+            .filter(|c| c.case.starts_with(&format!("{v}/hotpress_chain.fmu")))
+            .map(|c| {
+                (
+                    format!(
+                        "{} {} eps {} dT {} h_w {}",
+                        c.case.replacen(v, "", 1),
+                        c.material,
+                        c.eps,
+                        c.dt_k,
+                        c.h_w
+                    ),
+                    c.outcome,
+                    // a refusal quotes the FMU's log, which names its own calls
+                    if c.outcome == Outcome::Refused {
+                        String::new()
+                    } else {
+                        c.message.clone()
+                    },
+                )
+            })
+            .collect()
+    };
+    let (two, three) = (of("fmi2"), of("fmi3"));
+    assert!(
+        !two.is_empty() && two.len() == three.len(),
+        "{} FMI 2.0 cells, {} FMI 3.0",
+        two.len(),
+        three.len()
+    );
+    assert!(
+        two.iter().any(|c| c.1 == Outcome::Flagged),
+        "no flagged cell: the test shows nothing"
+    );
+    for (a, b) in two.iter().zip(&three) {
+        assert_eq!(a, b);
+    }
+}
+
 #[test]
 fn a_rod_warm_started_without_contact_finds_the_contact_heating_closes() {
     // walls 1% apart, right wall +1200 K: expansion closes the gap. From the
