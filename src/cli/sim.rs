@@ -42,12 +42,19 @@ pub struct SimArgs {
 
 /// Prints what the FMU logs on stderr: the importer hands its messages to
 /// the `log` crate (target "fmu", level from the FMI status), and without a
-/// logger its warnings (validity, retries) would be lost.
+/// logger its warnings (validity, retries) would be lost. Without `--log`
+/// only the FMU's warnings: its Discard / Error / Fatal messages end the
+/// one-line error of a failed run already (the FMU's last log lines), and
+/// a failure stays one line.
 struct Stderr;
 
 impl log::Log for Stderr {
     fn enabled(&self, m: &log::Metadata) -> bool {
-        m.level() <= log::max_level()
+        if log::max_level() >= log::LevelFilter::Debug {
+            true
+        } else {
+            m.target() == "fmu" && m.level() == log::Level::Warn
+        }
     }
     fn log(&self, r: &log::Record) {
         if self.enabled(r.metadata()) {
@@ -60,7 +67,7 @@ impl log::Log for Stderr {
 static STDERR: Stderr = Stderr;
 
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
-    // warnings and errors always; every message with --log
+    // the FMU's warnings always; every message with --log
     if log::set_logger(&STDERR).is_ok() {
         log::set_max_level(if args.log {
             log::LevelFilter::Debug
