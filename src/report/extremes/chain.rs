@@ -74,8 +74,9 @@ pub fn run_cell(material: Material, n: usize, radius_m: f64, eps: f64, dt_k: f64
     })
 }
 
-/// Compact (cold), heat the right wall, unload to eps/4 (hot), cool back to
-/// T_ref, cool both walls below it, release the walls to eps = 0. Each stage
+/// Compact (cold), heat the right wall, unload to eps/4 and then to eps = 0
+/// (hot), cool back to T_ref (the exactly touching state), cool both walls
+/// below it (a slack chain). Each stage
 /// warm-starts from the last, and must equal a solve from the reference
 /// state at the same load (1D elasticity with one equilibrium: no path
 /// dependence) to 1e-8.
@@ -85,13 +86,15 @@ pub fn load_path(material: Material, n: usize, eps: f64, dt_k: f64) -> Vec<Cell>
         ("path 1 compact", eps, t0, t0),
         ("path 2 heat", eps, t0, t0 + dt_k),
         ("path 3 unload", eps / 4.0, t0, t0 + dt_k),
-        ("path 4 cool", eps / 4.0, t0, t0),
-        ("path 5 cool below T_ref", eps / 4.0, t0 - 100.0, t0 - 100.0),
-        ("path 6 release", 0.0, t0 - 100.0, t0 - 100.0),
+        ("path 4 unload to touching", 0.0, t0, t0 + dt_k),
+        ("path 5 cool to touching", 0.0, t0, t0),
+        ("path 6 cool below T_ref", 0.0, t0 - 100.0, t0 - 100.0),
     ];
     let spec = ChainSpec::new(material.clone(), n, 3.175e-3);
     let mut chain = Chain::new(spec.clone()).ok();
     let mut cells = Vec::new();
+    // the largest wall force of the path so far (see the fresh-solve check)
+    let mut path_force = 0.0f64;
     for (name, e, tl, tr) in stages {
         let cell = Cell::new(Family::Chain, name, &material.name, n, spec.radius_m, e, tr - tl, spec.h_wall_left);
         cells.push(guarded(cell, |cell| {
@@ -109,10 +112,15 @@ pub fn load_path(material: Material, n: usize, eps: f64, dt_k: f64) -> Vec<Cell>
                 return;
             }
             let sol = ch.solution();
+            path_force = path_force.max(sol.wall_force_n.abs());
             record(cell, &sol, material.conductivity_w_per_mk);
             if matches!(cell.outcome, Outcome::Converged | Outcome::Flagged) {
                 if let Ok(fresh) = chain::solve(spec.clone(), e, tl, tr, &PathOptions::default()) {
-                    let scale_f = fresh.wall_force_n.abs().max(sol.wall_force_n.abs());
+                    // relative to the larger force, but not below 1e-8 of the
+                    // path's largest: the touching state's forces (1e-20 N
+                    // warm, 0 fresh) are round-off of the overlaps the path
+                    // left and have no scale of their own (as the heat floor)
+                    let scale_f = fresh.wall_force_n.abs().max(sol.wall_force_n.abs()).max(1e-8 * path_force);
                     let a = sol.contacts.iter().map(|c| c.contact_radius_m).fold(0.0, f64::max);
                     let q_floor = (2.0 * a * material.conductivity_w_per_mk).max(1e-300);
                     let d = rel_diff(sol.wall_force_n, fresh.wall_force_n, scale_f.max(1e-300)).max(rel_diff(
