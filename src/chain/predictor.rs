@@ -328,18 +328,20 @@ fn wall_contact(sys: &ParticleSystem<1>, w: usize, temps: &[f64]) -> (usize, f64
 /// chain is not compressed. Leaves w of pair k in `scratch[k + 1]`.
 fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64], scratch: &mut [Vector<1>]) -> Option<f64> {
     let g = &state.geometry;
-    // sum of all overlaps = gaps + wall moves + both radius changes of every particle
-    let mut interference = 0.0;
-    let mut compliance = 0.0;
+    // sum of all overlaps = gaps + wall moves + both radius changes of every
+    // particle; `size` sums the terms' magnitudes for its round-off
+    let (mut interference, mut size, mut compliance) = (0.0, 0.0, 0.0);
     for (w, load) in to.iter().enumerate() {
         let (_, r, e) = wall_contact(sys, w, temps);
         interference += g.wall_gap[w][0] + (load.displacement_m - g.wall_displacement[w]);
+        size += g.wall_gap[w][0].abs() + load.displacement_m.abs() + g.wall_displacement[w].abs();
         compliance += 1.0 / (e * (r / e).cbrt());
     }
     // pairs run along the chain (k, k + 1): each radius is computed once
     let dr = |i: usize| sys.radius_change(i, temps[i]).0;
     let dr0 = dr(0);
     interference += 2.0 * dr0;
+    size += 2.0 * dr0.abs();
     let mut r_m = sys.particles[0].radius_ref + dr0;
     let mut w = 0.0;
     for (k, p) in sys.pairs.iter().enumerate() {
@@ -349,27 +351,16 @@ fn force_scale(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps
         w = if k == 0 { x.cbrt() } else { cbrt_near(x, w) };
         scratch[k + 1][0] = w;
         interference += g.pair_gap[k] + 2.0 * dr_n;
+        size += g.pair_gap[k].abs() + 2.0 * dr_n.abs();
         compliance += 1.0 / (p.e_star * w);
         r_m = r_n;
     }
-    (interference > round_off(sys, state, to, temps) && compliance.is_finite()).then(|| (interference / compliance).sqrt())
-}
-
-/// What the sum of overlaps (`force_scale`'s interference) carries of
-/// round-off: 64 ulps of the sum of its terms' sizes. A chain compressed by
-/// less is touching: its force, (interference / compliance)^(3/2), would be
-/// below the round-off of any force Newton can balance (1e-18 N at 1e-18 m).
-fn round_off(sys: &ParticleSystem<1>, state: &State<1>, to: &[WallLoad], temps: &[f64]) -> f64 {
-    let g = &state.geometry;
-    let mut size = 0.0;
-    for (w, load) in to.iter().enumerate() {
-        size += g.wall_gap[w][0].abs() + load.displacement_m.abs() + g.wall_displacement[w].abs();
-    }
-    for (k, p) in sys.pairs.iter().enumerate() {
-        size += g.pair_gap[k].abs() + 2.0 * sys.radius_change(p.n, temps[p.n]).0.abs();
-    }
-    size += 2.0 * sys.radius_change(0, temps[0]).0.abs();
-    64.0 * f64::EPSILON * size
+    // An interference within 64 ulps of its terms' sizes is round-off: the
+    // chain is touching, and its force, (interference / compliance)^(3/2),
+    // would be below the round-off of any force Newton can balance (1e-18 N
+    // at 1e-18 m).
+    let touching = interference <= 64.0 * f64::EPSILON * size;
+    (!touching && compliance.is_finite()).then(|| (interference / compliance).sqrt())
 }
 
 /// The overlap of every contact for displacement increments `du` from the
