@@ -20,7 +20,7 @@ pub struct CosimArgs {
     pub iterations: Option<PathBuf>,
 }
 
-fn write_report(path: &PathBuf, reports: &[StepReport]) -> anyhow::Result<()> {
+fn write_report(path: &std::path::Path, reports: &[StepReport]) -> anyhow::Result<()> {
     let mut f = String::from("time,iterations,residual,converged\n");
     for r in reports {
         writeln!(f, "{:?},{},{:e},{}", r.time, r.iterations, r.residual, r.converged as u8)?;
