@@ -129,16 +129,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
     // next iterate: assemble once per iteration, not twice. The start is
     // checked on its residual alone: a good guess (the chain's) leaves
     // nothing to do, and then no Jacobian is needed.
-    let mut scales = assembly::assemble::<D, M>(
-        sys,
-        &state.geometry,
-        None,
-        &state.temperatures_k,
-        loads,
-        free,
-        &mut ws.residual,
-        None,
-    );
+    let mut scales = assemble_at(sys, state, loads, free, &mut ws.residual, None::<&mut M>);
     let mut jacobian_current = false;
 
     for it in 0..=opts.max_iterations {
@@ -157,16 +148,7 @@ pub fn solve<const D: usize, M: LinearSystem>(
             return report;
         }
         if !jacobian_current {
-            assembly::assemble(
-                sys,
-                &state.geometry,
-                None,
-                &state.temperatures_k,
-                loads,
-                free,
-                &mut ws.residual,
-                Some(&mut *jac),
-            );
+            assemble_at(sys, state, loads, free, &mut ws.residual, Some(&mut *jac));
             jacobian_current = true;
         }
         // Levenberg shift on near-empty rows: keeps rattlers and touching
@@ -242,6 +224,18 @@ pub fn solve<const D: usize, M: LinearSystem>(
         scales = trial_scales;
     }
     report
+}
+
+/// Residual (and, given one, Jacobian) at the state itself, no increment.
+fn assemble_at<const D: usize, M: LinearSystem>(
+    sys: &ParticleSystem<D>,
+    state: &State<D>,
+    loads: &[WallLoad],
+    free: &[bool],
+    residual: &mut [f64],
+    jac: Option<&mut M>,
+) -> assembly::Scales {
+    assembly::assemble(sys, &state.geometry, None, &state.temperatures_k, loads, free, residual, jac)
 }
 
 /// Largest step fraction that keeps every loaded contact at >= 10% of its

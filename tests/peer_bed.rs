@@ -8,6 +8,8 @@
 //!   static state obeys the balances and the laws;
 //! - the reader parses real LIGGGHTS 3.8 dumps of that bed (tests/fixtures/peer/bed40/).
 
+mod common;
+
 use hotpress::peer::bed_case::{self, BedCase, BedRunOptions, ReadContext, INSULATED_FACTOR};
 use hotpress::peer::bed_report;
 use hotpress::peer::deck::{Constraint, Deck};
@@ -98,39 +100,12 @@ fn deck_commands_match_their_snapshot() {
     // HOTPRESS_UPDATE_SNAPSHOTS=1 after a deliberate change, and rerun on LIGGGHTS.
     let (_, deck) = tiny_deck();
     // (numbers inside words too: `c_fmax/2.5e3` is a force scale from a solve)
-    let masked: String = deck.input().lines().map(|l| mask_numbers(l) + "\n").collect();
+    let masked: String = deck.input().lines().map(|l| common::numbers::skeleton(l).0 + "\n").collect();
     let path = fixtures().join("deck_commands.snapshot");
     if std::env::var_os("HOTPRESS_UPDATE_SNAPSHOTS").is_some() {
         std::fs::write(&path, &masked).unwrap();
     }
     assert_eq!(masked, std::fs::read_to_string(&path).unwrap());
-}
-
-/// The line with every number replaced by '#': words that parse as numbers,
-/// and numbers after an operator (`c_fmax/2.5e3`); not the digits of names
-/// (`ss304`, `f_w_left[1]`, `2D`).
-fn mask_numbers(line: &str) -> String {
-    let (mut out, mut run) = (String::new(), String::new());
-    let mut before = ' ';
-    let flush = |run: &mut String, out: &mut String, before: char, after: char| {
-        let number = " /*=(,".contains(before)
-            && !(after.is_alphanumeric() || after == '_')
-            && run.chars().any(|c| c.is_ascii_digit())
-            && run.parse::<f64>().is_ok();
-        out.push_str(if number { "#" } else { run });
-        run.clear();
-    };
-    for c in line.chars() {
-        if c.is_ascii_digit() || ".eE+-".contains(c) {
-            run.push(c);
-        } else {
-            flush(&mut run, &mut out, before, c);
-            out.push(c);
-            before = c;
-        }
-    }
-    flush(&mut run, &mut out, before, ' ');
-    out
 }
 
 fn context(n_walls: usize) -> ReadContext {

@@ -6,6 +6,8 @@
 //! - the dump reader parses real LIGGGHTS 3.8 dumps (tests/fixtures/peer/, from
 //!   `hotpress peer liggghts --case chain10 --modes calibrated`).
 
+mod common;
+
 use hotpress::chain::{self, ChainSolution, ChainSpec};
 use hotpress::laws::ExpansionLaw;
 use hotpress::load_path::PathOptions;
@@ -69,35 +71,10 @@ fn deck_matches_its_snapshot() {
     let (gl, wl): (Vec<&str>, Vec<&str>) = (got.lines().collect(), want.lines().collect());
     assert_eq!(gl.len(), wl.len(), "line count\n{got}");
     for (g, w) in gl.iter().zip(&wl) {
-        let ((gs, gn), (ws, wn)) = (skeleton(g), skeleton(w));
+        let ((gs, gn), (ws, wn)) = (common::numbers::skeleton(g), common::numbers::skeleton(w));
         let same = gs == ws && gn.iter().zip(&wn).all(|(x, y)| (x - y).abs() <= 1e-12 * x.abs().max(y.abs()));
         assert!(same, "deck line differs from the snapshot:\n  got  {g}\n  want {w}");
     }
-}
-
-/// A line with every number replaced by '#', and the numbers.
-fn skeleton(line: &str) -> (String, Vec<f64>) {
-    let (mut text, mut numbers, mut run) = (String::new(), Vec::new(), String::new());
-    let mut flush = |run: &mut String, text: &mut String| {
-        match run.parse::<f64>() {
-            Ok(x) if run.chars().any(|c| c.is_ascii_digit()) => {
-                numbers.push(x);
-                text.push('#');
-            }
-            _ => text.push_str(run),
-        }
-        run.clear();
-    };
-    for c in line.chars() {
-        if c.is_ascii_digit() || ".eE+-".contains(c) {
-            run.push(c);
-        } else {
-            flush(&mut run, &mut text);
-            text.push(c);
-        }
-    }
-    flush(&mut run, &mut text);
-    (text, numbers)
 }
 
 #[test]

@@ -231,7 +231,9 @@ impl Chain {
         Ok(())
     }
 
-    /// The factorised Jacobian at the current state, for sensitivities.
+    /// The Jacobian of the last Newton iteration, factorised. Not of the
+    /// current state when the guess needed no iteration (Newton then checks
+    /// the residual alone): sensitivities assemble their own (the FMU does).
     pub fn jacobian(&self) -> &BlockTridiagonal<2> {
         &self.jac
     }
