@@ -389,29 +389,18 @@ impl Deck {
         );
         let _ = writeln!(w, "run 0 post no\nprint \"HOTPRESS_STAGE move end\"\n");
         let _ = writeln!(w, "# stage 2: mechanical equilibrium, max |f_i| / F_scale < tolerance");
-        let _ = writeln!(
-            w,
-            "print \"HOTPRESS_STAGE mech begin\"\nvariable im loop {}\nlabel mech",
-            st.mech_max_checks
-        );
-        let _ = writeln!(w, "run {} pre no post no", st.check_every);
-        let _ = writeln!(
-            w,
-            "if \"${{rF}} < {}\" then \"jump SELF mech_done\"\nnext im\njump SELF mech\nlabel mech_done",
-            decimal(st.mech_tolerance)
-        );
+        converge_loop(w, "mech", "im", "mech", "rF", st.mech_max_checks, st.check_every, st.mech_tolerance);
         let _ = writeln!(w, "print \"HOTPRESS_STAGE mech end rF ${{rF}}\"\n");
         let _ = writeln!(w, "# stage 3: thermal steady state, max |q_i| / Q_scale < tolerance");
-        let _ = writeln!(
+        converge_loop(
             w,
-            "print \"HOTPRESS_STAGE thermal begin\"\nvariable it loop {}\nlabel heat",
-            st.thermal_max_checks
-        );
-        let _ = writeln!(w, "run {} pre no post no", st.check_every);
-        let _ = writeln!(
-            w,
-            "if \"${{rQ}} < {}\" then \"jump SELF heat_done\"\nnext it\njump SELF heat\nlabel heat_done",
-            decimal(st.thermal_tolerance)
+            "thermal",
+            "it",
+            "heat",
+            "rQ",
+            st.thermal_max_checks,
+            st.check_every,
+            st.thermal_tolerance,
         );
         let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal end rQ ${{rQ}} rF ${{rF}}\"\n");
         self.final_dumps(w, "");
@@ -430,16 +419,15 @@ impl Deck {
                 w,
                 "# a full set-up so that the heat fixes read the redefined properties\nrun 0 post no"
             );
-            let _ = writeln!(
+            converge_loop(
                 w,
-                "print \"HOTPRESS_STAGE thermal2 begin\"\nvariable it2 loop {}\nlabel heat2",
-                t.max_checks
-            );
-            let _ = writeln!(w, "run {} pre no post no", st.check_every);
-            let _ = writeln!(
-                w,
-                "if \"${{rQ}} < {}\" then \"jump SELF heat2_done\"\nnext it2\njump SELF heat2\nlabel heat2_done",
-                decimal(st.thermal_tolerance)
+                "thermal2",
+                "it2",
+                "heat2",
+                "rQ",
+                t.max_checks,
+                st.check_every,
+                st.thermal_tolerance,
             );
             let _ = writeln!(w, "print \"HOTPRESS_STAGE thermal2 end rQ ${{rQ}} rF ${{rF}}\"\n");
             self.final_dumps(w, &format!("_{}", t.label));
@@ -494,4 +482,31 @@ impl Deck {
         }
         Ok(())
     }
+}
+
+/// A stage that runs `check_every` steps at a time until the residual
+/// variable `residual` (e.g. rF = max |f_i| / F_scale) is below `tolerance`,
+/// at most `max_checks` times; `stage` names it in the HOTPRESS_STAGE
+/// markers, `counter` and `label` are its LIGGGHTS loop variable and label.
+#[allow(clippy::too_many_arguments)]
+fn converge_loop(
+    w: &mut String,
+    stage: &str,
+    counter: &str,
+    label: &str,
+    residual: &str,
+    max_checks: u64,
+    check_every: u64,
+    tolerance: f64,
+) {
+    let _ = writeln!(
+        w,
+        "print \"HOTPRESS_STAGE {stage} begin\"\nvariable {counter} loop {max_checks}\nlabel {label}"
+    );
+    let _ = writeln!(w, "run {check_every} pre no post no");
+    let _ = writeln!(
+        w,
+        "if \"${{{residual}}} < {}\" then \"jump SELF {label}_done\"\nnext {counter}\njump SELF {label}\nlabel {label}_done",
+        decimal(tolerance)
+    );
 }
