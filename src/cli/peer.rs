@@ -42,7 +42,7 @@ pub struct LiggghtsArgs {
     /// hotpress repeats for its median (default 5 for chains, 1 for beds).
     #[arg(long)]
     pub repeats: Option<usize>,
-    /// Stroke of the top wall of a bed, a fraction of the bed height (default 0.18 bed2077, 0.16 bed3d).
+    /// Stroke of the top wall of a bed, a fraction of the bed height (default 0.18 bed2077, 0.27 bed3d: a little past where each jams).
     #[arg(long)]
     pub strain: Option<f64>,
 }
