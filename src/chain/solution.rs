@@ -3,6 +3,7 @@
 use super::Chain;
 use crate::assembly::{self, ContactKind};
 use crate::load_path::{PathReport, SolvePath};
+use crate::system::WallThermal;
 use crate::validity::{self, Warning};
 use serde::Serialize;
 
@@ -100,7 +101,20 @@ impl ChainSolution {
                 radius_m: sys.particles[i].radius_ref + sys.radius_change(i, st.temperatures_k[i]).0,
             })
             .collect();
-        let warnings = validity::check(sys, &records, &st.temperatures_k);
+        let mut warnings = validity::check(sys, &records, &st.temperatures_k);
+        // Open everywhere between walls held at different temperatures: no
+        // contact conducts, so no steady temperature field is selected (any
+        // field that keeps the chain open is one); the path's guess is returned.
+        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
+        if records.iter().all(|r| r.force_n == 0.0) && held(0) && held(1) && load.t_left_k != load.t_right_k {
+            warnings.push(Warning {
+                kind: "open-chain".into(),
+                message: format!(
+                    "no contact carries load, so none conducts between the walls at {} K and {} K: the steady temperatures are undetermined; the ones returned are the load path's guess, one of the fields that keep the chain open",
+                    load.t_left_k, load.t_right_k
+                ),
+            });
+        }
         ChainSolution {
             n_particles: n,
             strain: (load.left_displacement_m + load.right_displacement_m) / chain.spec().length_ref(),
