@@ -1,6 +1,7 @@
-//! `hotpress sim` at the edges (issue 8): an FMU whose output turns NaN stops
-//! the run with the variable and the time and keeps the samples before it;
-//! the FMI 2.0 chain FMU's validity warnings reach stderr, formatted.
+//! `hotpress sim` at the edges (issue 8): an FMU whose output turns NaN, or
+//! whose doStep stalls, stops the run with the variable (the call) and the
+//! time and keeps the samples before it; the FMI 2.0 chain FMU's validity
+//! warnings reach stderr, formatted.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -20,6 +21,7 @@ const MODEL_DESCRIPTION: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
     <ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>
     <ScalarVariable name="d" valueReference="3" causality="parameter" variability="fixed"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="stall_at" valueReference="10" causality="parameter" variability="fixed"><Real start="1e300"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure><Outputs><Unknown index="2"/></Outputs></ModelStructure>
 </fmiModelDescription>"#;
@@ -84,6 +86,51 @@ fn a_nan_output_stops_hotpress_sim_and_keeps_the_csv_so_far() {
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows.len(), 2, "the header and the sample at t = 0:\n{text}");
     assert!(rows[1].starts_with("0.0,-inf"), "{text}");
+}
+
+/// A doStep that stalls (the trivial FMU sleeps 60 s from t >= stall_at):
+/// `--step-timeout 2` stops the run after 2 s with the call, the step and the
+/// time, writes the 5 samples before it and exits non-zero, although the
+/// FMU's thread is still asleep in its call. 2 s is far above the FMU's
+/// calls (microseconds) and far below the stall.
+#[test]
+fn a_stalled_step_stops_hotpress_sim_and_keeps_the_csv_so_far() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = trivial_fmu(dir.path());
+    let csv = dir.path().join("out.csv");
+    let run = |timeout: &str| {
+        hotpress()
+            .arg("sim")
+            .arg(&fmu)
+            .args(["--stop-time", "1", "--step", "0.1"])
+            .arg(format!("--step-timeout={timeout}"))
+            .args(["--start", "stall_at=0.35", "--start", "u=1", "--start", "k=1", "--csv"])
+            .arg(&csv)
+            .output()
+            .unwrap()
+    };
+    let out = run("2");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("fmi2DoStep of FMU \"trivial\" did not return within 2 s (step 5, at t = 0.4)")
+            && err.contains("cannot be interrupted in-process")
+            && err.contains("5 samples kept"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 6, "the header and the samples at t = 0 ... 0.4:\n{text}");
+    assert!(rows[5].starts_with("0.4,0.4"), "{text}");
+
+    for bad in ["-1", "nan", "inf"] {
+        let out = run(bad);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains("--step-timeout must be 0 (no limit) or a positive"),
+            "{bad}: {err}"
+        );
+    }
 }
 
 /// The FMI 2.0 chain FMU logs its validity warnings as "%s" with the text as

@@ -103,6 +103,20 @@ pub enum Error {
         instance: String,
         log: Vec<String>,
     },
+    /// An FMI call that did not return within the watchdog's timeout
+    /// (`SimOptions::step_timeout`); it cannot be interrupted in-process.
+    #[error(
+        "{call} of FMU {model:?} did not return within {timeout_s} s (step {step}, at t = {time}); \
+         a call into the FMU cannot be interrupted in-process: its thread is abandoned, still in the call"
+    )]
+    Stalled {
+        call: &'static str,
+        model: String,
+        /// The communication step (1 is the first; 0 before it).
+        step: u64,
+        time: f64,
+        timeout_s: f64,
+    },
     #[error("the FMU has no variable named {0:?}")]
     UnknownVariable(String),
     #[error("variable {name:?} is of type {actual}, not {expected}")]

@@ -21,6 +21,7 @@ pub mod model_description;
 pub mod multiscale;
 pub mod output_csv;
 pub mod simulate;
+mod simulate_watchdog;
 pub mod system;
 pub mod unpack_cache;
 pub mod zip_unpack;

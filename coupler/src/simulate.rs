@@ -3,6 +3,7 @@
 //! interpolation, same output columns, so the two agree to rounding.
 
 use std::sync::Arc;
+use std::time::Duration;
 
 use crate::error::{Error, Status};
 use crate::fmu::Fmu;
@@ -10,6 +11,7 @@ use crate::input_csv::{isclose, InputTable};
 use crate::instance::Instance;
 use crate::model_description::{Causality, FmiVersion, VarType, Variability, Variable};
 use crate::output_csv::Table;
+use crate::simulate_watchdog::{self, Probe};
 
 #[derive(Debug, Clone, Default)]
 pub struct SimOptions {
@@ -22,6 +24,11 @@ pub struct SimOptions {
     pub input: Option<InputTable>,
     /// Call fmiSetDebugLogging-style verbose logging at instantiation.
     pub logging_on: bool,
+    /// The longest one FMI call may take. `Some`: the FMU's calls run on a
+    /// worker thread and a call that outlasts this stops the run with
+    /// `Error::Stalled` (see `simulate_watchdog`); `None`: no watchdog, the
+    /// calls run on the caller's thread.
+    pub step_timeout: Option<Duration>,
 }
 
 /// A run that failed part-way: the samples taken before the failure and
@@ -121,7 +128,7 @@ fn apply_inputs(
 /// the run stops there with the variable and time, and the row is not kept
 /// (the rows before it are). Infinities are kept: an output may be one
 /// legitimately (a perfect conductance), and they compare and print.
-fn sample(inst: &mut Instance, outs: &[&Variable], time: f64, table: &mut Table) -> Result<(), Error> {
+fn sample(inst: &mut Instance, outs: &[&Variable], time: f64, probe: &mut Probe) -> Result<(), Error> {
     let mut row = Vec::with_capacity(outs.len() + 1);
     row.push(time);
     for v in outs {
@@ -136,7 +143,7 @@ fn sample(inst: &mut Instance, outs: &[&Variable], time: f64, table: &mut Table)
         }
         row.push(x);
     }
-    table.rows.push(row);
+    probe.row(row);
     Ok(())
 }
 
@@ -154,27 +161,58 @@ fn validate(o: &SimOptions) -> Result<(), Error> {
 }
 
 /// Runs `fmu` from start to stop. On failure the samples already taken are
-/// returned with the error.
+/// returned with the error. With `o.step_timeout` the FMU's calls run on a
+/// worker thread under a watchdog (`simulate_watchdog`).
 pub fn simulate(fmu: &Arc<Fmu>, o: &SimOptions) -> Result<Table, Box<SimFailure>> {
     let fail = |partial: Table, time: f64, error: Error| Box::new(SimFailure { partial, time, error });
     if let Err(e) = validate(o) {
         return Err(fail(Table::default(), o.start_time, e));
     }
-    let outs = match output_variables(fmu) {
-        Ok(v) => v,
+    let names = match output_variables(fmu) {
+        Ok(v) => v.iter().map(|v| v.name.clone()).collect(),
         Err(e) => return Err(fail(Table::default(), o.start_time, e)),
     };
-    let mut table = Table::new(outs.iter().map(|v| v.name.clone()).collect());
-    let mut time = o.start_time;
-    let result = run(fmu, o, &outs, &mut table, &mut time);
+    let table = Table::new(names);
+    let (table, time, result) = match o.step_timeout {
+        Some(timeout) => simulate_watchdog::run_watched(fmu, o, table, timeout),
+        None => {
+            let mut probe = Probe::inline(table, o.start_time);
+            let result = run_probed(fmu, o, &mut probe);
+            let (table, time) = probe.into_parts();
+            (table, time, result)
+        }
+    };
     match result {
         Ok(()) => Ok(table),
         Err(e) => Err(fail(table, time, e)),
     }
 }
 
-fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, time: &mut f64) -> Result<(), Error> {
+/// The run itself, reporting each FMI call and each sample to `probe`.
+pub(crate) fn run_probed(fmu: &Arc<Fmu>, o: &SimOptions, probe: &mut Probe) -> Result<(), Error> {
+    let outs = output_variables(fmu)?;
+    let calls = Calls::of(fmu.md.fmi_version);
+    let mut time = o.start_time;
+    probe.call(calls.instantiate, 0, time);
     let mut inst = Instance::new(fmu, fmu.model_identifier(), o.logging_on)?;
+    let result = run(fmu, o, &outs, &calls, &mut inst, probe, &mut time);
+    probe.time = time;
+    // Freeing (and, after a failure, terminating first: `Instance`'s Drop)
+    // is watched too.
+    probe.call(calls.free_instance, probe.step(), time);
+    drop(inst);
+    result
+}
+
+fn run(
+    fmu: &Arc<Fmu>,
+    o: &SimOptions,
+    outs: &[&Variable],
+    calls: &Calls,
+    inst: &mut Instance,
+    probe: &mut Probe,
+    time: &mut f64,
+) -> Result<(), Error> {
     let empty = InputTable {
         names: vec![],
         time: vec![0.0],
@@ -190,15 +228,21 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
         vec![f64::INFINITY]
     };
 
+    probe.call(calls.setup_experiment, 0, *time);
     inst.setup_experiment(o.start_time, Some(o.stop_time), None)?;
+    probe.call(calls.set_start_values, 0, *time);
     for (name, value) in &o.start_values {
         let v = fmu.variable(name)?;
         inst.set_from_str(v, value)?;
     }
+    probe.call(calls.enter_initialization, 0, *time);
     inst.enter_initialization_mode()?;
-    apply_inputs(&mut inst, input, &bindings, *time, false)?;
+    probe.call(calls.set_inputs, 0, *time);
+    apply_inputs(inst, input, &bindings, *time, false)?;
+    probe.call(calls.exit_initialization, 0, *time);
     inst.exit_initialization_mode()?;
-    sample(&mut inst, outs, *time, table)?;
+    probe.call(calls.get_outputs, 0, *time);
+    sample(inst, outs, *time, probe)?;
 
     let variable_step = fmu.capabilities().can_handle_variable_communication_step_size;
     let mut n_steps: u64 = 0;
@@ -221,7 +265,11 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
                 break;
             }
         }
-        apply_inputs(&mut inst, input, &bindings, *time, true)?;
+        // the step being taken is number n_steps + 1 (the first is 1)
+        let step = n_steps + 1;
+        probe.call(calls.set_inputs, step, *time);
+        apply_inputs(inst, input, &bindings, *time, true)?;
+        probe.call(calls.do_step, step, *time);
         let outcome = match inst.do_step(*time, next - *time) {
             Ok(o) => o,
             // As fmpy: an FMI 2.0 Discard with fmi2Terminated set ends the
@@ -230,7 +278,8 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
                 status: Status::Discard, ..
             }) if inst.fmi2_terminated_at().is_some() => {
                 *time = inst.fmi2_terminated_at().unwrap_or(*time);
-                sample(&mut inst, outs, *time, table)?;
+                probe.call(calls.get_outputs, step, *time);
+                sample(inst, outs, *time, probe)?;
                 log::info!("the FMU terminated the simulation at t = {}", *time);
                 break;
             }
@@ -240,7 +289,8 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
             Some(t) if outcome.early_return && t < next => t,
             _ => next,
         };
-        sample(&mut inst, outs, *time, table)?;
+        probe.call(calls.get_outputs, step, *time);
+        sample(inst, outs, *time, probe)?;
         if outcome.terminate_requested {
             log::info!("the FMU requested to terminate at t = {}", *time);
             break;
@@ -249,6 +299,54 @@ fn run(fmu: &Arc<Fmu>, o: &SimOptions, outs: &[&Variable], table: &mut Table, ti
             n_steps += 1;
         }
     }
+    probe.call(calls.terminate, n_steps, *time);
     inst.terminate()?;
     Ok(())
+}
+
+/// The FMI functions behind each stage of the run, as the watchdog names
+/// them (the setters and getters depend on the variables' types).
+struct Calls {
+    instantiate: &'static str,
+    setup_experiment: &'static str,
+    set_start_values: &'static str,
+    enter_initialization: &'static str,
+    set_inputs: &'static str,
+    exit_initialization: &'static str,
+    get_outputs: &'static str,
+    do_step: &'static str,
+    terminate: &'static str,
+    free_instance: &'static str,
+}
+
+impl Calls {
+    fn of(version: FmiVersion) -> Calls {
+        match version {
+            FmiVersion::V2 => Calls {
+                instantiate: "fmi2Instantiate",
+                setup_experiment: "fmi2SetupExperiment",
+                set_start_values: "fmi2Set* (start values)",
+                enter_initialization: "fmi2EnterInitializationMode",
+                set_inputs: "fmi2Set* (inputs)",
+                exit_initialization: "fmi2ExitInitializationMode",
+                get_outputs: "fmi2Get* (outputs)",
+                do_step: "fmi2DoStep",
+                terminate: "fmi2Terminate",
+                free_instance: "fmi2FreeInstance",
+            },
+            FmiVersion::V3 => Calls {
+                instantiate: "fmi3InstantiateCoSimulation",
+                // FMI 3.0 passes the experiment on entering initialisation
+                setup_experiment: "fmi3EnterInitializationMode",
+                set_start_values: "fmi3Set* (start values)",
+                enter_initialization: "fmi3EnterInitializationMode",
+                set_inputs: "fmi3Set* (inputs)",
+                exit_initialization: "fmi3ExitInitializationMode",
+                get_outputs: "fmi3Get* (outputs)",
+                do_step: "fmi3DoStep",
+                terminate: "fmi3Terminate",
+                free_instance: "fmi3FreeInstance",
+            },
+        }
+    }
 }

@@ -3,6 +3,7 @@
 //! `time` column and one column per output, in fmpy's order.
 
 use std::path::PathBuf;
+use std::time::Duration;
 
 use anyhow::Context;
 use hotpress_coupler::input_csv::InputTable;
@@ -38,6 +39,22 @@ pub struct SimArgs {
     /// Ask the FMU for debug logging.
     #[arg(long)]
     pub log: bool,
+    /// The longest one FMI call (a doStep, an initialisation) may take, in
+    /// s; 0 = no limit. A call that takes longer stops the run with the
+    /// call, the step and the time, and the CSV keeps the samples so far.
+    #[arg(long, value_name = "SECONDS", default_value_t = 600.0)]
+    pub step_timeout: f64,
+}
+
+/// `--step-timeout` as the coupler's option: 0 is no watchdog.
+fn step_timeout(seconds: f64) -> anyhow::Result<Option<Duration>> {
+    if seconds == 0.0 {
+        return Ok(None);
+    }
+    match Duration::try_from_secs_f64(seconds) {
+        Ok(d) if seconds.is_finite() => Ok(Some(d)),
+        _ => anyhow::bail!("--step-timeout must be 0 (no limit) or a positive finite number of seconds, got {seconds}"),
+    }
 }
 
 /// Prints what the FMU logs on stderr: the importer hands its messages to
@@ -75,6 +92,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
             log::LevelFilter::Warn
         });
     }
+    let step_timeout = step_timeout(args.step_timeout)?;
     let mut start_values = Vec::new();
     for s in &args.start {
         let (name, value) = s.split_once('=').with_context(|| format!("--start {s:?}: expected NAME=VALUE"))?;
@@ -96,6 +114,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         start_values,
         input,
         logging_on: args.log,
+        step_timeout,
     };
     match simulate(&fmu, &o) {
         Ok(table) => table
@@ -109,6 +128,8 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
                     .with_context(|| format!("cannot write {}", args.csv.display()))?;
             }
             // A plain message: the failure's text already includes its cause.
+            // After a stall the FMU's thread is still in its call: returning
+            // the error ends the process, which is the only way to stop it.
             Err(anyhow::anyhow!("{}: {failure}", args.fmu.display()))
         }
     }

@@ -23,6 +23,7 @@ pub const FMI2_MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <ScalarVariable name="n" valueReference="7" causality="output" variability="discrete"><Integer/></ScalarVariable>
     <ScalarVariable name="flag" valueReference="8" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="stop_at" valueReference="9" causality="parameter" variability="fixed"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="stall_at" valueReference="10" causality="parameter" variability="fixed"><Real start="1e300"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure><Outputs><Unknown index="2"/><Unknown index="8"/></Outputs></ModelStructure>
 </fmiModelDescription>"#;
@@ -41,6 +42,7 @@ pub const FMI3_MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
     <Float64 name="discard_at" valueReference="6" causality="parameter" variability="fixed" start="1e300"/>
     <Int32 name="n" valueReference="7" causality="output"/>
     <Boolean name="flag" valueReference="8" causality="input" start="false"/>
+    <Float64 name="stall_at" valueReference="10" causality="parameter" variability="fixed" start="1e300"/>
   </ModelVariables>
   <ModelStructure><Output valueReference="1"/><Output valueReference="7"/></ModelStructure>
 </fmiModelDescription>"#;
