@@ -4,7 +4,8 @@
  * section 2.1.5); stable Rust can call but not define a variadic function,
  * so this trampoline formats the message with vsnprintf and hands the text
  * to the Rust sink. The component environment is the instance's LogSink,
- * whose first field (repr(C)) is the Rust function to call.
+ * whose first field (repr(C)) is the Rust function to call (it expands the
+ * message's #<type><vr># variable references).
  */
 #include <stdarg.h>
 #include <stdio.h>

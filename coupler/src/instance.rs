@@ -62,7 +62,10 @@ impl Instance {
     pub fn new(fmu: &Arc<Fmu>, name: &str, logging_on: bool) -> Result<Instance, Error> {
         let c_name = cstring(name)?;
         let c_guid = cstring(&fmu.md.guid)?;
-        let sink = Box::new(LogSink::new(name));
+        let sink = Box::new(match &fmu.api {
+            Api::V2(_) => LogSink::new_fmi2(name, fmu.clone()),
+            Api::V3(_) => LogSink::new(name),
+        });
         let env = &*sink as *const LogSink as *mut c_void;
         let resources = fmu.dir().join("resources");
         let (raw, callbacks, function) = match &fmu.api {

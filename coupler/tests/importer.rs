@@ -255,6 +255,12 @@ fn fmi2_log_messages_are_formatted() {
         "{:?}",
         log.iter().map(|l| &l[..l.len().min(120)]).collect::<Vec<_>>()
     );
+    // variable references (FMI 2.0.4 section 2.1.5), after the printf
+    // formatting: `#r1#` is the Real y, `#i7#` the Integer n, `#b8#` the
+    // Boolean flag, `##` a `#`; no variable (`#r99#`; vr 1 is no Integer)
+    // and not-references are kept as written
+    let want = "[OK] logEvents: references: y from u (k = k), n, flag, # 4, unknown #r99# #i1#, not ones #q1# #r #r1";
+    assert!(log.iter().any(|l| l == want), "{log:?}");
     // a message with one "%s" argument, as hotpress's FMUs send theirs
     let mut inst = Instance::new(&fmu, "f", false).unwrap();
     inst.set_real_by_name("fail_at", 0.0).unwrap();
