@@ -460,9 +460,42 @@ fn some_temperature<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Opti
 pub struct LoadStep {
     pub increments: usize,
     pub walls: BTreeMap<String, WallTarget>,
-    /// Line of each wall's key in the scene file, for the errors of checks
-    /// that need the whole path (its byte offset until `Scene::from_toml` converts it).
-    key_line: BTreeMap<String, usize>,
+    /// Where each wall's key is in the scene file, for the errors of checks
+    /// that need the whole path (its byte offset until `Scene::from_toml`
+    /// sets the line and column).
+    key_at: BTreeMap<String, Position>,
+}
+
+/// A place in the scene file: a byte offset, then its 1-based line and
+/// column (in characters, as toml counts them).
+#[derive(Debug, Clone, Copy, Default)]
+struct Position {
+    offset: usize,
+    line: usize,
+    column: usize,
+}
+
+impl Position {
+    fn at(offset: usize) -> Position {
+        Position {
+            offset,
+            ..Default::default()
+        }
+    }
+
+    /// Sets the line and column of `offset` in `text`.
+    fn locate(&mut self, text: &str) {
+        let before = &text.as_bytes()[..self.offset.min(text.len())];
+        self.line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        self.column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+    }
+}
+
+impl std::fmt::Display for Position {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "line {}, column {}", self.line, self.column)
+    }
 }
 
 /// Every wall name of 2D and 3D boxes.
@@ -490,7 +523,7 @@ impl<'de> Deserialize<'de> for LoadStep {
                 let mut step = LoadStep {
                     increments: 1,
                     walls: BTreeMap::new(),
-                    key_line: BTreeMap::new(),
+                    key_at: BTreeMap::new(),
                 };
                 while let Some(k) = map.next_key_seed(Key)? {
                     let at = k.span().start;
@@ -499,7 +532,7 @@ impl<'de> Deserialize<'de> for LoadStep {
                         step.increments = map.next_value::<Increments>()?.0;
                     } else {
                         let t = map.next_value::<Target>()?.0;
-                        step.key_line.insert(k.clone(), at);
+                        step.key_at.insert(k.clone(), Position::at(at));
                         step.walls.insert(k, t);
                     }
                 }
@@ -545,12 +578,12 @@ impl Scene {
     pub fn from_toml(text: &str, file: &str) -> Result<Scene> {
         let mut s: Scene = toml::from_str(text).map_err(|e| parse_error(&e, file))?;
         for step in &mut s.load {
-            for at in step.key_line.values_mut() {
-                *at = line_of(text, *at);
+            for at in step.key_at.values_mut() {
+                at.locate(text);
             }
         }
         s.base_dir = Path::new(file).parent().map(|p| p.to_path_buf()).unwrap_or_default();
-        s.check(file)?;
+        s.check(file, text)?;
         Ok(s)
     }
 
@@ -564,38 +597,35 @@ impl Scene {
 
     /// What needs more than one key: the dimension's wall names, and the load
     /// path as a whole (strains of opposite walls that would make them meet).
-    fn check(&self, file: &str) -> Result<()> {
+    fn check(&self, file: &str, text: &str) -> Result<()> {
         if !(self.dimension == 2 || self.dimension == 3) {
             return Err(Error::invalid("dimension", self.dimension, "2 or 3"));
         }
         let names = wall_names(self.dimension);
+        let unknown = |k: &str, path: &str, at: Option<Position>| Error::Parse {
+            file: file.to_string(),
+            message: format!(
+                "{}in `{path}`: unknown wall `{k}` of a {}D box (its walls: {})",
+                at.map(|p| format!("{p}, ")).unwrap_or_default(),
+                self.dimension,
+                names.join(", ")
+            ),
+        };
         for k in self.walls.keys() {
             if !names.contains(k) {
-                return Err(Error::Unknown {
-                    what: format!("wall of a {}D box in [walls]", self.dimension),
-                    name: k.clone(),
-                    known: names.join(", "),
-                });
+                return Err(unknown(k, &format!("walls.{k}"), wall_key_position(text, k)));
             }
         }
         let at = |step: &LoadStep, k: &str, message: String| Error::Parse {
             file: file.to_string(),
-            message: format!("line {}: {message}", step.key_line.get(k).copied().unwrap_or(0)),
+            message: format!("{}: {message}", step.key_at.get(k).copied().unwrap_or_default()),
         };
         // the strain of each wall where the path last set it by strain (None: by displacement)
         let mut strain: Vec<Option<f64>> = vec![Some(0.0); names.len()];
         for (i, step) in self.load.iter().enumerate() {
             for (k, t) in &step.walls {
                 let Some(w) = names.iter().position(|n| n == k) else {
-                    return Err(at(
-                        step,
-                        k,
-                        format!(
-                            "unknown wall '{k}' in load[{i}] (walls of a {}D box: {})",
-                            self.dimension,
-                            names.join(", ")
-                        ),
-                    ));
+                    return Err(unknown(k, &format!("load[{i}].{k}"), step.key_at.get(k).copied()));
                 };
                 if t.displacement_m.is_some() {
                     strain[w] = None;
@@ -740,11 +770,11 @@ impl Scene {
                         .find_map(|&w| {
                             let t = step.walls.get(&names[w])?;
                             let key = if t.displacement_m.is_some() { "displacement_m" } else { "strain" };
-                            Some((names[w].as_str(), key, step.key_line.get(&names[w]).copied().unwrap_or(0)))
+                            Some((names[w].as_str(), key, step.key_at.get(&names[w]).copied().unwrap_or_default()))
                         })
-                        .unwrap_or((names[hi].as_str(), "displacement_m", 0));
+                        .unwrap_or((names[hi].as_str(), "displacement_m", Position::default()));
                     return Err(Error::invalid(
-                        &format!("load[{i}].{wall}.{key} (line {line})"),
+                        &format!("load[{i}].{wall}.{key} ({line})"),
                         format!(
                             "walls {} and {} moved {:e} m + {:e} m into a box {:e} m wide",
                             names[lo], names[hi], loads[lo].displacement_m, loads[hi].displacement_m, box_size[c]
@@ -819,9 +849,40 @@ fn snippet(full: &str) -> String {
         .unwrap_or_default()
 }
 
-/// The 1-based line of byte offset `at` of `text`.
-fn line_of(text: &str, at: usize) -> usize {
-    text.as_bytes()[..at.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+/// Where the key `wall` of `[walls]` is in `text`: the `[walls]` map keeps
+/// no positions (`Scene::walls` is a plain map, built by hand elsewhere too),
+/// so the file is read again for its keys, only for this error.
+fn wall_key_position(text: &str, wall: &str) -> Option<Position> {
+    struct Keys(Vec<toml::Spanned<String>>);
+    impl<'de> Deserialize<'de> for Keys {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+            struct V;
+            impl<'de> Visitor<'de> for V {
+                type Value = Keys;
+                fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                    f.write_str("a table of walls")
+                }
+                fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<Keys, A::Error> {
+                    let mut keys = Vec::new();
+                    while let Some(k) = map.next_key::<toml::Spanned<String>>()? {
+                        map.next_value::<de::IgnoredAny>()?;
+                        keys.push(k);
+                    }
+                    Ok(Keys(keys))
+                }
+            }
+            d.deserialize_map(V)
+        }
+    }
+    #[derive(Deserialize)]
+    struct WallsOnly {
+        walls: Keys,
+    }
+    let keys = toml::from_str::<WallsOnly>(text).ok()?.walls.0;
+    let k = keys.into_iter().find(|k| k.get_ref() == wall)?;
+    let mut at = Position::at(k.span().start);
+    at.locate(text);
+    Some(at)
 }
 
 fn read_csv<const D: usize>(path: &Path, box_m: &[f64]) -> Result<Packing<D>> {

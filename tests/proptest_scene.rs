@@ -409,3 +409,38 @@ fn a_mistyped_particles_key_is_named() {
     let e = load(&text).unwrap_err();
     assert!(e.contains("material_fractions"), "{e}");
 }
+
+/// A wall of the other dimension (`front` in a 2D box) is a valid name for
+/// the reader, so it is refused by the scene's check, which once gave no
+/// line. Now both places a wall is named give the key's line and column:
+/// `[walls.front]` (line 13 of SCENES[0] with the wall added before
+/// `[walls.bottom]`, the key `front` at column 8 of its header) and a load
+/// step's `front = {...}` (its key at column 1).
+#[test]
+fn a_wall_of_the_other_dimension_is_refused_at_its_line_and_column() {
+    let text = SCENES[0].replace("[walls.bottom]", "[walls.front]\nthermal = \"insulated\"\n[walls.bottom]");
+    assert_eq!(text.lines().nth(12), Some("[walls.front]"), "line 13 of:\n{text}");
+    let e = load(&text).unwrap_err();
+    assert!(
+        e.contains("line 13, column 8, in `walls.front`: unknown wall `front` of a 2D box (its walls: left, right, bottom, top)"),
+        "{e}"
+    );
+
+    let text = SCENES[0].replace("increments = 4\n", "increments = 4\nfront = { strain = 0.01 }\n");
+    let line = 1 + text.lines().position(|l| l.starts_with("front =")).unwrap();
+    let e = load(&text).unwrap_err();
+    assert!(
+        e.contains(&format!(
+            "line {line}, column 1, in `load[0].front`: unknown wall `front` of a 2D box"
+        )),
+        "{e}"
+    );
+
+    // the same for a wall given by a dotted key (`front` at column 7)
+    let text = SCENES[0].replace(
+        "remove_rattlers = false\n",
+        "remove_rattlers = false\nwalls.front.thermal = \"insulated\"\n",
+    );
+    let e = load(&text).unwrap_err();
+    assert!(e.contains("line 5, column 7, in `walls.front`: unknown wall `front`"), "{e}");
+}
