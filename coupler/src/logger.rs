@@ -5,7 +5,7 @@
 
 use std::collections::VecDeque;
 use std::ffi::{c_char, c_int, c_void, CStr};
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 
 use crate::fmu::Fmu;
 use crate::model_description::VarType;
@@ -18,27 +18,26 @@ const KEEP: usize = 200;
 #[repr(C)]
 pub struct LogSink {
     push_c: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
+    /// FMI 2.0: the FMU whose variables `#<type><vr>#` references name.
+    fmi2_variables: Option<std::sync::Arc<Fmu>>,
     pub instance_name: String,
     records: Mutex<VecDeque<String>>,
-    /// FMI 2.0: the FMU whose variables `#<type><vr>#` references name.
-    fmi2_variables: Option<Arc<Fmu>>,
 }
 
 impl LogSink {
-    /// The sink of an FMI 3.0 instance (messages are plain text).
     pub fn new(instance_name: &str) -> LogSink {
         LogSink {
             push_c: fmi3_log_message,
+            fmi2_variables: None,
             instance_name: instance_name.to_string(),
             records: Mutex::new(VecDeque::new()),
-            fmi2_variables: None,
         }
     }
 
     /// The sink of an FMI 2.0 instance of `fmu`: its messages, once
     /// formatted, have their variable references expanded
     /// (`expand_fmi2_references`).
-    pub fn new_fmi2(instance_name: &str, fmu: Arc<Fmu>) -> LogSink {
+    pub fn new_fmi2(instance_name: &str, fmu: std::sync::Arc<Fmu>) -> LogSink {
         LogSink {
             push_c: fmi2_log_formatted,
             fmi2_variables: Some(fmu),
