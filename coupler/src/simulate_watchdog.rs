@@ -1,8 +1,9 @@
 //! The watchdog of `simulate` (`hotpress sim --step-timeout`): the FMU's
-//! calls run on a worker thread that announces each call and sends each
-//! sample; the caller's thread waits, and a call that does not return
-//! within the timeout stops the run with `Error::Stalled` (which FMU, which
-//! call, which step and time) and the samples taken before it.
+//! calls run on a worker thread that records each call (and when it began)
+//! and each sample in a shared state; the caller's thread sleeps, and a
+//! call that does not return within the timeout stops the run with
+//! `Error::Stalled` (which FMU, which call, which step and time) and the
+//! samples taken before it.
 //!
 //! A call into the FMU's C code cannot be interrupted in-process: the
 //! worker thread is abandoned, still inside the call, with its instance and
@@ -10,37 +11,47 @@
 //! it). The process must exit to reclaim it; `hotpress sim` does. Stopping
 //! the call itself would need the FMU in a child process.
 
-use std::sync::mpsc::{self, RecvTimeoutError, Sender};
-use std::sync::Arc;
-use std::time::Duration;
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
 
 use crate::error::Error;
 use crate::fmu::Fmu;
 use crate::output_csv::Table;
 use crate::simulate::{run_probed, SimOptions};
 
-/// What the worker tells the watchdog.
-enum Event {
-    /// `call` is about to be made, in communication step `step` (0: before
-    /// the first step), at time `time`.
-    Call {
-        call: &'static str,
-        step: u64,
-        time: f64,
-    },
-    Row(Vec<f64>),
-    /// The run ended (its result and the time it reached).
-    Done(Result<(), Error>, f64),
+/// What the worker shares with the watchdog. The worker writes it at each
+/// call (an uncontended lock and a clock read, no wake-up: the watchdog
+/// sleeps until the timeout or the end of the run), so the watchdog costs
+/// next to nothing per step.
+struct Shared {
+    state: Mutex<Watched>,
+    ended: Condvar,
+}
+
+struct Watched {
+    /// The call under way: its name, communication step (0: before the
+    /// first step), time, and when it began.
+    call: &'static str,
+    step: u64,
+    time: f64,
+    since: Instant,
+    rows: Vec<Vec<f64>>,
+    /// The run's result and the time it reached, once it has ended.
+    ended: Option<(Result<(), Error>, f64)>,
+}
+
+fn lock(shared: &Shared) -> MutexGuard<'_, Watched> {
+    shared.state.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 /// Where the run reports its calls and samples: straight into the table
-/// (no watchdog) or to the watchdog's thread.
+/// (no watchdog) or into the state the watchdog reads.
 pub(crate) struct Probe {
     table: Table,
     /// The time the run reached (set by `run_probed`).
     pub(crate) time: f64,
     step: u64,
-    tx: Option<Sender<Event>>,
+    shared: Option<Arc<Shared>>,
 }
 
 impl Probe {
@@ -49,16 +60,16 @@ impl Probe {
             table,
             time: start_time,
             step: 0,
-            tx: None,
+            shared: None,
         }
     }
 
     /// Announces the FMI call about to be made.
     pub(crate) fn call(&mut self, call: &'static str, step: u64, time: f64) {
         self.step = step;
-        if let Some(tx) = &self.tx {
-            // the watchdog may have given up on the run already: nothing to do
-            let _ = tx.send(Event::Call { call, step, time });
+        if let Some(shared) = &self.shared {
+            let mut w = lock(shared);
+            (w.call, w.step, w.time, w.since) = (call, step, time, Instant::now());
         }
     }
 
@@ -68,10 +79,8 @@ impl Probe {
     }
 
     pub(crate) fn row(&mut self, row: Vec<f64>) {
-        match &self.tx {
-            Some(tx) => {
-                let _ = tx.send(Event::Row(row));
-            }
+        match &self.shared {
+            Some(shared) => lock(shared).rows.push(row),
             None => self.table.rows.push(row),
         }
     }
@@ -82,51 +91,65 @@ impl Probe {
 }
 
 /// Runs the simulation on a worker thread; each FMI call may take at most
-/// `timeout`. Returns the samples received, the time reached and the result.
+/// `timeout`. Returns the samples taken, the time reached and the result.
 pub(crate) fn run_watched(fmu: &Arc<Fmu>, o: &SimOptions, mut table: Table, timeout: Duration) -> (Table, f64, Result<(), Error>) {
-    let (tx, rx) = mpsc::channel();
-    let worker_fmu = fmu.clone();
-    let worker_options = o.clone();
+    let shared = Arc::new(Shared {
+        state: Mutex::new(Watched {
+            call: "(starting)",
+            step: 0,
+            time: o.start_time,
+            since: Instant::now(),
+            rows: Vec::new(),
+            ended: None,
+        }),
+        ended: Condvar::new(),
+    });
+    let (worker_shared, worker_fmu, worker_options) = (shared.clone(), fmu.clone(), o.clone());
     let spawned = std::thread::Builder::new().name("fmu-calls".into()).spawn(move || {
         let mut probe = Probe {
             table: Table::default(),
             time: worker_options.start_time,
             step: 0,
-            tx: Some(tx.clone()),
+            shared: Some(worker_shared.clone()),
         };
-        let result = run_probed(&worker_fmu, &worker_options, &mut probe);
-        let _ = tx.send(Event::Done(result, probe.time));
+        // a panic is caught so the watchdog learns of it at once
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_probed(&worker_fmu, &worker_options, &mut probe)
+        }));
+        let mut w = lock(&worker_shared);
+        let result = result.unwrap_or_else(|_| {
+            Err(Error::Usage(format!(
+                "the thread running the FMU's calls panicked during {} (step {}, t = {})",
+                w.call, w.step, w.time
+            )))
+        });
+        w.ended = Some((result, probe.time));
+        worker_shared.ended.notify_one();
     });
     if let Err(e) = spawned {
         let error = Error::Usage(format!("cannot start the thread for the FMU's calls: {e}"));
         return (table, o.start_time, Err(error));
     }
-    // the call under way, as last announced
-    let (mut call, mut step, mut time) = ("(starting)", 0, o.start_time);
+    let mut w = lock(&shared);
     loop {
-        // The clock restarts at each announced call: `timeout` bounds one
-        // call (host work between calls is negligible beside it).
-        match rx.recv_timeout(timeout) {
-            Ok(Event::Call { call: c, step: s, time: t }) => (call, step, time) = (c, s, t),
-            Ok(Event::Row(row)) => table.rows.push(row),
-            Ok(Event::Done(result, reached)) => return (table, reached, result),
-            Err(RecvTimeoutError::Timeout) => {
-                let error = Error::Stalled {
-                    call,
-                    model: fmu.md.model_name.clone(),
-                    step,
-                    time,
-                    timeout_s: timeout.as_secs_f64(),
-                };
-                return (table, time, Err(error));
-            }
-            Err(RecvTimeoutError::Disconnected) => {
-                // the worker ended without `Done`: it panicked
-                let error = Error::Usage(format!(
-                    "the thread running the FMU's calls panicked during {call} (step {step}, t = {time})"
-                ));
-                return (table, time, Err(error));
-            }
+        if let Some((result, reached)) = w.ended.take() {
+            table.rows.append(&mut w.rows);
+            return (table, reached, result);
         }
+        // `timeout` bounds one call: the clock restarts at each announced
+        // call (host work between calls is negligible beside it)
+        let elapsed = w.since.elapsed();
+        if elapsed >= timeout {
+            let error = Error::Stalled {
+                call: w.call,
+                model: fmu.md.model_name.clone(),
+                step: w.step,
+                time: w.time,
+                timeout_s: timeout.as_secs_f64(),
+            };
+            table.rows.append(&mut w.rows);
+            return (table, w.time, Err(error));
+        }
+        w = shared.ended.wait_timeout(w, timeout - elapsed).unwrap_or_else(|p| p.into_inner()).0;
     }
 }
