@@ -63,13 +63,14 @@ pub fn run_cell(material: Material, n: usize, radius_m: f64, eps: f64, dt_k: f64
     cell.expansion = expansion;
     guarded(cell, |cell| {
         let k = material.conductivity_w_per_mk;
+        let alpha = material.expansion_per_k;
         let mut spec = ChainSpec::new(material, n, radius_m);
         spec.h_wall_left = h_w;
         spec.h_wall_right = h_w;
         spec.expansion = expansion;
         match chain::solve(spec, eps, 293.0, 293.0 + dt_k, &PathOptions::default()) {
             Ok(sol) => record(cell, &sol, k),
-            Err(e) => cell.refuse(e),
+            Err(e) => cell.refuse_cooled(e, alpha),
         }
     })
 }

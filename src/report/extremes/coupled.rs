@@ -11,9 +11,9 @@
 //! tolerance, the field is finite. The distance to the full chain is given
 //! in the message (a model error, not a balance: the rod approximates).
 //!
-//! Validity: the coupled result carries no validity warnings of its own
-//! (`CoupledResult` has no such field); a cell is flagged with the full
-//! chain's warnings at the same load, and says so.
+//! Validity: a cell is flagged with the components' validity warnings
+//! (`CoupledResult::warnings`); where they have none, with the full chain's
+//! at the same load, and says so (the rod's range is not the particles').
 
 use super::{guarded, rel_diff, Cell, Family, Size};
 use crate::chain::ChainSpec;
@@ -42,7 +42,7 @@ pub fn run_cell(material: &Material, n: usize, zones: (usize, usize), scheme: Sc
         let case = CaseSpec::new(spec, eps, 293.0, 293.0 + dt_k);
         let r = match setup::run_coupled(&case, ComponentBackend::InProcess, Zones::Fixed(zones.0, zones.1), options(scheme)) {
             Ok(r) => r,
-            Err(e) => return cell.refuse(format!("{e:#}")),
+            Err(e) => return cell.refuse_cooled(format!("{e:#}"), case.chain.material.expansion_per_k),
         };
         cell.iterations = r.result.interface_iterations;
         let residual = r.result.steps.iter().map(|s| s.residual).fold(0.0, f64::max);
@@ -61,9 +61,9 @@ pub fn run_cell(material: &Material, n: usize, zones: (usize, usize), scheme: Sc
         if residual > INTERFACE_TOLERANCE {
             bad = bad.max(residual);
         }
-        let mut warnings = Vec::new();
+        let mut warnings = r.result.warnings.clone();
         let full = setup::run_full(&case);
-        if let Ok(full) = &full {
+        if let (true, Ok(full)) = (warnings.is_empty(), &full) {
             if !full.solution.warnings.is_empty() {
                 let w: Vec<String> = full.solution.warnings.iter().map(|w| w.message.clone()).collect();
                 warnings.push(format!("(full chain at this load) {}", w.join("; ")));

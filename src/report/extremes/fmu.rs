@@ -168,7 +168,7 @@ pub fn run_cell(fmu: &Arc<Fmu>, case: &str, which: Which, material: &Material, e
         };
         match step(&mut i, 0.0, eps, 293.0, 293.0 + dt_k) {
             Ok(o) => classify(cell, &o, which, material, h_w, eps, 293.0, 293.0 + dt_k, 1e-300),
-            Err(e) => cell.refuse(e),
+            Err(e) => cell.refuse_cooled(e, material.expansion_per_k),
         }
     })
 }

@@ -129,6 +129,23 @@ impl Cell {
         self.outcome = Outcome::Refused;
         self.message = e.to_string();
     }
+    /// `refuse`, naming the physical cause when the cell is the cooling case
+    /// of docs/extremes/ambiguous.md: one wall |dT| below T_ref through
+    /// conducting walls and a stroke below the mean shrinkage of a closed
+    /// chain's linear profile, alpha |dT| / 2 (`alpha` of `material`), where
+    /// no steady state has loaded contacts. The solver's message names the
+    /// step, residuals and particle; this names why.
+    pub fn refuse_cooled(&mut self, e: impl std::fmt::Display, alpha: f64) {
+        self.refuse(e);
+        let shrink = alpha * -self.dt_k / 2.0;
+        if self.dt_k < 0.0 && self.h_w > 0.0 && self.eps > 0.0 && self.eps < shrink {
+            self.message = format!(
+                "{} [cause: the cooled particles shrink by about alpha (-dT) / 2 = {shrink:.2e} > eps = {:e}: \
+                 no steady state with loaded contacts (ambiguous.md)]",
+                self.message, self.eps
+            );
+        }
+    }
 }
 
 /// Runs `f` on `cell`, timing it; a panic becomes `Outcome::Panicked` with its message.
