@@ -8,7 +8,7 @@ use hotpress::material::Material;
 use hotpress::multiscale::fmi;
 use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
 use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
-use hotpress_coupler::multiscale::Scheme;
+use hotpress_coupler::multiscale::{InterfaceComponent, Port, Scheme};
 use std::path::Path;
 
 #[test]
@@ -71,5 +71,76 @@ fn fmi_components_give_the_in_process_answer() {
             );
             assert!((ea.temperature_max_rel - eb.temperature_max_rel).abs() <= 1e-4, "{ea:?} vs {eb:?}");
         }
+    }
+}
+
+/// The FMI components' validity warnings reach `CoupledResult::warnings`
+/// through the FMUs' `logValidity` category (FMI 2.0 and 3.0): teflon
+/// compacted 1% with one wall 300 K hotter has contact radii a/R ~ 0.21-0.22, past the 0.2 the small
+/// contact laws assume, in both zones and the rod, and the FMI run names the
+/// same kinds per component as the in-process run; ss304 at 0.5% (a/R ~ 0.03)
+/// has none. Only `logValidity` is on: no call trace or solver chatter is
+/// kept in the instances' logs.
+#[test]
+fn fmi_components_report_their_validity_warnings() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    let o = DriverOptions {
+        scheme: Scheme::Newton,
+        interface_tolerance: 1e-9,
+        max_iterations: 100,
+        steps: 1,
+        heat_floor_w: 1e-12,
+    };
+    let case =
+        |m: &str, eps: f64, dt: f64| CaseSpec::new(ChainSpec::new(Material::preset(m).unwrap(), 1000, 3.175e-3), eps, 293.0, 293.0 + dt);
+    let kinds = |w: &[String]| {
+        let mut k: Vec<String> = w.iter().map(|w| w.split(':').take(2).collect::<Vec<_>>().join(":")).collect();
+        k.dedup();
+        k
+    };
+    for version in ["fmi2", "fmi3"] {
+        let (cp, rp) = (
+            root.join(version).join("hotpress_chain.fmu"),
+            root.join(version).join("hotpress_rod.fmu"),
+        );
+        if !cp.is_file() || !rp.is_file() {
+            eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
+            return;
+        }
+        let backend = || ComponentBackend::Fmi {
+            chain: fmi::load(&cp).unwrap(),
+            rod: Some(fmi::load(&rp).unwrap()),
+        };
+        let c = case("teflon", 0.01, 300.0);
+        let a = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(16, 16), o).unwrap();
+        let b = setup::run_coupled(&c, backend(), Zones::Fixed(16, 16), o).unwrap();
+        for who in ["left zone", "rod", "right zone"] {
+            assert!(
+                b.result.warnings.iter().any(|w| w.starts_with(who) && w.contains("contact-radius")),
+                "{version} {who}: {:?}",
+                b.result.warnings
+            );
+        }
+        assert_eq!(kinds(&a.result.warnings), kinds(&b.result.warnings), "{version}");
+        let b = setup::run_coupled(&case("ss304", 0.005, 0.0), backend(), Zones::Fixed(16, 16), o).unwrap();
+        assert!(b.result.warnings.is_empty(), "{version}: {:?}", b.result.warnings);
+        // an instance made as the driver makes them logs validity (teflon at 5%:
+        // a/R ~ sqrt(0.05) = 0.22) and nothing chattier
+        let p = fmi::ChainParameters {
+            n_particles: 20,
+            material: "teflon",
+            radius_m: 3.175e-3,
+            h_wall: 1e7,
+            t_ref_k: 293.0,
+        };
+        let mut z = fmi::chain(&fmi::load(&cp).unwrap(), "zone", &p).unwrap();
+        z.set(Port::RightDisplacement, 0.05 * 20.0 * 2.0 * 3.175e-3).unwrap();
+        z.step().unwrap();
+        let log = z.instance().log();
+        assert!(log.iter().any(|l| l.contains("logValidity")), "{version}: {log:?}");
+        assert!(
+            !log.iter().any(|l| l.contains("logCalls") || l.contains("logSolver")),
+            "{version}: {log:?}"
+        );
     }
 }

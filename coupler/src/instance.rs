@@ -149,6 +149,40 @@ impl Instance {
         self.sink.snapshot()
     }
 
+    /// A mark in the FMU's log: [`Instance::log_since`] returns what came after it.
+    pub fn log_mark(&self) -> usize {
+        self.sink.pushed()
+    }
+
+    /// The FMU's messages since `mark` (at most the last 200), oldest first.
+    pub fn log_since(&self, mark: usize) -> Vec<String> {
+        self.sink.since(mark)
+    }
+
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging: with no categories `on`
+    /// applies to all of them, else only to the named ones.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), Error> {
+        self.usable()?;
+        let names = categories.iter().map(|c| cstring(c)).collect::<Result<Vec<CString>, Error>>()?;
+        let ptrs: Vec<*const std::ffi::c_char> = names.iter().map(|c| c.as_ptr()).collect();
+        let (name, s) = match &self.fmu.api {
+            // SAFETY: ptrs holds ptrs.len() C strings that outlive the call.
+            Api::V2(api) => ("fmi2SetDebugLogging", unsafe {
+                (api.fmi2SetDebugLogging)(
+                    self.raw,
+                    if on { ffi2::fmi2True } else { ffi2::fmi2False },
+                    ptrs.len(),
+                    ptrs.as_ptr(),
+                )
+            }),
+            // SAFETY: as above.
+            Api::V3(api) => ("fmi3SetDebugLogging", unsafe {
+                (api.fmi3SetDebugLogging)(self.raw, on, ptrs.len(), ptrs.as_ptr())
+            }),
+        };
+        self.check(name, s)
+    }
+
     fn check(&mut self, function: &'static str, code: i32) -> Result<(), Error> {
         match Status::from_code(code) {
             None => Ok(()),

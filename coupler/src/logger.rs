@@ -5,6 +5,7 @@
 
 use std::collections::VecDeque;
 use std::ffi::{c_char, c_int, c_void, CStr};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// How many recent messages are kept per instance.
@@ -17,6 +18,8 @@ pub struct LogSink {
     push_c: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
     pub instance_name: String,
     records: Mutex<VecDeque<String>>,
+    /// Messages pushed so far: a reader's mark for [`LogSink::since`].
+    pushed: AtomicUsize,
 }
 
 impl LogSink {
@@ -25,6 +28,7 @@ impl LogSink {
             push_c: fmi3_log_message,
             instance_name: instance_name.to_string(),
             records: Mutex::new(VecDeque::new()),
+            pushed: AtomicUsize::new(0),
         }
     }
 
@@ -53,6 +57,19 @@ impl LogSink {
             r.pop_front();
         }
         r.push_back(line);
+        self.pushed.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// How many messages have been pushed so far (a mark for `since`).
+    pub fn pushed(&self) -> usize {
+        self.pushed.load(Ordering::Relaxed)
+    }
+
+    /// The kept messages pushed after `mark`, oldest first (at most the last KEEP).
+    pub fn since(&self, mark: usize) -> Vec<String> {
+        let r = self.records.lock().unwrap_or_else(|p| p.into_inner());
+        let new = self.pushed().saturating_sub(mark).min(r.len());
+        r.iter().skip(r.len() - new).cloned().collect()
     }
 
     /// A copy of the kept messages, oldest first.

@@ -42,6 +42,17 @@ pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, 
     })
 }
 
+/// Debug logging on for `logValidity` only, so the instance's validity
+/// warnings reach `CoupledResult::warnings` as the in-process components' do.
+/// The hotpress FMUs keep one loggingOn flag for their informational
+/// messages (SetDebugLogging with a category list turns it on for every
+/// enabled category), so the two chatty categories are named off first: a zone is
+/// stepped hundreds of times per run, and `logCalls` would format every call.
+fn validity_logging(i: &mut Instance) -> std::result::Result<(), hotpress_coupler::Error> {
+    i.set_debug_logging(false, &["logSolver", "logCalls"])?;
+    i.set_debug_logging(true, &["logValidity"])
+}
+
 /// The parameters of one chain instance.
 pub struct ChainParameters<'a> {
     pub n_particles: usize,
@@ -58,6 +69,7 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
+    validity_logging(&mut i).map_err(e)?;
     i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
     i.set_by_name("radius", &format!("{:e}", p.radius_m)).map_err(e)?;
@@ -85,6 +97,7 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
+    validity_logging(&mut i).map_err(e)?;
     i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("cells", &p.cells.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;

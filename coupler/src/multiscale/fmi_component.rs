@@ -15,7 +15,13 @@ pub struct FmiComponent {
     saved: Option<(FmuState, f64)>,
     /// The instance's directional derivatives are used when the FMU provides them.
     use_derivatives: bool,
+    /// The `logValidity` messages of the last doStep (the instance must have
+    /// that category's debug logging on for the FMU to send them).
+    warnings: Vec<String>,
 }
+
+/// The log line's prefix of a validity message (`LogSink`'s "[status] category: ").
+const VALIDITY: &str = "] logValidity: ";
 
 impl FmiComponent {
     /// Wraps an initialised instance (in step mode) whose ports exist as Real variables.
@@ -36,6 +42,7 @@ impl FmiComponent {
             time: 0.0,
             saved: None,
             use_derivatives,
+            warnings: Vec::new(),
         })
     }
 
@@ -76,8 +83,10 @@ impl InterfaceComponent for FmiComponent {
 
     fn step(&mut self) -> Result<()> {
         let t = self.time;
+        let mark = self.instance.log_mark();
         self.instance.do_step(t, 1.0).map_err(|e| self.err(e))?;
         self.time += 1.0;
+        self.warnings = validity_messages(&self.instance.log_since(mark));
         Ok(())
     }
 
@@ -129,6 +138,18 @@ impl InterfaceComponent for FmiComponent {
         let d = self.instance.directional_derivative(&o, &[i], &[1.0]).map_err(|e| self.err(e))?;
         Ok(Some(d))
     }
+
+    fn warnings(&mut self) -> Result<Vec<String>> {
+        Ok(self.warnings.clone())
+    }
+}
+
+/// The text of the validity messages among log lines, "kind: message" each.
+fn validity_messages(lines: &[String]) -> Vec<String> {
+    lines
+        .iter()
+        .filter_map(|l| l.find(VALIDITY).map(|i| l[i + VALIDITY.len()..].to_string()))
+        .collect()
 }
 
 impl Drop for FmiComponent {
