@@ -8,6 +8,7 @@
 //! outright, so no entity can be defined or expanded (billion laughs);
 //! references to undefined entities fail in quick-xml's unescaping.
 
+use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
 
 use quick_xml::events::{BytesStart, Event};
@@ -212,37 +213,52 @@ pub enum ParseError {
 }
 
 /// An element's attributes, unescaped, with the element name and line kept
-/// for error messages.
-struct Attrs {
-    element: String,
+/// for error messages. Names and values borrow the text where they can
+/// (every name, and every value without an entity): the allocations per
+/// attribute were most of a parse (two FMUs' parses were ~1/4 of a coupled
+/// run's instructions, docs/multiscale.md "Where the time goes").
+struct Attrs<'a> {
+    element: Cow<'a, str>,
     line: usize,
-    list: Vec<(String, String)>,
+    list: Vec<(Cow<'a, str>, Cow<'a, str>)>,
 }
 
-impl Attrs {
-    fn read(e: &BytesStart<'_>, line: usize) -> Result<Attrs, ParseError> {
-        let element = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
+/// `bytes` re-borrowed from `text` when they are a slice of it (quick-xml's
+/// events over a `&str` borrow the input, but only for the event's life),
+/// else copied. The identity check keeps it exact: a borrowed result is
+/// the very bytes given.
+fn within<'a>(text: &'a str, bytes: &[u8]) -> Cow<'a, str> {
+    let start = (bytes.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+    match text.get(start..start.wrapping_add(bytes.len())) {
+        Some(s) if s.as_ptr() == bytes.as_ptr() => Cow::Borrowed(s),
+        _ => Cow::Owned(String::from_utf8_lossy(bytes).into_owned()),
+    }
+}
+
+impl<'a> Attrs<'a> {
+    fn read(text: &'a str, e: &BytesStart<'_>, line: usize) -> Result<Attrs<'a>, ParseError> {
+        let element = within(text, e.local_name().as_ref());
         let mut list = Vec::new();
         for attr in e.attributes() {
             let attr = attr.map_err(|err| ParseError::Xml {
                 line,
                 message: format!("in <{element}>: {err}"),
             })?;
-            let key = String::from_utf8_lossy(attr.key.local_name().as_ref()).into_owned();
-            let value = attr
-                .unescape_value()
-                .map_err(|err| ParseError::Xml {
-                    line,
-                    message: format!("in <{element}> attribute `{key}`: {err}"),
-                })?
-                .into_owned();
+            let key = within(text, attr.key.local_name().as_ref());
+            let value = match attr.unescape_value().map_err(|err| ParseError::Xml {
+                line,
+                message: format!("in <{element}> attribute `{key}`: {err}"),
+            })? {
+                Cow::Borrowed(v) => within(text, v.as_bytes()),
+                Cow::Owned(v) => Cow::Owned(v),
+            };
             list.push((key, value));
         }
         Ok(Attrs { element, line, list })
     }
 
     fn get(&self, key: &str) -> Option<&str> {
-        self.list.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+        self.list.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_ref())
     }
 
     fn string(&self, key: &str) -> Option<String> {
@@ -252,7 +268,7 @@ impl Attrs {
     fn required(&self, key: &'static str) -> Result<&str, ParseError> {
         self.get(key).ok_or_else(|| ParseError::MissingAttribute {
             line: self.line,
-            element: self.element.clone(),
+            element: self.element.to_string(),
             attribute: key,
         })
     }
@@ -260,7 +276,7 @@ impl Attrs {
     fn invalid(&self, key: &str, value: &str, expected: &'static str) -> ParseError {
         ParseError::InvalidAttribute {
             line: self.line,
-            element: self.element.clone(),
+            element: self.element.to_string(),
             attribute: key.to_string(),
             value: value.to_string(),
             expected,
@@ -321,7 +337,7 @@ impl LineCounter<'_> {
     }
 }
 
-fn causality(a: &Attrs, version: FmiVersion) -> Result<Causality, ParseError> {
+fn causality(a: &Attrs<'_>, version: FmiVersion) -> Result<Causality, ParseError> {
     Ok(match a.get("causality") {
         None | Some("local") => Causality::Local,
         Some("parameter") => Causality::Parameter,
@@ -340,7 +356,7 @@ fn causality(a: &Attrs, version: FmiVersion) -> Result<Causality, ParseError> {
     })
 }
 
-fn variability(a: &Attrs, default: Variability) -> Result<Variability, ParseError> {
+fn variability(a: &Attrs<'_>, default: Variability) -> Result<Variability, ParseError> {
     Ok(match a.get("variability") {
         None => default,
         Some("constant") => Variability::Constant,
@@ -352,7 +368,7 @@ fn variability(a: &Attrs, default: Variability) -> Result<Variability, ParseErro
     })
 }
 
-fn initial(a: &Attrs) -> Result<Option<Initial>, ParseError> {
+fn initial(a: &Attrs<'_>) -> Result<Option<Initial>, ParseError> {
     Ok(match a.get("initial") {
         None => None,
         Some("exact") => Some(Initial::Exact),
@@ -362,7 +378,7 @@ fn initial(a: &Attrs) -> Result<Option<Initial>, ParseError> {
     })
 }
 
-fn co_simulation(a: &Attrs) -> Result<CoSimulation, ParseError> {
+fn co_simulation(a: &Attrs<'_>) -> Result<CoSimulation, ParseError> {
     let model_identifier = a.required("modelIdentifier")?.to_string();
     if model_identifier.is_empty() || !model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         // The identifier becomes a file name (binaries/<platform>/<id>.so):
@@ -386,7 +402,7 @@ fn co_simulation(a: &Attrs) -> Result<CoSimulation, ParseError> {
     })
 }
 
-fn default_experiment(a: &Attrs) -> Result<DefaultExperiment, ParseError> {
+fn default_experiment(a: &Attrs<'_>) -> Result<DefaultExperiment, ParseError> {
     Ok(DefaultExperiment {
         start_time: a.f64("startTime")?,
         stop_time: a.f64("stopTime")?,
@@ -397,12 +413,12 @@ fn default_experiment(a: &Attrs) -> Result<DefaultExperiment, ParseError> {
 
 /// A variable being read: FMI 2.0 spreads it over `<ScalarVariable>` and a
 /// type child, so it is completed when the type child arrives.
-struct PendingFmi2 {
-    attrs: Attrs,
+struct PendingFmi2<'a> {
+    attrs: Attrs<'a>,
     typed: Option<Variable>,
 }
 
-fn variable_from(outer: &Attrs, typed: &Attrs, var_type: VarType, version: FmiVersion) -> Result<Variable, ParseError> {
+fn variable_from(outer: &Attrs<'_>, typed: &Attrs<'_>, var_type: VarType, version: FmiVersion) -> Result<Variable, ParseError> {
     let name = outer.required("name")?.to_string();
     if name.is_empty() {
         return Err(outer.invalid("name", "", "a non-empty name"));
@@ -446,7 +462,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
     let mut reader = Reader::from_str(text);
     reader.config_mut().trim_text(true);
 
-    let mut stack: Vec<String> = Vec::new();
+    let mut stack: Vec<Cow<'_, str>> = Vec::new();
     let mut md: Option<ModelDescription> = None;
     let mut version = FmiVersion::V2;
     let mut pending2: Option<PendingFmi2> = None;
@@ -490,10 +506,10 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
             Event::Eof => break,
             _ => continue,
         };
-        let a = Attrs::read(e, line)?;
+        let a = Attrs::read(text, e, line)?;
         let name = a.element.clone();
         let depth = stack.len();
-        let parent = stack.last().map(String::as_str);
+        let parent = stack.last().map(|p| p.as_ref());
 
         if depth == 0 {
             if md.is_some() {
@@ -503,7 +519,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
                 });
             }
             if name != "fmiModelDescription" {
-                return Err(ParseError::BadRoot { found: name });
+                return Err(ParseError::BadRoot { found: name.into_owned() });
             }
             let v = a.required("fmiVersion")?;
             version = if v.starts_with("2.") {
@@ -530,7 +546,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
             });
         } else if let Some(m) = md.as_mut() {
             let in_root = depth == 1;
-            match (parent, name.as_str()) {
+            match (parent, name.as_ref()) {
                 (_, "CoSimulation") if in_root => m.co_simulation = Some(co_simulation(&a)?),
                 (_, "ModelExchange") if in_root => m.has_model_exchange = true,
                 (_, "DefaultExperiment") if in_root => m.default_experiment = Some(default_experiment(&a)?),
@@ -679,13 +695,13 @@ pub fn parse(text: &str) -> Result<ModelDescription, ParseError> {
 fn finish_element(
     closed: &str,
     depth: usize,
-    stack: &[String],
+    stack: &[Cow<'_, str>],
     md: &mut Option<ModelDescription>,
-    pending2: &mut Option<PendingFmi2>,
+    pending2: &mut Option<PendingFmi2<'_>>,
     pending3: &mut Option<Variable>,
     simple_type_name: &mut Option<String>,
 ) -> Result<(), ParseError> {
-    let in_model_variables = depth == 2 && stack.last().map(String::as_str) == Some("ModelVariables");
+    let in_model_variables = depth == 2 && stack.last().map(|p| p.as_ref()) == Some("ModelVariables");
     if !in_model_variables {
         if depth == 2 && closed == "SimpleType" {
             *simple_type_name = None;
