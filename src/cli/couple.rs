@@ -109,8 +109,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         Some(dir) => import.cache = Some(PathBuf::from(dir)),
     }
     let clock = std::time::Instant::now();
-    // process CPU: the rod FMU loads on a second thread
-    let cpu0 = setup::process_cpu_s();
+    let cpu0 = setup::thread_cpu_s();
     let mut loads: Vec<(&str, LoadReport)> = Vec::new();
     // the FMUs carry the default contact laws only
     let default_laws =
@@ -119,28 +118,16 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         if !default_laws {
             bail!("the chain FMU has the default --conductance and --expansion only (use --backend in-process for others)");
         }
-        let chain_path = chain_fmu(args.fmu.as_deref())?;
-        // the rod FMU beside it, for the Newton scheme (Dirichlet ends)
-        let rod_path = chain_path.with_file_name("hotpress_rod.fmu");
-        let want_rod = scheme == Scheme::Newton && rod_path.is_file();
-        // Two independent loads (each a parse of modelDescription.xml and a
-        // dlopen, about half of the fixed cost): on two threads the wall
-        // time is the longer of them instead of their sum.
-        let (chain, rod) = std::thread::scope(|s| {
-            let rod = want_rod.then(|| s.spawn(|| fmi::load_reported(&rod_path, &import)));
-            let chain = fmi::load_reported(&chain_path, &import);
-            (chain, rod.map(|h| h.join()))
-        });
-        let (chain, report) = chain?;
+        let (chain, report) = fmi::load_reported(&chain_fmu(args.fmu.as_deref())?, &import)?;
         loads.push(("chain", report));
-        let rod = match rod {
-            None => None,
-            Some(Err(_)) => bail!("loading {} panicked", rod_path.display()),
-            Some(Ok(r)) => {
-                let (rod, report) = r?;
-                loads.push(("rod", report));
-                Some(rod)
-            }
+        // the rod FMU beside it, for the Newton scheme (Dirichlet ends)
+        let rod_path = chain.source().with_file_name("hotpress_rod.fmu");
+        let rod = if scheme == Scheme::Newton && rod_path.is_file() {
+            let (rod, report) = fmi::load_reported(&rod_path, &import)?;
+            loads.push(("rod", report));
+            Some(rod)
+        } else {
+            None
         };
         Ok(ComponentBackend::Fmi { chain, rod })
     };
@@ -162,7 +149,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         ComponentBackend::Fmi { rod: None, .. } => "fmi (chain zones; rod in-process)",
     };
     let load_s = clock.elapsed().as_secs_f64();
-    let load_cpu_s = setup::process_cpu_s() - cpu0;
+    let load_cpu_s = setup::thread_cpu_s() - cpu0;
     let mut case = CaseSpec::new(spec, args.chain.strain, args.chain.t_left, args.chain.t_right);
     case.path = path;
     if args.rod_cells == 0 || args.rod_cells > 100_000_000 {

@@ -221,18 +221,6 @@ pub fn thread_cpu_s() -> f64 {
     t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
-/// CPU time of the whole process (s): for phases that run on more than one
-/// thread (`hotpress couple` loads its two FMUs in parallel).
-pub fn process_cpu_s() -> f64 {
-    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes into the struct we own.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
-    if rc != 0 {
-        return f64::NAN;
-    }
-    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
-}
-
 /// The coupled answer with its wall time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Coupled {
