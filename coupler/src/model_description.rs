@@ -245,6 +245,16 @@ impl<'a> Attrs<'a> {
                 message: format!("in <{element}>: {err}"),
             })?;
             let key = within(text, attr.key.local_name().as_ref());
+            // without an entity reference unescaping is the identity (and a
+            // slice of `text` is UTF-8 already): skip its decode and scan
+            if let Cow::Borrowed(v) = attr.value {
+                if !v.contains(&b'&') {
+                    if let Cow::Borrowed(v) = within(text, v) {
+                        list.push((key, Cow::Borrowed(v)));
+                        continue;
+                    }
+                }
+            }
             let value = match attr.unescape_value().map_err(|err| ParseError::Xml {
                 line,
                 message: format!("in <{element}> attribute `{key}`: {err}"),
