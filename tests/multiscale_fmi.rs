@@ -79,8 +79,8 @@ fn fmi_components_give_the_in_process_answer() {
 /// compacted 1% with one wall 300 K hotter has contact radii a/R ~ 0.21-0.22, past the 0.2 the small
 /// contact laws assume, in both zones and the rod, and the FMI run names the
 /// same kinds per component as the in-process run; ss304 at 0.5% (a/R ~ 0.03)
-/// has none. Only `logValidity` is on: no call trace or solver chatter is
-/// kept in the instances' logs.
+/// has none. Validity logging is on only for the replay `warnings()` makes,
+/// and for `logValidity` only: no call trace or solver chatter is logged.
 #[test]
 fn fmi_components_report_their_validity_warnings() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
@@ -134,8 +134,14 @@ fn fmi_components_report_their_validity_warnings() {
             t_ref_k: 293.0,
         };
         let mut z = fmi::chain(&fmi::load(&cp).unwrap(), "zone", &p).unwrap();
+        z.save().unwrap();
+        z.restore().unwrap();
         z.set(Port::RightDisplacement, 0.05 * 20.0 * 2.0 * 3.175e-3).unwrap();
         z.step().unwrap();
+        // validity is reported on demand only: the step itself sent nothing
+        assert!(z.instance().log().is_empty(), "{version}: {:?}", z.instance().log());
+        let w = z.warnings().unwrap();
+        assert!(w.iter().any(|w| w.contains("contact-radius")), "{version}: {w:?}");
         let log = z.instance().log();
         assert!(log.iter().any(|l| l.contains("logValidity")), "{version}: {log:?}");
         assert!(

@@ -42,15 +42,14 @@ pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, 
     })
 }
 
-/// Debug logging on for `logValidity` only, so the instance's validity
-/// warnings reach `CoupledResult::warnings` as the in-process components' do.
-/// The hotpress FMUs keep one loggingOn flag for their informational
+/// The hotpress FMUs report validity through `logValidity`; the component
+/// asks for it only when its warnings are read (a replay of the last
+/// evaluation: with the category on, the chain FMU runs its validity check
+/// after every doStep). The FMUs keep one loggingOn flag for informational
 /// messages (SetDebugLogging with a category list turns it on for every
-/// enabled category), so the two chatty categories are named off first: a zone is
-/// stepped hundreds of times per run, and `logCalls` would format every call.
-fn validity_logging(i: &mut Instance) -> std::result::Result<(), hotpress_coupler::Error> {
-    i.set_debug_logging(false, &["logSolver", "logCalls"])?;
-    i.set_debug_logging(true, &["logValidity"])
+/// enabled category), so the two chatty ones are turned off first.
+fn with_validity(c: FmiComponent) -> FmiComponent {
+    c.with_validity_logging("logValidity", &["logSolver", "logCalls"])
 }
 
 /// The parameters of one chain instance.
@@ -69,14 +68,13 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
-    validity_logging(&mut i).map_err(e)?;
     i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
     i.set_by_name("radius", &format!("{:e}", p.radius_m)).map_err(e)?;
     i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12))).map_err(e)?;
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    FmiComponent::new(name, i, &PORTS)
+    Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))
 }
 
 /// The parameters of one rod instance.
@@ -97,7 +95,6 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
         message: e.to_string(),
     };
     let mut i = Instance::new(fmu, name, false).map_err(e)?;
-    validity_logging(&mut i).map_err(e)?;
     i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("cells", &p.cells.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
@@ -105,5 +102,5 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    FmiComponent::new(name, i, &PORTS)
+    Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))
 }

@@ -18,6 +18,15 @@ pub struct FmiComponent {
     /// The `logValidity` messages of the last doStep (the instance must have
     /// that category's debug logging on for the FMU to send them).
     warnings: Vec<String>,
+    /// Validity reporting on demand: (the category, the categories to keep
+    /// quiet). Reporting costs the FMU a validity check per doStep, so
+    /// `warnings()` turns it on for one replay of the last evaluation only.
+    validity: Option<(String, Vec<String>)>,
+    /// The inputs set since the last restore, and those of the last step
+    /// if it started from a restore (which the multiscale schemes always do).
+    pending: Vec<(Port, f64)>,
+    restored: bool,
+    replay: Option<Vec<(Port, f64)>>,
 }
 
 /// The log line's prefix of a validity message (`LogSink`'s "[status] category: ").
@@ -43,11 +52,23 @@ impl FmiComponent {
             saved: None,
             use_derivatives,
             warnings: Vec::new(),
+            validity: None,
+            pending: Vec::new(),
+            restored: false,
+            replay: None,
         })
     }
 
     pub fn instance(&mut self) -> &mut Instance {
         &mut self.instance
+    }
+
+    /// `warnings()` replays the last evaluation with debug logging on for
+    /// `category` only (`quiet` turned off first: FMUs that keep one loggingOn
+    /// flag would otherwise send those too) and returns its messages.
+    pub fn with_validity_logging(mut self, category: &str, quiet: &[&str]) -> Self {
+        self.validity = Some((category.to_string(), quiet.iter().map(|q| q.to_string()).collect()));
+        self
     }
 
     /// Uses (or not) the FMU's directional derivatives.
@@ -78,7 +99,9 @@ impl InterfaceComponent for FmiComponent {
 
     fn set(&mut self, port: Port, value: f64) -> Result<()> {
         let vr = self.vr(port)?;
-        self.instance.set_real(&[vr], &[value]).map_err(|e| self.err(e))
+        self.instance.set_real(&[vr], &[value]).map_err(|e| self.err(e))?;
+        self.pending.push((port, value));
+        Ok(())
     }
 
     fn step(&mut self) -> Result<()> {
@@ -87,6 +110,12 @@ impl InterfaceComponent for FmiComponent {
         self.instance.do_step(t, 1.0).map_err(|e| self.err(e))?;
         self.time += 1.0;
         self.warnings = validity_messages(&self.instance.log_since(mark));
+        self.replay = if self.restored {
+            Some(std::mem::take(&mut self.pending))
+        } else {
+            None
+        };
+        self.restored = false;
         Ok(())
     }
 
@@ -117,6 +146,9 @@ impl InterfaceComponent for FmiComponent {
             message: e.to_string(),
         })?;
         self.time = t;
+        self.pending.clear();
+        self.restored = true;
+        self.replay = None;
         Ok(())
     }
 
@@ -140,6 +172,28 @@ impl InterfaceComponent for FmiComponent {
     }
 
     fn warnings(&mut self) -> Result<Vec<String>> {
+        let Some((category, quiet)) = self.validity.clone() else {
+            return Ok(self.warnings.clone());
+        };
+        let inputs = self.replay.clone().ok_or_else(|| MultiscaleError::Component {
+            component: self.name.clone(),
+            message: "validity warnings asked for, but the last step did not start from a restored state (nothing to replay)".into(),
+        })?;
+        let quiet: Vec<&str> = quiet.iter().map(String::as_str).collect();
+        self.instance.set_debug_logging(false, &quiet).map_err(|e| self.err(e))?;
+        self.instance
+            .set_debug_logging(true, &[category.as_str()])
+            .map_err(|e| self.err(e))?;
+        // the same evaluation again, from the same state: the same answer, now reported
+        self.restore()?;
+        for (p, v) in inputs {
+            self.set(p, v)?;
+        }
+        let replayed = self.step();
+        self.instance
+            .set_debug_logging(false, &[category.as_str()])
+            .map_err(|e| self.err(e))?;
+        replayed?;
         Ok(self.warnings.clone())
     }
 }
