@@ -42,6 +42,16 @@ pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, 
     })
 }
 
+/// The hotpress FMUs report validity through `logValidity`; the component
+/// asks for it only when its warnings are read (a replay of the last
+/// evaluation: with the category on, the chain FMU runs its validity check
+/// after every doStep). The FMUs keep one loggingOn flag for informational
+/// messages (SetDebugLogging with a category list turns it on for every
+/// enabled category), so the two chatty ones are turned off first.
+fn with_validity(c: FmiComponent) -> FmiComponent {
+    c.with_validity_logging("logValidity", &["logSolver", "logCalls"])
+}
+
 /// The parameters of one chain instance.
 pub struct ChainParameters<'a> {
     pub n_particles: usize,
@@ -64,7 +74,7 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
     i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12))).map_err(e)?;
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    FmiComponent::new(name, i, &PORTS)
+    Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))
 }
 
 /// The parameters of one rod instance.
@@ -92,5 +102,5 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    FmiComponent::new(name, i, &PORTS)
+    Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))
 }
