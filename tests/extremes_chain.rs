@@ -108,3 +108,32 @@ fn cooling_back_to_the_touching_state_converges() {
         }
     }
 }
+
+/// Walls pulled apart (or a cooled chain that shrinks away from them) with
+/// the walls at different temperatures: no contact carries load, none
+/// conducts, so the steady temperatures are undetermined. The answer is
+/// the zero-force state, flagged `open-chain`; with equal wall
+/// temperatures, or a loaded chain, it is not flagged.
+#[test]
+fn an_open_chain_between_walls_at_different_temperatures_is_flagged() {
+    use hotpress::chain::{Chain, ChainLoad, ChainSpec};
+    use hotpress::load_path::PathOptions;
+    use hotpress::Material;
+    let spec = ChainSpec::new(Material::ss304(), 10, 3.175e-3);
+    let flagged = |eps: f64, t_right: f64| {
+        let mut ch = Chain::new(spec.clone()).unwrap();
+        ch.solve(ChainLoad::strain(&spec, eps, 293.0, t_right).unwrap(), &PathOptions::default())
+            .unwrap_or_else(|e| panic!("eps {eps}, T_right {t_right}: {e}"));
+        let s = ch.solution();
+        (s.wall_force_n, s.warnings.iter().any(|w| w.kind == "open-chain"))
+    };
+    for (eps, t_right) in [(-1e-2, 693.0), (-1e-2, 93.0), (1e-4, 93.0)] {
+        let (force, open) = flagged(eps, t_right);
+        assert_eq!(force, 0.0, "eps {eps}, T_right {t_right}");
+        assert!(open, "eps {eps}, T_right {t_right}: not flagged");
+    }
+    for (eps, t_right) in [(-1e-2, 293.0), (0.02, 593.0)] {
+        let (_, open) = flagged(eps, t_right);
+        assert!(!open, "eps {eps}, T_right {t_right}: flagged");
+    }
+}
