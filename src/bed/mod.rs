@@ -7,8 +7,12 @@
 //!    minimisation of the Hertz energy (`trust_region.rs`, default; minimal
 //!    motion) or FIRE (`fire.rs`), until the bed is in equilibrium (jammed)
 //!    or every overlap has relaxed (unjammed: no load);
-//! 3. on the coupled path: heat at fixed contacts alternated with 2 until
-//!    the radii settle (`settle`);
+//! 3. on the coupled path of a jammed bed: heat at fixed contacts
+//!    alternated with 2 until the radii settle (`settle`). An unjammed
+//!    increment (every overlap below the relaxation's tolerance) ends here:
+//!    its contacts carry no load, so by Hertz their contact radii are zero
+//!    and they conduct nothing; no heat is solved and the particles keep
+//!    their temperatures (undetermined, like floating clusters');
 //! 4. candidate pairs rebuilt from the current positions (cell list with a
 //!    margin) and a new relative [`Geometry`] built from them;
 //! 5. rattlers found (fewer than D + 1 load-bearing contacts, pruned
@@ -155,18 +159,14 @@ pub fn wall_names(d: usize) -> Vec<String> {
     names.iter().map(|s| s.to_string()).collect()
 }
 
-/// An unjammed bed relaxed to overlaps below this times the minimisation's
-/// tolerance at the radii of its heat solve is consistent with it (1e-6 R at
-/// the default 1e-10: a force 3e-5 of a 1e-3 R contact's). Heat through
-/// touching contacts moves the radii by more than the tolerance itself:
-/// relaxing again until it did not would only chase the conductances of
-/// contacts that carry no load.
-const UNJAMMED_CONSISTENT: f64 = 1e4;
-
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
 pub struct IncrementReport {
     pub fire: FireReport,
+    /// Whether the increment ended load-bearing. An unjammed increment does
+    /// no heat solve: its contacts carry no load, so by Hertz their contact
+    /// radii are zero and they conduct nothing; the particles keep their
+    /// temperatures (undetermined, like floating clusters').
     pub jammed: bool,
     pub rattlers: usize,
     pub newton_iterations: usize,
@@ -178,8 +178,10 @@ pub struct IncrementReport {
     pub trust_region: Option<TrustRegionReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
-    /// False when the heat solve of an unjammed increment did not converge
-    /// (temperatures left as predicted; no load is carried then).
+    /// Always true now: an unjammed increment does no heat solve (its
+    /// particles keep their temperatures, see `jammed`), and a failed heat
+    /// solve of a jammed one is a failed increment. Kept for the reports
+    /// that read it.
     pub heat_converged: bool,
 }
 
@@ -628,21 +630,20 @@ impl<const D: usize> Bed<D> {
         r
     }
 
-    /// Relaxes the mechanics and, on the coupled path, alternates heat
-    /// solves (contacts fixed) and relaxations (temperatures fixed) until
-    /// the radii change by less than 1e-3 of the largest overlap (of the
-    /// unjammed tolerance when the bed carries no load): thermal expansion
-    /// of a first-loaded network moves the radii by more than its overlaps,
-    /// which a coupled Newton cannot bridge, and in an unjammed bed the heat
-    /// through touching contacts closes them (relaxed at the old radii, an
-    /// unjammed deposit heated by 200 K carried 190 N).
+    /// Relaxes the mechanics and, on the coupled path of a jammed bed,
+    /// alternates heat solves (contacts fixed) and relaxations
+    /// (temperatures fixed) until the radii change by less than 1e-3 of the
+    /// largest overlap: thermal expansion of a first-loaded network moves
+    /// the radii by more than its overlaps, which a coupled Newton cannot
+    /// bridge. An unjammed bed does no heat solve (its contacts carry no
+    /// load, so by Hertz their contact radii are zero and they conduct
+    /// nothing): the relaxation is the whole of its increment.
     fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
         let (mut fire, mut tr) = self.relax(target, tighten, None);
         let mut sweeps = 0;
-        let unjammed_consistent = UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance;
-        while path == SolvePath::Coupled && sweeps < self.max_coupling_sweeps {
+        while path == SolvePath::Coupled && fire.jammed && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
@@ -657,14 +658,9 @@ impl<const D: usize> Bed<D> {
             if !r.converged {
                 break;
             }
-            if fire.jammed {
-                let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
-                let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
-                if change <= 1e-3 * fire.max_overlap_rel * r_min {
-                    break;
-                }
-            } else if self.max_overlap_rel() <= unjammed_consistent {
-                // unjammed and still relaxed at the new radii: consistent
+            let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+            let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
+            if change <= 1e-3 * fire.max_overlap_rel * r_min {
                 break;
             }
             let (f2, t2) = self.relax(target, tighten, None);
@@ -683,20 +679,6 @@ impl<const D: usize> Bed<D> {
             };
         }
         (fire, tr, sweeps)
-    }
-
-    /// Largest overlap over its smaller radius at the current state.
-    fn max_overlap_rel(&self) -> f64 {
-        let mut grad = vec![0.0; self.n_particles() * D];
-        energy::gradient_hessian::<D, SparseLu<D>>(
-            &self.system,
-            &self.state.geometry,
-            &self.state.temperatures_k,
-            &self.loads,
-            &mut grad,
-            None,
-        )
-        .max_overlap_rel
     }
 
     /// One increment to `target` (see the module comment).
@@ -755,32 +737,27 @@ impl<const D: usize> Bed<D> {
                 heat_converged: true,
             };
             let mut failure = None;
-            let mut closed_by_heat = false;
             let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
             let stages: Vec<&[bool]> = match (jammed, path) {
                 (true, SolvePath::Coupled) => vec![&both],
                 (true, _) => vec![&mech, &heat],
-                (false, _) => vec![&heat],
+                // no load: no conduction, no heat solve (module comment)
+                (false, _) => vec![],
             };
             let saved = self.state.clone();
             for free in stages {
                 if !free.iter().any(|&f| f) {
                     continue;
                 }
-                let r = if jammed {
-                    newton::solve(
-                        &self.system,
-                        &mut self.state,
-                        target,
-                        free,
-                        &self.newton,
-                        &mut self.jac,
-                        &mut self.ws,
-                    )
-                } else {
-                    // no load: the heat through the touching contacts as they are
-                    self.heat_at_fixed_contacts(target, free)
-                };
+                let r = newton::solve(
+                    &self.system,
+                    &mut self.state,
+                    target,
+                    free,
+                    &self.newton,
+                    &mut self.jac,
+                    &mut self.ws,
+                );
                 report.newton_iterations += r.iterations;
                 log::debug!(
                     "stage (jammed {jammed}, rattlers {}, {path:?}, retry {retries}): {r:?}",
@@ -792,35 +769,9 @@ impl<const D: usize> Bed<D> {
                 if free.iter().enumerate().any(|(i, &f)| f && i % b == D) {
                     report.heat_residual = r.heat_residual;
                 }
-                if !r.converged && !jammed {
-                    // an unjammed bed: touching contacts of ~1e-9 R and floating
-                    // clusters leave the heat equations near-singular and the
-                    // temperatures ill-defined; keep the state, flag the increment
-                    report.heat_converged = false;
-                    continue;
-                }
                 if !r.converged {
                     failure = Some((r.iterations, r.force_residual, r.heat_residual, r.worst_particle));
                     break;
-                }
-            }
-            // an unjammed bed whose heat expanded particles into contact is
-            // not relaxed at its temperatures: relax again (the retry)
-            if failure.is_none() && !jammed && path == SolvePath::Coupled {
-                let overlap = self.max_overlap_rel();
-                if overlap > UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance {
-                    log::debug!("unjammed increment: heat closed contacts to overlap {overlap:.3e} R");
-                    let worst = self
-                        .contacts()
-                        .iter()
-                        .max_by(|a, b| a.overlap_m.total_cmp(&b.overlap_m))
-                        .map_or(0, |r| match r.kind {
-                            ContactKind::Pair { m, .. } => m,
-                            ContactKind::Wall { particle, .. } => particle,
-                        });
-                    // reported as the force residual: the overlap left (relative)
-                    failure = Some((report.newton_iterations, overlap, report.heat_residual, worst));
-                    closed_by_heat = true;
                 }
             }
             let Some((iterations, force_residual, heat_residual, worst_particle)) = failure else {
@@ -849,12 +800,9 @@ impl<const D: usize> Bed<D> {
                     worst_particle,
                 });
             }
-            // Newton failed: back to the relaxed state, relax further and try
-            // again; heat closed contacts: relax at the new temperatures
+            // Newton failed: back to the relaxed state, relax further and try again
             retries += 1;
-            if !closed_by_heat {
-                self.state = saved;
-            }
+            self.state = saved;
             (fire, tr, sweeps) = self.settle(target, path, retries as i32);
         }
     }
