@@ -15,9 +15,16 @@
 
 use super::LinearSystem;
 use faer::prelude::{Reborrow, Solve};
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::perm::PermRef;
+use faer::{Conj, Par, Side};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 #[derive(Debug, Clone)]
 pub struct SparseLu<const B: usize> {
@@ -33,12 +40,17 @@ pub struct SparseLu<const B: usize> {
     extra: HashMap<(usize, usize), f64>,
     symbolic_lu: Option<SymbolicLu<usize>>,
     lu: Option<Lu<usize, f64>>,
-    /// Cholesky (L L^T, AMD ordering) instead of LU, for symmetric positive
-    /// definite matrices (the damped Hessian of a trust region); a
-    /// non-positive pivot is reported by `factorize` as an error at its row.
+    /// Cholesky (L L^T) instead of LU, for symmetric positive definite
+    /// matrices (the damped Hessian of a trust region); a non-positive
+    /// pivot is reported by `factorize` as an error at its row. Ordered by
+    /// AMD on the block graph (the scalar AMD cost as much as a numeric
+    /// factorisation of the 2077 bed and ran at every rebuild), factorised
+    /// supernodal (faer's heuristic chose simplicial there, 2-3x slower),
+    /// into a factor kept between factorisations.
     pub symmetric: bool,
-    symbolic_llt: Option<SymbolicLlt<usize>>,
-    llt: Option<Llt<usize, f64>>,
+    symbolic_llt: Option<Arc<SymbolicCholesky<usize>>>,
+    l_values: Vec<f64>,
+    llt_ok: bool,
     /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
     pub symbolic_count: usize,
     pub numeric_count: usize,
@@ -63,7 +75,8 @@ impl<const B: usize> SparseLu<B> {
             lu: None,
             symmetric: false,
             symbolic_llt: None,
-            llt: None,
+            l_values: Vec::new(),
+            llt_ok: false,
             symbolic_count: 0,
             numeric_count: 0,
         }
@@ -118,7 +131,7 @@ impl<const B: usize> SparseLu<B> {
         self.symbolic_lu = None;
         self.lu = None;
         self.symbolic_llt = None;
-        self.llt = None;
+        self.llt_ok = false;
     }
 
     /// A solver for symmetric positive definite matrices (see `symmetric`).
@@ -129,29 +142,57 @@ impl<const B: usize> SparseLu<B> {
         }
     }
 
+    /// AMD on the block pattern, expanded to the scalar unknowns (the B
+    /// unknowns of a block stay together, in order).
+    fn block_ordering(&self) -> Result<(Vec<usize>, Vec<usize>), usize> {
+        let nb = self.block_col_ptr.len() - 1;
+        let pattern = SymbolicSparseColMat::new_checked(nb, nb, self.block_col_ptr.clone(), None, self.block_rows.clone());
+        let (mut fwd, mut inv) = (vec![0usize; nb], vec![0usize; nb]);
+        let mut mem = MemBuffer::new(amd::order_scratch::<usize>(nb, self.block_rows.len()));
+        amd::order(&mut fwd, &mut inv, pattern.rb(), Default::default(), MemStack::new(&mut mem)).map_err(|_| 0usize)?;
+        let fwd: Vec<usize> = fwd.iter().flat_map(|&b| (0..B).map(move |r| b * B + r)).collect();
+        let mut inv = vec![0usize; fwd.len()];
+        for (k, &f) in fwd.iter().enumerate() {
+            inv[f] = k;
+        }
+        Ok((fwd, inv))
+    }
+
     fn factorize_llt(&mut self) -> Result<(), usize> {
-        let sym = self.symbolic.as_ref().expect("reset before factorize");
+        self.llt_ok = false;
         if self.symbolic_llt.is_none() {
-            let s = SymbolicLlt::try_new(sym.rb(), faer::Side::Lower).map_err(|_| 0usize)?;
-            self.symbolic_llt = Some(s);
+            let (fwd, inv) = self.block_ordering()?;
+            let sym = self.symbolic.as_ref().expect("reset before factorize");
+            let perm = PermRef::new_checked(&fwd, &inv, self.n);
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            let s = factorize_symbolic_cholesky(sym.rb(), Side::Lower, SymmetricOrdering::Custom(perm), params).map_err(|_| 0usize)?;
+            self.l_values.resize(s.len_val(), 0.0);
+            self.symbolic_llt = Some(Arc::new(s));
             self.symbolic_count += 1;
         }
+        let sym = self.symbolic.as_ref().expect("reset before factorize");
+        let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
         let mat = SparseColMatRef::new(sym.rb(), &self.values);
-        let s = self.symbolic_llt.clone().expect("symbolic factorisation");
-        match Llt::try_new_with_symbolic(s, mat, faer::Side::Lower) {
-            Ok(l) => {
+        let mut mem = MemBuffer::new(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let r = s.factorize_numeric_llt(
+            &mut self.l_values,
+            mat,
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        );
+        match r {
+            Ok(_) => {
                 self.numeric_count += 1;
-                self.llt = Some(l);
+                self.llt_ok = true;
                 Ok(())
             }
-            Err(faer::sparse::linalg::LltError::Numeric(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index })) => {
-                self.llt = None;
-                Err(index)
-            }
-            Err(_) => {
-                self.llt = None;
-                Err(0)
-            }
+            Err(LltError::NonPositivePivot { index }) => Err(index),
         }
     }
 
@@ -219,7 +260,7 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
         self.values.fill(0.0);
         self.extra.clear();
         self.lu = None;
-        self.llt = None;
+        self.llt_ok = false;
     }
 
     #[inline]
@@ -227,6 +268,35 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
         match self.slot(row, col) {
             Some(s) => self.values[s] += value,
             None => *self.extra.entry((row, col)).or_insert(0.0) += value,
+        }
+    }
+
+    /// One binary search per block instead of one per entry (the bed's
+    /// assembly adds whole blocks; 8% of the 2077 bed's time went to the
+    /// per-entry lookups).
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        let found = (b == B && bj + 1 < self.block_col_ptr.len())
+            .then(|| {
+                let (s, e) = (self.block_col_ptr[bj], self.block_col_ptr[bj + 1]);
+                self.block_rows[s..e].binary_search(&bi).ok().map(|k| (s, e - s, k))
+            })
+            .flatten();
+        let Some((s, deg, k)) = found else {
+            for r in 0..b {
+                for c in 0..b {
+                    let v = values[r * b + c];
+                    if v != 0.0 {
+                        self.add(bi * b + r, bj * b + c, v);
+                    }
+                }
+            }
+            return;
+        };
+        for c in 0..B {
+            let base = s * B * B + c * deg * B + k * B;
+            for r in 0..B {
+                self.values[base + r] += values[r * B + c];
+            }
         }
     }
 
@@ -263,8 +333,15 @@ impl<const B: usize> LinearSystem for SparseLu<B> {
 
     fn solve(&self, b: &mut [f64]) {
         if self.symmetric {
-            let llt = self.llt.as_ref().expect("factorize before solve");
-            llt.solve_in_place(faer::ColMut::from_slice_mut(b));
+            assert!(self.llt_ok, "factorize before solve");
+            let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
+            let mut mem = MemBuffer::new(s.solve_in_place_scratch::<f64>(1, Par::Seq));
+            LltRef::new(s, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                faer::ColMut::from_slice_mut(b).as_mat_mut(),
+                Par::Seq,
+                MemStack::new(&mut mem),
+            );
             return;
         }
         let lu = self.lu.as_ref().expect("factorize before solve");
