@@ -159,6 +159,12 @@ pub fn wall_names(d: usize) -> Vec<String> {
     names.iter().map(|s| s.to_string()).collect()
 }
 
+/// A minimisation that stopped unconverged with every overlap below this
+/// times its tolerance (1e-6 R at 1e-10: a force 3e-5 of a 1e-3 R
+/// contact's) has left no load: unjammed; with larger overlaps it is
+/// loaded and Newton finishes it.
+const UNJAMMED_CONSISTENT: f64 = 1e4;
+
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
 pub struct IncrementReport {
@@ -178,10 +184,10 @@ pub struct IncrementReport {
     pub trust_region: Option<TrustRegionReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
-    /// Always true now: an unjammed increment does no heat solve (its
-    /// particles keep their temperatures, see `jammed`), and a failed heat
-    /// solve of a jammed one is a failed increment. Kept for the reports
-    /// that read it.
+    /// Whether the temperatures are a converged steady heat solution: false
+    /// for an unjammed increment, which does no heat solve (its particles
+    /// keep their temperatures, see `jammed`); a failed heat solve of a
+    /// jammed increment is a failed increment.
     pub heat_converged: bool,
 }
 
@@ -643,7 +649,7 @@ impl<const D: usize> Bed<D> {
         let b = D + 1;
         let (mut fire, mut tr) = self.relax(target, tighten, None);
         let mut sweeps = 0;
-        while path == SolvePath::Coupled && fire.jammed && sweeps < self.max_coupling_sweeps {
+        while path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
@@ -681,6 +687,14 @@ impl<const D: usize> Bed<D> {
         (fire, tr, sweeps)
     }
 
+    /// Whether a relaxation left the bed load-bearing: converged jammed, or
+    /// stopped unconverged (at round-off: a cooled teflon checkerboard
+    /// stalled at a force residual of 3e-10) with overlaps left, which the
+    /// heat sweeps and Newton then finish (or fail, and the increment is cut).
+    fn loaded(&self, fire: &FireReport) -> bool {
+        fire.jammed || (!fire.converged && fire.max_overlap_rel > UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance)
+    }
+
     /// One increment to `target` (see the module comment).
     fn increment(&mut self, target: &[WallLoad]) -> Result<IncrementReport> {
         let n = self.n_particles();
@@ -703,7 +717,7 @@ impl<const D: usize> Bed<D> {
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let (pairs_on, walls_on) = load_bearing(&records, n);
             // load-bearing: a pair contact, or a particle held between walls
-            let jammed = fire.jammed && (!pairs_on.is_empty() || walls_on.iter().any(|&w| w >= 2));
+            let jammed = self.loaded(&fire) && (!pairs_on.is_empty() || walls_on.iter().any(|&w| w >= 2));
             let no_rattler = vec![false; n];
             let rattler = if !jammed {
                 vec![true; n]
@@ -734,7 +748,9 @@ impl<const D: usize> Bed<D> {
                 retries,
                 trust_region: tr,
                 coupling_sweeps: sweeps,
-                heat_converged: true,
+                // an unjammed increment solves no heat: its temperatures are
+                // not a steady solution (the reports skip the heat balance)
+                heat_converged: jammed,
             };
             let mut failure = None;
             let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
