@@ -14,14 +14,14 @@
 //! rebuilds the pattern and redoes the symbolic analysis.
 
 use super::LinearSystem;
-use faer::prelude::{Reborrow, Solve};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
+use faer::perm::PermRef;
+use faer::prelude::{Reborrow, Solve};
 use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering};
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::perm::PermRef;
 use faer::{Conj, Par, Side};
 use std::collections::HashMap;
 use std::sync::Arc;
