@@ -169,7 +169,13 @@ pub fn check<const D: usize>(bed: &Bed<D>, last: Option<&IncrementReport>) -> (f
         }
     }
     if !heat_converged {
-        warnings.push("heat solve of the unjammed bed did not converge: temperatures left as predicted".into());
+        // an unjammed increment does no heat solve (no loaded contact
+        // conducts, docs/beds.md); a jammed one that reports this failed it
+        warnings.push(if bed.jammed {
+            "heat solve did not converge: temperatures left as predicted".into()
+        } else {
+            "unjammed: no contact carries load, none conducts: no heat solve, temperatures kept (undetermined)".into()
+        });
     }
     let heat_in: f64 = s.walls.iter().map(|w| w.heat_w.abs()).sum::<f64>() / 2.0;
     let q_scale = heat_in.max(scales.max_conductance * 1.0);
