@@ -31,6 +31,10 @@ pub enum Error {
         tolerance: f64,
         worst_particle: usize,
     },
+    /// No convergence where the physics has no loaded steady state (the
+    /// solver's own error, with the diagnosis of why).
+    #[error("{solver}: {diagnosis}")]
+    NoSteadyState { diagnosis: String, solver: Box<Error> },
     /// The linear system is singular (a floating cluster the solver could not fix out).
     #[error("singular system at particle {particle}: {reason}")]
     Singular { particle: usize, reason: String },

@@ -137,3 +137,25 @@ fn an_open_chain_between_walls_at_different_temperatures_is_flagged() {
         assert!(!open, "eps {eps}, T_right {t_right}: flagged");
     }
 }
+
+/// Cooling one wall 200 K below T_ref at a stroke below the thermal
+/// contraction (ss304: alpha |dT| / 2 = 1.73e-3): the refusal names the
+/// cause, not only the residuals; above it the chain converges loaded.
+#[test]
+fn a_chain_cooled_away_from_its_walls_is_refused_with_the_cause() {
+    use hotpress::chain::{Chain, ChainLoad, ChainSpec};
+    use hotpress::load_path::PathOptions;
+    use hotpress::Material;
+    let spec = ChainSpec::new(Material::ss304(), 10, 3.175e-3);
+    let mut ch = Chain::new(spec.clone()).unwrap();
+    let e = ch
+        .solve(ChainLoad::strain(&spec, 1e-3, 293.0, 93.0).unwrap(), &PathOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no convergence at load step"), "{e}");
+    assert!(e.contains("pulls away from the walls"), "{e}");
+    let mut ch = Chain::new(spec.clone()).unwrap();
+    ch.solve(ChainLoad::strain(&spec, 2e-3, 293.0, 93.0).unwrap(), &PathOptions::default())
+        .unwrap();
+    assert!(ch.solution().wall_force_n > 0.0);
+}

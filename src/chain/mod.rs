@@ -285,9 +285,43 @@ impl Chain {
                     };
                 }
                 self.last = None;
-                Err(e)
+                Err(match self.cooled_away(&load) {
+                    Some(diagnosis) => Error::NoSteadyState {
+                        diagnosis,
+                        solver: Box::new(e),
+                    },
+                    None => e,
+                })
             }
         }
+    }
+
+    /// Why a failed solve may have no loaded answer: with both walls held,
+    /// a closed chain's steady temperatures are (nearly) linear from wall to
+    /// wall; if at those the particles' diameters sum to less than the
+    /// walls' distance, the chain pulls away from a wall, an open contact
+    /// conducts nothing, and no steady state with loaded contacts exists
+    /// (docs/extremes/ambiguous.md, "Cooling one wall below T_ref").
+    fn cooled_away(&self, load: &ChainLoad) -> Option<String> {
+        let sys = &self.system;
+        let held = |w: usize| matches!(sys.walls[w].thermal, WallThermal::Temperature { h_w } if h_w > 0.0);
+        if !(held(0) && held(1)) || load.t_left_k == load.t_right_k {
+            return None;
+        }
+        let n = sys.n_particles();
+        let length: f64 = (0..n)
+            .map(|i| {
+                let t = load.t_left_k + (load.t_right_k - load.t_left_k) * (i as f64 + 0.5) / n as f64;
+                2.0 * (sys.particles[i].radius_ref + sys.radius_change(i, t).0)
+            })
+            .sum();
+        let gap = self.spec.length_ref() + load.right_displacement_m - load.left_displacement_m;
+        (length < gap).then(|| {
+            format!(
+                "at the linear temperature profile a closed chain would have ({} K to {} K) the particles' diameters sum to {length:.6e} m, less than the walls' distance {gap:.6e} m: the cooled chain pulls away from the walls, an open contact conducts nothing, so no steady state with loaded contacts exists (the stroke is below the thermal contraction)",
+                load.t_left_k, load.t_right_k
+            )
+        })
     }
 
     /// Results of the current state.

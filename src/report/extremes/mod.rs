@@ -138,7 +138,10 @@ impl Cell {
     pub fn refuse_cooled(&mut self, e: impl std::fmt::Display, alpha: f64) {
         self.refuse(e);
         let shrink = alpha * -self.dt_k / 2.0;
-        if self.dt_k < 0.0 && self.h_w > 0.0 && self.eps > 0.0 && self.eps < shrink {
+        // the chain names this cause itself (Error::NoSteadyState); the FMU
+        // and coupled paths may carry only the solver's residuals
+        let named = self.message.contains("no steady state with loaded contacts");
+        if !named && self.dt_k < 0.0 && self.h_w > 0.0 && self.eps > 0.0 && self.eps < shrink {
             self.message = format!(
                 "{} [cause: the cooled particles shrink by about alpha (-dT) / 2 = {shrink:.2e} > eps = {:e}: \
                  no steady state with loaded contacts (ambiguous.md)]",
