@@ -11,6 +11,17 @@ use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
 use hotpress_coupler::multiscale::{InterfaceComponent, Port, Scheme};
 use std::path::Path;
 
+/// Newton at the interface to 1e-9, one load step: the options both FMI tests use.
+fn newton_options() -> DriverOptions {
+    DriverOptions {
+        scheme: Scheme::Newton,
+        interface_tolerance: 1e-9,
+        max_iterations: 100,
+        steps: 1,
+        heat_floor_w: 1e-12,
+    }
+}
+
 #[test]
 fn fmi_components_give_the_in_process_answer() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
@@ -23,13 +34,7 @@ fn fmi_components_give_the_in_process_answer() {
     let rod = fmi::load(&rp).unwrap();
     let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 3000, 3.175e-3);
     let case = CaseSpec::new(spec, 0.005, 293.0, 1493.0);
-    let o = DriverOptions {
-        scheme: Scheme::Newton,
-        interface_tolerance: 1e-9,
-        max_iterations: 100,
-        steps: 1,
-        heat_floor_w: 1e-12,
-    };
+    let o = newton_options();
     for zones in [Zones::Fixed(0, 0), Zones::Fixed(40, 40), Zones::Fixed(3000, 0)] {
         let a = setup::run_coupled(&case, ComponentBackend::InProcess, zones, o).unwrap();
         let b = setup::run_coupled(
@@ -84,13 +89,7 @@ fn fmi_components_give_the_in_process_answer() {
 #[test]
 fn fmi_components_report_their_validity_warnings() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let o = DriverOptions {
-        scheme: Scheme::Newton,
-        interface_tolerance: 1e-9,
-        max_iterations: 100,
-        steps: 1,
-        heat_floor_w: 1e-12,
-    };
+    let o = newton_options();
     let case =
         |m: &str, eps: f64, dt: f64| CaseSpec::new(ChainSpec::new(Material::preset(m).unwrap(), 1000, 3.175e-3), eps, 293.0, 293.0 + dt);
     let kinds = |w: &[String]| {

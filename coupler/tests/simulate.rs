@@ -6,21 +6,26 @@ use approx::assert_relative_eq;
 use hotpress_coupler::input_csv::InputTable;
 use hotpress_coupler::{simulate, Error, Fmu, ImportOptions, SimOptions, Status};
 
+/// 0 to 1 s in steps of 0.1 s with k = 3 and the input `input`, no logging, no watchdog.
+fn ramp_options(input: InputTable) -> SimOptions {
+    SimOptions {
+        start_time: 0.0,
+        stop_time: 1.0,
+        step: 0.1,
+        start_values: vec![("k".into(), "3".into())],
+        input: Some(input),
+        logging_on: false,
+        step_timeout: None,
+    }
+}
+
 #[test]
 fn integrates_an_interpolated_input_on_the_fmpy_grid() {
     for version in [2u8, 3] {
         let fmu = Fmu::load(&common::trivial_fmu(version), &ImportOptions::default()).unwrap();
         // u(t) = 2 t on [0, 1]; the FMU's Euler step uses u at the step start.
         let input = InputTable::parse("time,u\n0,0\n1,2\n").unwrap();
-        let o = SimOptions {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step: 0.1,
-            start_values: vec![("k".into(), "3".into())],
-            input: Some(input),
-            logging_on: false,
-            step_timeout: None,
-        };
+        let o = ramp_options(input);
         let t = simulate(&fmu, &o).unwrap();
         assert_eq!(t.names, vec!["y", "n"], "Real before Integer, as fmpy orders them");
         assert_eq!(t.rows.len(), 11);
@@ -186,15 +191,7 @@ fn the_watchdog_changes_no_result() {
     for version in [2u8, 3] {
         let fmu = Fmu::load(&common::trivial_fmu(version), &ImportOptions::default()).unwrap();
         let input = InputTable::parse("time,u\n0,0\n1,2\n").unwrap();
-        let mut o = SimOptions {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step: 0.1,
-            start_values: vec![("k".into(), "3".into())],
-            input: Some(input),
-            logging_on: false,
-            step_timeout: None,
-        };
+        let mut o = ramp_options(input);
         let inline = simulate(&fmu, &o).unwrap();
         o.step_timeout = Some(std::time::Duration::from_secs(60));
         let watched = simulate(&fmu, &o).unwrap();

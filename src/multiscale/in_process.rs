@@ -96,12 +96,7 @@ impl InterfaceComponent for ChainComponent {
     }
 
     fn warnings(&mut self) -> Result<Vec<String>> {
-        Ok(self
-            .solution
-            .iter()
-            .flat_map(|s| &s.warnings)
-            .map(|w| format!("{}: {}", w.kind, w.message))
-            .collect())
+        Ok(self.solution.iter().flat_map(|s| described(&s.warnings)).collect())
     }
 
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
@@ -204,12 +199,7 @@ impl InterfaceComponent for RodComponent {
     }
 
     fn warnings(&mut self) -> Result<Vec<String>> {
-        Ok(self
-            .solution
-            .iter()
-            .flat_map(|s| &s.warnings)
-            .map(|w| format!("{}: {}", w.kind, w.message))
-            .collect())
+        Ok(self.solution.iter().flat_map(|s| described(&s.warnings)).collect())
     }
 
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
@@ -218,4 +208,9 @@ impl InterfaceComponent for RodComponent {
             .as_ref()
             .map(|s| s.nodes.iter().map(|n| [n.x_m, n.displacement_m, n.temperature_k]).collect()))
     }
+}
+
+/// Validity warnings as the coupled result carries them: "kind: message".
+fn described(warnings: &[crate::validity::Warning]) -> impl Iterator<Item = String> + '_ {
+    warnings.iter().map(|w| format!("{}: {}", w.kind, w.message))
 }
