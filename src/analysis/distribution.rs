@@ -2,10 +2,10 @@
 //! with the fits the granular literature uses: the exponential tail
 //! P(f) ~ exp(-beta f) above the mean, and a power law for the heat.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One histogram bin: centre, probability density, count.
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct Bin {
     pub x: f64,
     pub density: f64,
@@ -13,14 +13,14 @@ pub struct Bin {
 }
 
 /// A fitted exponent with its standard error and how many samples it used.
-#[derive(Debug, Clone, Copy, Serialize, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, Default)]
 pub struct Fit {
     pub value: f64,
     pub std_error: f64,
     pub samples: usize,
 }
 
-#[derive(Debug, Clone, Serialize, Default)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default)]
 pub struct ForceDistribution {
     pub mean_force_n: f64,
     pub bins: Vec<Bin>,
@@ -89,7 +89,7 @@ pub fn force_distribution(forces: &[f64], width: f64) -> ForceDistribution {
     }
 }
 
-#[derive(Debug, Clone, Serialize, Default)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default)]
 pub struct HeatDistribution {
     pub mean_heat_w: f64,
     /// Logarithmic bins of q/<q>.

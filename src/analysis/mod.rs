@@ -7,9 +7,9 @@ pub mod distribution;
 use crate::assembly::ContactKind;
 use crate::bed::Bed;
 use distribution::{force_distribution, heat_distribution, ForceDistribution, HeatDistribution};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct WallSummary {
     pub name: String,
     /// Sum of contact forces on the wall (N, compressive positive).
@@ -22,7 +22,7 @@ pub struct WallSummary {
     pub contacts: usize,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BedSummary {
     pub particles: usize,
     pub rattlers: usize,

@@ -22,6 +22,18 @@ pub struct ReportArgs {
     /// Output folder (created).
     #[arg(long)]
     pub out: PathBuf,
+    /// chapter6 only: the primary pair alone (athermal, 493 K), one seed, no 3D cube.
+    #[arg(long)]
+    pub quick: bool,
+    /// chapter6 only: packings (deposition seeds) of the primary pair, 1-20.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=20))]
+    pub seeds: u64,
+    /// chapter6 only: spheres in the 3D cube, 0 (no cube) or 100-100000.
+    #[arg(long, default_value_t = 2000)]
+    pub cube: usize,
+    /// chapter6 only: do not run; write the page and figures again from OUT/cases.json.
+    #[arg(long)]
+    pub reanalyse: bool,
 }
 
 pub fn run(a: ReportArgs) -> anyhow::Result<()> {
@@ -30,7 +42,18 @@ pub fn run(a: ReportArgs) -> anyhow::Result<()> {
     match a.name {
         ReportName::Chapter3 => report::chapter3::run(&a.out),
         ReportName::Continuum => report::continuum::run(&a.out),
-        ReportName::Chapter6 => report::chapter6::run(&a.out),
+        ReportName::Chapter6 => {
+            if a.cube != 0 && !(100..=100_000).contains(&a.cube) {
+                anyhow::bail!("--cube: {} spheres is outside the allowed range, 0 (no cube) or 100-100000", a.cube);
+            }
+            let o = report::chapter6::Options {
+                quick: a.quick,
+                seeds: a.seeds,
+                cube: a.cube,
+                reanalyse: a.reanalyse,
+            };
+            report::chapter6::run(&a.out, &o)
+        }
         ReportName::Tradeoff => report::tradeoff::run(&a.out),
         ReportName::Extremes => report::extremes::run(&a.out),
     }
