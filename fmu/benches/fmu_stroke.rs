@@ -268,4 +268,30 @@ fn main() {
         solve * 1e6,
         solution * 1e6
     );
+    // the same figures as ledger rows, for `hotpress bench merge`
+    let row = |case: &str, t: &Times, baseline: Option<f64>| {
+        let m = median(t.wall.clone());
+        hotpress::bench::BenchRow {
+            case: case.into(),
+            size: N,
+            median_s: m,
+            min_s: t.wall.iter().copied().fold(f64::INFINITY, f64::min),
+            max_s: t.wall.iter().copied().fold(0.0, f64::max),
+            cpu_median_s: t.cpu_per_step(),
+            peak_memory_bytes: None,
+            iterations: iterations / 2,
+            baseline: baseline.map_or(String::new(), |b| format!("library {:.3e} s/step", b)),
+            ratio: baseline.map(|b| m / b),
+            note: format!(
+                "per warm step of a {STEPS}-step stroke, {} runs; CPU column: per step over whole runs; target 20 us",
+                2 * RUNS
+            ),
+        }
+    };
+    let rows = [
+        row("chain step through the library (Chain::solve + solution)", &l, None),
+        row("FMU doStep, chain, warm (FMI 2.0: set 2, doStep, get 5)", &f2, Some(ml)),
+        row("FMU doStep, chain, warm (FMI 3.0: set 2, doStep, get 5)", &f3, Some(ml)),
+    ];
+    hotpress::bench::write_rows_to_env(&rows).expect("writing HOTPRESS_BENCH_JSON");
 }

@@ -3,12 +3,13 @@
 //! never asserted in tests.
 
 pub mod chain;
+pub mod couple;
 pub mod memory;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of the performance ledger.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BenchRow {
     pub case: String,
     pub size: usize,
@@ -66,4 +67,14 @@ pub fn time<T>(repeats: usize, mut f: impl FnMut() -> T) -> (Timing, T) {
         cpu_median_s: cpu[cpu.len() / 2],
     };
     (t, last.unwrap())
+}
+
+/// Writes `rows` as JSON to the file named by HOTPRESS_BENCH_JSON, if set:
+/// how the cargo benches of the other crates hand their rows to
+/// `hotpress bench merge`, which prints the one ledger table.
+pub fn write_rows_to_env(rows: &[BenchRow]) -> std::io::Result<()> {
+    match std::env::var_os("HOTPRESS_BENCH_JSON") {
+        Some(p) => crate::atomic_write::write(std::path::Path::new(&p), serde_json::to_string_pretty(rows)?.as_bytes()),
+        None => Ok(()),
+    }
 }

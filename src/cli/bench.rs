@@ -1,6 +1,6 @@
 //! `hotpress bench [CASE]`: runs the benchmarks and prints one table.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use hotpress::bench::{self, BenchRow};
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
@@ -11,6 +11,10 @@ pub enum BenchCase {
     Bed,
     /// LIGGGHTS side by side (`--peer-cases`; LIGGGHTS is installed with apt if missing).
     Peer,
+    /// The README's main job (`hotpress couple --check-full`) as its own process at 1e5 and 1e6.
+    Couple,
+    /// Print one table of row files (`--from`: `hotpress bench --json` and the cargo benches' HOTPRESS_BENCH_JSON).
+    Merge,
 }
 
 #[derive(clap::Args)]
@@ -35,10 +39,26 @@ pub struct BenchArgs {
     /// Also write the rows as JSON.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
+    /// `merge`: the JSON row files to print as one table, in order.
+    #[arg(long, value_delimiter = ',')]
+    pub from: Vec<std::path::PathBuf>,
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
     let mut rows: Vec<BenchRow> = Vec::new();
+    if a.case == BenchCase::Merge {
+        if a.from.is_empty() {
+            anyhow::bail!("bench merge: --from needs at least one JSON row file");
+        }
+        for p in &a.from {
+            let text = std::fs::read_to_string(p).with_context(|| format!("bench merge: reading {}", p.display()))?;
+            let r: Vec<BenchRow> =
+                serde_json::from_str(&text).with_context(|| format!("bench merge: {} is not a list of bench rows", p.display()))?;
+            rows.extend(r);
+        }
+        print_table(&rows);
+        return Ok(());
+    }
     if matches!(a.case, BenchCase::All | BenchCase::Chain) {
         let sizes: Vec<usize> = [10, 1_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
         let r = bench::chain::run(&sizes, a.repeats);
@@ -67,6 +87,11 @@ pub fn run(a: BenchArgs) -> Result<()> {
             ..Default::default()
         };
         rows.extend(hotpress::peer::bench_rows(&a.peer_cases, &a.peer_out, &opts)?);
+    }
+    if matches!(a.case, BenchCase::All | BenchCase::Couple) {
+        let sizes: Vec<usize> = [100_000, 1_000_000].into_iter().filter(|&n| n <= a.max_n).collect();
+        let exe = std::env::current_exe()?;
+        rows.extend(bench::couple::rows(&exe, &sizes, a.repeats)?);
     }
     print_table(&rows);
     if let Some(p) = &a.json {
