@@ -2,6 +2,10 @@
 //! box bed, as wall thermal conditions and the final wall loads. Walls are
 //! indexed low then high per axis; the vertical axis is the last one.
 //! Cold walls are held at T_ref, walls not named hot or cold are insulated.
+//! The dissertation (section 6.6.3) names only the hot walls; where the
+//! other walls' condition decides whether heat flows at all (BC 3: with
+//! the sides insulated, a bed between two walls at one temperature is
+//! isothermal) they are held at T_ref.
 
 use crate::system::{WallLoad, WallThermal};
 use serde::{Deserialize, Serialize};
@@ -13,9 +17,10 @@ pub enum BoundaryCondition {
     TopHot,
     /// 2: the top wall moves; the side walls are hot; top and bottom at T_ref.
     SidesHot,
-    /// 3: the top wall moves; top and bottom walls hot; the sides insulated.
+    /// 3: the top wall moves; top and bottom walls hot; the sides at T_ref.
     TopBottomHot,
-    /// 4: the top and the right walls move (eps along each axis) and are hot; left and bottom at T_ref.
+    /// 4: the top and the right walls move (eps / 2 along each axis: the
+    /// dissertation's eps_x = eps_y = 0.04 at eps = 8%) and are hot; left and bottom at T_ref.
     TopRightMoveHot,
 }
 
@@ -35,11 +40,11 @@ impl BoundaryCondition {
         let mut t = vec![WallThermal::Insulated; 2 * d];
         let (bottom, top) = (2 * (d - 1), 2 * (d - 1) + 1);
         match self {
-            BoundaryCondition::TopHot | BoundaryCondition::TopBottomHot => {
+            BoundaryCondition::TopHot => {
                 t[bottom] = held;
                 t[top] = held;
             }
-            BoundaryCondition::SidesHot | BoundaryCondition::TopRightMoveHot => {
+            BoundaryCondition::SidesHot | BoundaryCondition::TopBottomHot | BoundaryCondition::TopRightMoveHot => {
                 for w in t.iter_mut() {
                     *w = held;
                 }
@@ -83,11 +88,11 @@ impl BoundaryCondition {
             }
             BoundaryCondition::TopRightMoveHot => {
                 l[top] = WallLoad {
-                    displacement_m: eps * size[v],
+                    displacement_m: 0.5 * eps * size[v],
                     temperature_k: t_hot,
                 };
                 l[1] = WallLoad {
-                    displacement_m: eps * size[0],
+                    displacement_m: 0.5 * eps * size[0],
                     temperature_k: t_hot,
                 };
             }

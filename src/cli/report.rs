@@ -34,6 +34,9 @@ pub struct ReportArgs {
     /// chapter6 only: do not run; write the page and figures again from OUT/cases.json.
     #[arg(long)]
     pub reanalyse: bool,
+    /// chapter6 only: run only the cases whose names start with one of these (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
 }
 
 pub fn run(a: ReportArgs) -> anyhow::Result<()> {
@@ -51,6 +54,7 @@ pub fn run(a: ReportArgs) -> anyhow::Result<()> {
                 seeds: a.seeds,
                 cube: a.cube,
                 reanalyse: a.reanalyse,
+                only: a.only.clone(),
             };
             report::chapter6::run(&a.out, &o)
         }

@@ -110,7 +110,9 @@ pub fn list(o: &Options) -> Vec<Case> {
         fractions: vec![0.5, 0.5],
         ..primary(String::new(), 493.0, 1, true)
     });
+    // The four boundary conditions at the dissertation's 393 K (6.6.3).
     for (name, bc) in [
+        ("bc1_top_hot", BoundaryCondition::TopHot),
         ("bc2_sides_hot", BoundaryCondition::SidesHot),
         ("bc3_top_bottom_hot", BoundaryCondition::TopBottomHot),
         ("bc4_top_right_move_hot", BoundaryCondition::TopRightMoveHot),
@@ -118,7 +120,7 @@ pub fn list(o: &Options) -> Vec<Case> {
         v.push(Case {
             name: name.into(),
             bc,
-            ..primary(String::new(), 493.0, 1, true)
+            ..primary(String::new(), 393.0, 1, true)
         });
     }
     if o.cube > 0 {
@@ -132,6 +134,9 @@ pub fn list(o: &Options) -> Vec<Case> {
                 ..primary(String::new(), t_hot, 1, true)
             });
         }
+    }
+    if !o.only.is_empty() {
+        v.retain(|c| o.only.iter().any(|p| c.name.starts_with(p.as_str())));
     }
     v
 }

@@ -155,7 +155,7 @@ pub fn draw(out: &Path, all: &[Outcome]) -> Result<()> {
     chart_of(
         out,
         "heat_distributions.png",
-        "q/<q>, final states, 493 K",
+        "q/<q>, final states of the heated cases",
         ("q/<q>", Scale::Log),
         ("P", Scale::Log),
         &variants,

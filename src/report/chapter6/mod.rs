@@ -39,6 +39,8 @@ pub struct Options {
     /// Do not run: read DIR/cases.json of an earlier run and write the
     /// tables and figures again.
     pub reanalyse: bool,
+    /// Run only the cases whose names start with one of these (empty: all).
+    pub only: Vec<String>,
 }
 
 impl Default for Options {
@@ -48,6 +50,7 @@ impl Default for Options {
             seeds: 3,
             cube: 2000,
             reanalyse: false,
+            only: Vec::new(),
         }
     }
 }

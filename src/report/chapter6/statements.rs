@@ -347,7 +347,7 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         let refs: Vec<&Outcome> = bcs.iter().map(|x| x.1).collect();
         if let Some((p, f)) = at_common(&refs) {
             row(
-                "A thermal gradient aligned with the applied force (BC1) gives more uniform forces than one across it (BC2) (6.7, 7)",
+                "A thermal gradient aligned with the applied force (BC1) gives more uniform forces than one across it (BC2) (6.6.3, 7; all four at 393 K)",
                 format!("at {}: BC1 {}, BC2 {}", mpa(p), fit(&f[0]), fit(&f[1])),
                 match sign(f[0].value - f[1].value, u2(&f[0], &f[1])) {
                     Sign::Larger => "agrees",
@@ -356,11 +356,20 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
                 },
                 "BC1 and BC2 compress the same packing the same way and differ in which walls are hot, i.e. where the particles expand; compared at equal stress the extra load of the expansion is taken out.".into(),
             );
+            row(
+                "The force distributions of BC1 and BC3 differ little: the direction of heat transfer against the force matters (6.6.3)",
+                format!("at {}: BC1 {}, BC3 {}", mpa(p), fit(&f[0]), fit(&f[2])),
+                match sign(f[0].value - f[2].value, u2(&f[0], &f[2])) {
+                    Sign::Same => "agrees (no significant difference)",
+                    _ => "differs",
+                },
+                "BC3 heats the bottom as well as the top: the expansion load is spread over the height instead of concentrated at the top, with the same packing and stroke.".into(),
+            );
             let max = f.iter().map(|x| x.value).fold(f64::NEG_INFINITY, f64::max);
             let b4 = &f[3];
             let clear = (0..3).all(|i| sign(b4.value - f[i].value, u2(b4, &f[i])) == Sign::Larger);
             row(
-                "Biaxial compaction (BC4, top and right walls moving) gives the most uniform contact forces (6.7, 7)",
+                "Biaxial compaction (BC4, top and right walls moving) gives the most uniform contact forces (6.6.3, 7)",
                 format!(
                     "at {}: {}",
                     mpa(p),
@@ -385,7 +394,7 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (_, v)| (l.min(*v), h.max(*v)));
             row(
-                "Heat distributions do not vary significantly among the four boundary conditions (6.7, figure 6.29)",
+                "Heat distributions do not vary significantly among the four boundary conditions (6.6.3, figure 6.29)",
                 format!("exponents {} (spread {:.2})", list(&gb, 2), hi - lo),
                 if hi - lo < 0.5 { "agrees" } else { "differs" },
                 "Which walls are hot sets where heat enters and leaves; with the same packing the network is nearly the same, so q/<q> changes only where the heat paths change direction (BC2 and BC4 take heat in from the sides).".into(),

@@ -25,7 +25,7 @@ pub fn readme(all: &[Outcome], o: &Options, complete: bool) -> String {
     stroke(&mut md, all);
     if complete {
         statements::write(&mut md, all, o);
-        let _ = writeln!(md, "\n## Figures\n\n- pf_primary.png: P(f) of the primary pair, semi-log, with the dissertation's exp(-1.3413 f).\n- beta_vs_stress.png: beta against the top-wall stress, every primary case and seed (how the cases are compared).\n- beta_vs_compaction.png: beta against the compaction past jamming.\n- beta_vs_temperature.png: beta against the top-wall temperature, at the final state and at the common stress.\n- heat_distribution_vs_compaction.png: q/<q> of the primary 493 K bed along the stroke.\n- heat_distributions.png: q/<q> of the heated variants (bidisperse, teflon/SS304, BC 2-4).\n- <case>_force_chains.png, <case>_heat_chains.png: the final state (the cube: its x-z section).");
+        let _ = writeln!(md, "\n## Figures\n\n- pf_primary.png: P(f) of the primary pair, semi-log, with the dissertation's exp(-1.3413 f).\n- beta_vs_stress.png: beta against the top-wall stress, every primary case and seed (how the cases are compared).\n- beta_vs_compaction.png: beta against the compaction past jamming.\n- beta_vs_temperature.png: beta against the top-wall temperature, at the final state and at the common stress.\n- heat_distribution_vs_compaction.png: q/<q> of the primary 493 K bed along the stroke.\n- heat_distributions.png: q/<q> of the heated variants (bidisperse, teflon/SS304 at 493 K; BC 1-4 at 393 K).\n- <case>_force_chains.png, <case>_heat_chains.png: the final state (the cube: its x-z section).");
     } else {
         let _ = writeln!(md, "\n(running: the statements and figures follow when every case has run)");
     }
