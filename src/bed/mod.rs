@@ -27,6 +27,7 @@
 
 pub mod bench;
 pub mod boundary;
+pub mod driven;
 pub mod energy;
 pub mod fire;
 pub mod picture;
@@ -218,6 +219,8 @@ pub struct Bed<const D: usize> {
     /// Take rattlers out of the solve (default). Off for lattices, whose
     /// particles carry load through two collinear contacts only.
     pub remove_rattlers: bool,
+    /// Particles held at a prescribed translation and temperature (`driven.rs`).
+    pub driven: driven::Driven,
 }
 
 impl<const D: usize> Bed<D> {
@@ -303,6 +306,7 @@ impl<const D: usize> Bed<D> {
             max_coupling_sweeps: 6,
             jammed: false,
             remove_rattlers: true,
+            driven: Default::default(),
         };
         bed.rebuild(None);
         Ok(bed)
@@ -353,7 +357,10 @@ impl<const D: usize> Bed<D> {
         let margin = self.margin_rel * r_min;
         let all = candidate_pairs(&positions, &radii, margin);
         let keep = |i: usize| excluded.is_none_or(|e| !e[i]);
-        let pairs: Vec<(usize, usize)> = all.into_iter().filter(|&(m, n)| keep(m) && keep(n)).collect();
+        let pairs: Vec<(usize, usize)> = all
+            .into_iter()
+            .filter(|&(m, n)| keep(m) && keep(n) && !self.driven.both(m, n))
+            .collect();
         let old_pairs: Vec<(usize, usize)> = self.system.pairs.iter().map(|p| (p.m, p.n)).collect();
         let old_walls: Vec<Vec<usize>> = self.system.walls.iter().map(|w| w.candidates.clone()).collect();
         let old = std::mem::replace(&mut self.state.geometry, empty_geometry());
@@ -470,6 +477,7 @@ impl<const D: usize> Bed<D> {
                 u[c] = d_lo + (x[c] - lo0) * rate;
             }
         }
+        self.driven.predict(&self.system, &self.loads, to, &mut du);
         du
     }
 
@@ -559,7 +567,13 @@ impl<const D: usize> Bed<D> {
     /// `damping`: the trust region's initial lambda (relative), to resume
     /// where the last minimisation ended instead of from overdamped.
     fn relax(&mut self, target: &[WallLoad], tighten: i32, damping: Option<f64>) -> (FireReport, Option<TrustRegionReport>) {
-        match self.relaxation {
+        // the trust region cannot hold particles: driven beds relax with FIRE
+        let relaxation = if self.driven.is_empty() {
+            self.relaxation
+        } else {
+            Relaxation::Fire
+        };
+        match relaxation {
             Relaxation::Fire => {
                 let opts = FireOptions {
                     force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(tighten),
@@ -568,7 +582,7 @@ impl<const D: usize> Bed<D> {
                 let radii = self.radii();
                 let start = self.positions();
                 let mut pos = start.clone();
-                let fixed = vec![false; pos.len()];
+                let fixed = self.driven.mask(pos.len());
                 let rep = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts);
                 let du: Vec<Vector<D>> = pos.iter().zip(&start).map(|(a, b)| a - b).collect();
                 let zeros = vec![0.0; du.len()];
@@ -652,8 +666,10 @@ impl<const D: usize> Bed<D> {
         while path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
-            let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
-            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && anchored[r / b]).collect();
+            let anchored = heat_anchored(&self.system, &records, &vec![false; n], &self.driven);
+            let heat: Vec<bool> = (0..n * b)
+                .map(|r| r % b == D && anchored[r / b] && !self.driven.is(r / b))
+                .collect();
             if !heat.iter().any(|&h| h) {
                 break;
             }
@@ -708,6 +724,7 @@ impl<const D: usize> Bed<D> {
         if let Some(t) = uniform {
             self.set_temperatures(&vec![t; n]);
         }
+        self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
         let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0);
         let mut retries = 0;
@@ -715,9 +732,10 @@ impl<const D: usize> Bed<D> {
             // rattlers from the load-bearing contacts of the relaxed state
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
-            let (pairs_on, walls_on) = load_bearing(&records, n);
+            let (pairs_on, mut walls_on) = load_bearing(&records, n);
             // load-bearing: a pair contact, or a particle held between walls
             let jammed = self.loaded(&fire) && (!pairs_on.is_empty() || walls_on.iter().any(|&w| w >= 2));
+            self.driven.add_support(&mut walls_on, D);
             let no_rattler = vec![false; n];
             let rattler = if !jammed {
                 vec![true; n]
@@ -733,10 +751,12 @@ impl<const D: usize> Bed<D> {
             }
             let b = D + 1;
             let heat_free = path != SolvePath::MechanicsOnly;
-            let mech: Vec<bool> = (0..n * b).map(|r| r % b < D && !rattler[r / b]).collect();
+            let mech: Vec<bool> = (0..n * b).map(|r| r % b < D && !rattler[r / b] && !self.driven.is(r / b)).collect();
             // rattlers (jammed) and floating clusters keep their temperature
-            let anchored = heat_anchored(&self.system, &records, if jammed { &rattler } else { &no_rattler });
-            let heat: Vec<bool> = (0..n * b).map(|r| r % b == D && heat_free && anchored[r / b]).collect();
+            let anchored = heat_anchored(&self.system, &records, if jammed { &rattler } else { &no_rattler }, &self.driven);
+            let heat: Vec<bool> = (0..n * b)
+                .map(|r| r % b == D && heat_free && anchored[r / b] && !self.driven.is(r / b))
+                .collect();
             let mut report = IncrementReport {
                 fire,
                 jammed,
@@ -844,10 +864,16 @@ fn empty_geometry<const D: usize>() -> Geometry<D> {
 }
 
 /// Which particles the heat solve may move: those joined to a held wall by
-/// overlapping contacts (see `rattlers::thermally_anchored`), rattlers excluded.
-fn heat_anchored<const D: usize>(sys: &ParticleSystem<D>, records: &[ContactRecord], rattler: &[bool]) -> Vec<bool> {
+/// overlapping contacts (see `rattlers::thermally_anchored`), rattlers
+/// excluded; driven particles are held, like walls.
+fn heat_anchored<const D: usize>(
+    sys: &ParticleSystem<D>,
+    records: &[ContactRecord],
+    rattler: &[bool],
+    driven: &driven::Driven,
+) -> Vec<bool> {
     let n = sys.n_particles();
-    let mut seeds = vec![false; n];
+    let mut seeds = driven.mask(n);
     let mut pairs = Vec::new();
     for r in records.iter().filter(|r| r.overlap_m > 0.0) {
         match r.kind {
