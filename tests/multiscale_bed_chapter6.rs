@@ -139,7 +139,7 @@ fn band_over_rod_on_the_chapter6_bed() {
     let coupled = coupled.unwrap();
     let ef = (coupled.right_force_n - full.right_force_n).abs() / full.right_force_n;
     let eq = (coupled.heat_flow_w - full.heat_flow_w).abs() / full.heat_flow_w.abs();
-    let et = layer_temperature_error(&full.field, &coupled.field, 2.0 * r, layers, col.band_base_m(band)) / 200.0;
+    let et = layer_temperature_error(&full.field, &coupled.field, 2.0 * r, layers, col.cut_m(band)) / 200.0;
     eprintln!(
         "band {band} of {layers} layers: force {:.6e} ({ef:.2e}), heat {:.6e} ({eq:.2e}), T profile {et:.2e} of dT; {} interface iterations; {coupled_cpu:.2} s CPU, speedup {:.2}",
         coupled.right_force_n,

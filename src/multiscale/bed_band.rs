@@ -1,18 +1,26 @@
 //! The 2D bed over the rod: the band of particles next to the moving,
 //! heated top wall is a bed (src/bed's public API), the box below it the 1D
-//! rod in uniaxial strain, joined at a flat interface wall. The band's
-//! bottom wall is the interface: its position and temperature come from the
-//! rod's top end, and the rod's top end takes the band's total force and heat
-//! flow (the scheme's Dirichlet-Dirichlet balance). In the column's port
-//! terms the band is a right zone: its left end is the interface wall, its
-//! right end the top wall; the rod's left end is the box's bottom wall.
+//! rod in uniaxial strain. The interface is the band's support layer: the
+//! discs within one diameter below the cut, driven particles
+//! (src/bed/driven.rs) that translate rigidly by the rod's top displacement
+//! and sit at its top temperature; the rod's top end takes the force and
+//! heat flow through the support's contacts with the band (the scheme's
+//! Dirichlet-Dirichlet balance). A flat interface wall instead (the first
+//! attempt) leaves a random band's lowest discs with gaps of up to R: the
+//! band is floppy again and does not carry the load (docs/multiscale.md).
+//! In the column's port terms the band is a right zone: its left end is the
+//! support layer, its right end the top wall; the rod's left end is the
+//! box's bottom wall.
 //!
 //! The column is counted in layers of one mean diameter (pitch 2 R_mean):
 //! a band of h layers holds the particles whose centres lie in the top h
-//! pitches of the box, shifted down onto a bottom wall of its own. The rod
-//! stands for the layers below: length (layers) x pitch, cross-section the
-//! box width times the slab depth the discs stand for, with the rod's
-//! effective-medium packing (`RodSpec::packing`) given by the caller.
+//! pitches of the box (above the cut), its support those whose centres lie
+//! within one pitch below the cut. The rod stands for the bed from the
+//! bottom wall to the support's mean centre height (where its top u and T
+//! are the support's), cross-section the box width times the slab depth the
+//! discs stand for, with the rod's effective-medium packing
+//! (`RodSpec::packing`) given by the caller. The band's own bottom wall is
+//! a dummy one radius below the support, moving with it, out of reach.
 //!
 //! Verified on the square lattice (tests/multiscale_bed.rs), where the
 //! layers are the lattice rows, the band's cut is a contact plane, and the
@@ -47,14 +55,32 @@ pub struct BandComponent {
     loads: Vec<WallLoad>,
     saved: Option<Bed<2>>,
     solved: bool,
-    /// Load increments per step (FIRE + Newton each).
+    /// Whether the bed holds the last successful evaluation (not the saved
+    /// state): the next step starts from it (warm start).
+    warm: bool,
+    /// Whether the left end is a driven support layer (else the bottom wall).
+    supported: bool,
+    /// Added to a particle's reference height in the bed for its height in the column's field.
+    x_offset_m: f64,
+    /// Load increments per step from the saved state.
     pub increments: usize,
+    /// Load increments per step from the previous evaluation (warm start).
+    pub warm_increments: usize,
+    /// Steps that started from the previous evaluation / from the saved state.
+    pub warm_steps: usize,
+    pub cold_steps: usize,
 }
 
 impl BandComponent {
-    pub fn new(name: &str, setup: BedSetup<2>, remove_rattlers: bool) -> Result<Self> {
+    /// `support`: a flag per particle of the driven support layer (driven by
+    /// the bottom wall's load), or `None` for a bed on its bottom wall.
+    pub fn new(name: &str, setup: BedSetup<2>, remove_rattlers: bool, support: Option<Vec<bool>>, x_offset_m: f64) -> Result<Self> {
         let mut bed = Bed::new(setup).map_err(|e| err(name, e))?;
         bed.remove_rattlers = remove_rattlers;
+        let supported = support.is_some();
+        if let Some(flag) = support {
+            bed.drive(flag, BOTTOM).map_err(|e| err(name, e))?;
+        }
         let loads = bed.loads.clone();
         Ok(BandComponent {
             name: name.into(),
@@ -62,12 +88,48 @@ impl BandComponent {
             loads,
             saved: None,
             solved: false,
+            warm: false,
+            supported,
+            x_offset_m,
             increments: 4,
+            warm_increments: 1,
+            warm_steps: 0,
+            cold_steps: 0,
         })
+    }
+
+    /// (force, heat) through the left end: the support's contacts with the
+    /// band, or the bottom wall's.
+    fn left_totals(&self) -> (f64, f64) {
+        if self.supported {
+            self.bed.driven_totals()
+        } else {
+            self.wall_totals(BOTTOM)
+        }
     }
 
     pub fn bed(&self) -> &Bed<2> {
         &self.bed
+    }
+
+    fn restore_saved(&mut self) -> Result<()> {
+        let b = self
+            .saved
+            .as_ref()
+            .ok_or_else(|| err(&self.name, "restore without a saved state"))?;
+        self.bed.clone_from(b);
+        Ok(())
+    }
+
+    fn solve(&mut self, increments: usize) -> Result<()> {
+        self.bed.advance(&self.loads, increments, 8).map_err(|e| err(&self.name, e))?;
+        if !self.bed.jammed {
+            return Err(err(&self.name, "the bed did not jam (carries no load) at these wall positions"));
+        }
+        if self.supported && self.wall_totals(BOTTOM).0 > 0.0 {
+            return Err(err(&self.name, "a band disc reached the dummy wall below the support layer"));
+        }
+        Ok(())
     }
 
     /// (force on the wall, compressive positive; heat from the bed into the wall) summed over its contacts.
@@ -96,12 +158,30 @@ impl InterfaceComponent for BandComponent {
         Ok(())
     }
 
+    /// Warm-started: from the previous evaluation when the last step
+    /// succeeded (the interface iterates are close, so one increment from
+    /// there is a small move of a jammed bed), from the step's saved state
+    /// when it failed or when the warm start fails (rollback).
     fn step(&mut self) -> Result<()> {
         self.solved = false;
-        self.bed.advance(&self.loads, self.increments, 8).map_err(|e| err(&self.name, e))?;
-        if !self.bed.jammed {
-            return Err(err(&self.name, "the bed did not jam (carries no load) at these wall positions"));
-        }
+        let first = if self.warm {
+            self.warm_steps += 1;
+            match self.solve(self.warm_increments) {
+                Ok(()) => Ok(()),
+                Err(_) => {
+                    log::debug!("{}: warm-started step failed; again from the saved state", self.name);
+                    self.warm = false;
+                    self.restore_saved()?;
+                    self.cold_steps += 1;
+                    self.solve(self.increments)
+                }
+            }
+        } else {
+            self.cold_steps += 1;
+            self.solve(self.increments)
+        };
+        self.warm = first.is_ok();
+        first?;
         self.solved = true;
         Ok(())
     }
@@ -111,8 +191,8 @@ impl InterfaceComponent for BandComponent {
             return Err(err(&self.name, "no solved state"));
         }
         Ok(match port {
-            Port::LeftForce => self.wall_totals(BOTTOM).0,
-            Port::LeftHeatFlow => self.wall_totals(BOTTOM).1,
+            Port::LeftForce => self.left_totals().0,
+            Port::LeftHeatFlow => self.left_totals().1,
             Port::RightForce => self.wall_totals(TOP).0,
             Port::RightHeatFlow => self.wall_totals(TOP).1,
             Port::LeftDisplacement => self.loads[BOTTOM].displacement_m,
@@ -124,20 +204,22 @@ impl InterfaceComponent for BandComponent {
 
     fn save(&mut self) -> Result<()> {
         self.saved = Some(self.bed.clone());
+        // a new step: its first evaluation starts from here
+        self.warm = false;
         Ok(())
     }
 
+    /// Keeps the last successful evaluation to warm-start the next (see
+    /// `step`); the saved state is restored only after a failure.
     fn restore(&mut self) -> Result<()> {
-        let b = self
-            .saved
-            .as_ref()
-            .ok_or_else(|| err(&self.name, "restore without a saved state"))?;
-        self.bed.clone_from(b);
         self.solved = false;
-        Ok(())
+        if self.warm {
+            return Ok(());
+        }
+        self.restore_saved()
     }
 
-    /// Every particle: (reference height above the bed's bottom wall, displacement along y, temperature).
+    /// Every free particle: (reference height in the column's field, displacement along y, temperature).
     fn profile(&mut self) -> Result<Option<Vec<[f64; 3]>>> {
         if !self.solved {
             return Ok(None);
@@ -150,7 +232,9 @@ impl InterfaceComponent for BandComponent {
             .iter()
             .zip(&pos)
             .zip(&self.bed.state.temperatures_k)
-            .map(|((p, x), &t)| [p.position_ref[1], x[1] - p.position_ref[1], t])
+            .enumerate()
+            .filter(|(i, _)| !self.bed.driven.is(*i))
+            .map(|(_, ((p, x), &t))| [p.position_ref[1] + self.x_offset_m, x[1] - p.position_ref[1], t])
             .collect();
         out.sort_by(|a, b| a[0].total_cmp(&b[0]));
         Ok(Some(out))
@@ -184,69 +268,94 @@ impl BedColumn {
         (self.packing.box_size[1] / self.pitch_m).round() as usize
     }
 
-    /// The cut of a band of the top `h` layers: the discs whose centres lie
-    /// in the top h pitches, and the height of its bottom wall in the box:
-    /// the lowest of their bottoms (a flat wall through a random packing
-    /// would cut discs; on a lattice this is the row boundary, h pitches
-    /// below the top).
-    fn cut(&self, h: usize) -> (Vec<usize>, f64) {
-        let big_h = self.packing.box_size[1];
-        if h >= self.layers() {
-            return ((0..self.packing.len()).collect(), 0.0);
+    /// Height of the cut of a band of the top `h` layers (m): h pitches below the top.
+    pub fn cut_m(&self, h: usize) -> f64 {
+        (self.packing.box_size[1] - h as f64 * self.pitch_m).max(0.0)
+    }
+
+    /// The band of the top `h` layers (the discs whose centres lie above the
+    /// cut) and its support (those whose centres lie within one pitch below it).
+    fn split(&self, h: usize) -> (Vec<usize>, Vec<usize>) {
+        let cut = self.cut_m(h);
+        let y = |i: usize| self.packing.positions[i][1];
+        let band = (0..self.packing.len()).filter(|&i| y(i) >= cut).collect();
+        let support = (0..self.packing.len())
+            .filter(|&i| y(i) < cut && y(i) >= cut - self.pitch_m)
+            .collect();
+        (band, support)
+    }
+
+    /// Length of the rod below a band of the top `h` layers (m): up to the
+    /// support's mean centre height, where the rod's top (u, T) is the
+    /// support's (on a lattice: half a pitch below the cut, so the rod
+    /// counts the support row's lower half-contact, as the 1D rod from
+    /// contact plane to contact plane does). No band: the box height.
+    pub fn rod_length_m(&self, h: usize) -> f64 {
+        if h == 0 {
+            return self.packing.box_size[1];
         }
-        let cut = big_h - h as f64 * self.pitch_m;
-        let kept: Vec<usize> = (0..self.packing.len()).filter(|&i| self.packing.positions[i][1] >= cut).collect();
-        let base = kept
+        let (_, support) = self.split(h);
+        if support.is_empty() {
+            return self.cut_m(h);
+        }
+        support.iter().map(|&i| self.packing.positions[i][1]).sum::<f64>() / support.len() as f64
+    }
+
+    /// The band of the top `h` layers (all of them for h = layers) as a bed
+    /// of its own: its setup, the support flags (driven by the bottom wall's
+    /// load; none for the full bed) and the offset of its reference heights
+    /// in the column's field (the driver places a right zone's profile at
+    /// (layers - h) pitches).
+    pub fn band(&self, h: usize) -> Result<(BedSetup<2>, Option<Vec<bool>>, f64)> {
+        let n = self.layers();
+        let big_h = self.packing.box_size[1];
+        let held = WallThermal::Temperature { h_w: self.h_wall };
+        if h >= n {
+            let setup = BedSetup {
+                packing: self.packing.clone(),
+                materials: self.materials.clone(),
+                wall_names: wall_names(2),
+                wall_thermal: vec![WallThermal::Insulated, WallThermal::Insulated, held, held],
+                laws: self.laws,
+            };
+            return Ok((setup, None, 0.0));
+        }
+        let (band, support) = self.split(h);
+        if band.is_empty() || support.is_empty() {
+            return Err(MultiscaleError::Invalid {
+                field: "band layers",
+                value: h.to_string(),
+                allowed: "a band holding at least one particle above a support layer",
+            });
+        }
+        // the dummy bottom wall: half a pitch below the support's lowest bottom, out of reach
+        let base = support
             .iter()
             .map(|&i| self.packing.positions[i][1] - self.packing.radii[i])
             .fold(big_h, f64::min)
-            .max(0.0);
-        (kept, base)
-    }
-
-    /// Height of the bottom wall of the band of the top `h` layers (m): the
-    /// length of the rod below it.
-    pub fn band_base_m(&self, h: usize) -> f64 {
-        self.cut(h).1
-    }
-
-    /// The band of the top `h` layers (all of them for h = layers) as a bed of its own.
-    pub fn band(&self, h: usize, interface_h_w: f64) -> Result<BedSetup<2>> {
-        let n = self.layers();
-        let big_h = self.packing.box_size[1];
-        let (kept, base) = self.cut(h);
+            - 0.5 * self.pitch_m;
         let mut p = Packing {
             positions: Vec::new(),
             radii: Vec::new(),
             materials: Vec::new(),
             box_size: Vector::<2>::new(self.packing.box_size[0], big_h - base),
         };
-        for i in kept {
+        let mut flag = Vec::new();
+        for (i, driven) in band.iter().map(|&i| (i, false)).chain(support.iter().map(|&i| (i, true))) {
             let x = self.packing.positions[i];
             p.positions.push(Vector::<2>::new(x[0], x[1] - base));
             p.radii.push(self.packing.radii[i]);
             p.materials.push(self.packing.materials[i]);
+            flag.push(driven);
         }
-        if p.positions.is_empty() {
-            return Err(MultiscaleError::Invalid {
-                field: "band layers",
-                value: h.to_string(),
-                allowed: "a band holding at least one particle",
-            });
-        }
-        let held = WallThermal::Temperature { h_w: self.h_wall };
-        let bottom = if h >= n {
-            held
-        } else {
-            WallThermal::Temperature { h_w: interface_h_w }
-        };
-        Ok(BedSetup {
+        let setup = BedSetup {
             packing: p,
             materials: self.materials.clone(),
             wall_names: wall_names(2),
-            wall_thermal: vec![WallThermal::Insulated, WallThermal::Insulated, bottom, held],
+            wall_thermal: vec![WallThermal::Insulated, WallThermal::Insulated, held, held],
             laws: self.laws,
-        })
+        };
+        Ok((setup, Some(flag), base - (n - h) as f64 * self.pitch_m))
     }
 }
 
@@ -270,10 +379,9 @@ impl ZoneFactory for BedColumnFactory<'_> {
 
     fn zone(&mut self, kind: ZoneKind, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let c = self.column;
-        let (setup, name) = match kind {
-            // the interface wall is a contact plane: perfect conduction (see mod.rs)
-            ZoneKind::Right => (c.band(n, f64::INFINITY)?, format!("band ({n} layers)")),
-            ZoneKind::Full => (c.band(c.layers(), c.h_wall)?, "full bed".to_string()),
+        let ((setup, support, x_offset), name) = match kind {
+            ZoneKind::Right => (c.band(n)?, format!("band ({n} layers)")),
+            ZoneKind::Full => (c.band(c.layers())?, "full bed".to_string()),
             ZoneKind::Left => {
                 return Err(MultiscaleError::Invalid {
                     field: "zones",
@@ -282,13 +390,13 @@ impl ZoneFactory for BedColumnFactory<'_> {
                 })
             }
         };
-        Ok(Box::new(BandComponent::new(&name, setup, c.remove_rattlers)?))
+        Ok(Box::new(BandComponent::new(&name, setup, c.remove_rattlers, support, x_offset)?))
     }
 
-    /// The rod below the band of the other layers: up to that band's bottom wall.
+    /// The rod below the band of the other layers: up to that band's support layer.
     fn rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let c = self.column;
-        let len = c.band_base_m(c.layers().saturating_sub(n));
+        let len = c.rod_length_m(c.layers().saturating_sub(n));
         self.rod_of_length(n, len)
     }
 
