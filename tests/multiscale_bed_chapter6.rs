@@ -34,6 +34,7 @@ use hotpress::chain::ChainSpec;
 use hotpress::continuum::RodSpec;
 use hotpress::effective::{AlphaForm, ExpansionModel, Packing as Medium, PackingDefinition};
 use hotpress::multiscale::bed_band::{layer_temperature_error, BedColumn, BedColumnFactory};
+use hotpress::multiscale::bed_calibration::calibrate;
 use hotpress::multiscale::setup::thread_cpu_s;
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::{Packing, SizeDistribution};
@@ -42,13 +43,31 @@ use hotpress::Material;
 use hotpress_coupler::multiscale::driver::{Driver, DriverOptions, Zones};
 use hotpress_coupler::multiscale::{Scheme, WallLoads};
 
-#[test]
-#[ignore = "known failure: the band cut from a jammed random bed does not jam on a flat wall; see the comment"]
-fn band_over_rod_on_the_chapter6_bed() {
-    let (r, width, band) = (4e-3, 0.4, 8);
+/// The comparison's figures: relative errors of the coupled run against the
+/// full bed, and the CPU times (s).
+#[derive(Debug)]
+#[allow(dead_code)] // read through Debug
+struct Outcome {
+    force: f64,
+    heat: f64,
+    /// max layer |T_coupled - T_full| / (T_top - T_bottom)
+    temperature: f64,
+    full_cpu: f64,
+    coupled_cpu: f64,
+    calibration_cpu: f64,
+    iterations: usize,
+}
+
+/// The protocol of the module comment on a deposit of `count` discs in a box
+/// `width` wide. `recalibrate`: after the coupled run, calibrate the rod
+/// again at the strain the rod took there and run the coupled case again
+/// (the outcome is the second run's, its CPU time the two runs' and both
+/// calibrations').
+fn compare(count: usize, width: f64, band: usize, recalibrate: bool) -> Outcome {
+    let r = 4e-3;
     let m = Material::ss304();
     let p = deposit::<2>(&DepositionSpec {
-        count: 2077,
+        count,
         width_m: vec![width],
         sizes: SizeDistribution::Monodisperse { radius_m: r },
         material_fractions: vec![],
@@ -86,20 +105,26 @@ fn band_over_rod_on_the_chapter6_bed() {
         materials: p.materials.clone(),
         box_size: Vector::<2>::new(width, hj),
     };
+    // (w is the worst overlap over the smaller radius: shrinking both radii
+    // by w/2 of themselves closes it exactly; the first attempt's 2 w opened
+    // every contact by at least 3 w R)
     let (w, _) = jammed.worst_overlap();
     for x in jammed.radii.iter_mut() {
-        *x *= 1.0 - 2.0 * w;
+        *x *= 1.0 - 0.5 * w;
     }
     jammed.validate().unwrap();
     let layers = (hj / (2.0 * r)).round() as usize;
     let chain = ChainSpec::new(m.clone(), layers, r);
-    let mut rod = RodSpec::for_chain(&chain, layers, ExpansionModel::Improved(AlphaForm::Full));
+    // the approximate alpha~ (5.26): with the full form (5.25) the rod's
+    // stress is the simple cubic pair law and does not depend on phi Z
+    let mut rod = RodSpec::for_chain(&chain, layers, ExpansionModel::Improved(AlphaForm::Approx));
+    // the first attempt's effective medium, the calibration's start
     let phi3 = 2.0 / 3.0 * s.packing_fraction;
     rod.packing = Medium {
         definition: PackingDefinition::Reference,
         coordination: phi3 * s.coordination / (std::f64::consts::PI / 6.0),
     };
-    let col = BedColumn {
+    let mut col = BedColumn {
         packing: jammed,
         materials: vec![m],
         laws: Laws::default(),
@@ -110,9 +135,24 @@ fn band_over_rod_on_the_chapter6_bed() {
         rod_cells_max: 200,
         remove_rattlers: true,
     };
+    let strain = 0.025;
+    let c0 = thread_cpu_s();
+    let cal = calibrate(&col, band, strain, 10.0).unwrap();
+    let mut calibration_cpu = thread_cpu_s() - c0;
+    let show = |cal: &hotpress::multiscale::bed_calibration::Calibration, at: f64, cpu: f64| {
+        eprintln!(
+            "calibration at strain {at:.4} on the bottom {band} layers ({} discs + {} lid), {cpu:.2} s CPU: Z {:.4}, area {:.4e} m^2; sample F {:.5e} N Q {:.5e} W, rod {:.5e} N {:.5e} W",
+            cal.discs.0, cal.discs.1, cal.coordination, cal.area_m2, cal.sample.0, cal.sample.1, cal.rod.0, cal.rod.1
+        )
+    };
+    show(&cal, strain, calibration_cpu);
+    // the fit reproduces the sample (Newton on the logs to 1e-9)
+    assert!((cal.rod.0 / cal.sample.0 - 1.0).abs() <= 1e-8 && (cal.rod.1 / cal.sample.1 - 1.0).abs() <= 1e-8);
+    col.rod.packing.coordination = cal.coordination;
+    col.area_m2 = cal.area_m2;
     let loads = WallLoads {
         left_displacement_m: 0.0,
-        right_displacement_m: 0.025 * hj,
+        right_displacement_m: strain * hj,
         t_left_k: 293.0,
         t_right_k: 493.0,
     };
@@ -131,22 +171,98 @@ fn band_over_rod_on_the_chapter6_bed() {
     };
     let (full, full_cpu) = run(Zones::Fixed(layers, 0));
     let full = full.unwrap();
-    let (coupled, coupled_cpu) = run(Zones::Fixed(0, band));
     eprintln!(
-        "jammed at {e_jam}: Z {:.3}, area fraction {:.3}, {layers} layers; full: force {:.6e} N, heat {:.6e} W, {full_cpu:.2} s CPU",
+        "{count} discs jammed at {e_jam} (worst overlap {w:.3e} R): Z {:.3}, area fraction {:.3}, {layers} layers; full: force {:.6e} N, heat {:.6e} W, {full_cpu:.2} s CPU",
         s.coordination, s.packing_fraction, full.right_force_n, full.heat_flow_w
     );
-    let coupled = coupled.unwrap();
-    let ef = (coupled.right_force_n - full.right_force_n).abs() / full.right_force_n;
-    let eq = (coupled.heat_flow_w - full.heat_flow_w).abs() / full.heat_flow_w.abs();
-    let et = layer_temperature_error(&full.field, &coupled.field, 2.0 * r, layers, col.cut_m(band)) / 200.0;
+    let (coupled, mut coupled_cpu) = run(Zones::Fixed(0, band));
+    let mut coupled = coupled.unwrap();
+    if recalibrate {
+        let ef = (coupled.right_force_n - full.right_force_n).abs() / full.right_force_n;
+        let eq = (coupled.heat_flow_w - full.heat_flow_w).abs() / full.heat_flow_w.abs();
+        let at = -coupled.interfaces[0][1] / col.rod_length_m(band);
+        eprintln!("first pass: force {ef:.2e}, heat {eq:.2e}; the rod's strain {at:.4}");
+        let c0 = thread_cpu_s();
+        let cal = calibrate(&col, band, at, 10.0).unwrap();
+        let cpu = thread_cpu_s() - c0;
+        calibration_cpu += cpu;
+        show(&cal, at, cpu);
+        col.rod.packing.coordination = cal.coordination;
+        col.area_m2 = cal.area_m2;
+        let run = |zones| {
+            let mut f = BedColumnFactory { column: &col };
+            let c0 = thread_cpu_s();
+            let out = Driver::new(&mut f, o).unwrap().run(loads, zones);
+            (out, thread_cpu_s() - c0)
+        };
+        let (again, cpu) = run(Zones::Fixed(0, band));
+        coupled = again.unwrap();
+        coupled_cpu += cpu;
+    }
+    // balance: the rod's bottom force is the band's top force (frictionless
+    // sides: the same vertical force at every cut), to the interface
+    // iteration's tolerance (1e-6 of the zone's scales; 1e-4 allows the
+    // column-to-zone ratio N/n ~ 5 and the test on the step)
+    let balance = (coupled.left_force_n - coupled.right_force_n).abs() / coupled.right_force_n;
+    assert!(
+        balance <= 1e-4,
+        "rod bottom {:e} N vs band top {:e} N",
+        coupled.left_force_n,
+        coupled.right_force_n
+    );
+    // where the stroke goes: mean displacement of every 4th layer (from the bottom), full and coupled
+    let mean_u = |f: &[[f64; 3]], k: usize| {
+        let (lo, hi) = (k as f64 * 2.0 * r, (k + 1) as f64 * 2.0 * r);
+        let v: Vec<f64> = f.iter().filter(|p| p[0] >= lo && p[0] < hi).map(|p| p[1]).collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    let prof: Vec<String> = (0..layers)
+        .step_by(4)
+        .map(|k| format!("{k}: {:.3e}/{:.3e}", mean_u(&full.field, k), mean_u(&coupled.field, k)))
+        .collect();
     eprintln!(
-        "band {band} of {layers} layers: force {:.6e} ({ef:.2e}), heat {:.6e} ({eq:.2e}), T profile {et:.2e} of dT; {} interface iterations; {coupled_cpu:.2} s CPU, speedup {:.2}",
+        "layer mean displacement (m), full/coupled: {}; interfaces {:?}",
+        prof.join(", "),
+        coupled.interfaces
+    );
+    let force = (coupled.right_force_n - full.right_force_n).abs() / full.right_force_n;
+    let heat = (coupled.heat_flow_w - full.heat_flow_w).abs() / full.heat_flow_w.abs();
+    let temperature = layer_temperature_error(&full.field, &coupled.field, 2.0 * r, layers, col.cut_m(band)) / 200.0;
+    eprintln!(
+        "band {band} of {layers} layers: force {:.6e} ({force:.2e}), heat {:.6e} ({heat:.2e}), T profile {temperature:.2e} of dT; {} interface iterations; {coupled_cpu:.2} s CPU, speedup {:.2} ({:.2} with the calibration)",
         coupled.right_force_n,
         coupled.heat_flow_w,
         coupled.interface_iterations,
-        full_cpu / coupled_cpu
+        full_cpu / coupled_cpu,
+        full_cpu / (coupled_cpu + calibration_cpu)
     );
+    Outcome {
+        force,
+        heat,
+        temperature,
+        full_cpu,
+        coupled_cpu,
+        calibration_cpu,
+        iterations: coupled.interface_iterations,
+    }
+}
+
+#[test]
+#[ignore = "known failure (force 4.4x, heat 1.96x the full bed's: see the module comment); full size, ~1 min CPU; run with --ignored"]
+fn band_over_rod_on_the_chapter6_bed() {
+    let o = compare(2077, 0.4, 8, true);
+    eprintln!("{o:?}");
     // the target
-    assert!(ef <= 1e-2 && eq <= 1e-2 && et <= 1e-2, "force {ef:.2e}, heat {eq:.2e}, T {et:.2e}");
+    assert!(o.force <= 1e-2 && o.heat <= 1e-2 && o.temperature <= 1e-2, "{o:?}");
+}
+
+/// In CI: on a small deposit the band over the calibrated rod converges,
+/// the calibration reproduces its sample and the column balances (asserted
+/// in `compare`); the errors against the full bed are printed, not
+/// asserted: they miss the 1% (module comment).
+#[test]
+fn band_over_rod_on_a_small_deposit() {
+    let o = compare(300, 0.12, 6, false);
+    eprintln!("{o:?}");
+    assert!(o.iterations <= 20, "{o:?}");
 }

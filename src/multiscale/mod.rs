@@ -18,6 +18,7 @@
 //! difference is second order in alpha times the temperature step of one contact.
 
 pub mod bed_band;
+pub mod bed_calibration;
 pub mod fmi;
 pub mod in_process;
 pub mod setup;
