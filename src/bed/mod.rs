@@ -751,7 +751,9 @@ impl<const D: usize> Bed<D> {
             }
             let b = D + 1;
             let heat_free = path != SolvePath::MechanicsOnly;
-            let mech: Vec<bool> = (0..n * b).map(|r| r % b < D && !rattler[r / b] && !self.driven.is(r / b)).collect();
+            let mech: Vec<bool> = (0..n * b)
+                .map(|r| r % b < D && !rattler[r / b] && !self.driven.holds(r / b, r % b))
+                .collect();
             // rattlers (jammed) and floating clusters keep their temperature
             let anchored = heat_anchored(&self.system, &records, if jammed { &rattler } else { &no_rattler }, &self.driven);
             let heat: Vec<bool> = (0..n * b)
