@@ -29,6 +29,7 @@ fn column(nx: usize, ny: usize, r: f64) -> BedColumn {
         pitch_m: 2.0 * r,
         rod_cells_max: 200,
         remove_rattlers: false,
+        support_lateral_free: false,
     }
 }
 

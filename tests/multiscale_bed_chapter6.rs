@@ -63,7 +63,8 @@ struct Outcome {
 /// again at the strain the rod took there and run the coupled case again
 /// (the outcome is the second run's, its CPU time the two runs' and both
 /// calibrations').
-fn compare(count: usize, width: f64, band: usize, recalibrate: bool) -> Outcome {
+/// `lateral_free`: the support's and the lid's discs free sideways.
+fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_free: bool) -> Outcome {
     let r = 4e-3;
     let m = Material::ss304();
     let p = deposit::<2>(&DepositionSpec {
@@ -134,6 +135,7 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool) -> Outcome 
         pitch_m: 2.0 * r,
         rod_cells_max: 200,
         remove_rattlers: true,
+        support_lateral_free: lateral_free,
     };
     let strain = 0.025;
     let c0 = thread_cpu_s();
@@ -250,7 +252,16 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool) -> Outcome 
 #[test]
 #[ignore = "known failure (force 4.4x, heat 1.96x the full bed's: see the module comment); full size, ~1 min CPU; run with --ignored"]
 fn band_over_rod_on_the_chapter6_bed() {
-    let o = compare(2077, 0.4, 8, true);
+    let o = compare(2077, 0.4, 8, true, false);
+    eprintln!("{o:?}");
+    // the target
+    assert!(o.force <= 1e-2 && o.heat <= 1e-2 && o.temperature <= 1e-2, "{o:?}");
+}
+
+#[test]
+#[ignore = "known failure (see the module comment); full size, ~1 min CPU; run with --ignored"]
+fn band_over_rod_on_the_chapter6_bed_support_free_sideways() {
+    let o = compare(2077, 0.4, 8, true, true);
     eprintln!("{o:?}");
     // the target
     assert!(o.force <= 1e-2 && o.heat <= 1e-2 && o.temperature <= 1e-2, "{o:?}");
@@ -262,7 +273,7 @@ fn band_over_rod_on_the_chapter6_bed() {
 /// asserted: they miss the 1% (module comment).
 #[test]
 fn band_over_rod_on_a_small_deposit() {
-    let o = compare(300, 0.12, 6, false);
+    let o = compare(300, 0.12, 6, false, false);
     eprintln!("{o:?}");
     assert!(o.iterations <= 20, "{o:?}");
 }

@@ -32,6 +32,12 @@ pub struct Driven {
     pub flag: Vec<bool>,
     /// The wall whose load is the driven particles' (translation along its normal, temperature).
     pub wall: usize,
+    /// Hold only the coordinate along the wall's normal (and the
+    /// temperature): the others are free unknowns, so that a driven layer
+    /// does not forbid its discs the sideways relaxation of a random bed.
+    pub lateral_free: bool,
+    /// The axis of the wall's normal.
+    pub axis: usize,
 }
 
 impl Driven {
@@ -47,6 +53,12 @@ impl Driven {
     /// A flag per particle (all false when none are driven).
     pub fn mask(&self, n: usize) -> Vec<bool> {
         (0..n).map(|i| self.is(i)).collect()
+    }
+
+    /// Whether coordinate `c` of particle `i` is held (its temperature is, when driven).
+    #[inline]
+    pub fn holds(&self, i: usize, c: usize) -> bool {
+        self.is(i) && (!self.lateral_free || c == self.axis)
     }
 
     /// Whether the pair is left out of the bed: both driven.
@@ -136,7 +148,13 @@ impl<const D: usize> Bed<D> {
                 &format!("0 to {}", self.system.walls.len() - 1),
             ));
         }
-        self.driven = Driven { flag, wall };
+        let axis = self.system.walls[wall].normal.iamax();
+        self.driven = Driven {
+            flag,
+            wall,
+            lateral_free: false,
+            axis,
+        };
         let t = self.driven.temperatures(&self.state.temperatures_k, &self.loads);
         self.set_temperatures(&t);
         let ex = self.rattler.clone();

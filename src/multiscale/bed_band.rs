@@ -74,12 +74,20 @@ pub struct BandComponent {
 impl BandComponent {
     /// `support`: a flag per particle of the driven support layer (driven by
     /// the bottom wall's load), or `None` for a bed on its bottom wall.
-    pub fn new(name: &str, setup: BedSetup<2>, remove_rattlers: bool, support: Option<Vec<bool>>, x_offset_m: f64) -> Result<Self> {
+    pub fn new(
+        name: &str,
+        setup: BedSetup<2>,
+        remove_rattlers: bool,
+        support: Option<Vec<bool>>,
+        lateral_free: bool,
+        x_offset_m: f64,
+    ) -> Result<Self> {
         let mut bed = Bed::new(setup).map_err(|e| err(name, e))?;
         bed.remove_rattlers = remove_rattlers;
         let supported = support.is_some();
         if let Some(flag) = support {
             bed.drive(flag, BOTTOM).map_err(|e| err(name, e))?;
+            bed.driven.lateral_free = lateral_free;
         }
         let loads = bed.loads.clone();
         Ok(BandComponent {
@@ -260,6 +268,9 @@ pub struct BedColumn {
     pub rod_cells_max: usize,
     /// Take rattlers out of the bed solves (off for lattices).
     pub remove_rattlers: bool,
+    /// Leave the support layer's (and the calibration lid's) discs free
+    /// sideways: only their height and temperature are driven (`Driven::lateral_free`).
+    pub support_lateral_free: bool,
 }
 
 impl BedColumn {
@@ -390,7 +401,14 @@ impl ZoneFactory for BedColumnFactory<'_> {
                 })
             }
         };
-        Ok(Box::new(BandComponent::new(&name, setup, c.remove_rattlers, support, x_offset)?))
+        Ok(Box::new(BandComponent::new(
+            &name,
+            setup,
+            c.remove_rattlers,
+            support,
+            c.support_lateral_free,
+            x_offset,
+        )?))
     }
 
     /// The rod below the band of the other layers: up to that band's support layer.

@@ -121,6 +121,7 @@ pub fn calibrate(column: &BedColumn, h: usize, strain: f64, dt_k: f64) -> Result
     let mut bed = Bed::<2>::new(setup).map_err(err)?;
     bed.remove_rattlers = column.remove_rattlers;
     bed.drive(flag, TOP).map_err(err)?;
+    bed.driven.lateral_free = column.support_lateral_free;
     let t_ref = column.laws.t_ref_k;
     let stroke = strain * length;
     let mut loads = vec![
