@@ -3,29 +3,27 @@
 //! deposit is floppy until it jams (~17% compaction, docs/beds.md) and the
 //! rod is stiff from its first contact, so the comparison starts at the
 //! jamming point: the deposit is compacted (isothermal, the chapter 6 strain
-//! list) until jammed, its discs shrunk by the largest overlap (1e-6 R
-//! scale) to make a touching reference packing, and from there the full bed
-//! and the band of the top 8 layers (the discs whose centres lie in the top
-//! 8 pitches, on a flat wall at the lowest of their bottoms) over the rod
-//! (up to that wall) are both compressed by 2.5%
-//! of the height with the top wall at 493 K. The rod has the band's
-//! cross-section (width x 2R) and the effective medium of the jammed bed:
-//! phi Z from the measured coordination and area fraction (the 3D volume
-//! fraction of the monolayer slab, 2/3 of the area fraction).
+//! list) until jammed, its discs shrunk by half the largest overlap to make
+//! a touching reference packing, and from there the full bed and the band
+//! of the top 8 layers (the discs whose centres lie in the top 8 pitches,
+//! on a driven support layer of the discs within one pitch below) over the
+//! rod are both compressed by 2.5% of the height with the top wall at
+//! 493 K. The rod (approximate alpha~, 5.26) has phi Z and cross-section
+//! fitted to a sample of the bottom 8 layers (`bed_calibration.rs`).
 //!
-//! Run with --ignored (~2 min on the 2-core machine); it prints the errors
-//! and both CPU times.
+//! Run with --ignored (~2.5 min wall each on the loaded 2-core machine); it
+//! prints the calibration, the errors, the layer-mean displacements of both
+//! runs and the CPU times. CI runs the same protocol on 300 discs.
 //!
-//! Known failure (2026-12-17): the deposit jams at 17% (Z 5.01, area
-//! fraction 0.878, 37 layers); the full bed from there to +2.5% at 493 K
-//! takes 17.5-19.4 s CPU (top force 4.1486e4 N, heat flow 2.2626 W). The
-//! band does not jam at the rod's interface position ("the bed did not jam
-//! (carries no load) at these wall positions"): its lowest discs rested on
-//! discs below the cut and now face a flat wall with gaps of up to R, so the
-//! band is floppy again and needs its own compaction before it carries the
-//! load. A random bed needs an interface that keeps the discs' support (an
-//! overlap region of particles and continuum, or a wall shaped by the
-//! discs below the cut), not a flat wall; see docs/multiscale.md.
+//! Known failure (2026-12-17, docs/multiscale.md "The 2D band over the
+//! rod"): the band converges (5 interface iterations, 4.9x less CPU than
+//! the full bed) but its top force is 5.4x the full bed's and its heat flow
+//! 1.96x (errors 4.4 and 0.96): the deposit is graded in height (the full bed's strain is ~0.9%
+//! in the bottom 8 layers, ~2.2% in the middle, ~5% at the top), so the
+//! sample of the bottom layers makes the rod too stiff, and a rigidly
+//! driven layer forbids its neighbours the non-affine relaxation of a
+//! marginally jammed packing (on the small deposit, whose strain is
+//! uniform, the sample is 2.6x stiffer than the same discs in the full bed).
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -250,7 +248,7 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
 }
 
 #[test]
-#[ignore = "known failure (force 4.4x, heat 1.96x the full bed's: see the module comment); full size, ~1 min CPU; run with --ignored"]
+#[ignore = "known failure (force error 4.4, heat 0.96 against the full bed: see the module comment); full size, ~1 min CPU; run with --ignored"]
 fn band_over_rod_on_the_chapter6_bed() {
     let o = compare(2077, 0.4, 8, true, false);
     eprintln!("{o:?}");

@@ -190,7 +190,7 @@ pub fn calibrate(column: &BedColumn, h: usize, strain: f64, dt_k: f64) -> Result
         let (rb, _) = resid([x[0], x[1] + h])?;
         let j = [[(ra[0] - r[0]) / h, (rb[0] - r[0]) / h], [(ra[1] - r[1]) / h, (rb[1] - r[1]) / h]];
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        if !(det.abs() > 1e-12) {
+        if det.abs() <= 1e-12 || !det.is_finite() {
             break;
         }
         let dx = [(-r[0] * j[1][1] + r[1] * j[0][1]) / det, (r[0] * j[1][0] - r[1] * j[0][0]) / det];
