@@ -30,6 +30,7 @@ fn column(nx: usize, ny: usize, r: f64) -> BedColumn {
         rod_cells_max: 200,
         remove_rattlers: false,
         support_lateral_free: false,
+        warm_start: true,
     }
 }
 

@@ -134,6 +134,7 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
         rod_cells_max: 200,
         remove_rattlers: true,
         support_lateral_free: lateral_free,
+        warm_start: true,
     };
     let strain = 0.025;
     let c0 = thread_cpu_s();
@@ -199,6 +200,23 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
         coupled = again.unwrap();
         coupled_cpu += cpu;
     }
+    // the same case with every band solve from the step's saved state (no warm start)
+    let mut cold_col = col.clone();
+    cold_col.warm_start = false;
+    let c0 = thread_cpu_s();
+    let cold = Driver::new(&mut BedColumnFactory { column: &cold_col }, o)
+        .unwrap()
+        .run(loads, Zones::Fixed(0, band))
+        .unwrap();
+    let cold_cpu = thread_cpu_s() - c0;
+    eprintln!(
+        "without warm starts: force {:.6e} N, heat {:.6e} W ({:.2e} and {:.2e} from the warm-started run), {} interface iterations, {cold_cpu:.2} s CPU",
+        cold.right_force_n,
+        cold.heat_flow_w,
+        (cold.right_force_n - coupled.right_force_n).abs() / coupled.right_force_n,
+        (cold.heat_flow_w - coupled.heat_flow_w).abs() / coupled.heat_flow_w.abs(),
+        cold.interface_iterations
+    );
     // balance: the rod's bottom force is the band's top force (frictionless
     // sides: the same vertical force at every cut), to the interface
     // iteration's tolerance (1e-6 of the zone's scales; 1e-4 allows the

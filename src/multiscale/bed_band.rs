@@ -66,6 +66,8 @@ pub struct BandComponent {
     pub increments: usize,
     /// Load increments per step from the previous evaluation (warm start).
     pub warm_increments: usize,
+    /// Start a step from the previous evaluation when it succeeded (default).
+    pub warm_start: bool,
     /// Steps that started from the previous evaluation / from the saved state.
     pub warm_steps: usize,
     pub cold_steps: usize,
@@ -101,6 +103,7 @@ impl BandComponent {
             x_offset_m,
             increments: 4,
             warm_increments: 1,
+            warm_start: true,
             warm_steps: 0,
             cold_steps: 0,
         })
@@ -188,7 +191,7 @@ impl InterfaceComponent for BandComponent {
             self.cold_steps += 1;
             self.solve(self.increments)
         };
-        self.warm = first.is_ok();
+        self.warm = first.is_ok() && self.warm_start;
         first?;
         self.solved = true;
         Ok(())
@@ -271,6 +274,8 @@ pub struct BedColumn {
     /// Leave the support layer's (and the calibration lid's) discs free
     /// sideways: only their height and temperature are driven (`Driven::lateral_free`).
     pub support_lateral_free: bool,
+    /// Warm-start the band's solves from the previous evaluation (`BandComponent::step`).
+    pub warm_start: bool,
 }
 
 impl BedColumn {
@@ -401,14 +406,9 @@ impl ZoneFactory for BedColumnFactory<'_> {
                 })
             }
         };
-        Ok(Box::new(BandComponent::new(
-            &name,
-            setup,
-            c.remove_rattlers,
-            support,
-            c.support_lateral_free,
-            x_offset,
-        )?))
+        let mut band = BandComponent::new(&name, setup, c.remove_rattlers, support, c.support_lateral_free, x_offset)?;
+        band.warm_start = c.warm_start;
+        Ok(Box::new(band))
     }
 
     /// The rod below the band of the other layers: up to that band's support layer.
