@@ -2,7 +2,8 @@
 //! discrete system built from a packing in a box, and the load path solved
 //! with the globalisation physics.md section 5 asks for:
 //!
-//! 1. predictor: the walls' increments spread affinely through the box;
+//! 1. predictor: the walls' increments spread affinely through the box, plus
+//!    the last increment's non-affine motion extrapolated (`predictor.rs`);
 //! 2. relaxation of the mechanics at fixed temperatures: the trust-region
 //!    minimisation of the Hertz energy (`trust_region.rs`, default; minimal
 //!    motion) or FIRE (`fire.rs`), until the bed is in equilibrium (jammed)
@@ -30,6 +31,7 @@ pub mod boundary;
 pub mod energy;
 pub mod fire;
 pub mod picture;
+pub mod predictor;
 pub mod rattlers;
 pub mod run;
 pub mod trust_region;
@@ -45,6 +47,7 @@ use crate::newton::{self, NewtonOptions, State, Workspace};
 use crate::packing::Packing;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 use fire::{FireOptions, FireReport};
+use predictor::{History, Predictor, EXTRAPOLATION_CAP_REL};
 use serde::Serialize;
 use trust_region::{TrustRegionOptions, TrustRegionReport};
 
@@ -189,7 +192,18 @@ pub struct IncrementReport {
     /// keep their temperatures, see `jammed`); a failed heat solve of a
     /// jammed increment is a failed increment.
     pub heat_converged: bool,
+    /// The fraction of the `advance` move this increment covered: 1/n for
+    /// one of n increments, less after a cut, k/n for a jump over k of them
+    /// through the unjammed phase (`Bed::jumps`).
+    pub fraction: f64,
 }
+
+/// Trust-region iterations a jump through the unjammed phase may take per
+/// increment it spans (`Bed::jumps`): the floppy 2077 bed's single
+/// relaxation 0 -> 8% took 42-43 per 1% (three seeds), stepping 1% at a
+/// time 65-130 (docs/performance.md, "Beds"); a jump slower than this is
+/// not cheaper than the steps it replaces.
+pub const JUMP_ITERATIONS_PER_INCREMENT: usize = 60;
 
 /// A bed and its current solved state.
 #[derive(Debug, Clone)]
@@ -218,6 +232,13 @@ pub struct Bed<const D: usize> {
     /// Take rattlers out of the solve (default). Off for lattices, whose
     /// particles carry load through two collinear contacts only.
     pub remove_rattlers: bool,
+    /// How an increment's particles are moved before the relaxation.
+    pub predictor: Predictor,
+    /// Through the unjammed phase, relax to a later increment of the move in
+    /// one step ("jump") and bisect to the jamming point (`advance`).
+    pub jumps: bool,
+    /// The last converged increment's motion, for the extrapolated predictor.
+    history: Option<History<D>>,
 }
 
 impl<const D: usize> Bed<D> {
@@ -303,6 +324,9 @@ impl<const D: usize> Bed<D> {
             max_coupling_sweeps: 6,
             jammed: false,
             remove_rattlers: true,
+            predictor: Predictor::Extrapolated,
+            jumps: false,
+            history: None,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -448,31 +472,6 @@ impl<const D: usize> Bed<D> {
         }
     }
 
-    /// Affine predictor: every coordinate along axis c is mapped from the
-    /// current [low wall, high wall] interval to the target one. Returns the
-    /// displacement increments, formed from the walls' moves (small) so that
-    /// committing them keeps the overlaps exact.
-    fn predict(&self, to: &[WallLoad]) -> Vec<Vector<D>> {
-        let pos = self.positions();
-        let mut du = vec![Vector::<D>::zeros(); pos.len()];
-        for c in 0..D {
-            let (lo, hi) = (2 * c, 2 * c + 1);
-            let lo0 = self.wall_coordinate(lo, &self.loads[lo]);
-            let hi0 = self.wall_coordinate(hi, &self.loads[hi]);
-            // wall coordinate = (offset_ref + displacement) / normal[c], normal = +-1
-            let d_lo = (to[lo].displacement_m - self.loads[lo].displacement_m) / self.system.walls[lo].normal[c];
-            let d_hi = (to[hi].displacement_m - self.loads[hi].displacement_m) / self.system.walls[hi].normal[c];
-            if d_lo == 0.0 && d_hi == 0.0 {
-                continue;
-            }
-            let rate = (d_hi - d_lo) / (hi0 - lo0);
-            for (u, x) in du.iter_mut().zip(&pos) {
-                u[c] = d_lo + (x[c] - lo0) * rate;
-            }
-        }
-        du
-    }
-
     /// Moves the bed to `to` in `increments` equal steps (halved on failure,
     /// up to `max_cuts` times). Returns one report per converged increment.
     pub fn advance(&mut self, to: &[WallLoad], increments: usize, max_cuts: usize) -> Result<Vec<IncrementReport>> {
@@ -505,12 +504,51 @@ impl<const D: usize> Bed<D> {
         let full = 1.0 / increments.max(1) as f64;
         let (mut lam, mut dlam, mut cuts) = (0.0f64, full, 0usize);
         let mut reports = Vec::new();
+        // the first increment of this move found loaded by a jump (bisection bound)
+        let mut loaded_at = increments + 1;
         while lam < 1.0 - 1e-12 {
+            // through the unjammed phase: one relaxation to a later increment
+            // (the docs/beds.md "Pipeline" step 0); an unjammed state carries no
+            // load, so any overlap-free state at the later walls is also one
+            // at the earlier, and the jump's answer is the increments' answer
+            let done = (lam / full).round() as usize;
+            let on_grid = (lam / full - done as f64).abs() < 1e-9;
+            // all the rest, or half the way to where a jump found load
+            let span = if loaded_at > increments {
+                increments.saturating_sub(done)
+            } else {
+                loaded_at.saturating_sub(done) / 2
+            };
+            if self.jumps && !self.jammed && self.relaxation == Relaxation::TrustRegion && on_grid && dlam == full && span >= 2 {
+                let to_k = done + span;
+                let saved = (self.state.clone(), self.loads.clone(), self.system.clone(), self.rattler.clone());
+                let cap = self.trust_region.max_iterations;
+                self.trust_region.max_iterations = cap.min(JUMP_ITERATIONS_PER_INCREMENT * span);
+                let lam_to = if to_k == increments { 1.0 } else { to_k as f64 * full };
+                let r = self.increment(&interp(lam_to), true);
+                self.trust_region.max_iterations = cap;
+                if let Ok(Some(mut r)) = r {
+                    r.fraction = lam_to - lam;
+                    reports.push(r);
+                    lam = lam_to;
+                } else {
+                    // loaded, slow or failed: back, and bisect below it
+                    self.state = saved.0;
+                    self.loads = saved.1;
+                    self.system = saved.2;
+                    self.rattler = saved.3;
+                    let ex = self.rattler.clone();
+                    self.rebuild(Some(&ex));
+                    loaded_at = to_k;
+                }
+                continue;
+            }
             let lam_try = if lam + dlam > 1.0 - 1e-12 { 1.0 } else { lam + dlam };
             let target = interp(lam_try);
             let saved = (self.state.clone(), self.loads.clone(), self.system.clone(), self.rattler.clone());
-            match self.increment(&target) {
-                Ok(r) => {
+            match self.increment(&target, false).map(|r| r.expect("not a jump")) {
+                Ok(mut r) => {
+                    r.fraction = lam_try - lam;
                     reports.push(r);
                     lam = lam_try;
                     dlam = (dlam * 2.0).min(full);
@@ -644,12 +682,13 @@ impl<const D: usize> Bed<D> {
     /// bridge. An unjammed bed does no heat solve (its contacts carry no
     /// load, so by Hertz their contact radii are zero and they conduct
     /// nothing): the relaxation is the whole of its increment.
-    fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32) -> (FireReport, Option<TrustRegionReport>, usize) {
+    /// `jump`: the relaxation only (a jump's increment ends there unless unjammed).
+    fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32, jump: bool) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
         let (mut fire, mut tr) = self.relax(target, tighten, None);
         let mut sweeps = 0;
-        while path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
+        while !jump && path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
             let records = assembly::contacts(&self.system, &self.state.geometry, &self.state.temperatures_k, target);
             let anchored = heat_anchored(&self.system, &records, &vec![false; n]);
@@ -695,10 +734,25 @@ impl<const D: usize> Bed<D> {
         fire.jammed || (!fire.converged && fire.max_overlap_rel > UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance)
     }
 
-    /// One increment to `target` (see the module comment).
-    fn increment(&mut self, target: &[WallLoad]) -> Result<IncrementReport> {
+    /// One increment to `target` (see the module comment). `jump`: a jump
+    /// through the unjammed phase (`advance`), `None` when its relaxation
+    /// does not end unjammed (loaded, or over its iterations).
+    fn increment(&mut self, target: &[WallLoad], jump: bool) -> Result<Option<IncrementReport>> {
         let n = self.n_particles();
-        let du = self.predict(target);
+        let affine = self.affine_prediction(target);
+        let wall_step: Vec<f64> = target
+            .iter()
+            .zip(&self.loads)
+            .map(|(a, b)| a.displacement_m - b.displacement_m)
+            .collect();
+        let du = match (self.predictor, &self.history) {
+            (Predictor::Extrapolated, Some(h)) => {
+                let r_min = self.system.particles.iter().map(|p| p.radius_ref).fold(f64::INFINITY, f64::min);
+                h.extrapolate(&affine, &wall_step, EXTRAPOLATION_CAP_REL * r_min)
+            }
+            _ => affine.clone(),
+        };
+        let start = self.state.geometry.displacement.clone();
         self.loads = target.to_vec();
         let zeros = vec![0.0; n];
         self.state
@@ -709,7 +763,10 @@ impl<const D: usize> Bed<D> {
             self.set_temperatures(&vec![t; n]);
         }
         let radii = self.radii();
-        let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0);
+        let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump);
+        if jump && !(fire.converged && !fire.jammed) {
+            return Ok(None);
+        }
         let mut retries = 0;
         loop {
             // rattlers from the load-bearing contacts of the relaxed state
@@ -751,6 +808,7 @@ impl<const D: usize> Bed<D> {
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)
                 heat_converged: jammed,
+                fraction: 0.0,
             };
             let mut failure = None;
             let both: Vec<bool> = (0..n * b).map(|r| mech[r] || heat[r]).collect();
@@ -801,7 +859,8 @@ impl<const D: usize> Bed<D> {
                 self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
                 self.set_temperatures(&temps);
                 self.jammed = jammed;
-                return Ok(report);
+                self.history = Some(History::new(&start, &self.state.geometry.displacement, &affine, wall_step));
+                return Ok(Some(report));
             };
             if retries >= 2 {
                 // step, fraction and reached are filled in by `advance`
@@ -819,7 +878,7 @@ impl<const D: usize> Bed<D> {
             // Newton failed: back to the relaxed state, relax further and try again
             retries += 1;
             self.state = saved;
-            (fire, tr, sweeps) = self.settle(target, path, retries as i32);
+            (fire, tr, sweeps) = self.settle(target, path, retries as i32, false);
         }
     }
 
