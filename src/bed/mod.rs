@@ -746,7 +746,11 @@ impl<const D: usize> Bed<D> {
             .map(|(a, b)| a.displacement_m - b.displacement_m)
             .collect();
         let du = match (self.predictor, &self.history) {
-            (Predictor::Extrapolated, Some(h)) => {
+            // only after an unjammed increment: a jammed bed's increments are
+            // Newton's from the affine predictor (1-3 iterations when rigid),
+            // and a cooled teflon/conductor checkerboard (eps 0.1, -200 K) then
+            // stalled at a force residual of 1.3e-10
+            (Predictor::Extrapolated, Some(h)) if !self.jammed => {
                 let r_min = self.system.particles.iter().map(|p| p.radius_ref).fold(f64::INFINITY, f64::min);
                 h.extrapolate(&affine, &wall_step, EXTRAPOLATION_CAP_REL * r_min)
             }

@@ -3,9 +3,9 @@
 //!
 //! - [`Predictor::Affine`]: every coordinate along an axis is mapped from the
 //!   current [low wall, high wall] interval to the target one.
-//! - [`Predictor::Extrapolated`] (default): the affine part plus the last
-//!   converged increment's non-affine motion (its motion less its own affine
-//!   part), scaled by the projection of this increment's wall step on the
+//! - [`Predictor::Extrapolated`] (default): after an unjammed increment, the
+//!   affine part plus that increment's non-affine motion (its motion less
+//!   its own affine part), scaled by the projection of this increment's wall step on the
 //!   last one (clamped to [0, 1]: a first increment, a heating-only one or a
 //!   reversed one gets the affine predictor alone). A floppy bed's
 //!   non-affine motion per 1% increment is as large as the affine part
