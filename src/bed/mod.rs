@@ -768,7 +768,7 @@ impl<const D: usize> Bed<D> {
         }
         let radii = self.radii();
         let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump);
-        if jump && !(fire.converged && !fire.jammed) {
+        if jump && (fire.jammed || !fire.converged) {
             return Ok(None);
         }
         let mut retries = 0;

@@ -58,7 +58,7 @@ impl<const D: usize> History<D> {
     /// step, clamped to [0, 1].
     pub fn ratio(&self, wall_step: &[f64]) -> f64 {
         let last: f64 = self.wall_step.iter().map(|x| x * x).sum();
-        if !(last > 0.0) || wall_step.len() != self.wall_step.len() {
+        if last.is_nan() || last <= 0.0 || wall_step.len() != self.wall_step.len() {
             return 0.0;
         }
         let dot: f64 = self.wall_step.iter().zip(wall_step).map(|(a, b)| a * b).sum();
