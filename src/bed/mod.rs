@@ -24,7 +24,9 @@
 //!    relaxation and Newton again, then the increment is halved.
 //!
 //! Rattlers get the mean temperature of their non-rattler neighbours
-//! (`rattlers::assign_temperatures`).
+//! (`rattlers::assign_temperatures`). With `Bed::jumps` (opt-in) an
+//! unjammed bed relaxes to a later increment of the move in one step,
+//! bisecting to where a jump finds load (`advance`).
 
 pub mod bench;
 pub mod boundary;
@@ -508,9 +510,10 @@ impl<const D: usize> Bed<D> {
         let mut loaded_at = increments + 1;
         while lam < 1.0 - 1e-12 {
             // through the unjammed phase: one relaxation to a later increment
-            // (the docs/beds.md "Pipeline" step 0); an unjammed state carries no
-            // load, so any overlap-free state at the later walls is also one
-            // at the earlier, and the jump's answer is the increments' answer
+            // (docs/beds.md, "Jumps through the unjammed phase"; opt-in,
+            // `jumps`); an unjammed state carries no load, so any overlap-free
+            // state at the later walls is also one at the earlier, and the
+            // jump's answer is the increments' answer
             let done = (lam / full).round() as usize;
             let on_grid = (lam / full - done as f64).abs() < 1e-9;
             // all the rest, or half the way to where a jump found load
