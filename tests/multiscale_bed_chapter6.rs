@@ -82,6 +82,10 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
         laws: Laws::default(),
     };
     let mut bed = Bed::<2>::new(setup).unwrap();
+    // the protocol's compaction to jamming with the affine predictor, as
+    // measured in docs/multiscale.md (the extrapolated one reaches another
+    // jammed state: a floppy bed's path is chaotic)
+    bed.predictor = hotpress::bed::predictor::Predictor::Affine;
     let mut e_jam = None;
     let mut e = 0.04;
     while e < 0.3 {

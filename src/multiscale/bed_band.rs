@@ -28,6 +28,7 @@
 //! the 1D multiscale chain's. A random bed needs the rod's effective
 //! properties of that bed (not the chain's), which is the caller's RodSpec.
 
+use crate::bed::predictor::Predictor;
 use crate::bed::{wall_names, Bed, BedSetup};
 use crate::continuum::RodSpec;
 use crate::material::Material;
@@ -85,6 +86,10 @@ impl BandComponent {
         x_offset_m: f64,
     ) -> Result<Self> {
         let mut bed = Bed::new(setup).map_err(|e| err(name, e))?;
+        // the column's beds start from a jammed (touching) reference and are
+        // solved as rigid beds: the extrapolated predictor is for the floppy
+        // phase and would carry one evaluation's rearrangement into the next
+        bed.predictor = Predictor::Affine;
         bed.remove_rattlers = remove_rattlers;
         let supported = support.is_some();
         if let Some(flag) = support {

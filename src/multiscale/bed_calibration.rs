@@ -25,6 +25,7 @@
 //! --alpha-form full --coordination 0.72` and `5.458` give the same stress,
 //! 2.791045e8 Pa), so phi Z moves nothing and only the area is left.
 
+use crate::bed::predictor::Predictor;
 use crate::bed::Bed;
 use crate::continuum::RodSpec;
 use crate::effective::{AlphaForm, ExpansionModel};
@@ -119,6 +120,7 @@ pub fn calibrate(column: &BedColumn, h: usize, strain: f64, dt_k: f64) -> Result
         laws: column.laws,
     };
     let mut bed = Bed::<2>::new(setup).map_err(err)?;
+    bed.predictor = Predictor::Affine; // as the column's beds (bed_band.rs)
     bed.remove_rattlers = column.remove_rattlers;
     bed.drive(flag, TOP).map_err(err)?;
     bed.driven.lateral_free = column.support_lateral_free;
