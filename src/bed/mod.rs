@@ -29,6 +29,7 @@ pub mod bench;
 pub mod boundary;
 pub mod energy;
 pub mod fire;
+pub mod linear_system;
 pub mod picture;
 pub mod rattlers;
 pub mod run;
@@ -37,7 +38,7 @@ pub mod trust_region;
 use crate::assembly::{self, ContactKind, ContactRecord};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
-use crate::linear::{LinearSystem, SparseLu};
+use crate::linear::SparseCholesky;
 use crate::load_path::{choose_path, SolvePath};
 use crate::material::Material;
 use crate::neighbors::candidate_pairs;
@@ -45,6 +46,7 @@ use crate::newton::{self, NewtonOptions, State, Workspace};
 use crate::packing::Packing;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 use fire::{FireOptions, FireReport};
+pub use linear_system::BedLu;
 use serde::Serialize;
 use trust_region::{TrustRegionOptions, TrustRegionReport};
 
@@ -57,85 +59,6 @@ pub enum Relaxation {
     TrustRegion,
     /// FIRE (`fire.rs`): inertial, lets floppy beds flow before they jam.
     Fire,
-}
-
-/// The sparse LU of a bed: blocks of D + 1 unknowns.
-#[derive(Debug, Clone)]
-pub enum BedLu {
-    D2(SparseLu<3>),
-    D3(SparseLu<4>),
-    Other(crate::linear::DenseSystem),
-}
-
-impl BedLu {
-    pub fn for_dimension(d: usize) -> Self {
-        match d {
-            2 => BedLu::D2(SparseLu::new()),
-            3 => BedLu::D3(SparseLu::new()),
-            _ => BedLu::Other(Default::default()),
-        }
-    }
-    fn set_pattern(&mut self, n: usize, pairs: &[(usize, usize)]) {
-        match self {
-            BedLu::D2(s) => s.set_pattern(n, pairs.iter().copied()),
-            BedLu::D3(s) => s.set_pattern(n, pairs.iter().copied()),
-            BedLu::Other(_) => {}
-        }
-    }
-    /// (symbolic, numeric) factorisations so far.
-    pub fn counts(&self) -> (usize, usize) {
-        match self {
-            BedLu::D2(s) => (s.symbolic_count, s.numeric_count),
-            BedLu::D3(s) => (s.symbolic_count, s.numeric_count),
-            BedLu::Other(_) => (0, 0),
-        }
-    }
-    pub fn nnz(&self) -> usize {
-        match self {
-            BedLu::D2(s) => s.nnz(),
-            BedLu::D3(s) => s.nnz(),
-            BedLu::Other(d) => d.matrix.len(),
-        }
-    }
-}
-
-impl LinearSystem for BedLu {
-    fn reset(&mut self, n: usize) {
-        match self {
-            BedLu::D2(s) => s.reset(n),
-            BedLu::D3(s) => s.reset(n),
-            BedLu::Other(s) => s.reset(n),
-        }
-    }
-    #[inline]
-    fn add(&mut self, r: usize, c: usize, v: f64) {
-        match self {
-            BedLu::D2(s) => s.add(r, c, v),
-            BedLu::D3(s) => s.add(r, c, v),
-            BedLu::Other(s) => s.add(r, c, v),
-        }
-    }
-    fn diagonal(&self, r: usize) -> f64 {
-        match self {
-            BedLu::D2(s) => s.diagonal(r),
-            BedLu::D3(s) => s.diagonal(r),
-            BedLu::Other(s) => s.diagonal(r),
-        }
-    }
-    fn factorize(&mut self) -> std::result::Result<(), usize> {
-        match self {
-            BedLu::D2(s) => s.factorize(),
-            BedLu::D3(s) => s.factorize(),
-            BedLu::Other(s) => s.factorize(),
-        }
-    }
-    fn solve(&self, b: &mut [f64]) {
-        match self {
-            BedLu::D2(s) => s.solve(b),
-            BedLu::D3(s) => s.solve(b),
-            BedLu::Other(s) => s.solve(b),
-        }
-    }
 }
 
 /// The thermal condition of each box wall, in the order
@@ -205,7 +128,7 @@ pub struct Bed<const D: usize> {
     pub margin_rel: f64,
     pub jac: BedLu,
     /// The Hessian of the Hertz energy (blocks of D) for the trust region.
-    pub mech_lu: SparseLu<D>,
+    pub mech_lu: SparseCholesky<D>,
     ws: Workspace<D>,
     pub newton: NewtonOptions,
     pub fire: FireOptions,
@@ -291,7 +214,7 @@ impl<const D: usize> Bed<D> {
             rattlers_without_neighbours: 0,
             margin_rel: 0.25,
             jac: BedLu::for_dimension(D),
-            mech_lu: SparseLu::cholesky(),
+            mech_lu: SparseCholesky::new(),
             ws: Workspace::default(),
             newton: NewtonOptions {
                 max_iterations: 60,

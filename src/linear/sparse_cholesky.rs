@@ -1,0 +1,217 @@
+//! Sparse Cholesky (L L^T, faer 0.24) for symmetric positive definite
+//! matrices on the block pattern of `block_pattern.rs`: the damped Hessian
+//! (H + lambda I) of the bed's trust region, blocks of D unknowns per
+//! particle. A non-positive pivot is reported by `factorize` as an error at
+//! its row. Ordered by AMD on the block graph (the scalar AMD cost as much
+//! as a numeric factorisation of the 2077 bed and ran at every rebuild),
+//! factorised supernodal (faer's heuristic chose simplicial there, 2-3x
+//! slower), into a factor kept between factorisations; the symbolic
+//! analysis is redone only when the pattern changes.
+
+use super::block_pattern::BlockMatrix;
+use super::LinearSystem;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
+use faer::perm::PermRef;
+use faer::prelude::Reborrow;
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering};
+use faer::sparse::linalg::{amd, SupernodalThreshold};
+use faer::sparse::SymbolicSparseColMat;
+use faer::{Conj, Par, Side};
+use std::sync::Arc;
+
+#[derive(Debug, Clone)]
+pub struct SparseCholesky<const B: usize> {
+    matrix: BlockMatrix<B>,
+    symbolic_llt: Option<Arc<SymbolicCholesky<usize>>>,
+    l_values: Vec<f64>,
+    llt_ok: bool,
+    /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
+    pub symbolic_count: usize,
+    pub numeric_count: usize,
+}
+
+impl<const B: usize> Default for SparseCholesky<B> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const B: usize> SparseCholesky<B> {
+    pub fn new() -> Self {
+        SparseCholesky {
+            matrix: BlockMatrix::default(),
+            symbolic_llt: None,
+            l_values: Vec::new(),
+            llt_ok: false,
+            symbolic_count: 0,
+            numeric_count: 0,
+        }
+    }
+
+    /// Sets the block pattern: the diagonal blocks of `n_blocks` particles
+    /// and both off-diagonal blocks of every pair. Keeps the symbolic
+    /// factorisation if the pattern is the one already set.
+    pub fn set_pattern(&mut self, n_blocks: usize, pairs: impl IntoIterator<Item = (usize, usize)>) {
+        if self.matrix.set_pattern(n_blocks, pairs) {
+            self.forget_pattern();
+        }
+    }
+
+    fn forget_pattern(&mut self) {
+        self.symbolic_llt = None;
+        self.llt_ok = false;
+    }
+
+    /// Stored entries (structural nonzeros of the matrix, not of the factor).
+    pub fn nnz(&self) -> usize {
+        self.matrix.nnz()
+    }
+
+    /// AMD on the block pattern, expanded to the scalar unknowns (the B
+    /// unknowns of a block stay together, in order).
+    fn block_ordering(&self) -> Result<(Vec<usize>, Vec<usize>), usize> {
+        let m = &self.matrix;
+        let nb = m.block_col_ptr.len() - 1;
+        let pattern = SymbolicSparseColMat::new_checked(nb, nb, m.block_col_ptr.clone(), None, m.block_rows.clone());
+        let (mut fwd, mut inv) = (vec![0usize; nb], vec![0usize; nb]);
+        let mut mem = MemBuffer::new(amd::order_scratch::<usize>(nb, m.block_rows.len()));
+        amd::order(&mut fwd, &mut inv, pattern.rb(), Default::default(), MemStack::new(&mut mem)).map_err(|_| 0usize)?;
+        let fwd: Vec<usize> = fwd.iter().flat_map(|&b| (0..B).map(move |r| b * B + r)).collect();
+        let mut inv = vec![0usize; fwd.len()];
+        for (k, &f) in fwd.iter().enumerate() {
+            inv[f] = k;
+        }
+        Ok((fwd, inv))
+    }
+}
+
+impl<const B: usize> LinearSystem for SparseCholesky<B> {
+    fn reset(&mut self, n: usize) {
+        if self.matrix.reset(n) {
+            self.forget_pattern();
+        }
+        self.llt_ok = false;
+    }
+
+    #[inline]
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        self.matrix.add(row, col, value);
+    }
+
+    fn add_block(&mut self, bi: usize, bj: usize, b: usize, values: &[f64]) {
+        self.matrix.add_block(bi, bj, b, values);
+    }
+
+    fn diagonal(&self, row: usize) -> f64 {
+        self.matrix.diagonal(row)
+    }
+
+    fn factorize(&mut self) -> Result<(), usize> {
+        if self.matrix.merge_extra() {
+            self.forget_pattern();
+        }
+        self.llt_ok = false;
+        if self.symbolic_llt.is_none() {
+            let (fwd, inv) = self.block_ordering()?;
+            let perm = PermRef::new_checked(&fwd, &inv, self.matrix.dim());
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            let s = factorize_symbolic_cholesky(self.matrix.symbolic().rb(), Side::Lower, SymmetricOrdering::Custom(perm), params)
+                .map_err(|_| 0usize)?;
+            self.l_values.resize(s.len_val(), 0.0);
+            self.symbolic_llt = Some(Arc::new(s));
+            self.symbolic_count += 1;
+        }
+        let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
+        let mut mem = MemBuffer::new(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let r = s.factorize_numeric_llt(
+            &mut self.l_values,
+            self.matrix.as_ref(),
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        );
+        match r {
+            Ok(_) => {
+                self.numeric_count += 1;
+                self.llt_ok = true;
+                Ok(())
+            }
+            Err(LltError::NonPositivePivot { index }) => Err(index),
+        }
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        assert!(self.llt_ok, "factorize before solve");
+        let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
+        let mut mem = MemBuffer::new(s.solve_in_place_scratch::<f64>(1, Par::Seq));
+        LltRef::new(s, &self.l_values).solve_in_place_with_conj(
+            Conj::No,
+            faer::ColMut::from_slice_mut(b).as_mat_mut(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::DenseSystem;
+
+    fn rnd(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
+    #[test]
+    fn cholesky_matches_dense_lu_and_reports_an_indefinite_matrix() {
+        // symmetric, diagonally dominant: positive definite
+        let nb = 10;
+        let pairs: Vec<(usize, usize)> = vec![(0, 3), (1, 2), (2, 7), (3, 9), (4, 5), (5, 8), (6, 9)];
+        let mut ch = SparseCholesky::<2>::new();
+        ch.set_pattern(nb, pairs.iter().copied());
+        let mut de = DenseSystem::default();
+        ch.reset(2 * nb);
+        de.reset(2 * nb);
+        let mut seed = 11u64;
+        let mut put = |r: usize, c: usize, v: f64| {
+            ch.add(r, c, v);
+            de.add(r, c, v);
+        };
+        for i in 0..nb {
+            put(2 * i, 2 * i, 8.0);
+            put(2 * i + 1, 2 * i + 1, 8.0);
+            let v = rnd(&mut seed);
+            put(2 * i, 2 * i + 1, v);
+            put(2 * i + 1, 2 * i, v);
+        }
+        for &(m, n) in &pairs {
+            for a in 0..2 {
+                for b in 0..2 {
+                    let v = rnd(&mut seed);
+                    put(2 * m + a, 2 * n + b, v);
+                    put(2 * n + b, 2 * m + a, v);
+                }
+            }
+        }
+        ch.factorize().unwrap();
+        de.factorize().unwrap();
+        let b: Vec<f64> = (0..2 * nb).map(|i| (i as f64 * 0.3).sin()).collect();
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        ch.solve(&mut x1);
+        de.solve(&mut x2);
+        for (a, b) in x1.iter().zip(&x2) {
+            // well conditioned (diagonal 8, off-diagonal sums < 4): round-off
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+        // a negative diagonal entry makes it indefinite: an error, not a wrong answer
+        ch.add(5, 5, -20.0);
+        assert!(ch.factorize().is_err());
+    }
+}
