@@ -29,6 +29,10 @@ pub struct SparseCholesky<const B: usize> {
     /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
     pub symbolic_count: usize,
     pub numeric_count: usize,
+    /// CPU seconds (this thread) in the ordering and symbolic analysis, and
+    /// in the numeric factorisations (for benchmarks).
+    pub symbolic_cpu_s: f64,
+    pub numeric_cpu_s: f64,
 }
 
 impl<const B: usize> Default for SparseCholesky<B> {
@@ -46,6 +50,8 @@ impl<const B: usize> SparseCholesky<B> {
             llt_ok: false,
             symbolic_count: 0,
             numeric_count: 0,
+            symbolic_cpu_s: 0.0,
+            numeric_cpu_s: 0.0,
         }
     }
 
@@ -66,6 +72,11 @@ impl<const B: usize> SparseCholesky<B> {
     /// Stored entries (structural nonzeros of the matrix, not of the factor).
     pub fn nnz(&self) -> usize {
         self.matrix.nnz()
+    }
+
+    /// Entries of the factor L (its fill; 0 before the first factorisation).
+    pub fn factor_len(&self) -> usize {
+        self.symbolic_llt.as_ref().map_or(0, |s| s.len_val())
     }
 
     /// AMD on the block pattern, expanded to the scalar unknowns (the B
@@ -113,6 +124,7 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
         }
         self.llt_ok = false;
         if self.symbolic_llt.is_none() {
+            let c0 = crate::bench::thread_cpu_s();
             let (fwd, inv) = self.block_ordering()?;
             let perm = PermRef::new_checked(&fwd, &inv, self.matrix.dim());
             let params = CholeskySymbolicParams {
@@ -124,7 +136,9 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
             self.l_values.resize(s.len_val(), 0.0);
             self.symbolic_llt = Some(Arc::new(s));
             self.symbolic_count += 1;
+            self.symbolic_cpu_s += crate::bench::thread_cpu_s() - c0;
         }
+        let c0 = crate::bench::thread_cpu_s();
         let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
         let mut mem = MemBuffer::new(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let r = s.factorize_numeric_llt(
@@ -136,6 +150,7 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
             MemStack::new(&mut mem),
             Default::default(),
         );
+        self.numeric_cpu_s += crate::bench::thread_cpu_s() - c0;
         match r {
             Ok(_) => {
                 self.numeric_count += 1;

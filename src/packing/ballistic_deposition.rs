@@ -300,13 +300,21 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
         }
         p[2] = near.iter().map(|&j| placed[j][2] + radii[j] + r).fold(r, f64::max) + r;
         let mut h = 0.5 * r;
+        // the spheres of the 3 x 3 columns within a vertical band: an
+        // iteration moves the sphere by less than 2 h <= r (a step of at most
+        // h, projections undoing at most the step), so a sphere further than
+        // r + r_j + 2 r away vertically is not touched in it. Without the
+        // band every iteration scanned whole columns (up to 100 projection
+        // sweeps each): the 3D deposition of 2000 spheres took 129 s CPU,
+        // 15x the load path.
+        let band = 3.0 * r + r_max;
         for _it in 0..20_000 {
             let before = p;
             near.clear();
             let (bx, by) = bin(p[0], p[1]);
             for ix in bx.saturating_sub(1)..=(bx + 1).min(nx - 1) {
                 for iy in by.saturating_sub(1)..=(by + 1).min(ny - 1) {
-                    near.extend_from_slice(&cols[ix * ny + iy]);
+                    near.extend(cols[ix * ny + iy].iter().copied().filter(|&j| (placed[j][2] - p[2]).abs() < band));
                 }
             }
             // touching constraints: outward normals of supports and walls
