@@ -358,7 +358,13 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
                     let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
                     let want = r + radii[j];
-                    if len < want && len > 0.0 {
+                    // an overlap of round-off is left: a projection lands
+                    // within an ulp of touching, on either side, and with
+                    // two or more supports the sweeps re-projected such
+                    // overlaps until their cap of 100, the step was
+                    // rejected and halved (the deposition of 600 spheres
+                    // spent ~90% of its time so)
+                    if len < want * (1.0 - 1e-13) && len > 0.0 {
                         let f = want / len;
                         for c in 0..3 {
                             p[c] = q[c] + d[c] * f;
