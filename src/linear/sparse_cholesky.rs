@@ -10,7 +10,7 @@
 
 use super::block_pattern::BlockMatrix;
 use super::LinearSystem;
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
 use faer::perm::PermRef;
 use faer::prelude::Reborrow;
@@ -25,6 +25,7 @@ pub struct SparseCholesky<const B: usize> {
     matrix: BlockMatrix<B>,
     symbolic_llt: Option<Arc<SymbolicCholesky<usize>>>,
     l_values: Vec<f64>,
+    scratch: Scratch,
     llt_ok: bool,
     /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
     pub symbolic_count: usize,
@@ -47,6 +48,7 @@ impl<const B: usize> SparseCholesky<B> {
             matrix: BlockMatrix::default(),
             symbolic_llt: None,
             l_values: Vec::new(),
+            scratch: Scratch::default(),
             llt_ok: false,
             symbolic_count: 0,
             numeric_count: 0,
@@ -140,14 +142,16 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
         }
         let c0 = crate::bench::thread_cpu_s();
         let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
-        let mut mem = MemBuffer::new(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let mem = self
+            .scratch
+            .get(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let r = s.factorize_numeric_llt(
             &mut self.l_values,
             self.matrix.as_ref(),
             Side::Lower,
             LltRegularization::default(),
             Par::Seq,
-            MemStack::new(&mut mem),
+            MemStack::new(mem),
             Default::default(),
         );
         self.numeric_cpu_s += crate::bench::thread_cpu_s() - c0;
@@ -171,6 +175,41 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
             Par::Seq,
             MemStack::new(&mut mem),
         );
+    }
+}
+
+/// The numeric factorisation's workspace, kept between factorisations (a
+/// fresh one per factorisation was ~2 MB of new pages per trust-region
+/// iteration on a 5000-disc bed: 1.8 million page faults over the path).
+/// A clone starts empty.
+#[derive(Default)]
+struct Scratch {
+    buf: Option<MemBuffer>,
+    req: Option<StackReq>,
+}
+
+impl Scratch {
+    /// A buffer of at least `req`, grown (never shrunk) when asked for more.
+    fn get(&mut self, req: StackReq) -> &mut MemBuffer {
+        let fits = self.req.is_some_and(|have| have.or(req) == have);
+        if !fits || self.buf.is_none() {
+            let want = self.req.map_or(req, |have| have.or(req));
+            self.buf = Some(MemBuffer::new(want));
+            self.req = Some(want);
+        }
+        self.buf.as_mut().expect("allocated above")
+    }
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
+}
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Scratch({:?} bytes)", self.req.map(|r| r.size_bytes()))
     }
 }
 
