@@ -33,6 +33,9 @@ pub fn load_path_timed<const D: usize>(
     t_hot: f64,
 ) -> (f64, f64, String) {
     let widths = vec![width; D - 1];
+    // the deposition is timed apart: it is not part of the load path, but
+    // it was what kept the 3D 1e4 bed from finishing (docs/performance.md)
+    let c_dep = crate::bench::thread_cpu_s();
     let p = match deposit::<D>(&DepositionSpec {
         count: n,
         width_m: widths,
@@ -43,6 +46,7 @@ pub fn load_path_timed<const D: usize>(
         Ok(p) => p,
         Err(e) => return (f64::NAN, f64::NAN, format!("deposition failed: {e}")),
     };
+    let deposition_cpu = crate::bench::thread_cpu_s() - c_dep;
     let size: Vec<f64> = p.box_size.iter().copied().collect();
     let bc = BoundaryCondition::TopHot;
     let mut bed = match Bed::<D>::new(BedSetup {
@@ -60,6 +64,7 @@ pub fn load_path_timed<const D: usize>(
     let mut newton = 0;
     let mut fire = 0;
     let (mut tr, mut fact) = (0usize, 0usize);
+    let mut factor_len = 0usize;
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
         match bed.advance(&bc.loads(&size, eps * f, 293.0, 293.0 + (t_hot - 293.0) * f), 1, 8) {
@@ -68,6 +73,7 @@ pub fn load_path_timed<const D: usize>(
                 fire += r.iter().map(|x| x.fire.iterations).sum::<usize>();
                 tr += r.iter().filter_map(|x| x.trust_region.map(|t| t.iterations)).sum::<usize>();
                 fact += r.iter().filter_map(|x| x.trust_region.map(|t| t.factorizations)).sum::<usize>();
+                factor_len = factor_len.max(bed.mech_lu.factor_len());
             }
             Err(e) => {
                 return (
@@ -84,13 +90,20 @@ pub fn load_path_timed<const D: usize>(
         t,
         cpu,
         format!(
-            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations",
+            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations; \
+             Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; deposition {:.2} s CPU (not in the times)",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
             newton,
             tr,
             fire,
-            fact
+            fact,
+            bed.mech_lu.symbolic_count,
+            bed.mech_lu.symbolic_cpu_s,
+            bed.mech_lu.numeric_cpu_s,
+            bed.mech_lu.nnz(),
+            factor_len,
+            deposition_cpu
         ),
     )
 }
