@@ -186,3 +186,63 @@ fn validity_warnings_reach_the_coupled_result() {
     let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(16, 16), opts(Scheme::Newton)).unwrap();
     assert!(r.result.warnings.is_empty(), "{:?}", r.result.warnings);
 }
+
+/// zones 20,20, ss304, eps = 0, Delta T = 1e-6 K: the only load is the
+/// blocked expansion of 1e-6 K, so the fluxes carry the round-off of the
+/// absolute temperatures (ulp(293 K) / 1e-7 K ~ 1e-7 relative) and Newton's
+/// step stalls at ~3e-6 of the displacement scale, far above the 1e-10
+/// tolerance. The interface iteration stops at the round-off floor instead
+/// of refusing (schemes.rs, `roundoff_floor`).
+#[test]
+fn the_interface_at_a_microkelvin_stops_at_round_off_and_matches_the_full_chain() {
+    use hotpress::multiscale::setup::Factory;
+    use hotpress_coupler::multiscale::driver::{ZoneFactory, ZoneKind};
+    use hotpress_coupler::multiscale::schemes::{self, SchemeOptions};
+    use hotpress_coupler::multiscale::{Interface, InterfaceProblem};
+    let c = case("ss304", 200, 0.0, 1e-6);
+    let full = setup::run_full(&c).unwrap();
+    let mut f = Factory {
+        case: &c,
+        backend: ComponentBackend::InProcess,
+        built: 0,
+        setup_s: 0.0,
+    };
+    let w = c.loads().unwrap();
+    let pitch = f.pitch_m();
+    // the driver's scales (driver.rs `layout`): a tenth of the blocked expansion, a tenth of 1 K
+    let iface = |x: f64| Interface {
+        x_ref_m: x,
+        displacement_scale_m: f.expansion_m(&w) * 0.1,
+        temperature_scale_k: 0.1,
+    };
+    let interfaces = vec![iface(20.0 * pitch), iface(180.0 * pitch)];
+    let mut p = InterfaceProblem {
+        left: Some(f.zone(ZoneKind::Left, 20).unwrap()),
+        rod: f.rod(160).unwrap(),
+        right: Some(f.zone(ZoneKind::Right, 20).unwrap()),
+        interfaces,
+        walls: w,
+        evaluations: 0,
+    };
+    p.save().unwrap();
+    let mut x = p.linear_guess(200.0 * pitch);
+    let o = SchemeOptions {
+        scheme: Scheme::Newton,
+        tolerance: 1e-10,
+        max_iterations: 100,
+        omega_start: 0.1,
+    };
+    let rep = schemes::solve(&mut p, &mut x, &o, 1).unwrap();
+    let zone = p.zone_fluxes(&x).unwrap();
+    let fw = full.solution.wall_force_n;
+    let (el, er) = ((zone[0] - fw).abs() / fw, (zone[2] - fw).abs() / fw);
+    println!(
+        "{} iterations, step {:.3e}; zone forces {:.6e} {:.6e}, full {fw:.6e}: {el:.2e} {er:.2e}",
+        rep.iterations, rep.residual, zone[0], zone[2]
+    );
+    // stopped at the floor (the step is above the tolerance) long before the limit (100)
+    assert!(rep.iterations <= 20 && rep.residual > o.tolerance && rep.residual < 1e-4, "{rep:?}");
+    // measured 5.9e-6 and 5.0e-6: the rod's model error at this load (the
+    // teflon twin: 3.2e-6) plus ~1e-6 of round-off; 1e-5 bounds both
+    assert!(el <= 1e-5 && er <= 1e-5, "{el:.2e} {er:.2e}");
+}

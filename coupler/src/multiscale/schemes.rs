@@ -227,6 +227,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                     j[i + 1][i] += m[2];
                     j[i + 1][i + 1] += m[3];
                 }
+                let floor = roundoff_floor(&j, x);
                 // columns in the unknowns' scales, rows equilibrated (forces and
                 // heat flows differ by many orders of magnitude)
                 let mut rhs: Vec<f64> = r.iter().map(|a| -a).collect();
@@ -253,7 +254,17 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                     });
                 }
                 let contracted = last <= 0.25 * last_step;
-                if last <= o.tolerance && (fresh || contracted) {
+                // a fresh Jacobian's step that does not contract, within the
+                // round-off floor of every unknown: the balance is at the
+                // components' round-off and no iteration can improve it
+                let at_floor = fresh
+                    && !contracted
+                    && dx
+                        .iter()
+                        .zip(&s)
+                        .zip(&floor)
+                        .all(|((d, c), f)| d.abs() <= (o.tolerance * c).max(*f));
+                if (last <= o.tolerance && (fresh || contracted)) || at_floor {
                     finish(p, x)?;
                     return Ok(SchemeReport {
                         iterations: it,
@@ -268,6 +279,30 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
             Err(fail(o.max_iterations, last))
         }
     }
+}
+
+/// Round-off floor of each interface unknown (same units as x): a
+/// temperature is known to its ulps, and a displacement no better than the
+/// displacement whose force balances that of a temperature's ulps (the
+/// force row of J: dr/dT over dr/du). 64 ulps: the components' fluxes sum
+/// round-off over every particle and node. Below the floor only where the
+/// load itself is at round-off (1e-6 K of blocked expansion at eps = 0).
+fn roundoff_floor(j: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
+    let ulps = |v: f64| 64.0 * f64::EPSILON * v.abs();
+    (0..x.len())
+        .map(|k| {
+            // unknowns come in (u, T) pairs, force row first
+            let i = k - k % 2;
+            let t = ulps(x[i + 1]);
+            if k % 2 == 1 {
+                t
+            } else if j[i][i] != 0.0 {
+                t * (j[i][i + 1] / j[i][i]).abs()
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// Leaves every component solved at x (the state the next step starts from).
