@@ -51,8 +51,8 @@ use crate::newton::{self, NewtonOptions, State, Workspace};
 use crate::packing::Packing;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
 use fire::{FireOptions, FireReport};
-use predictor::{History, Predictor, EXTRAPOLATION_CAP_REL};
 pub use linear_system::BedLu;
+use predictor::{History, Predictor, EXTRAPOLATION_CAP_REL};
 use serde::Serialize;
 use trust_region::{TrustRegionOptions, TrustRegionReport};
 

@@ -4,6 +4,7 @@ use super::outcome::{Outcome, Step};
 use super::{Options, PAST_JAMMING, T_REF};
 use crate::analysis::summarize;
 use crate::bed::boundary::BoundaryCondition;
+use crate::bed::predictor::Predictor;
 use crate::bed::{picture, wall_names, Bed, BedSetup};
 use crate::bench::thread_cpu_s;
 use crate::material::Material;
@@ -166,6 +167,11 @@ fn run_d<const D: usize>(c: &Case, out: &Path) -> Result<Outcome> {
         laws: Laws::default(),
     };
     let mut bed = Bed::<D>::new(setup)?;
+    // The report's protocol: every increment from the affine predictor. A
+    // floppy bed's path is chaotic, so the extrapolated predictor (the
+    // solver's default, ~10% fewer iterations on average) reaches other
+    // jammed states; pinned so that the page's figures are reproducible.
+    bed.predictor = Predictor::Affine;
     let phi0 = summarize(&bed).packing_fraction;
     let (mut steps, mut jam, mut error) = (Vec::new(), None, None);
     let mut max_residual = (0.0f64, 0.0f64);

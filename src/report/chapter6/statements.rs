@@ -140,8 +140,10 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         row(
             "beta = 1.3413 athermal; literature 1.4 +/- 0.1 (6.5.4)",
             format!("{m:.3} +/- {u:.3} at {} (seeds: {}){range}", mpa(*p), v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ")),
-            if (m - 1.4).abs() <= 0.1 + 2.0 * u {
+            if (m - 1.4).abs() <= 0.1 {
                 "agrees with the literature"
+            } else if (m - 1.4).abs() <= 0.1 + 2.0 * u {
+                "consistent with the literature within the packing scatter"
             } else {
                 "differs"
             },
