@@ -197,7 +197,13 @@ fn run_d<const D: usize>(c: &Case, out: &Path) -> Result<Outcome> {
                 break;
             }
         }
-        let s = summarize(&bed);
+        let mut s = summarize(&bed);
+        if !s.jammed {
+            // an unjammed state's forces are round-off: their histogram is
+            // meaningless (and can hold 1e4 bins); its statistics are kept
+            s.force_distribution.bins.clear();
+            s.heat_distribution.bins.clear();
+        }
         if s.jammed && jam.is_none() {
             jam = Some(e);
         }
