@@ -3,6 +3,7 @@
 //! Not a test: nothing here asserts on time.
 
 use super::boundary::BoundaryCondition;
+use super::trust_region::TrustRegionOptions;
 use super::{wall_names, Bed, BedSetup};
 pub use crate::bench::BenchRow;
 use crate::material::Material;
@@ -32,6 +33,20 @@ pub fn load_path_timed<const D: usize>(
     steps: usize,
     t_hot: f64,
 ) -> (f64, f64, String) {
+    load_path_with::<D>(n, sizes, width, eps, steps, t_hot, &TrustRegionOptions::default())
+}
+
+/// [`load_path_timed`] with the trust region's options (to compare step
+/// solvers: `examples/bed_step_solver.rs`).
+pub fn load_path_with<const D: usize>(
+    n: usize,
+    sizes: SizeDistribution,
+    width: f64,
+    eps: f64,
+    steps: usize,
+    t_hot: f64,
+    trust_region: &TrustRegionOptions,
+) -> (f64, f64, String) {
     let widths = vec![width; D - 1];
     // the deposition is timed apart: it is not part of the load path, but
     // it was what kept the 3D 1e4 bed from finishing (docs/performance.md)
@@ -59,11 +74,13 @@ pub fn load_path_timed<const D: usize>(
         Ok(b) => b,
         Err(e) => return (f64::NAN, f64::NAN, format!("{e}")),
     };
+    bed.trust_region = *trust_region;
     let t0 = std::time::Instant::now();
     let c0 = crate::bench::thread_cpu_s();
     let mut newton = 0;
     let mut fire = 0;
     let (mut tr, mut fact) = (0usize, 0usize);
+    let (mut cg_steps, mut cg_its, mut cg_fallbacks) = (0usize, 0usize, 0usize);
     let mut factor_len = 0usize;
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
@@ -73,6 +90,11 @@ pub fn load_path_timed<const D: usize>(
                 fire += r.iter().map(|x| x.fire.iterations).sum::<usize>();
                 tr += r.iter().filter_map(|x| x.trust_region.map(|t| t.iterations)).sum::<usize>();
                 fact += r.iter().filter_map(|x| x.trust_region.map(|t| t.factorizations)).sum::<usize>();
+                for t in r.iter().filter_map(|x| x.trust_region) {
+                    cg_steps += t.iterative_steps;
+                    cg_its += t.cg_iterations;
+                    cg_fallbacks += t.cg_fallbacks;
+                }
                 factor_len = factor_len.max(bed.mech_lu.factor_len());
             }
             Err(e) => {
@@ -90,7 +112,8 @@ pub fn load_path_timed<const D: usize>(
         t,
         cpu,
         format!(
-            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations; \
+            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations, \
+             {} CG steps ({} CG iterations, {} fallbacks to the Cholesky); \
              Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; deposition {:.2} s CPU (not in the times)",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
@@ -98,6 +121,9 @@ pub fn load_path_timed<const D: usize>(
             tr,
             fire,
             fact,
+            cg_steps,
+            cg_its,
+            cg_fallbacks,
             bed.mech_lu.symbolic_count,
             bed.mech_lu.symbolic_cpu_s,
             bed.mech_lu.numeric_cpu_s,

@@ -658,6 +658,9 @@ impl<const D: usize> Bed<D> {
                     rejected_steps: a.rejected_steps + c.rejected_steps,
                     extended_steps: a.extended_steps + c.extended_steps,
                     rebuilds: a.rebuilds + c.rebuilds,
+                    iterative_steps: a.iterative_steps + c.iterative_steps,
+                    cg_iterations: a.cg_iterations + c.cg_iterations,
+                    cg_fallbacks: a.cg_fallbacks + c.cg_fallbacks,
                     energy_decrease_j: a.energy_decrease_j + c.energy_decrease_j,
                     ..c
                 }),

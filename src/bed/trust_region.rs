@@ -3,8 +3,11 @@
 //! floppy frictionless beds (physics.md section 5).
 //!
 //! Each iteration solves (H + lambda I) dx = -grad U with the sparse Hessian
-//! of `energy.rs` (faer sparse LU, blocks of D, symbolic analysis reused
-//! while the candidate pairs stay the same) and accepts the step when U
+//! of `energy.rs` (sparse Cholesky, blocks of D, symbolic analysis reused
+//! while the candidate pairs stay the same; on large 3D beds first by
+//! block-Jacobi conjugate gradients to a relative residual, an inexact
+//! step, falling back to the Cholesky where they do not converge: see
+//! `TrustRegionOptions::iterative_from_unknowns`) and accepts the step when U
 //! falls; lambda follows the ratio rho of actual to predicted decrease
 //! (Nielsen's rule: lambda *= max(1/3, 1 - (2 rho - 1)^3) on success, x2, x4,
 //! ... on failure). With lambda large the step is steepest descent of
@@ -22,7 +25,7 @@
 use super::energy::{energy_change, gradient_hessian};
 use super::Bed;
 use crate::geometry::Increment;
-use crate::linear::LinearSystem;
+use crate::linear::{BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
 use crate::system::Vector;
 use serde::Serialize;
 
@@ -41,6 +44,27 @@ pub struct TrustRegionOptions {
     /// and taken when it lowers U more: 3/2 is exact for contacts unloading
     /// to touching (see `minimise_energy`).
     pub extension: f64,
+    /// Solve the damped system by conjugate gradients first when the bed
+    /// has at least this many unknowns ([2D, 3D]; usize::MAX = never). A
+    /// direct factorisation of a 3D contact graph costs ~N^2 flops (nested
+    /// separators of N^(2/3)), one CG iteration ~N: the Cholesky was 78% of
+    /// an iteration at 2000 spheres, 91% at 1e4 (docs/performance.md).
+    pub iterative_from_unknowns: [usize; 2],
+    /// The inner solve: converged at |r| <= rel_tolerance |grad U|; beyond
+    /// max_iterations the iteration falls back to the Cholesky, and so do
+    /// later iterations while lambda is no larger than where CG last failed.
+    pub cg: CgOptions,
+}
+
+impl TrustRegionOptions {
+    /// Whether a bed of dimension `d` with `unknowns` unknowns tries CG first.
+    pub fn iterative_for(&self, d: usize, unknowns: usize) -> bool {
+        match d {
+            2 => unknowns >= self.iterative_from_unknowns[0],
+            3 => unknowns >= self.iterative_from_unknowns[1],
+            _ => false,
+        }
+    }
 }
 
 impl Default for TrustRegionOptions {
@@ -55,6 +79,13 @@ impl Default for TrustRegionOptions {
             initial_damping: 1e-2,
             step_cap_rel: 0.05,
             extension: 1.5,
+            iterative_from_unknowns: [usize::MAX, 3000],
+            // 1e-1 took 4x the iterations of the exact step on 3D beds of
+            // 1000-2000 spheres, 1e-2 1.8x, 1e-3 1.6x (docs/performance.md)
+            cg: CgOptions {
+                rel_tolerance: 1e-2,
+                max_iterations: 100,
+            },
         }
     }
 }
@@ -66,6 +97,12 @@ pub struct TrustRegionReport {
     pub rejected_steps: usize,
     /// Accepted steps taken extended (`TrustRegionOptions::extension`).
     pub extended_steps: usize,
+    /// Steps solved inexactly by conjugate gradients (not factorised).
+    pub iterative_steps: usize,
+    /// CG iterations (matrix-vector products) over the minimisation.
+    pub cg_iterations: usize,
+    /// CG solves that did not converge and fell back to the Cholesky.
+    pub cg_fallbacks: usize,
     /// Candidate-pair rebuilds during the minimisation.
     pub rebuilds: usize,
     /// max |grad U| / largest contact force at the end.
@@ -95,6 +132,12 @@ impl<const D: usize> Bed<D> {
         let cap = opts.step_cap_rel * r_min;
         let mut grad = vec![0.0; nd];
         let mut step = vec![0.0; nd];
+        let iterative = opts.iterative_for(D, nd);
+        let mut cg = BlockJacobiCg::<D>::new();
+        let mut rhs = vec![0.0; if iterative { nd } else { 0 }];
+        let mut a_step = vec![0.0; rhs.len()];
+        // CG did not converge at this damping: below it, factorise directly
+        let mut cg_floor = 0.0f64;
         let mut du = vec![Vector::<D>::zeros(); n];
         let mut du_ext = vec![Vector::<D>::zeros(); n];
         let mut moved = vec![Vector::<D>::zeros(); n];
@@ -143,17 +186,49 @@ impl<const D: usize> Bed<D> {
                 self.mech_lu.add(r, r, lambda - on_diagonal);
             }
             on_diagonal = lambda;
-            if self.mech_lu.factorize().is_err() {
-                lambda *= nu;
-                nu *= 2.0;
-                rep.rejected_steps += 1;
-                continue;
+            // d^T H d of an inexact step (None: the step solves the system exactly)
+            let mut curvature = None;
+            if iterative && lambda > cg_floor {
+                for (b, g) in rhs.iter_mut().zip(&grad) {
+                    *b = -g;
+                }
+                let a = self.mech_lu.assembled();
+                let out = cg.solve(a, &rhs, &mut step, &opts.cg);
+                rep.cg_iterations += out.iterations();
+                match out {
+                    CgOutcome::Converged { .. } => {
+                        a.mul_vec(&step, &mut a_step);
+                        let dad: f64 = step.iter().zip(&a_step).map(|(d, q)| d * q).sum();
+                        let dd: f64 = step.iter().map(|d| d * d).sum();
+                        curvature = Some(dad - lambda * dd);
+                        rep.iterative_steps += 1;
+                    }
+                    CgOutcome::NotPositiveDefinite { .. } => {
+                        // as a failed Cholesky: H + lambda I is indefinite
+                        lambda *= nu;
+                        nu *= 2.0;
+                        rep.rejected_steps += 1;
+                        continue;
+                    }
+                    CgOutcome::NotConverged { .. } => {
+                        rep.cg_fallbacks += 1;
+                        cg_floor = lambda;
+                    }
+                }
             }
-            rep.factorizations += 1;
-            for (s, g) in step.iter_mut().zip(&grad) {
-                *s = -g;
+            if curvature.is_none() {
+                if self.mech_lu.factorize().is_err() {
+                    lambda *= nu;
+                    nu *= 2.0;
+                    rep.rejected_steps += 1;
+                    continue;
+                }
+                rep.factorizations += 1;
+                for (s, g) in step.iter_mut().zip(&grad) {
+                    *s = -g;
+                }
+                self.mech_lu.solve(&mut step);
             }
-            self.mech_lu.solve(&mut step);
             if step.iter().any(|v| !v.is_finite()) {
                 lambda *= nu;
                 nu *= 2.0;
@@ -169,8 +244,9 @@ impl<const D: usize> Bed<D> {
             let alpha = if smax > cap { cap / smax } else { 1.0 };
             let gd: f64 = grad.iter().zip(&step).map(|(g, s)| g * s).sum();
             let dd: f64 = step.iter().map(|s| s * s).sum();
-            // quadratic model at s = alpha d, with H d = -g - lambda d
-            let pred = -(alpha * gd + 0.5 * alpha * alpha * (-gd - lambda * dd));
+            // quadratic model at s = alpha d; an exact step has H d = -g - lambda d
+            let dhd = curvature.unwrap_or(-gd - lambda * dd);
+            let pred = -(alpha * gd + 0.5 * alpha * alpha * dhd);
             for i in 0..n {
                 for c in 0..D {
                     du[i][c] = alpha * step[i * D + c];

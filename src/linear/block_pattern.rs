@@ -220,6 +220,36 @@ impl<const B: usize> BlockMatrix<B> {
         }
     }
 
+    /// y = A x over the pattern (entries outside it must have been merged:
+    /// `merge_extra`).
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        debug_assert!(self.extra.is_empty(), "merge_extra before mul_vec");
+        let sym = self.symbolic();
+        let (ptr, rows) = (sym.col_ptr(), sym.row_idx());
+        y.fill(0.0);
+        for (j, &xj) in x.iter().enumerate().take(self.n) {
+            if xj == 0.0 {
+                continue;
+            }
+            for p in ptr[j]..ptr[j + 1] {
+                y[rows[p]] += self.values[p] * xj;
+            }
+        }
+    }
+
+    /// The diagonal block of particle `i` (its B x B entries, `out[row][col]`).
+    pub fn diagonal_block(&self, i: usize, out: &mut [[f64; B]; B]) {
+        let (s, e) = (self.block_col_ptr[i], self.block_col_ptr[i + 1]);
+        let deg = e - s;
+        let k = self.block_rows[s..e].binary_search(&i).expect("the diagonal block is in every pattern");
+        for c in 0..B {
+            let base = s * B * B + c * deg * B + k * B;
+            for (r, row) in out.iter_mut().enumerate() {
+                row[c] = self.values[base + r];
+            }
+        }
+    }
+
     /// J[row, row] as assembled.
     pub fn diagonal(&self, row: usize) -> f64 {
         let extra = self.extra.get(&(row, row)).copied().unwrap_or(0.0);

@@ -1,15 +1,18 @@
 //! The linear-solver seam of Newton's method. The assembly adds entries to
 //! any [`LinearSystem`]; chains use the O(N) block-tridiagonal kernel, beds a
-//! sparse LU (Newton) and a sparse Cholesky (the trust region's damped
-//! Hessian) on a shared block pattern, tests a dense LU.
+//! sparse LU (Newton) and a sparse Cholesky or block-Jacobi conjugate
+//! gradients (the trust region's damped Hessian) on a shared block pattern,
+//! tests a dense LU.
 
 pub mod block_pattern;
 pub mod block_tridiagonal;
+pub mod conjugate_gradient;
 pub mod dense;
 pub mod sparse_cholesky;
 pub mod sparse_lu;
 
 pub use block_tridiagonal::BlockTridiagonal;
+pub use conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
 pub use dense::DenseSystem;
 pub use sparse_cholesky::SparseCholesky;
 pub use sparse_lu::SparseLu;

@@ -76,6 +76,15 @@ impl<const B: usize> SparseCholesky<B> {
         self.matrix.nnz()
     }
 
+    /// The assembled matrix, entries met outside the pattern merged into it
+    /// (for an iterative solve of the same system: `conjugate_gradient.rs`).
+    pub fn assembled(&mut self) -> &BlockMatrix<B> {
+        if self.matrix.merge_extra() {
+            self.forget_pattern();
+        }
+        &self.matrix
+    }
+
     /// Entries of the factor L (its fill; 0 before the first factorisation).
     pub fn factor_len(&self) -> usize {
         self.symbolic_llt.as_ref().map_or(0, |s| s.len_val())

@@ -1,0 +1,45 @@
+//! The bench's polydisperse load path (R 3-5 mm SS304, compacted `eps` in
+//! `steps` increments, top wall to 493 K) with the trust region's step
+//! solved by the Cholesky ("direct") or by CG first ("cg"): the figures of
+//! docs/performance.md, "The inexact step".
+//!
+//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance]
+
+use hotpress::bed::bench::load_path_with;
+use hotpress::bed::trust_region::TrustRegionOptions;
+use hotpress::packing::SizeDistribution;
+
+fn main() {
+    let a: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance]";
+    let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
+    let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
+    let mut tr = TrustRegionOptions::default();
+    tr.iterative_from_unknowns = match a.get(2).map(String::as_str) {
+        Some("direct") => [usize::MAX; 2],
+        Some("cg") => [0; 2],
+        _ => panic!("{usage}"),
+    };
+    let eps: f64 = a.get(3).map_or(0.12, |s| s.parse().expect(usage));
+    let steps: usize = a.get(4).map_or(12, |s| s.parse().expect(usage));
+    if let Some(t) = a.get(5) {
+        tr.cg.rel_tolerance = t.parse().expect(usage);
+    }
+    let sizes = SizeDistribution::Uniform {
+        min_radius_m: 3e-3,
+        max_radius_m: 5e-3,
+    };
+    let (wall, cpu, note) = match d {
+        2 => {
+            let w = (n as f64 * std::f64::consts::PI * 16e-6 / 0.73).sqrt();
+            load_path_with::<2>(n, sizes, w, eps, steps, 493.0, &tr)
+        }
+        3 => {
+            let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 64e-9 / 0.55).cbrt();
+            load_path_with::<3>(n, sizes, w, eps, steps, 493.0, &tr)
+        }
+        _ => panic!("{usage}"),
+    };
+    let peak = hotpress::bed::bench::peak_memory().map_or(f64::NAN, |b| b as f64 / 1e6);
+    println!("D={d} N={n} {}: wall {wall:.2} s, CPU {cpu:.2} s, peak RSS {peak:.1} MB\n{note}", a[2]);
+}

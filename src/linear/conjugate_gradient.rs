@@ -1,0 +1,160 @@
+//! Preconditioned conjugate gradients (block Jacobi) on a symmetric block
+//! matrix: the inexact step of the bed's trust region where a direct
+//! factorisation costs too much (3D beds: the Cholesky's flops grow as N^2,
+//! one matrix-vector product as N; docs/performance.md).
+//!
+//! The preconditioner is the inverse of each B x B diagonal block (one
+//! particle's own stiffness plus the damping), applied through its small
+//! Cholesky factor. The solve stops when |r| <= rel_tolerance |b| (2-norm),
+//! after `max_iterations`, or at a direction of non-positive curvature,
+//! which proves the matrix is not positive definite (the trust region then
+//! raises its damping, as for a failed Cholesky). Allocation: the work
+//! vectors are kept in the solver between solves.
+
+use super::block_pattern::BlockMatrix;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CgOptions {
+    /// Stop when |r| <= this times |b|.
+    pub rel_tolerance: f64,
+    pub max_iterations: usize,
+}
+
+/// How a solve ended; `iterations` = matrix-vector products.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CgOutcome {
+    Converged { iterations: usize },
+    /// Stopped at `max_iterations` with |r| > rel_tolerance |b|.
+    NotConverged { iterations: usize },
+    /// p^T A p <= 0 met, or a diagonal block not positive definite: A is not SPD.
+    NotPositiveDefinite { iterations: usize },
+}
+
+impl CgOutcome {
+    pub fn iterations(&self) -> usize {
+        match *self {
+            CgOutcome::Converged { iterations }
+            | CgOutcome::NotConverged { iterations }
+            | CgOutcome::NotPositiveDefinite { iterations } => iterations,
+        }
+    }
+}
+
+/// Work vectors and the block-Jacobi factors of the last solve.
+#[derive(Debug, Clone, Default)]
+pub struct BlockJacobiCg<const B: usize> {
+    /// Lower Cholesky factor of each diagonal block, row-major B x B.
+    diag_l: Vec<f64>,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl<const B: usize> BlockJacobiCg<B> {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Solves A x = b approximately from x = 0 (A symmetric, both triangles stored).
+    pub fn solve(&mut self, a: &BlockMatrix<B>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> CgOutcome {
+        let n = a.dim();
+        assert_eq!(b.len(), n, "right-hand side length");
+        assert_eq!(x.len(), n, "solution length");
+        x.fill(0.0);
+        if !self.factor_diagonal(a) {
+            return CgOutcome::NotPositiveDefinite { iterations: 0 };
+        }
+        for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
+            v.resize(n, 0.0);
+        }
+        self.r.copy_from_slice(b);
+        let b_norm = dot(b, b).sqrt();
+        if b_norm == 0.0 {
+            return CgOutcome::Converged { iterations: 0 };
+        }
+        let stop = opts.rel_tolerance * b_norm;
+        self.precondition();
+        self.p.copy_from_slice(&self.z);
+        let mut rz = dot(&self.r, &self.z);
+        for it in 1..=opts.max_iterations {
+            a.mul_vec(&self.p, &mut self.q);
+            let pq = dot(&self.p, &self.q);
+            if pq <= 0.0 || !pq.is_finite() {
+                return CgOutcome::NotPositiveDefinite { iterations: it };
+            }
+            let alpha = rz / pq;
+            for k in 0..n {
+                x[k] += alpha * self.p[k];
+                self.r[k] -= alpha * self.q[k];
+            }
+            if dot(&self.r, &self.r).sqrt() <= stop {
+                return CgOutcome::Converged { iterations: it };
+            }
+            self.precondition();
+            let rz_new = dot(&self.r, &self.z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            for k in 0..n {
+                self.p[k] = self.z[k] + beta * self.p[k];
+            }
+        }
+        CgOutcome::NotConverged { iterations: opts.max_iterations }
+    }
+
+    /// Cholesky factors of the diagonal blocks; false if one is not positive definite.
+    fn factor_diagonal(&mut self, a: &BlockMatrix<B>) -> bool {
+        let nb = a.dim() / B;
+        self.diag_l.resize(nb * B * B, 0.0);
+        let mut blk = [[0.0f64; B]; B];
+        for i in 0..nb {
+            a.diagonal_block(i, &mut blk);
+            let l = &mut self.diag_l[i * B * B..(i + 1) * B * B];
+            l.fill(0.0);
+            for r in 0..B {
+                for c in 0..=r {
+                    let mut s = blk[r][c];
+                    for k in 0..c {
+                        s -= l[r * B + k] * l[c * B + k];
+                    }
+                    if r == c {
+                        if s <= 0.0 || !s.is_finite() {
+                            return false;
+                        }
+                        l[r * B + r] = s.sqrt();
+                    } else {
+                        l[r * B + c] = s / l[c * B + c];
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// z = M^-1 r, block by block (forward then backward substitution).
+    fn precondition(&mut self) {
+        for (i, l) in self.diag_l.chunks_exact(B * B).enumerate() {
+            let (r, z) = (&self.r[i * B..(i + 1) * B], &mut self.z[i * B..(i + 1) * B]);
+            for a in 0..B {
+                let mut s = r[a];
+                for k in 0..a {
+                    s -= l[a * B + k] * z[k];
+                }
+                z[a] = s / l[a * B + a];
+            }
+            for a in (0..B).rev() {
+                let mut s = z[a];
+                for k in a + 1..B {
+                    s -= l[k * B + a] * z[k];
+                }
+                z[a] = s / l[a * B + a];
+            }
+        }
+    }
+}
+
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}

@@ -1,0 +1,179 @@
+//! The trust region's inexact step (src/linear/conjugate_gradient.rs, used
+//! by src/bed/trust_region.rs on large 3D beds): the block-Jacobi CG kernel
+//! against a dense solve, its refusals, and whole relaxations of 3D beds
+//! with CG forced on against the direct Cholesky.
+
+use hotpress::bed::{boundary::BoundaryCondition, wall_names, Bed, BedSetup};
+use hotpress::linear::block_pattern::BlockMatrix;
+use hotpress::linear::{BlockJacobiCg, CgOptions, CgOutcome};
+use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
+use hotpress::packing::lattice::{lattice, LatticeKind};
+use hotpress::packing::rng::Pcg32;
+use hotpress::packing::{Packing, SizeDistribution};
+use hotpress::system::Laws;
+use hotpress::Material;
+use nalgebra::{DMatrix, DVector};
+
+/// A symmetric 3-block matrix on a random graph: each edge adds the
+/// stiffness of a spring k n n^T (a contact's normal block) to the four
+/// blocks, plus `shift` on the diagonal. Returns it with its dense copy.
+fn spring_matrix(nb: usize, edges: usize, shift: f64, seed: u64) -> (BlockMatrix<3>, DMatrix<f64>) {
+    let mut rng = Pcg32::new(seed);
+    let mut pairs = Vec::new();
+    while pairs.len() < edges {
+        let (a, b) = ((rng.uniform() * nb as f64) as usize, (rng.uniform() * nb as f64) as usize);
+        if a != b && !pairs.contains(&(a.min(b), a.max(b))) {
+            pairs.push((a.min(b), a.max(b)));
+        }
+    }
+    let mut m = BlockMatrix::<3>::default();
+    m.set_pattern(nb, pairs.iter().copied());
+    let mut d = DMatrix::zeros(3 * nb, 3 * nb);
+    for &(a, b) in &pairs {
+        let n = DVector::from_fn(3, |_, _| rng.uniform() - 0.5).normalize();
+        let k = 1.0 + 99.0 * rng.uniform();
+        let blk = &n * n.transpose() * k;
+        let vals: Vec<f64> = (0..9).map(|i| blk[(i / 3, i % 3)]).collect();
+        let neg: Vec<f64> = vals.iter().map(|v| -v).collect();
+        for (i, j, v) in [(a, a, &vals), (b, b, &vals), (a, b, &neg), (b, a, &neg)] {
+            m.add_block(i, j, 3, v);
+            for r in 0..3 {
+                for c in 0..3 {
+                    d[(3 * i + r, 3 * j + c)] += v[r * 3 + c];
+                }
+            }
+        }
+    }
+    for r in 0..3 * nb {
+        m.add(r, r, shift);
+        d[(r, r)] += shift;
+    }
+    (m, d)
+}
+
+#[test]
+fn conjugate_gradients_match_a_dense_solve() {
+    // springs on 120 nodes and 300 edges, damping 1e-3 of the mean stiffness:
+    // condition ~1e5, well within CG's reach at 500 iterations
+    let (m, d) = spring_matrix(120, 300, 0.05, 3);
+    let mut rng = Pcg32::new(4);
+    let b: Vec<f64> = (0..m.dim()).map(|_| rng.uniform() - 0.5).collect();
+    let exact = d.clone().cholesky().expect("SPD").solve(&DVector::from_column_slice(&b));
+    let mut x = vec![0.0; m.dim()];
+    let opts = CgOptions {
+        rel_tolerance: 1e-12,
+        max_iterations: 2000,
+    };
+    let out = BlockJacobiCg::<3>::new().solve(&m, &b, &mut x, &opts);
+    assert!(matches!(out, CgOutcome::Converged { .. }), "{out:?}");
+    // |x - x*| <= cond * 1e-12 |x*|, cond(M^-1 A) well below 1e3 here
+    let err = (DVector::from_column_slice(&x) - &exact).norm() / exact.norm();
+    assert!(err < 1e-8, "relative error {err:e} after {out:?}");
+    // CG stops on its recursive residual (1e-12 |b|); the true one drifts
+    // from it by round-off, ~eps cond(A) |b| ~ 2e-11 |b| at cond ~1e5
+    let mut ax = vec![0.0; m.dim()];
+    m.mul_vec(&x, &mut ax);
+    let r: f64 = ax.iter().zip(&b).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!(r <= 3e-11 * bn, "residual {r:e} of {bn:e}");
+}
+
+#[test]
+fn conjugate_gradients_refuse_an_indefinite_matrix_and_stop_at_their_cap() {
+    // a spring network has rigid-body zero modes; shifted by -0.5 it is
+    // indefinite, which CG must report (at a diagonal block or at a
+    // direction of negative curvature) instead of returning a step
+    let (m, d) = spring_matrix(60, 200, 0.0, 7);
+    let lo = d.symmetric_eigen().eigenvalues.min();
+    assert!(lo.abs() < 1e-9, "zero modes expected, smallest eigenvalue {lo:e}");
+    let mut m_neg = m.clone();
+    for r in 0..m_neg.dim() {
+        m_neg.add(r, r, -0.5);
+    }
+    let mut rng = Pcg32::new(1);
+    let b: Vec<f64> = (0..m.dim()).map(|_| rng.uniform() - 0.5).collect();
+    let mut x = vec![0.0; m.dim()];
+    let tight = CgOptions {
+        rel_tolerance: 1e-14,
+        max_iterations: 1000,
+    };
+    let out = BlockJacobiCg::<3>::new().solve(&m_neg, &b, &mut x, &tight);
+    assert!(matches!(out, CgOutcome::NotPositiveDefinite { .. }), "{out:?}");
+    // a cap of 3 iterations cannot reach 1e-14 on a 180-unknown system
+    let (m_pos, _) = spring_matrix(60, 200, 0.05, 7);
+    let capped = CgOptions {
+        rel_tolerance: 1e-14,
+        max_iterations: 3,
+    };
+    let out = BlockJacobiCg::<3>::new().solve(&m_pos, &b, &mut x, &capped);
+    assert_eq!(out, CgOutcome::NotConverged { iterations: 3 });
+}
+
+fn bed3(packing: Packing<3>) -> Bed<3> {
+    Bed::new(BedSetup {
+        packing,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(3),
+        wall_thermal: BoundaryCondition::TopHot.thermal(3, 1e7),
+        laws: Laws::default(),
+    })
+    .unwrap()
+}
+
+#[test]
+fn fcc_lattice_relaxes_to_the_same_state_with_cg_steps() {
+    // a compressed fcc lattice is rigid: one energy minimum, which the
+    // direct and the inexact trust region must both reach
+    let p = lattice::<3>(LatticeKind::Fcc, [3, 3, 3], 4e-3).unwrap();
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let to = BoundaryCondition::TopHot.loads(&size, 0.01, 293.0, 293.0);
+    let mut direct = bed3(p.clone());
+    direct.remove_rattlers = false;
+    let mut inexact = bed3(p);
+    inexact.remove_rattlers = false;
+    inexact.trust_region.iterative_from_unknowns = [0, 0];
+    let rd = direct.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
+    let ri = inexact.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
+    assert!(rd.converged && rd.jammed && ri.converged && ri.jammed, "{rd:?}\n{ri:?}");
+    assert_eq!(rd.iterative_steps, 0, "{rd:?}");
+    assert!(ri.iterative_steps > 0, "CG was not used: {ri:?}");
+    // both at a force residual of 1e-10 of the largest contact force and then
+    // polished by the same Newton: positions equal to ~1e-10 R
+    let r = 4e-3;
+    let dx = direct
+        .positions()
+        .iter()
+        .zip(inexact.positions())
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(dx < 1e-8 * r, "largest position difference {dx:e} m");
+}
+
+#[test]
+fn floppy_3d_deposit_converges_with_cg_steps() {
+    // a polydisperse 3D deposit squeezed 8% in one increment rearranges far
+    // (the floppy phase CG is for); it must end converged like the direct
+    let p = deposit::<3>(&DepositionSpec {
+        count: 400,
+        width_m: vec![0.05, 0.05],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed: 11,
+    })
+    .unwrap();
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let to = BoundaryCondition::TopHot.loads(&size, 0.08, 293.0, 293.0);
+    let mut b = bed3(p);
+    b.trust_region.iterative_from_unknowns = [0, 0];
+    let reps = b.advance(&to, 2, 0).unwrap();
+    let mut steps = 0;
+    for rep in &reps {
+        let t = rep.trust_region.expect("trust region");
+        assert!(t.converged, "{t:?}");
+        steps += t.iterative_steps;
+    }
+    assert!(steps > 0, "CG was not used: {reps:?}");
+}
