@@ -14,11 +14,13 @@ fn main() {
     let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
-    let mut tr = TrustRegionOptions::default();
-    tr.iterative_from_unknowns = match a.get(2).map(String::as_str) {
-        Some("direct") => [usize::MAX; 2],
-        Some("cg") => [0; 2],
-        _ => panic!("{usage}"),
+    let mut tr = TrustRegionOptions {
+        iterative_from_unknowns: match a.get(2).map(String::as_str) {
+            Some("direct") => [usize::MAX; 2],
+            Some("cg") => [0; 2],
+            _ => panic!("{usage}"),
+        },
+        ..Default::default()
     };
     let eps: f64 = a.get(3).map_or(0.12, |s| s.parse().expect(usage));
     let steps: usize = a.get(4).map_or(12, |s| s.parse().expect(usage));

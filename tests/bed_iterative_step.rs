@@ -72,7 +72,7 @@ fn conjugate_gradients_match_a_dense_solve() {
     // CG stops on its recursive residual (1e-12 |b|); the true one drifts
     // from it by round-off, ~eps cond(A) |b| ~ 2e-11 |b| at cond ~1e5
     let mut ax = vec![0.0; m.dim()];
-    m.mul_vec(&x, &mut ax);
+    m.mul_vec_symmetric(&x, &mut ax);
     let r: f64 = ax.iter().zip(&b).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
     let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
     assert!(r <= 3e-11 * bn, "residual {r:e} of {bn:e}");

@@ -197,7 +197,7 @@ impl<const D: usize> Bed<D> {
                 rep.cg_iterations += out.iterations();
                 match out {
                     CgOutcome::Converged { .. } => {
-                        a.mul_vec(&step, &mut a_step);
+                        a.mul_vec_symmetric(&step, &mut a_step);
                         let dad: f64 = step.iter().zip(&a_step).map(|(d, q)| d * q).sum();
                         let dd: f64 = step.iter().map(|d| d * d).sum();
                         curvature = Some(dad - lambda * dd);

@@ -17,6 +17,10 @@
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use std::collections::HashMap;
 
+/// Rows from which `mul_vec_symmetric` goes parallel (below, rayon's
+/// fork/join costs more than the product: ~1e5 multiply-adds).
+const PARALLEL_ROWS: usize = 20_000;
+
 #[derive(Debug, Clone)]
 pub struct BlockMatrix<const B: usize> {
     /// Scalar dimension.
@@ -220,19 +224,38 @@ impl<const B: usize> BlockMatrix<B> {
         }
     }
 
-    /// y = A x over the pattern (entries outside it must have been merged:
-    /// `merge_extra`).
-    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        debug_assert!(self.extra.is_empty(), "merge_extra before mul_vec");
-        let sym = self.symbolic();
-        let (ptr, rows) = (sym.col_ptr(), sym.row_idx());
-        y.fill(0.0);
-        for (j, &xj) in x.iter().enumerate().take(self.n) {
-            if xj == 0.0 {
-                continue;
+    /// y = A x for a symmetric A (both triangles stored, as the bed's
+    /// Hessian is): row j of A is its column j, so each y[j] is a dot product
+    /// over one stored column, computed by one thread in a fixed order
+    /// (rayon over columns above `PARALLEL_ROWS`: the same bits for any
+    /// thread count). Entries outside the pattern must have been merged
+    /// (`merge_extra`).
+    pub fn mul_vec_symmetric(&self, x: &[f64], y: &mut [f64]) {
+        use rayon::prelude::*;
+        debug_assert!(self.extra.is_empty(), "merge_extra before mul_vec_symmetric");
+        // scalar column j = bj B + cj holds, contiguously, the deg x B entries
+        // of its block rows in ascending order: one index per block, not per entry
+        let nb = self.n / B;
+        let column = |bj: usize, out: &mut [f64]| {
+            let (s, e) = (self.block_col_ptr[bj], self.block_col_ptr[bj + 1]);
+            let deg = e - s;
+            for (cj, o) in out.iter_mut().enumerate() {
+                let vals = &self.values[s * B * B + cj * deg * B..s * B * B + (cj + 1) * deg * B];
+                let mut acc = 0.0;
+                for (k, &bi) in self.block_rows[s..e].iter().enumerate() {
+                    let xb = &x[bi * B..bi * B + B];
+                    for ri in 0..B {
+                        acc += vals[k * B + ri] * xb[ri];
+                    }
+                }
+                *o = acc;
             }
-            for p in ptr[j]..ptr[j + 1] {
-                y[rows[p]] += self.values[p] * xj;
+        };
+        if self.n >= PARALLEL_ROWS {
+            y[..self.n].par_chunks_mut(B).enumerate().for_each(|(bj, out)| column(bj, out));
+        } else {
+            for (bj, out) in y[..self.n].chunks_mut(B).enumerate().take(nb) {
+                column(bj, out);
             }
         }
     }

@@ -8,7 +8,8 @@
 //! Cholesky factor. The solve stops when |r| <= rel_tolerance |b| (2-norm),
 //! after `max_iterations`, or at a direction of non-positive curvature,
 //! which proves the matrix is not positive definite (the trust region then
-//! raises its damping, as for a failed Cholesky). Allocation: the work
+//! raises its damping, as for a failed Cholesky). The matrix must be
+//! symmetric with both triangles stored. Allocation: the work
 //! vectors are kept in the solver between solves.
 
 use super::block_pattern::BlockMatrix;
@@ -79,15 +80,17 @@ impl<const B: usize> BlockJacobiCg<B> {
         self.p.copy_from_slice(&self.z);
         let mut rz = dot(&self.r, &self.z);
         for it in 1..=opts.max_iterations {
-            a.mul_vec(&self.p, &mut self.q);
+            a.mul_vec_symmetric(&self.p, &mut self.q);
             let pq = dot(&self.p, &self.q);
             if pq <= 0.0 || !pq.is_finite() {
                 return CgOutcome::NotPositiveDefinite { iterations: it };
             }
             let alpha = rz / pq;
-            for k in 0..n {
-                x[k] += alpha * self.p[k];
-                self.r[k] -= alpha * self.q[k];
+            for (xk, pk) in x.iter_mut().zip(&self.p) {
+                *xk += alpha * pk;
+            }
+            for (rk, qk) in self.r.iter_mut().zip(&self.q) {
+                *rk -= alpha * qk;
             }
             if dot(&self.r, &self.r).sqrt() <= stop {
                 return CgOutcome::Converged { iterations: it };
@@ -96,8 +99,8 @@ impl<const B: usize> BlockJacobiCg<B> {
             let rz_new = dot(&self.r, &self.z);
             let beta = rz_new / rz;
             rz = rz_new;
-            for k in 0..n {
-                self.p[k] = self.z[k] + beta * self.p[k];
+            for (pk, zk) in self.p.iter_mut().zip(&self.z) {
+                *pk = zk + beta * *pk;
             }
         }
         CgOutcome::NotConverged { iterations: opts.max_iterations }
