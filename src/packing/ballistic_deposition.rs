@@ -300,21 +300,25 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
         }
         p[2] = near.iter().map(|&j| placed[j][2] + radii[j] + r).fold(r, f64::max) + r;
         let mut h = 0.5 * r;
-        // the spheres of the 3 x 3 columns within a vertical band: an
-        // iteration moves the sphere by less than 2 h <= r (a step of at most
-        // h, projections undoing at most the step), so a sphere further than
-        // r + r_j + 2 r away vertically is not touched in it. Without the
-        // band every iteration scanned whole columns (up to 100 projection
-        // sweeps each): the 3D deposition of 2000 spheres took 129 s CPU,
-        // 15x the load path.
-        let band = 3.0 * r + r_max;
         for _it in 0..20_000 {
             let before = p;
+            // the spheres that p can touch in this iteration: within
+            // r + r_j + reach of where it starts, reach the most an accepted
+            // iteration moves it (checked below). Bins (2 r_max wide) are
+            // taken to cover the whole horizontal reach and only spheres
+            // within it vertically are kept: the 3 x 3 columns around p's bin
+            // without the vertical filter took 129 s CPU for 2000 spheres
+            // (15x the load path), and with a fixed 3 x 3 and a fixed band a
+            // sphere projected across its bin's edge met spheres outside the
+            // list (an overlap of 0.09 R in a deposit of 1e4).
+            let reach = 2.0 * h;
+            let range = r + r_max + reach;
             near.clear();
-            let (bx, by) = bin(p[0], p[1]);
-            for ix in bx.saturating_sub(1)..=(bx + 1).min(nx - 1) {
-                for iy in by.saturating_sub(1)..=(by + 1).min(ny - 1) {
-                    near.extend(cols[ix * ny + iy].iter().copied().filter(|&j| (placed[j][2] - p[2]).abs() < band));
+            let lo = bin(p[0] - range, p[1] - range);
+            let hi = bin(p[0] + range, p[1] + range);
+            for ix in lo.0..=hi.0 {
+                for iy in lo.1..=hi.1 {
+                    near.extend(cols[ix * ny + iy].iter().copied().filter(|&j| (placed[j][2] - p[2]).abs() < range));
                 }
             }
             // touching constraints: outward normals of supports and walls
@@ -382,8 +386,10 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     break;
                 }
             }
-            if !clean {
-                // projections fight (sphere wedged against a wall): reject the step
+            let moved = ((p[0] - before[0]).powi(2) + (p[1] - before[1]).powi(2) + (p[2] - before[2]).powi(2)).sqrt();
+            if !clean || moved > reach {
+                // projections fight (sphere wedged against a wall), or carried
+                // p beyond the spheres it was checked against: reject the step
                 p = before;
                 h *= 0.5;
                 if h < 1e-13 * r {
@@ -482,6 +488,18 @@ mod tests {
         for (i, &d) in deg.iter().enumerate() {
             assert!(d > 0 || a.positions[i][1] - 4e-3 < 1e-12, "particle {i} floats");
         }
+    }
+
+    #[test]
+    fn deposits_a_3d_cube_without_overlap() {
+        // the chapter 6 cube's shape at 500 spheres: before the neighbour
+        // list covered the whole move of an iteration, this deposit put
+        // spheres 106 and 154 0.019 R into each other (deposit() validates:
+        // an overlap beyond 1e-9 R is an error)
+        let n = 500;
+        let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 4e-3f64.powi(3) / 0.58).cbrt();
+        let p = deposit::<3>(&spec(n, vec![w, w], 1)).unwrap();
+        assert_eq!(p.len(), n);
     }
 
     #[test]
