@@ -43,5 +43,8 @@ fn main() {
         _ => panic!("{usage}"),
     };
     let peak = hotpress::bed::bench::peak_memory().map_or(f64::NAN, |b| b as f64 / 1e6);
-    println!("D={d} N={n} {}: wall {wall:.2} s, CPU {cpu:.2} s, peak RSS {peak:.1} MB\n{note}", a[2]);
+    println!(
+        "D={d} N={n} {}: wall {wall:.2} s, CPU {cpu:.2} s, peak RSS {peak:.1} MB\n{note}",
+        a[2]
+    );
 }

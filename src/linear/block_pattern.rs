@@ -264,7 +264,9 @@ impl<const B: usize> BlockMatrix<B> {
     pub fn diagonal_block(&self, i: usize, out: &mut [[f64; B]; B]) {
         let (s, e) = (self.block_col_ptr[i], self.block_col_ptr[i + 1]);
         let deg = e - s;
-        let k = self.block_rows[s..e].binary_search(&i).expect("the diagonal block is in every pattern");
+        let k = self.block_rows[s..e]
+            .binary_search(&i)
+            .expect("the diagonal block is in every pattern");
         for c in 0..B {
             let base = s * B * B + c * deg * B + k * B;
             for (r, row) in out.iter_mut().enumerate() {

@@ -25,11 +25,17 @@ pub struct CgOptions {
 /// How a solve ended; `iterations` = matrix-vector products.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CgOutcome {
-    Converged { iterations: usize },
+    Converged {
+        iterations: usize,
+    },
     /// Stopped at `max_iterations` with |r| > rel_tolerance |b|.
-    NotConverged { iterations: usize },
+    NotConverged {
+        iterations: usize,
+    },
     /// p^T A p <= 0 met, or a diagonal block not positive definite: A is not SPD.
-    NotPositiveDefinite { iterations: usize },
+    NotPositiveDefinite {
+        iterations: usize,
+    },
 }
 
 impl CgOutcome {
@@ -103,7 +109,9 @@ impl<const B: usize> BlockJacobiCg<B> {
                 *pk = zk + beta * *pk;
             }
         }
-        CgOutcome::NotConverged { iterations: opts.max_iterations }
+        CgOutcome::NotConverged {
+            iterations: opts.max_iterations,
+        }
     }
 
     /// Cholesky factors of the diagonal blocks; false if one is not positive definite.
