@@ -5,7 +5,7 @@
 //!
 //!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance]
 
-use hotpress::bed::bench::load_path_with;
+use hotpress::bed::bench::{load_path_with, poly_box_width};
 use hotpress::bed::trust_region::TrustRegionOptions;
 use hotpress::packing::SizeDistribution;
 
@@ -33,11 +33,11 @@ fn main() {
     };
     let (wall, cpu, note) = match d {
         2 => {
-            let w = (n as f64 * std::f64::consts::PI * 16e-6 / 0.73).sqrt();
+            let w = poly_box_width(2, n);
             load_path_with::<2>(n, sizes, w, eps, steps, 493.0, &tr)
         }
         3 => {
-            let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 64e-9 / 0.55).cbrt();
+            let w = poly_box_width(3, n);
             load_path_with::<3>(n, sizes, w, eps, steps, 493.0, &tr)
         }
         _ => panic!("{usage}"),

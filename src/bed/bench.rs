@@ -134,6 +134,17 @@ pub fn load_path_with<const D: usize>(
     )
 }
 
+/// Floor width of the bench's polydisperse beds (R 3-5 mm, mean 4 mm): a
+/// square-ish 2D box at area fraction ~0.73, a cube-ish 3D box at ~0.55.
+pub fn poly_box_width(d: usize, n: usize) -> f64 {
+    use std::f64::consts::PI;
+    if d == 2 {
+        (n as f64 * PI * 16e-6 / 0.73).sqrt()
+    } else {
+        (n as f64 * 4.0 / 3.0 * PI * 64e-9 / 0.55).cbrt()
+    }
+}
+
 /// The bed benchmark rows: the chapter 6 primary bed (2077 SS304 discs,
 /// R = 4 mm, 0.4 m box) along its thermo-mechanical path (8% in 8
 /// increments with the top wall ramping to 493 K, and on to 18% in 18,
@@ -182,14 +193,13 @@ pub fn rows(sizes_2d: &[usize], sizes_3d: &[usize], repeats: usize) -> Vec<Bench
         load_path_timed::<2>(2077, mono.clone(), 0.4, 0.18, 18, 493.0)
     });
     for &n in sizes_2d {
-        // area fraction ~0.73 over a square box: width ~ sqrt(n pi r^2 / 0.73)
-        let w = (n as f64 * std::f64::consts::PI * 16e-6 / 0.73).sqrt();
+        let w = poly_box_width(2, n);
         bench("bed2d_poly_load_path", n, &|| {
             load_path_timed::<2>(n, poly.clone(), w, 0.12, 12, 493.0)
         });
     }
     for &n in sizes_3d {
-        let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 64e-9 / 0.55).cbrt();
+        let w = poly_box_width(3, n);
         bench("bed3d_poly_load_path", n, &|| {
             load_path_timed::<3>(n, poly.clone(), w, 0.12, 12, 493.0)
         });
