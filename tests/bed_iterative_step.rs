@@ -168,6 +168,9 @@ fn floppy_3d_deposit_converges_with_cg_steps() {
     let to = BoundaryCondition::TopHot.loads(&size, 0.08, 293.0, 293.0);
     let mut b = bed3(p);
     b.trust_region.iterative_from_unknowns = [0, 0];
+    // the trust region alone: by default the overlap projection relaxes
+    // an unjammed bed before it (projection.rs)
+    b.projection = None;
     let reps = b.advance(&to, 2, 0).unwrap();
     let mut steps = 0;
     for rep in &reps {

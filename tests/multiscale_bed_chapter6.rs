@@ -82,10 +82,13 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
         laws: Laws::default(),
     };
     let mut bed = Bed::<2>::new(setup).unwrap();
-    // the protocol's compaction to jamming with the affine predictor, as
-    // measured in docs/multiscale.md (the extrapolated one reaches another
-    // jammed state: a floppy bed's path is chaotic)
+    // the protocol's compaction to jamming with the affine predictor and
+    // the trust region alone, as measured in docs/multiscale.md (the
+    // extrapolated predictor and the overlap projection reach other jammed
+    // states: a floppy bed's path is chaotic; with the projection this
+    // deposit jams at 16% with overlaps of 0.066 R, not at 12% with 0.02 R)
     bed.predictor = hotpress::bed::predictor::Predictor::Affine;
+    bed.projection = None;
     let mut e_jam = None;
     let mut e = 0.04;
     while e < 0.3 {
@@ -108,12 +111,20 @@ fn compare(count: usize, width: f64, band: usize, recalibrate: bool, lateral_fre
         materials: p.materials.clone(),
         box_size: Vector::<2>::new(width, hj),
     };
-    // (w is the worst overlap over the smaller radius: shrinking both radii
-    // by w/2 of themselves closes it exactly; the first attempt's 2 w opened
-    // every contact by at least 3 w R)
+    // (w is the worst pair overlap over the smaller radius: shrinking both
+    // radii by w/2 of themselves closes it exactly, a wall's overlap needs
+    // all of its own; the first attempt's 2 w opened every contact by at
+    // least 3 w R)
     let (w, _) = jammed.worst_overlap();
+    let mut wall = 0.0f64;
+    for (x, &rad) in jammed.positions.iter().zip(&jammed.radii) {
+        for c in 0..2 {
+            wall = wall.max((rad - x[c]) / rad).max((x[c] + rad - jammed.box_size[c]) / rad);
+        }
+    }
+    let shrink = (0.5 * w).max(wall);
     for x in jammed.radii.iter_mut() {
-        *x *= 1.0 - 0.5 * w;
+        *x *= 1.0 - shrink;
     }
     jammed.validate().unwrap();
     let layers = (hj / (2.0 * r)).round() as usize;

@@ -82,6 +82,8 @@ pub fn load_path_with<const D: usize>(
     let (mut tr, mut fact) = (0usize, 0usize);
     let (mut cg_steps, mut cg_its, mut cg_fallbacks) = (0usize, 0usize, 0usize);
     let mut factor_len = 0usize;
+    // overlap projections: sweeps, and how many ended unjammed of how many tried
+    let (mut sweeps, mut projected, mut projections) = (0usize, 0usize, 0usize);
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
         match bed.advance(&bc.loads(&size, eps * f, 293.0, 293.0 + (t_hot - 293.0) * f), 1, 8) {
@@ -94,6 +96,11 @@ pub fn load_path_with<const D: usize>(
                     cg_steps += t.iterative_steps;
                     cg_its += t.cg_iterations;
                     cg_fallbacks += t.cg_fallbacks;
+                }
+                for p in r.iter().filter_map(|x| x.projection) {
+                    sweeps += p.sweeps;
+                    projections += 1;
+                    projected += p.converged as usize;
                 }
                 factor_len = factor_len.max(bed.mech_lu.factor_len());
             }
@@ -112,12 +119,16 @@ pub fn load_path_with<const D: usize>(
         t,
         cpu,
         format!(
-            "jammed {}, rattlers {}, {} Newton, {} trust-region and {} FIRE iterations, {} factorisations, \
+            "jammed {}, rattlers {}, {} Newton, {} projection sweeps ({} of {} increments projected unjammed), \
+             {} trust-region and {} FIRE iterations, {} factorisations, \
              {} CG steps ({} CG iterations, {} fallbacks to the Cholesky); \
              Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; deposition {:.2} s CPU (not in the times)",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
             newton,
+            sweeps,
+            projected,
+            projections,
             tr,
             fire,
             fact,

@@ -4,10 +4,14 @@
 //!
 //! 1. predictor: the walls' increments spread affinely through the box, plus
 //!    the last increment's non-affine motion extrapolated (`predictor.rs`);
-//! 2. relaxation of the mechanics at fixed temperatures: the trust-region
-//!    minimisation of the Hertz energy (`trust_region.rs`, default; minimal
-//!    motion) or FIRE (`fire.rs`), until the bed is in equilibrium (jammed)
-//!    or every overlap has relaxed (unjammed: no load);
+//! 2. relaxation of the mechanics at fixed temperatures: while the bed is
+//!    unjammed, first the overlaps projected away (`projection.rs`, O(pairs)
+//!    a sweep: an unjammed bed carries no load, so any overlap-free
+//!    arrangement is its equilibrium); then, or when that stalls (the bed
+//!    jams), the trust-region minimisation of the Hertz energy
+//!    (`trust_region.rs`, default; minimal motion) or FIRE (`fire.rs`),
+//!    until the bed is in equilibrium (jammed) or every overlap has relaxed
+//!    (unjammed: no load);
 //! 3. on the coupled path of a jammed bed: heat at fixed contacts
 //!    alternated with 2 until the radii settle (`settle`). An unjammed
 //!    increment (every overlap below the relaxation's tolerance) ends here:
@@ -36,6 +40,7 @@ pub mod fire;
 pub mod linear_system;
 pub mod picture;
 pub mod predictor;
+pub mod projection;
 pub mod rattlers;
 pub mod run;
 pub mod trust_region;
@@ -53,6 +58,7 @@ use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, Wall
 use fire::{FireOptions, FireReport};
 pub use linear_system::BedLu;
 use predictor::{History, Predictor, EXTRAPOLATION_CAP_REL};
+use projection::{ProjectionOptions, ProjectionReport};
 use serde::Serialize;
 use trust_region::{TrustRegionOptions, TrustRegionReport};
 
@@ -94,6 +100,14 @@ pub fn wall_names(d: usize) -> Vec<String> {
 /// loaded and Newton finishes it.
 const UNJAMMED_CONSISTENT: f64 = 1e4;
 
+/// A projection that stalls with every overlap below this times the
+/// smaller radius hands its state to the trust region, which finishes the
+/// tail (2D 1e4 bed at 3%: 22 iterations, against 200 from the
+/// predictor); with larger overlaps (a bed near jamming that does not fit)
+/// the trust region starts from the predictor as before (2077 bed 0 -> 18%:
+/// 2285 iterations, against 2631 from the stalled projections).
+const PROJECTION_HANDOFF: f64 = 1e-2;
+
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
 pub struct IncrementReport {
@@ -111,6 +125,9 @@ pub struct IncrementReport {
     pub retries: usize,
     /// The trust-region minimisations of this increment (all sweeps summed), when that relaxation was used.
     pub trust_region: Option<TrustRegionReport>,
+    /// The overlap projection that began the increment (`Bed::projection`),
+    /// when the bed was unjammed before it.
+    pub projection: Option<ProjectionReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
     /// Whether the temperatures are a converged steady heat solution: false
@@ -151,6 +168,10 @@ pub struct Bed<const D: usize> {
     pub fire: FireOptions,
     pub relaxation: Relaxation,
     pub trust_region: TrustRegionOptions,
+    /// Begin an increment of an unjammed bed by projecting its overlaps away
+    /// (`projection.rs`); the trust region finishes what it leaves (a bed
+    /// that jams). `None`: the trust region alone.
+    pub projection: Option<ProjectionOptions>,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
     /// Whether the last increment ended jammed (load-bearing).
@@ -249,6 +270,7 @@ impl<const D: usize> Bed<D> {
             fire: FireOptions::default(),
             relaxation: Relaxation::TrustRegion,
             trust_region: TrustRegionOptions::default(),
+            projection: Some(ProjectionOptions::default()),
             max_coupling_sweeps: 6,
             jammed: false,
             remove_rattlers: true,
@@ -613,6 +635,33 @@ impl<const D: usize> Bed<D> {
         r
     }
 
+    /// Projects the overlaps of an unjammed bed away (`projection.rs`), at
+    /// the current temperatures and `target` walls. Only from an unjammed
+    /// state with the trust region (FIRE and driven beds relax as they
+    /// did). A projection that stalls is kept as the trust region's start
+    /// when its overlaps are small (`PROJECTION_HANDOFF`), else undone.
+    fn project_unjammed(&mut self, target: &[WallLoad]) -> Option<ProjectionReport> {
+        let opts = self.projection?;
+        if self.jammed || self.relaxation != Relaxation::TrustRegion || !self.driven.is_empty() {
+            return None;
+        }
+        let radii = self.radii();
+        let start = self.positions();
+        let mut pos = start.clone();
+        let fixed = vec![false; pos.len()];
+        let rep = projection::project(&self.system, &mut pos, &radii, target, &fixed, &opts);
+        if !rep.converged && rep.max_overlap_rel > PROJECTION_HANDOFF {
+            return Some(rep);
+        }
+        let du: Vec<Vector<D>> = pos.iter().zip(&start).map(|(a, b)| a - b).collect();
+        let zeros = vec![0.0; du.len()];
+        self.rebuild(None);
+        self.state
+            .geometry
+            .commit(&self.system, crate::geometry::Increment { du: &du, dtheta: &zeros }, target);
+        Some(rep)
+    }
+
     /// Relaxes the mechanics and, on the coupled path of a jammed bed,
     /// alternates heat solves (contacts fixed) and relaxations
     /// (temperatures fixed) until the radii change by less than 1e-3 of the
@@ -713,6 +762,7 @@ impl<const D: usize> Bed<D> {
         }
         self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
+        let projection = self.project_unjammed(target);
         let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump);
         if jump && (fire.jammed || !fire.converged) {
             return Ok(None);
@@ -759,6 +809,7 @@ impl<const D: usize> Bed<D> {
                 path: Some(path),
                 retries,
                 trust_region: tr,
+                projection,
                 coupling_sweeps: sweeps,
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)

@@ -90,6 +90,11 @@ impl BandComponent {
         // solved as rigid beds: the extrapolated predictor is for the floppy
         // phase and would carry one evaluation's rearrangement into the next
         bed.predictor = Predictor::Affine;
+        // and for the same reason no overlap projection (it is for floppy
+        // beds): from a touching reference it stalls, hands its rearranged
+        // state to the trust region, and that reaches another minimum (the
+        // 300-disc column's full bed: top force 4e-4 lower)
+        bed.projection = None;
         bed.remove_rattlers = remove_rattlers;
         let supported = support.is_some();
         if let Some(flag) = support {
