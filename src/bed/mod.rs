@@ -569,12 +569,7 @@ impl<const D: usize> Bed<D> {
                 let mut pos = start.clone();
                 let fixed = self.driven.mask(pos.len());
                 let rep = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts);
-                let du: Vec<Vector<D>> = pos.iter().zip(&start).map(|(a, b)| a - b).collect();
-                let zeros = vec![0.0; du.len()];
-                self.rebuild(None);
-                self.state
-                    .geometry
-                    .commit(&self.system, crate::geometry::Increment { du: &du, dtheta: &zeros }, target);
+                self.commit_move(&start, &pos, target);
                 self.rebuild(None);
                 (rep, None)
             }
@@ -653,13 +648,20 @@ impl<const D: usize> Bed<D> {
         if !rep.converged && rep.max_overlap_rel > PROJECTION_HANDOFF {
             return Some(rep);
         }
-        let du: Vec<Vector<D>> = pos.iter().zip(&start).map(|(a, b)| a - b).collect();
+        self.commit_move(&start, &pos, target);
+        Some(rep)
+    }
+
+    /// Commits a relaxation's move of the particles from absolute `start` to
+    /// `end` positions (FIRE, the projection) as an increment of the
+    /// relative geometry, on candidate pairs rebuilt at `start`.
+    fn commit_move(&mut self, start: &[Vector<D>], end: &[Vector<D>], target: &[WallLoad]) {
+        let du: Vec<Vector<D>> = end.iter().zip(start).map(|(a, b)| a - b).collect();
         let zeros = vec![0.0; du.len()];
         self.rebuild(None);
         self.state
             .geometry
             .commit(&self.system, crate::geometry::Increment { du: &du, dtheta: &zeros }, target);
-        Some(rep)
     }
 
     /// Relaxes the mechanics and, on the coupled path of a jammed bed,
