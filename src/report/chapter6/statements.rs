@@ -339,7 +339,7 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
 
     // 9-11. boundary conditions
     let bc_names = [
-        ("BC1", "primary_493K"),
+        ("BC1", "bc1_top_hot"),
         ("BC2", "bc2_sides_hot"),
         ("BC3", "bc3_top_bottom_hot"),
         ("BC4", "bc4_top_right_move_hot"),
