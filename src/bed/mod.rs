@@ -161,6 +161,8 @@ pub struct Bed<const D: usize> {
     /// Neighbour margin relative to the smallest radius.
     pub margin_rel: f64,
     pub jac: BedLu,
+    /// Whether `jac`'s pattern is that of the current candidate pairs.
+    jac_pattern_current: bool,
     /// The Hessian of the Hertz energy (blocks of D) for the trust region.
     pub mech_lu: SparseCholesky<D>,
     ws: Workspace<D>,
@@ -261,6 +263,7 @@ impl<const D: usize> Bed<D> {
             rattlers_without_neighbours: 0,
             margin_rel: 0.25,
             jac: BedLu::for_dimension(D),
+            jac_pattern_current: false,
             mech_lu: SparseCholesky::new(),
             ws: Workspace::default(),
             newton: NewtonOptions {
@@ -402,7 +405,19 @@ impl<const D: usize> Bed<D> {
             g.wall_dt.push(dts);
         }
         self.state.geometry = g;
-        self.jac.set_pattern(self.system.n_particles(), &pairs);
+        // the Newton's pattern is set when a Newton runs (`newton_pattern`):
+        // an unjammed bed never needs it (230 MB at 1e5 spheres)
+        self.jac_pattern_current = false;
+    }
+
+    /// Sets the Newton's sparse pattern to the current candidate pairs if a
+    /// rebuild changed them since.
+    fn newton_pattern(&mut self) {
+        if !self.jac_pattern_current {
+            let pairs: Vec<(usize, usize)> = self.system.pairs.iter().map(|p| (p.m, p.n)).collect();
+            self.jac.set_pattern(self.system.n_particles(), &pairs);
+            self.jac_pattern_current = true;
+        }
     }
 
     /// Sets the temperatures (absolute); the temperature steps of the
@@ -617,6 +632,7 @@ impl<const D: usize> Bed<D> {
                 st.geometry.wall_gap[w][c] += dr[i];
             }
         }
+        self.newton_pattern();
         let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut self.jac, &mut self.ws);
         if r.converged {
             // the temperature steps as Newton committed them (a difference of
@@ -831,6 +847,7 @@ impl<const D: usize> Bed<D> {
                 if !free.iter().any(|&f| f) {
                     continue;
                 }
+                self.newton_pattern();
                 let r = newton::solve(
                     &self.system,
                     &mut self.state,

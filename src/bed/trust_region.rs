@@ -142,6 +142,17 @@ impl<const D: usize> Bed<D> {
         let mut du_ext = vec![Vector::<D>::zeros(); n];
         let mut moved = vec![Vector::<D>::zeros(); n];
         let mut rep = TrustRegionReport::default();
+        // already relaxed (an unjammed bed the projection left overlap-free):
+        // no Hessian, whose pattern alone is 130 MB at 1e5 spheres
+        let sc =
+            gradient_hessian::<D, crate::linear::SparseCholesky<D>>(&self.system, &self.state.geometry, &temps, &loads, &mut grad, None);
+        if sc.contacts == 0 || sc.max_overlap_rel <= opts.overlap_tolerance {
+            let gmax = grad.iter().fold(0.0f64, |a, &g| a.max(g.abs()));
+            rep.force_residual = if sc.max_force > 0.0 { gmax / sc.max_force } else { 0.0 };
+            rep.max_overlap_rel = sc.max_overlap_rel;
+            rep.converged = true;
+            return rep;
+        }
         self.mech_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
         let mut sc = gradient_hessian(
             &self.system,
