@@ -7,6 +7,7 @@
 
 use hotpress::bed::bench::{load_path_with, poly_box_width};
 use hotpress::bed::trust_region::TrustRegionOptions;
+use hotpress::bed::IncrementReport;
 use hotpress::packing::SizeDistribution;
 
 fn main() {
@@ -31,14 +32,25 @@ fn main() {
         min_radius_m: 3e-3,
         max_radius_m: 5e-3,
     };
+    // one line per load step on stderr: long runs show where they are
+    let mut show = |k: usize, r: &[IncrementReport], cpu: f64| {
+        for x in r {
+            let t = x.trust_region.unwrap_or_default();
+            let p = x.projection.unwrap_or_default();
+            eprintln!(
+                "step {k}: jammed {}, {} sweeps (unjammed {}), {} trust-region iterations, {} Newton; {cpu:.1} s CPU",
+                x.jammed, p.sweeps, p.converged, t.iterations, x.newton_iterations
+            );
+        }
+    };
     let (wall, cpu, note) = match d {
         2 => {
             let w = poly_box_width(2, n);
-            load_path_with::<2>(n, sizes, w, eps, steps, 493.0, &tr)
+            load_path_with::<2>(n, sizes, w, eps, steps, 493.0, &tr, &mut show)
         }
         3 => {
             let w = poly_box_width(3, n);
-            load_path_with::<3>(n, sizes, w, eps, steps, 493.0, &tr)
+            load_path_with::<3>(n, sizes, w, eps, steps, 493.0, &tr, &mut show)
         }
         _ => panic!("{usage}"),
     };

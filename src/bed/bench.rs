@@ -4,7 +4,7 @@
 
 use super::boundary::BoundaryCondition;
 use super::trust_region::TrustRegionOptions;
-use super::{wall_names, Bed, BedSetup};
+use super::{wall_names, Bed, BedSetup, IncrementReport};
 pub use crate::bench::BenchRow;
 use crate::material::Material;
 use crate::packing::ballistic_deposition::{deposit, DepositionSpec};
@@ -33,11 +33,22 @@ pub fn load_path_timed<const D: usize>(
     steps: usize,
     t_hot: f64,
 ) -> (f64, f64, String) {
-    load_path_with::<D>(n, sizes, width, eps, steps, t_hot, &TrustRegionOptions::default())
+    load_path_with::<D>(
+        n,
+        sizes,
+        width,
+        eps,
+        steps,
+        t_hot,
+        &TrustRegionOptions::default(),
+        &mut |_, _, _| {},
+    )
 }
 
 /// [`load_path_timed`] with the trust region's options (to compare step
-/// solvers: `examples/bed_step_solver.rs`).
+/// solvers: `examples/bed_step_solver.rs`); `progress` is called after
+/// each load step with its number, its reports and the path's CPU so far
+/// (long runs show where they are).
 pub fn load_path_with<const D: usize>(
     n: usize,
     sizes: SizeDistribution,
@@ -46,6 +57,7 @@ pub fn load_path_with<const D: usize>(
     steps: usize,
     t_hot: f64,
     trust_region: &TrustRegionOptions,
+    progress: &mut dyn FnMut(usize, &[IncrementReport], f64),
 ) -> (f64, f64, String) {
     let widths = vec![width; D - 1];
     // the deposition is timed apart: it is not part of the load path, but
@@ -103,6 +115,7 @@ pub fn load_path_with<const D: usize>(
                     projected += p.converged as usize;
                 }
                 factor_len = factor_len.max(bed.mech_lu.factor_len());
+                progress(k, &r, crate::bench::thread_cpu_s() - c0);
             }
             Err(e) => {
                 return (
