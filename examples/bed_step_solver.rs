@@ -5,7 +5,7 @@
 //!
 //!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance]
 
-use hotpress::bed::bench::{load_path_with, poly_box_width};
+use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::TrustRegionOptions;
 use hotpress::bed::IncrementReport;
 use hotpress::packing::SizeDistribution;
@@ -43,15 +43,17 @@ fn main() {
             );
         }
     };
+    let path = PathSpec {
+        n,
+        sizes,
+        width: poly_box_width(d, n),
+        eps,
+        steps,
+        t_hot: 493.0,
+    };
     let (wall, cpu, note) = match d {
-        2 => {
-            let w = poly_box_width(2, n);
-            load_path_with::<2>(n, sizes, w, eps, steps, 493.0, &tr, &mut show)
-        }
-        3 => {
-            let w = poly_box_width(3, n);
-            load_path_with::<3>(n, sizes, w, eps, steps, 493.0, &tr, &mut show)
-        }
+        2 => load_path_with::<2>(&path, &tr, &mut show),
+        3 => load_path_with::<3>(&path, &tr, &mut show),
         _ => panic!("{usage}"),
     };
     let peak = hotpress::bed::bench::peak_memory().map_or(f64::NAN, |b| b as f64 / 1e6);

@@ -33,16 +33,28 @@ pub fn load_path_timed<const D: usize>(
     steps: usize,
     t_hot: f64,
 ) -> (f64, f64, String) {
-    load_path_with::<D>(
+    let path = PathSpec {
         n,
         sizes,
         width,
         eps,
         steps,
         t_hot,
-        &TrustRegionOptions::default(),
-        &mut |_, _, _| {},
-    )
+    };
+    load_path_with::<D>(&path, &TrustRegionOptions::default(), &mut |_, _, _| {})
+}
+
+/// The bench's load path: `n` particles of `sizes` deposited on a floor
+/// `width` wide, the top wall moved to `eps` in `steps` increments while
+/// it heats to `t_hot`.
+#[derive(Debug, Clone)]
+pub struct PathSpec {
+    pub n: usize,
+    pub sizes: SizeDistribution,
+    pub width: f64,
+    pub eps: f64,
+    pub steps: usize,
+    pub t_hot: f64,
 }
 
 /// [`load_path_timed`] with the trust region's options (to compare step
@@ -50,15 +62,18 @@ pub fn load_path_timed<const D: usize>(
 /// each load step with its number, its reports and the path's CPU so far
 /// (long runs show where they are).
 pub fn load_path_with<const D: usize>(
-    n: usize,
-    sizes: SizeDistribution,
-    width: f64,
-    eps: f64,
-    steps: usize,
-    t_hot: f64,
+    path: &PathSpec,
     trust_region: &TrustRegionOptions,
     progress: &mut dyn FnMut(usize, &[IncrementReport], f64),
 ) -> (f64, f64, String) {
+    let PathSpec {
+        n,
+        ref sizes,
+        width,
+        eps,
+        steps,
+        t_hot,
+    } = *path;
     let widths = vec![width; D - 1];
     // the deposition is timed apart: it is not part of the load path, but
     // it was what kept the 3D 1e4 bed from finishing (docs/performance.md)
@@ -66,7 +81,7 @@ pub fn load_path_with<const D: usize>(
     let p = match deposit::<D>(&DepositionSpec {
         count: n,
         width_m: widths,
-        sizes,
+        sizes: sizes.clone(),
         material_fractions: vec![],
         seed: 1,
     }) {
