@@ -34,8 +34,10 @@ pub struct ProjectionOptions {
     /// so that round-off of the positions (~1e-16 of the box, 1e-14 of a
     /// radius) cannot leave it overlapping.
     pub slack_rel: f64,
-    /// Every `stall_window` sweeps the summed overlap must have fallen by
-    /// `stall_factor`, or the bed is taken as jammed (it cannot fit).
+    /// Every `stall_window` sweeps the summed overlap must be below
+    /// `stall_factor` times its value at the last check; if not, the
+    /// over-relaxation is halved towards 1, and below 1.2 the bed is taken
+    /// as jammed (it cannot fit).
     pub stall_window: usize,
     pub stall_factor: f64,
     /// Over-relaxation of each push (1 = to touching; SOR), halved towards
@@ -43,9 +45,9 @@ pub struct ProjectionOptions {
     /// squeezes every contact along the stroke alike and the overlaps relax
     /// like a diffusion through the bed: plain Gauss-Seidel needs ~L^2
     /// sweeps across L particles, SOR near 2 ~L. Scanned on the 2077 bed's
-    /// 8% stroke: 1.87 / 1.9 / 1.93 / 1.96 / 1.99 took 7709 / 4847 / 2363 /
-    /// 2099 / 1973 sweeps; 2D 1e4 (5%) and 3D 2000 (12%) the same from 1.95
-    /// (docs/performance.md).
+    /// 8% stroke: 1.87 / 1.9 / 1.93 / 1.95 / 1.96 / 1.99 took 7709 / 4847 /
+    /// 2363 / 2160 / 2099 / 1973 sweeps; 2D 1e4 (5%) and 3D 2000 (12%) the
+    /// same from 1.95 (docs/performance.md).
     pub over_relaxation: f64,
     /// Largest push of one contact in one sweep, relative to the smallest radius.
     pub step_cap_rel: f64,
@@ -131,7 +133,8 @@ pub fn project<const D: usize>(
             let overlap = reach - len;
             worst = worst.max(overlap / radii[m].min(radii[k]));
             total += overlap;
-            // capped: no particle is pushed through a neighbour in one sweep
+            // capped: a deep overlap is undone over several sweeps instead
+            // of throwing a particle across its neighbours
             let push = d * ((omega * (reach * (1.0 + opts.slack_rel) - len)).min(cap) / len);
             match (fixed[m], fixed[k]) {
                 (false, false) => {
