@@ -136,3 +136,35 @@ mod tests {
         }
     }
 }
+
+/// Candidate pairs kept for particles that move (a Verlet list): built with
+/// a margin, and rebuilt once a particle has moved half of it since the
+/// last build, so that no pair can come into contact unlisted.
+#[derive(Debug, Clone)]
+pub struct MovingPairs<const D: usize> {
+    pub pairs: Vec<(usize, usize)>,
+    pub margin: f64,
+    anchor: Vec<Vector<D>>,
+}
+
+impl<const D: usize> MovingPairs<D> {
+    pub fn new(positions: &[Vector<D>], radii: &[f64], margin: f64) -> Self {
+        MovingPairs {
+            pairs: candidate_pairs(positions, radii, margin),
+            margin,
+            anchor: positions.to_vec(),
+        }
+    }
+
+    /// Rebuilds the pairs if a particle has moved half the margin; returns
+    /// whether it did.
+    pub fn refresh(&mut self, positions: &[Vector<D>], radii: &[f64]) -> bool {
+        let limit = 0.25 * self.margin * self.margin;
+        if !positions.iter().zip(&self.anchor).any(|(x, a)| (x - a).norm_squared() > limit) {
+            return false;
+        }
+        self.pairs = candidate_pairs(positions, radii, self.margin);
+        self.anchor.copy_from_slice(positions);
+        true
+    }
+}

@@ -7,7 +7,7 @@
 //! FIRE only has to get close; Newton then works on the relative geometry.
 
 use crate::laws::{hertz, wall};
-use crate::neighbors::candidate_pairs;
+use crate::neighbors::MovingPairs;
 use crate::system::{ParticleSystem, Vector, WallLoad};
 
 #[derive(Debug, Clone, Copy)]
@@ -52,9 +52,7 @@ pub fn relax<const D: usize>(
 ) -> FireReport {
     let n = positions.len();
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let margin = 0.3 * r_min;
-    let mut anchor = positions.to_vec();
-    let mut pairs = candidate_pairs(positions, radii, margin);
+    let mut list = MovingPairs::new(positions, radii, 0.3 * r_min);
     // per-pair constants, rebuilt with the pairs
     let consts = |pairs: &[(usize, usize)]| -> Vec<(f64, f64)> {
         pairs
@@ -67,7 +65,7 @@ pub fn relax<const D: usize>(
             })
             .collect()
     };
-    let mut pc = consts(&pairs);
+    let mut pc = consts(&list.pairs);
     let e_star: Vec<f64> = (0..n).map(|i| sys.material_of(i).plane_modulus()).collect();
     let mut v = vec![Vector::<D>::zeros(); n];
     let mut f = vec![Vector::<D>::zeros(); n];
@@ -84,7 +82,7 @@ pub fn relax<const D: usize>(
             *x = Vector::<D>::zeros();
         }
         let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
-        for (&(m, k), &(es, rs)) in pairs.iter().zip(&pc) {
+        for (&(m, k), &(es, rs)) in list.pairs.iter().zip(&pc) {
             let d = positions[k] - positions[m];
             let reach = radii[m] + radii[k];
             let l2 = d.norm_squared();
@@ -175,7 +173,6 @@ pub fn relax<const D: usize>(
         }
         dt = dt.min(dt_max);
         // semi-implicit Euler, the step capped so no particle jumps a contact
-        let mut moved_far = false;
         for i in 0..n {
             if fixed[i] {
                 continue;
@@ -188,14 +185,9 @@ pub fn relax<const D: usize>(
                 v[i] *= step_cap / l;
             }
             positions[i] += dx;
-            if (positions[i] - anchor[i]).norm_squared() > 0.25 * margin * margin {
-                moved_far = true;
-            }
         }
-        if moved_far {
-            pairs = candidate_pairs(positions, radii, margin);
-            pc = consts(&pairs);
-            anchor.copy_from_slice(positions);
+        if list.refresh(positions, radii) {
+            pc = consts(&list.pairs);
         }
     }
     report

@@ -22,7 +22,7 @@
 //! shrinking, the projection says so (`converged: false`), and the energy
 //! minimisation and Newton take over from where it stopped.
 
-use crate::neighbors::candidate_pairs;
+use crate::neighbors::MovingPairs;
 use crate::system::{ParticleSystem, Vector, WallLoad};
 use serde::Serialize;
 
@@ -97,7 +97,6 @@ pub fn project<const D: usize>(
     }
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
     let margin = 0.5 * r_min;
-    let mut anchor = positions.to_vec();
     let planes: Vec<f64> = sys.walls.iter().zip(loads).map(|(w, l)| w.offset_ref + l.displacement_m).collect();
     // the particles within the margin of each wall, rebuilt with the pairs
     let near_walls = |x: &[Vector<D>]| -> Vec<Vec<usize>> {
@@ -111,7 +110,7 @@ pub fn project<const D: usize>(
             })
             .collect()
     };
-    let mut pairs = candidate_pairs(positions, radii, margin);
+    let mut list = MovingPairs::new(positions, radii, margin);
     let mut at_walls = near_walls(positions);
     let mut last_check = f64::INFINITY;
     let mut omega = opts.over_relaxation;
@@ -119,7 +118,7 @@ pub fn project<const D: usize>(
     for sweep in 1..=opts.max_sweeps {
         rep.sweeps = sweep;
         let (mut worst, mut total) = (0.0f64, 0.0f64);
-        for &(m, k) in &pairs {
+        for &(m, k) in &list.pairs {
             if fixed[m] && fixed[k] {
                 continue;
             }
@@ -175,14 +174,8 @@ pub fn project<const D: usize>(
             }
             last_check = total;
         }
-        if positions
-            .iter()
-            .zip(&anchor)
-            .any(|(x, a)| (x - a).norm_squared() > 0.25 * margin * margin)
-        {
-            pairs = candidate_pairs(positions, radii, margin);
+        if list.refresh(positions, radii) {
             at_walls = near_walls(positions);
-            anchor.copy_from_slice(positions);
             rep.rebuilds += 1;
         }
     }

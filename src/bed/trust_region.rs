@@ -22,7 +22,7 @@
 //! local: contacts open and close), and the candidate pairs are rebuilt when
 //! a particle has moved 0.4 of the neighbour margin since the last rebuild.
 
-use super::energy::{energy_change, gradient_hessian};
+use super::energy::{energy_change, gradient_hessian, EnergyScales};
 use super::Bed;
 use crate::geometry::Increment;
 use crate::linear::{BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
@@ -147,8 +147,7 @@ impl<const D: usize> Bed<D> {
         let sc =
             gradient_hessian::<D, crate::linear::SparseCholesky<D>>(&self.system, &self.state.geometry, &temps, &loads, &mut grad, None);
         if sc.contacts == 0 || sc.max_overlap_rel <= opts.overlap_tolerance {
-            let gmax = grad.iter().fold(0.0f64, |a, &g| a.max(g.abs()));
-            rep.force_residual = if sc.max_force > 0.0 { gmax / sc.max_force } else { 0.0 };
+            rep.force_residual = force_residual(&grad, &sc);
             rep.max_overlap_rel = sc.max_overlap_rel;
             rep.converged = true;
             return rep;
@@ -168,8 +167,7 @@ impl<const D: usize> Bed<D> {
         for it in 0..=opts.max_iterations {
             rep.iterations = it;
             rep.max_overlap_rel = sc.max_overlap_rel;
-            let gmax = grad.iter().fold(0.0f64, |a, &g| a.max(g.abs()));
-            rep.force_residual = if sc.max_force > 0.0 { gmax / sc.max_force } else { 0.0 };
+            rep.force_residual = force_residual(&grad, &sc);
             if sc.contacts == 0 || sc.max_overlap_rel <= opts.overlap_tolerance {
                 rep.converged = true;
                 rep.jammed = false;
@@ -317,5 +315,15 @@ impl<const D: usize> Bed<D> {
             }
         }
         rep
+    }
+}
+
+/// max |grad U| relative to the largest contact force (0 without contacts).
+fn force_residual(grad: &[f64], sc: &EnergyScales) -> f64 {
+    let gmax = grad.iter().fold(0.0f64, |a, &g| a.max(g.abs()));
+    if sc.max_force > 0.0 {
+        gmax / sc.max_force
+    } else {
+        0.0
     }
 }
