@@ -246,3 +246,26 @@ fn the_interface_at_a_microkelvin_stops_at_round_off_and_matches_the_full_chain(
     // teflon twin: 3.2e-6) plus ~1e-6 of round-off; 1e-5 bounds both
     assert!(el <= 1e-5 && er <= 1e-5, "{el:.2e} {er:.2e}");
 }
+
+/// The same microkelvin cell through the whole driver (the extremes
+/// matrix's `zones 20,20 newton`, ss304, eps = 0, Delta T = 1e-6 K): the
+/// indicator's 20-particle rod stops at its compatibility row's round-off
+/// floor (src/continuum/solver.rs) instead of refusing after 60 iterations.
+#[test]
+fn a_microkelvin_cell_runs_through_the_driver_and_matches_the_full_chain() {
+    let c = case("ss304", 200, 0.0, 1e-6);
+    let mut o = opts(Scheme::Newton);
+    o.interface_tolerance = 1e-10;
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(20, 20), o).unwrap();
+    let full = setup::run_full(&c).unwrap();
+    let e = setup::errors(&c, &r, &full);
+    println!("stress {:.2e}, heat flow {:.2e}", e.stress_rel, e.heat_flow_rel);
+    // measured 6.1e-6 and 3.0e-6 (the test above: the rod's model error at
+    // this load plus ~1e-6 of round-off); 1e-5 bounds both
+    assert!(
+        e.stress_rel <= 1e-5 && e.heat_flow_rel <= 1e-5,
+        "{:.2e} {:.2e}",
+        e.stress_rel,
+        e.heat_flow_rel
+    );
+}

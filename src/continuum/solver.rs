@@ -85,6 +85,8 @@ pub(super) struct Linearised {
     pub rs: f64,
     pub dss: f64,
     pub rs_scale: f64,
+    /// What round-off alone leaves in the compatibility row (m): see `assemble`.
+    pub rs_floor: f64,
 }
 
 impl Linearised {
@@ -100,6 +102,7 @@ impl Linearised {
             rs: 0.0,
             dss: 0.0,
             rs_scale: 1.0,
+            rs_floor: 0.0,
         }
     }
 }
@@ -128,6 +131,7 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
         rs,
         dss,
         rs_scale,
+        rs_floor,
     } = lin;
     let (g, dg) = conductance(spec, p.k, s)?;
     // rows in T, each divided by G so that they are in kelvin
@@ -178,14 +182,22 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
     // the compatibility (or force) row
     *rs_scale = 1.0;
     row.iter_mut().for_each(|x| *x = 0.0);
+    // a few ulps of each term (4: the sum and the mid-point's subtraction)
+    let ulps = 4.0 * f64::EPSILON;
     if let Some(st) = p.s_target {
         *rs = s - st;
         *dss = 1.0;
         *rs_scale = st.max(1e-300);
+        *rs_floor = ulps * st.abs();
     } else {
         let mut sum = p.shortening;
         let mut sb = 0.0;
         let mut amax = 0.0f64;
+        // the thermal strain a(theta) is a function of theta = T_mid - T_ref,
+        // whose round-off is that of the absolute temperature (ulp(293 K) =
+        // 5.7e-14 K): at a microkelvin of load it is 1e-7 of theta, far above
+        // the 1e-12 tolerance, and the row cannot get below it
+        let mut floor = ulps * p.shortening.abs();
         for (e, c) in cl.iter().enumerate() {
             sum += h * (c.a - c.b * s);
             sb += h * c.b;
@@ -193,10 +205,13 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
             let d = 0.5 * h * (c.da - c.db * s);
             row[e] += d;
             row[e + 1] += d;
+            let t_mid = 0.5 * (t[e] + t[e + 1]);
+            floor += h * ((c.da - c.db * s).abs() * ulps * t_mid.abs() + ulps * (c.a.abs() + (c.b * s).abs()));
         }
         *rs = sum;
         *dss = -sb;
         *rs_scale = rs_scale.min(spec.length_m * (s.abs() + amax) + p.shortening.abs()).max(1e-300);
+        *rs_floor = floor;
     }
     Ok(())
 }
@@ -258,6 +273,7 @@ pub(super) fn solve(
     let mut lin = Linearised::new(n);
     let mut iterations = 0;
     let mut last_res = (f64::NAN, f64::NAN);
+    let mut last_rs_abs = f64::INFINITY;
     let mut converged = false;
     let t_scale = (tl - tr).abs().max(1e-3 * tl.abs().max(tr.abs())).max(1.0);
     while contact {
@@ -280,8 +296,9 @@ pub(super) fn solve(
             rs,
             dss,
             rs_scale,
+            rs_floor,
         } = &mut lin;
-        let (rs, dss, rs_scale) = (*rs, *dss, *rs_scale);
+        let (rs, dss, rs_scale, rs_floor) = (*rs, *dss, *rs_scale, *rs_floor);
         let t_res = rt.iter().map(|r| r.abs() / t_scale).fold(0.0, f64::max);
         let res = t_res.max(rs.abs() / rs_scale);
         last_res = (rs.abs() / rs_scale, t_res);
@@ -298,18 +315,24 @@ pub(super) fn solve(
             });
         }
         let ds = (-rs - row.iter().zip(rt.iter()).map(|(a, b)| a * b).sum::<f64>()) / schur;
-        let mut step = 0.0f64;
+        let mut t_step = 0.0f64;
         for j in 0..n {
             let dt = rt[j] - ct[j] * ds;
             t[j] += dt;
-            step = step.max(dt.abs() / t_scale);
+            t_step = t_step.max(dt.abs() / t_scale);
         }
-        step = step.max(ds.abs() / s.abs().max(1e-300));
+        let step = t_step.max(ds.abs() / s.abs().max(1e-300));
+        // at the round-off floor: the row is within what round-off leaves
+        // and Newton has stopped contracting it (4x, as the interface
+        // iteration's floor test), the heat converged; s is then as exact
+        // as the temperatures allow (its error ~ rs_floor / sum h b)
+        let at_floor = rs.abs() <= rs_floor && rs.abs() > 0.25 * last_rs_abs && t_res <= opts.tolerance && t_step <= 1e3 * opts.tolerance;
+        last_rs_abs = rs.abs();
         // keep s > 0: sigma ~ s^(3/2) and G ~ s^(1/2) are defined only there
         s = if s + ds > 0.0 { s + ds } else { 0.1 * s };
         iterations += 1;
         laws(k, t, t_ref, &mut cl)?;
-        if res <= opts.tolerance && step <= 1e3 * opts.tolerance {
+        if (res <= opts.tolerance && step <= 1e3 * opts.tolerance) || at_floor {
             converged = true;
             break;
         }
@@ -554,5 +577,48 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A microkelvin of load: the indicator rod of the extremes matrix's
+    /// cell `zones 20,20`, ss304, eps = 0, Delta T = 1e-6 K (its end moved
+    /// by 4.9e-13 m, 3.0e-7 K hotter, the full alpha~). The only strain is
+    /// ~1e-11 and the compatibility row carries the round-off of the
+    /// absolute temperatures (~1e-7 of it), far above the 1e-12 tolerance:
+    /// Newton stalled at 1.5e-9 for 60 iterations. It now stops at the
+    /// row's round-off floor, and s is the small-load limit: s per unit load
+    /// is the same as at 1000 times the load (where the row converges to
+    /// 1e-12) to the floor's ~1e-7.
+    #[test]
+    fn a_microkelvin_load_converges_at_the_round_off_floor() {
+        let m = Material::ss304();
+        let model = ExpansionModel::Improved(AlphaForm::Full);
+        let spec = RodSpec::for_chain(&ChainSpec::new(m.clone(), 20, 3.175e-3), 20, model);
+        let k = LawConstants {
+            model,
+            alpha: m.expansion_per_k,
+            c_n: m.c_n(),
+            c0: compliance_coefficient(m.c_n(), PI),
+        };
+        let s_per_load = |f: f64| {
+            let bc = RodBoundary {
+                left: EndCondition {
+                    mechanical: Mechanical::Displacement(0.0),
+                    thermal: Thermal::Temperature(293.0),
+                },
+                right: EndCondition {
+                    mechanical: Mechanical::Displacement(4.888167375278541e-13 * f),
+                    thermal: Thermal::Temperature(293.0 + 3.022379e-7 * f),
+                },
+            };
+            let (mut t, mut s) = (Vec::new(), None);
+            let r = solve(&spec, &k, &bc, &mut t, &mut s, &RodOptions::default()).unwrap();
+            assert!(r.converged && r.iterations < 30, "load x{f}: {} iterations", r.iterations);
+            r.s / f
+        };
+        let (micro, milli) = (s_per_load(1.0), s_per_load(1e3));
+        println!("s per unit load {micro:e} and {milli:e}: {:.2e}", micro / milli - 1.0);
+        // the load's nonlinearity is O(alpha Delta T) ~ 1e-8 at the larger
+        // load; round-off at the smaller is below the floor's ~3e-7 of s
+        assert!((micro / milli - 1.0).abs() <= 1e-5, "{micro:e} vs {milli:e}");
     }
 }

@@ -84,6 +84,9 @@ pub struct StepRecord {
     pub right_particles: usize,
     pub interface_iterations: usize,
     pub residual: f64,
+    /// The interface stopped at its unknowns' round-off floor, `residual`
+    /// above the tolerance (a load at round-off: schemes.rs).
+    pub roundoff_floor: bool,
     pub estimate: f64,
     /// What the zone adaptation did at this step.
     pub layout: LayoutEvent,
@@ -331,6 +334,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                 right_particles: r,
                 interface_iterations: out.iterations,
                 residual: out.residual,
+                roundoff_floor: out.roundoff_floor,
                 estimate: out.estimate,
                 layout: event,
             });
@@ -389,6 +393,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
                 Ok(StepOutcome {
                     iterations: rep.iterations,
                     residual: rep.residual,
+                    roundoff_floor: rep.at_roundoff_floor,
                     estimate: indicator::estimate(m, n, &d),
                     discrepancies: d,
                     x: Some(x),
@@ -503,6 +508,7 @@ impl<'a, F: ZoneFactory> Driver<'a, F> {
 struct StepOutcome {
     iterations: usize,
     residual: f64,
+    roundoff_floor: bool,
     estimate: f64,
     discrepancies: Vec<ZoneDiscrepancy>,
     /// The interface values (None for the full chain).

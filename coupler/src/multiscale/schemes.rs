@@ -60,7 +60,11 @@ pub struct SchemeOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SchemeReport {
     pub iterations: usize,
+    /// The last scaled step (above the tolerance only at the floor).
     pub residual: f64,
+    /// Stopped at the unknowns' round-off floor, above the tolerance
+    /// (`roundoff_floor`): the load itself is at round-off.
+    pub at_roundoff_floor: bool,
 }
 
 fn scaled_max(d: &[f64], s: &[f64]) -> f64 {
@@ -75,6 +79,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
         return Ok(SchemeReport {
             iterations: 0,
             residual: 0.0,
+            at_roundoff_floor: false,
         });
     }
     let s = p.scales();
@@ -125,6 +130,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                     return Ok(SchemeReport {
                         iterations: it,
                         residual: last,
+                        at_roundoff_floor: false,
                     });
                 }
                 let mut z: Vec<f64> = x.iter().zip(&s).map(|(a, c)| a / c).collect();
@@ -269,6 +275,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                     return Ok(SchemeReport {
                         iterations: it,
                         residual: last,
+                        at_roundoff_floor: last > o.tolerance,
                     });
                 }
                 if !contracted {

@@ -58,10 +58,18 @@ pub fn run_cell(material: &Material, n: usize, zones: (usize, usize), scheme: Sc
         } else {
             f64::INFINITY
         };
-        if residual > INTERFACE_TOLERANCE {
+        // a step may end above the tolerance only at the interface unknowns'
+        // round-off floor (a load at round-off); any other excess is a failure
+        let over: Vec<_> = r.result.steps.iter().filter(|s| s.residual > INTERFACE_TOLERANCE).collect();
+        if over.iter().any(|s| !s.roundoff_floor) {
             bad = bad.max(residual);
         }
         let mut warnings = r.result.warnings.clone();
+        if !over.is_empty() && over.iter().all(|s| s.roundoff_floor) {
+            cell.message = format!(
+                "interface stopped at the round-off floor of its unknowns (scaled step {residual:.1e}, above the tolerance {INTERFACE_TOLERANCE:.0e}: the load is at round-off)"
+            );
+        }
         let full = setup::run_full(&case);
         if let (true, Ok(full)) = (warnings.is_empty(), &full) {
             if !full.solution.warnings.is_empty() {
