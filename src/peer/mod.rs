@@ -234,9 +234,10 @@ pub fn bed_bench_rows(rep: &bed_report::BedCaseReport) -> Vec<BenchRow> {
 
 /// Default stroke of the bed cases: 18 % for the 2077 bed, the stroke of
 /// examples/scenes/bed_2077_hot.toml (the bed jams only past ~16 %:
-/// docs/beds.md), and 27 % for the 3D bed, which jams at 25 %
-/// (bench/peers/liggghts/bed3d_jamming_scan.toml, docs/peers.md): both a
-/// little past jamming, where there is a static state with load to compare.
+/// docs/beds.md), a little past jamming, and 27 % for the 3D bed, chosen
+/// when its deposit jammed at 25 % (bench/peers/liggghts/bed3d_jamming_scan.toml);
+/// the current, denser deposit jams at 17.4 %, so 27 % is ~10 % past
+/// (docs/peers.md): both end with a static state with load to compare.
 pub fn default_bed_strain(case: PeerCase) -> f64 {
     match case {
         PeerCase::Bed3d => 0.27,
