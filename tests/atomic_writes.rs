@@ -4,15 +4,10 @@
 //! run that fails leaves the previous result as it was, and a write that
 //! fails leaves neither a partial file nor a temporary behind.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
-fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress"))
-        .args(args)
-        .output()
-        .expect("run hotpress")
-}
+use common::cli::hotpress;
+use std::path::Path;
 
 fn entries(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -1,14 +1,9 @@
 //! `hotpress chain` from the outside: the design.md JSON contract, sweeps,
 //! and bad input (non-zero exit, one clear line naming the field).
 
-use std::process::Command;
+mod common;
 
-fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress"))
-        .args(args)
-        .output()
-        .expect("run hotpress")
-}
+use common::cli::hotpress;
 
 #[test]
 fn json_has_the_contract_fields() {

@@ -1,14 +1,9 @@
 //! `hotpress continuum` and `hotpress fit-alpha` through the binary: the
 //! JSON contract of issue 3 and one-line errors.
 
-use std::process::Command;
+mod common;
 
-fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress"))
-        .args(args)
-        .output()
-        .expect("runs hotpress")
-}
+use common::cli::hotpress;
 
 #[test]
 fn continuum_writes_the_json_contract() {

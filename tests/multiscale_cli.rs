@@ -1,13 +1,8 @@
 //! `hotpress couple`: the design.md JSON contract, --check-full, and bad input.
 
-use std::process::Command;
+mod common;
 
-fn hotpress(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hotpress"))
-        .args(args)
-        .output()
-        .expect("run hotpress")
-}
+use common::cli::hotpress;
 
 #[test]
 fn couple_writes_the_contract_fields_and_checks_against_the_full_chain() {
