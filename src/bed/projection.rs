@@ -28,8 +28,17 @@ use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ProjectionOptions {
-    /// Most sweeps over the contacts.
+    /// Most sweeps over the contacts for a bed up to `reference_width`
+    /// particles across, and (L / reference_width)^2 times this for a
+    /// bed L = N^(1/D) across: the sweeps of an unjammed increment grow
+    /// with L, by more than L as the bed nears jamming (2D at omega 1.99,
+    /// L = 316: 1674, 21 002, 46 312 sweeps at 3, 4, 5% of stroke), and
+    /// the trust region that takes over at the cap costs far more there.
+    /// A bed that cannot fit is caught by the stall test, not the cap.
     pub max_sweeps: usize,
+    /// The width (particles across) at which `max_sweeps` and
+    /// `over_relaxation` were tuned: the 2077 bed is 46 across.
+    pub reference_width: f64,
     /// A projected contact is left open by this times its contact distance,
     /// so that round-off of the positions (~1e-16 of the box, 1e-14 of a
     /// radius) cannot leave it overlapping.
@@ -44,11 +53,18 @@ pub struct ProjectionOptions {
     /// 1 at a stall before the bed is called jammed. The affine predictor
     /// squeezes every contact along the stroke alike and the overlaps relax
     /// like a diffusion through the bed: plain Gauss-Seidel needs ~L^2
-    /// sweeps across L particles, SOR near 2 ~L. Scanned on the 2077 bed's
-    /// 8% stroke: 1.87 / 1.9 / 1.93 / 1.95 / 1.96 / 1.99 took 7709 / 4847 /
-    /// 2363 / 2160 / 2099 / 1973 sweeps; 2D 1e4 (5%) and 3D 2000 (12%) the
-    /// same from 1.95 (docs/performance.md).
+    /// sweeps across L particles, SOR near its optimum ~L. The optimum of a
+    /// Laplacian, 2 - 2 pi / L, is not this problem's: `over_relaxation`
+    /// up to `reference_width` across, 2 - (2 - over_relaxation) L_ref / L
+    /// beyond, at most `over_relaxation_max`, fitted to scans
+    /// (docs/performance.md): on the 2077 bed (L = 46) 1.87 / 1.9 / 1.93 /
+    /// 1.95 / 1.99 took 7709 / 4847 / 2363 / 2160 / 1973 sweeps for the 8%
+    /// stroke; 2D 1e4 (L = 100, 5%)
+    /// 1.9 / 1.95 / 1.97 / 1.99 took 19 500 / 9800 / 8100 / 7800; 2D 1e5
+    /// (L = 316) 1.95 / 1.99 took 44 427 / 21 002 for the 4% increment; 3D
+    /// 2000 (L = 13) 1.9 / 1.95 took 868 / 752.
     pub over_relaxation: f64,
+    pub over_relaxation_max: f64,
     /// Largest push of one contact in one sweep, relative to the smallest radius.
     pub step_cap_rel: f64,
 }
@@ -57,12 +73,28 @@ impl Default for ProjectionOptions {
     fn default() -> Self {
         ProjectionOptions {
             max_sweeps: 5000,
+            reference_width: 50.0,
             slack_rel: 1e-9,
             stall_window: 500,
             stall_factor: 1.0,
             over_relaxation: 1.95,
+            over_relaxation_max: 1.99,
             step_cap_rel: 0.1,
         }
+    }
+}
+
+impl ProjectionOptions {
+    /// The over-relaxation and the sweep cap for `n` particles in `d`
+    /// dimensions, L = n^(1/d) across: 1.95 and 5000 up to L = 50 (the
+    /// 2077 bed, every 3D bed up to 1.25e5 particles); beyond, omega rises
+    /// towards 1.99 and the cap as L^2.
+    pub fn for_bed(&self, n: usize, d: usize) -> (f64, usize) {
+        let width = (n.max(1) as f64).powf(1.0 / d.max(1) as f64);
+        let wide = (width / self.reference_width).max(1.0);
+        let omega = (2.0 - (2.0 - self.over_relaxation) / wide).min(self.over_relaxation_max.max(self.over_relaxation));
+        let sweeps = (self.max_sweeps as f64 * wide * wide).round() as usize;
+        (omega, sweeps)
     }
 }
 
@@ -73,6 +105,8 @@ pub struct ProjectionReport {
     pub rebuilds: usize,
     /// Stalls at which the over-relaxation was reduced.
     pub omega_cuts: usize,
+    /// The over-relaxation it started with (`ProjectionOptions::for_bed`).
+    pub over_relaxation: f64,
     /// Largest overlap / smaller radius found by the last sweep (0 when converged).
     pub max_overlap_rel: f64,
     /// Every contact open: the bed is unjammed at these walls.
@@ -113,9 +147,10 @@ pub fn project<const D: usize>(
     let mut list = MovingPairs::new(positions, radii, margin);
     let mut at_walls = near_walls(positions);
     let mut last_check = f64::INFINITY;
-    let mut omega = opts.over_relaxation;
+    let (mut omega, max_sweeps) = opts.for_bed(n, D);
+    rep.over_relaxation = omega;
     let cap = opts.step_cap_rel * r_min;
-    for sweep in 1..=opts.max_sweeps {
+    for sweep in 1..=max_sweeps {
         rep.sweeps = sweep;
         let (mut worst, mut total) = (0.0f64, 0.0f64);
         for &(m, k) in &list.pairs {
@@ -297,5 +332,22 @@ mod tests {
             "the stall was not seen: {rep:?}"
         );
         assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())));
+    }
+
+    /// The size rule: the measured settings at the sizes they were measured
+    /// at, 1.95 and 5000 sweeps where every bench bed and chapter 6 bed lies.
+    #[test]
+    fn over_relaxation_and_sweep_cap_follow_the_bed_width() {
+        let o = ProjectionOptions::default();
+        // L = 46 (the 2077 bed), 13 (3D 2000), 46 (3D 1e5): the floor
+        for (n, d) in [(2077, 2), (2000, 3), (100_000, 3), (3, 2)] {
+            assert_eq!(o.for_bed(n, d), (1.95, 5000), "{n} in {d}D");
+        }
+        // L = 100, twice the reference: 2 - 0.05 / 2 = 1.975, 4 x 5000 sweeps
+        let (w, s) = o.for_bed(10_000, 2);
+        assert!((w - 1.975).abs() < 1e-12 && s == 20_000, "{w} {s}");
+        // L = 316: omega capped at 1.99, 5000 (316.2 / 50)^2 = 200 000 sweeps
+        let (w, s) = o.for_bed(100_000, 2);
+        assert!(w == 1.99 && s == 200_000, "{w} {s}");
     }
 }
