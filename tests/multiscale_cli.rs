@@ -94,3 +94,32 @@ fn bad_input_names_the_field() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// A load at round-off (eps = 0, 1e-6 K): the run succeeds and says that
+/// its interface stopped at the round-off floor; an ordinary load does not.
+#[test]
+fn couple_says_when_the_interface_stopped_at_the_round_off_floor() {
+    let run = |t_right: &str, strain: &str| {
+        let o = hotpress(&[
+            "couple",
+            "--backend",
+            "in-process",
+            "--particles",
+            "200",
+            "--zones",
+            "20,20",
+            "--strain",
+            strain,
+            "--t-right",
+            t_right,
+            "--tolerance",
+            "1e-10",
+            "--steps",
+            "1",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    assert!(run("293.000001", "0").contains("stopped at the round-off floor"));
+    assert!(!run("593", "0.02").contains("round-off floor"));
+}

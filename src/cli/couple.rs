@@ -198,8 +198,16 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         "wall_time_with_fmu_load_s": end_to_end_s,
         "warnings": r.warnings,
     });
+    // a step that ended at the interface's round-off floor is above the
+    // tolerance by design: say so rather than let it read as unconverged
+    let floor_steps = r.steps.iter().filter(|s| s.roundoff_floor).count();
+    let floor_note = if floor_steps > 0 {
+        format!("; {floor_steps} step(s) stopped at the round-off floor of the interface unknowns (the load is at round-off)")
+    } else {
+        String::new()
+    };
     println!(
-        "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s",
+        "coupled: {} + {} particles, rod for {}; stress {:.6e} Pa, heat flow {:.6e} W; {} interface iterations ({}, {}); {:.3} s{floor_note}",
         r.left_particles,
         r.right_particles,
         r.continuum_particles,
