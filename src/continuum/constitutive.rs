@@ -38,6 +38,18 @@ pub struct LawConstants {
 }
 
 impl LawConstants {
+    /// The constants of `material` under `model` at packing phi Z
+    /// (c0 from C_n and phi Z: `effective::compliance_coefficient`).
+    pub fn new(model: ExpansionModel, material: &crate::Material, phi_z: f64) -> Self {
+        let c_n = material.c_n();
+        LawConstants {
+            model,
+            alpha: material.expansion_per_k,
+            c_n,
+            c0: crate::effective::compliance_coefficient(c_n, phi_z),
+        }
+    }
+
     pub fn at(&self, theta: f64) -> Result<CellLaw, OutOfDomain> {
         let at = self.alpha * theta;
         let lin = |al: f64, f: f64| CellLaw {
@@ -100,7 +112,7 @@ impl LawConstants {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::effective::{compliance_coefficient, thermal_strain_tilde, AlphaState};
+    use crate::effective::{thermal_strain_tilde, AlphaState};
     use crate::Material;
     use approx::assert_relative_eq;
     use std::f64::consts::PI;
@@ -109,14 +121,8 @@ mod tests {
     fn cell_law_matches_effective_formulas() {
         let m = Material::teflon();
         let cn = m.c_n();
-        let c0 = compliance_coefficient(cn, PI);
         for form in [AlphaForm::Full, AlphaForm::Approx, AlphaForm::FirstOrder] {
-            let k = LawConstants {
-                model: ExpansionModel::Improved(form),
-                alpha: m.expansion_per_k,
-                c_n: cn,
-                c0,
-            };
+            let k = LawConstants::new(ExpansionModel::Improved(form), &m, PI);
             for (sigma, theta) in [(1e5, 10.0), (3e7, 250.0), (1e6, -100.0)] {
                 let law = k.at(theta).unwrap();
                 let s = k.compliance(sigma);

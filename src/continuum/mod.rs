@@ -19,7 +19,7 @@ pub mod constitutive;
 mod solver;
 
 use crate::chain::ChainSpec;
-use crate::effective::{self, ExpansionModel, Packing, PackingDefinition};
+use crate::effective::{ExpansionModel, Packing, PackingDefinition};
 use crate::error::{check_range, Error, Result};
 use crate::laws::ConductanceModel;
 use crate::material::Material;
@@ -298,7 +298,6 @@ impl Rod {
     pub fn solve(&mut self, bc: &RodBoundary) -> Result<RodSolution> {
         bc.validate()?;
         let spec = &self.spec;
-        let cn = spec.material.c_n();
         let l0 = spec.length_m;
         // Packing fraction 4.13 needs the compaction ratio: known for two
         // displacements, otherwise found by fixed point (phi depends weakly on eps).
@@ -310,12 +309,7 @@ impl Rod {
         let mut total_iters = 0;
         for _ in 0..100 {
             let phi_z = spec.packing.phi_z(eps)?;
-            let k = LawConstants {
-                model: spec.expansion,
-                alpha: spec.material.expansion_per_k,
-                c_n: cn,
-                c0: effective::compliance_coefficient(cn, phi_z),
-            };
+            let k = LawConstants::new(spec.expansion, &spec.material, phi_z);
             let mut t = self.temperatures.clone();
             let mut s = self.compliance;
             let out = solver::solve(spec, &k, bc, &mut t, &mut s, &self.opts)?;

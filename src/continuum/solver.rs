@@ -484,7 +484,7 @@ mod tests {
     use super::*;
     use crate::chain::ChainSpec;
     use crate::continuum::{EndCondition, Mechanical, Thermal};
-    use crate::effective::{compliance_coefficient, AlphaForm, ExpansionModel};
+    use crate::effective::{AlphaForm, ExpansionModel};
     use crate::Material;
     use std::f64::consts::PI;
 
@@ -507,12 +507,7 @@ mod tests {
         ] {
             for force in [None, Some(50.0)] {
                 let spec = RodSpec::for_chain(&ChainSpec::new(m.clone(), 5, 3.175e-3), 6, model);
-                let k = LawConstants {
-                    model,
-                    alpha: m.expansion_per_k,
-                    c_n: m.c_n(),
-                    c0: compliance_coefficient(m.c_n(), PI),
-                };
+                let k = LawConstants::new(model, &m, PI);
                 let bc = RodBoundary {
                     left: EndCondition {
                         mechanical: Mechanical::Displacement(1e-4),
@@ -593,12 +588,7 @@ mod tests {
         let m = Material::ss304();
         let model = ExpansionModel::Improved(AlphaForm::Full);
         let spec = RodSpec::for_chain(&ChainSpec::new(m.clone(), 20, 3.175e-3), 20, model);
-        let k = LawConstants {
-            model,
-            alpha: m.expansion_per_k,
-            c_n: m.c_n(),
-            c0: compliance_coefficient(m.c_n(), PI),
-        };
+        let k = LawConstants::new(model, &m, PI);
         let s_per_load = |f: f64| {
             let bc = RodBoundary {
                 left: EndCondition {

@@ -14,7 +14,7 @@
 use super::{guarded, rel_diff, Cell, Family, Outcome, Size};
 use crate::continuum::constitutive::LawConstants;
 use crate::continuum::{Rod, RodBoundary, RodSolution, RodSpec};
-use crate::effective::{self, AlphaForm, ExpansionModel};
+use crate::effective::{AlphaForm, ExpansionModel};
 use crate::laws::ConductanceModel;
 use crate::material::Material;
 
@@ -52,13 +52,7 @@ pub fn imbalance(spec: &RodSpec, sol: &RodSolution, eps: f64) -> f64 {
     let thermal = spec.material.expansion_per_k * sol.nodes.iter().map(|n| (n.temperature_k - spec.t_ref_k).abs()).fold(0.0, f64::max);
     let total = -(sol.nodes[m].displacement_m - sol.nodes[0].displacement_m) / spec.length_m;
     let k = sol.conductivity_w_per_mk;
-    let cn = spec.material.c_n();
-    let law = LawConstants {
-        model: spec.expansion,
-        alpha: spec.material.expansion_per_k,
-        c_n: cn,
-        c0: effective::compliance_coefficient(cn, sol.phi_z),
-    };
+    let law = LawConstants::new(spec.expansion, &spec.material, sol.phi_z);
     let s = law.compliance(sol.stress_pa);
     let strain_scale = eps.abs().max(thermal).max(s).max(1e-12);
     worst = worst.max((total - eps).abs() / strain_scale);
