@@ -1,18 +1,20 @@
 //! The bench's polydisperse load path (R 3-5 mm SS304, compacted `eps` in
 //! `steps` increments, top wall to 493 K) with the trust region's step
-//! solved by the Cholesky ("direct") or by CG first ("cg"): the figures of
-//! docs/performance.md, "The inexact step".
+//! solved by the Cholesky ("direct") or by CG first ("cg"), and loaded
+//! increments relaxed by FIRE first ("fire", the default) or by the trust
+//! region alone ("tr"): the figures of docs/performance.md, "The inexact
+//! step" and "FIRE before the trust region".
 //!
-//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance]
+//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance fire|tr]
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::TrustRegionOptions;
-use hotpress::bed::IncrementReport;
+use hotpress::bed::{Bed, IncrementReport};
 use hotpress::packing::SizeDistribution;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance]";
+    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance fire|tr]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
     let mut tr = TrustRegionOptions {
@@ -28,6 +30,11 @@ fn main() {
     if let Some(t) = a.get(5) {
         tr.cg.rel_tolerance = t.parse().expect(usage);
     }
+    let fire_first = match a.get(6).map(String::as_str) {
+        None | Some("fire") => true,
+        Some("tr") => false,
+        _ => panic!("{usage}"),
+    };
     let sizes = SizeDistribution::Uniform {
         min_radius_m: 3e-3,
         max_radius_m: 5e-3,
@@ -38,8 +45,8 @@ fn main() {
             let t = x.trust_region.unwrap_or_default();
             let p = x.projection.unwrap_or_default();
             eprintln!(
-                "step {k}: jammed {}, {} sweeps (unjammed {}), {} trust-region iterations, {} Newton; {cpu:.1} s CPU",
-                x.jammed, p.sweeps, p.converged, t.iterations, x.newton_iterations
+                "step {k}: jammed {}, {} sweeps (unjammed {}), {} FIRE and {} trust-region iterations, {} Newton; {cpu:.1} s CPU",
+                x.jammed, p.sweeps, p.converged, x.fire.iterations, t.iterations, x.newton_iterations
             );
         }
     };
@@ -52,8 +59,8 @@ fn main() {
         t_hot: 493.0,
     };
     let (wall, cpu, note) = match d {
-        2 => load_path_with::<2>(&path, &tr, &mut show),
-        3 => load_path_with::<3>(&path, &tr, &mut show),
+        2 => load_path_with::<2>(&path, &|b| tune(b, &tr, fire_first), &mut show),
+        3 => load_path_with::<3>(&path, &|b| tune(b, &tr, fire_first), &mut show),
         _ => panic!("{usage}"),
     };
     let peak = hotpress::bed::bench::peak_memory().map_or(f64::NAN, |b| b as f64 / 1e6);
@@ -61,4 +68,11 @@ fn main() {
         "D={d} N={n} {}: wall {wall:.2} s, CPU {cpu:.2} s, peak RSS {peak:.1} MB\n{note}",
         a[2]
     );
+}
+
+fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: bool) {
+    bed.trust_region = *tr;
+    if !fire_first {
+        bed.jammed_fire = None;
+    }
 }

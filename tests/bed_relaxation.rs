@@ -187,3 +187,62 @@ fn heated_monodisperse_bed_converges_through_jamming() {
     let s = hotpress::analysis::summarize(&b);
     assert!(s.force_balance_rel < 1e-8, "force balance {}", s.force_balance_rel);
 }
+
+#[test]
+fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
+    // the 300-disc heated path of the test above, run twice: with FIRE first
+    // on loaded increments (the default, `Bed::jammed_fire`) and with the
+    // trust region alone. FIRE must run exactly on the loaded increments
+    // (none while the projection leaves the bed unjammed), and every jammed
+    // increment must still end at the trust region's and Newton's 1e-10:
+    // FIRE's 1e-3 of the mean force is only the trust region's start
+    let run = |fire_first: bool| {
+        let (mut b, size) = bed(
+            300,
+            0.15,
+            SizeDistribution::Monodisperse { radius_m: 4e-3 },
+            BoundaryCondition::TopHot,
+            1,
+        );
+        if !fire_first {
+            b.jammed_fire = None;
+        }
+        let bc = BoundaryCondition::TopHot;
+        let (mut fire, mut jammed_steps, mut unjammed_fire) = (0usize, 0usize, 0usize);
+        for k in 1..=13 {
+            let f = k as f64 / 13.0;
+            let was_jammed = b.jammed;
+            let to: Vec<WallLoad> = bc.loads(&size, 0.13 * f, 293.0, 293.0 + 200.0 * f);
+            let reps = b
+                .advance(&to, 1, 8)
+                .unwrap_or_else(|e| panic!("step {k} (FIRE first {fire_first}): {e}"));
+            for r in &reps {
+                fire += r.fire.iterations;
+                let projected_unjammed = r.projection.is_some_and(|p| p.converged);
+                if projected_unjammed && !was_jammed {
+                    unjammed_fire += r.fire.iterations;
+                }
+                if r.jammed {
+                    let tr = r.trust_region.expect("the trust region finishes");
+                    assert!(tr.converged && tr.force_residual <= 1e-10, "step {k}: {tr:?}");
+                    assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
+                }
+            }
+            jammed_steps += b.jammed as usize;
+        }
+        let s = hotpress::analysis::summarize(&b);
+        assert!(
+            s.force_balance_rel < 1e-8,
+            "force balance {} (FIRE first {fire_first})",
+            s.force_balance_rel
+        );
+        (fire, jammed_steps, unjammed_fire)
+    };
+    let (fire, jammed, unjammed_fire) = run(true);
+    assert!(jammed >= 3, "the bed jams within 13% ({jammed} jammed steps)");
+    assert!(fire > 0, "FIRE ran on no loaded increment");
+    assert_eq!(unjammed_fire, 0, "FIRE ran on an increment the projection left unjammed");
+    let (fire_off, jammed_off, _) = run(false);
+    assert_eq!(fire_off, 0, "jammed_fire None: the trust region alone");
+    assert!(jammed_off >= 3, "{jammed_off} jammed steps with the trust region alone");
+}

@@ -3,7 +3,6 @@
 //! Not a test: nothing here asserts on time.
 
 use super::boundary::BoundaryCondition;
-use super::trust_region::TrustRegionOptions;
 use super::{wall_names, Bed, BedSetup, IncrementReport};
 pub use crate::bench::BenchRow;
 use crate::material::Material;
@@ -41,7 +40,7 @@ pub fn load_path_timed<const D: usize>(
         steps,
         t_hot,
     };
-    load_path_with::<D>(&path, &TrustRegionOptions::default(), &mut |_, _, _| {})
+    load_path_with::<D>(&path, &|_| {}, &mut |_, _, _| {})
 }
 
 /// The bench's load path: `n` particles of `sizes` deposited on a floor
@@ -57,13 +56,14 @@ pub struct PathSpec {
     pub t_hot: f64,
 }
 
-/// [`load_path_timed`] with the trust region's options (to compare step
-/// solvers: `examples/bed_step_solver.rs`); `progress` is called after
+/// [`load_path_timed`] with the bed's solver options set by `tune` before
+/// the path (to compare step solvers and relaxations:
+/// `examples/bed_step_solver.rs`); `progress` is called after
 /// each load step with its number, its reports and the path's CPU so far
 /// (long runs show where they are).
 pub fn load_path_with<const D: usize>(
     path: &PathSpec,
-    trust_region: &TrustRegionOptions,
+    tune: &dyn Fn(&mut Bed<D>),
     progress: &mut dyn FnMut(usize, &[IncrementReport], f64),
 ) -> (f64, f64, String) {
     let PathSpec {
@@ -101,7 +101,7 @@ pub fn load_path_with<const D: usize>(
         Ok(b) => b,
         Err(e) => return (f64::NAN, f64::NAN, format!("{e}")),
     };
-    bed.trust_region = *trust_region;
+    tune(&mut bed);
     let t0 = std::time::Instant::now();
     let c0 = crate::bench::thread_cpu_s();
     let mut newton = 0;

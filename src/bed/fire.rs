@@ -17,6 +17,40 @@ pub struct FireOptions {
     /// Stop when every overlap is below this times the particle radius (unjammed).
     pub overlap_tolerance: f64,
     pub max_iterations: usize,
+    /// The largest time step (unit masses).
+    pub time_step: FireTimeStep,
+}
+
+/// FIRE's largest time step, from the stiffnesses of the current contacts.
+/// The explicit (semi-implicit Euler) step is stable below 2/sqrt(lambda_max)
+/// of the Hessian; Gershgorin bounds lambda_max by max_i 2 sum_c k_c over
+/// particle i's contacts c, so c/sqrt(max_i sum_c k_c) is stable for
+/// c < sqrt(2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FireTimeStep {
+    /// c / sqrt(largest contact stiffness): blind to how many contacts a
+    /// particle has (0.3: the rule the driven beds' figures were made with).
+    StiffestContact(f64),
+    /// c / sqrt(largest sum of a particle's contact stiffnesses), the
+    /// Gershgorin bound: the same margin in 2D and 3D.
+    StiffestParticle(f64),
+}
+
+impl FireOptions {
+    /// FIRE as the first stage of a loaded increment, the trust region
+    /// finishing (`Bed::jammed_fire`): to 1e-3 of the mean contact force
+    /// (tighter costs more FIRE than it saves trust-region iterations:
+    /// docs/performance.md, "FIRE before the trust region") within a
+    /// budget of 1e5 iterations, the step 0.85 of the Gershgorin bound
+    /// (half the iterations of `StiffestContact(0.3)` in 2D, 3/4 in 3D).
+    pub fn before_trust_region() -> Self {
+        FireOptions {
+            force_tolerance: 1e-3,
+            overlap_tolerance: 1e-6,
+            max_iterations: 100_000,
+            time_step: FireTimeStep::StiffestParticle(1.2),
+        }
+    }
 }
 
 impl Default for FireOptions {
@@ -25,6 +59,7 @@ impl Default for FireOptions {
             force_tolerance: 1e-3,
             overlap_tolerance: 1e-6,
             max_iterations: 200_000,
+            time_step: FireTimeStep::StiffestContact(0.3),
         }
     }
 }
@@ -68,6 +103,8 @@ pub fn relax<const D: usize>(
     let mut pc = consts(&list.pairs);
     let e_star: Vec<f64> = (0..n).map(|i| sys.material_of(i).plane_modulus()).collect();
     let mut v = vec![Vector::<D>::zeros(); n];
+    // per particle: the sum of its contacts' stiffnesses (Gershgorin)
+    let mut k_sum = vec![0.0f64; n];
     let mut f = vec![Vector::<D>::zeros(); n];
     let (f_inc, f_dec, alpha0, f_alpha, n_min) = (1.1, 0.5, 0.1, 0.99, 5usize);
     let mut alpha = alpha0;
@@ -82,6 +119,7 @@ pub fn relax<const D: usize>(
             *x = Vector::<D>::zeros();
         }
         let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
+        k_sum.fill(0.0);
         for (&(m, k), &(es, rs)) in list.pairs.iter().zip(&pc) {
             let d = positions[k] - positions[m];
             let reach = radii[m] + radii[k];
@@ -98,6 +136,8 @@ pub fn relax<const D: usize>(
             sum_f += h.force;
             n_c += 1;
             k_max = k_max.max(h.d_overlap);
+            k_sum[m] += h.d_overlap;
+            k_sum[k] += h.d_overlap;
             max_ov = max_ov.max(g / radii[m].min(radii[k]));
         }
         for (w, wl) in sys.walls.iter().zip(loads) {
@@ -115,6 +155,7 @@ pub fn relax<const D: usize>(
                 sum_f += h.force;
                 n_c += 1;
                 k_max = k_max.max(h.d_overlap);
+                k_sum[i] += h.d_overlap;
                 max_ov = max_ov.max(delta / radii[i]);
             }
         }
@@ -142,8 +183,11 @@ pub fn relax<const D: usize>(
         if it == opts.max_iterations {
             break;
         }
-        // unit masses: the stable explicit step is ~ 2/sqrt(k_max)
-        let dt_stable = 0.3 / k_max.max(f64::MIN_POSITIVE).sqrt();
+        // unit masses: the stable explicit step is 2/sqrt(lambda_max)
+        let dt_stable = match opts.time_step {
+            FireTimeStep::StiffestContact(c) => c / k_max.max(f64::MIN_POSITIVE).sqrt(),
+            FireTimeStep::StiffestParticle(c) => c / k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE).sqrt(),
+        };
         if dt == 0.0 {
             dt = 0.2 * dt_stable;
         }

@@ -174,6 +174,11 @@ pub struct Bed<const D: usize> {
     /// (`projection.rs`); the trust region finishes what it leaves (a bed
     /// that jams). `None`: the trust region alone.
     pub projection: Option<ProjectionOptions>,
+    /// Relax a loaded increment (the last one ended jammed, or this one's
+    /// projection stalled: the bed is jamming) by FIRE first, within these
+    /// options' iteration budget, then by the trust region from where FIRE
+    /// left it (`relax`). `None`: the trust region alone.
+    pub jammed_fire: Option<FireOptions>,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
     /// Whether the last increment ended jammed (load-bearing).
@@ -271,6 +276,7 @@ impl<const D: usize> Bed<D> {
                 ..Default::default()
             },
             fire: FireOptions::default(),
+            jammed_fire: Some(FireOptions::before_trust_region()),
             relaxation: Relaxation::TrustRegion,
             trust_region: TrustRegionOptions::default(),
             projection: Some(ProjectionOptions::default()),
@@ -566,7 +572,8 @@ impl<const D: usize> Bed<D> {
     /// current state (FIRE or the trust region), the state left relaxed.
     /// `damping`: the trust region's initial lambda (relative), to resume
     /// where the last minimisation ended instead of from overdamped.
-    fn relax(&mut self, target: &[WallLoad], tighten: i32, damping: Option<f64>) -> (FireReport, Option<TrustRegionReport>) {
+    /// `loaded`: the increment is loaded (`jammed_fire`: FIRE goes first).
+    fn relax(&mut self, target: &[WallLoad], tighten: i32, damping: Option<f64>, loaded: bool) -> (FireReport, Option<TrustRegionReport>) {
         // the trust region cannot hold particles: driven beds relax with FIRE
         let relaxation = if self.driven.is_empty() {
             self.relaxation
@@ -589,6 +596,19 @@ impl<const D: usize> Bed<D> {
                 (rep, None)
             }
             Relaxation::TrustRegion => {
+                // FIRE's iterations cost a gradient, the trust region's a
+                // factorisation: FIRE crosses a jammed bed's rearrangements
+                // for less, the trust region converges where FIRE crawls
+                // (docs/performance.md, "FIRE before the trust region")
+                let mut fire_iterations = 0;
+                if let (true, Some(opts)) = (loaded, self.jammed_fire) {
+                    let radii = self.radii();
+                    let start = self.positions();
+                    let mut pos = start.clone();
+                    let fixed = vec![false; pos.len()];
+                    fire_iterations = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts).iterations;
+                    self.commit_move(&start, &pos, target);
+                }
                 self.rebuild(None);
                 let mut opts = self.trust_region;
                 if let Some(d) = damping {
@@ -596,7 +616,7 @@ impl<const D: usize> Bed<D> {
                 }
                 let r = self.minimise_energy(&opts);
                 let fire = FireReport {
-                    iterations: 0,
+                    iterations: fire_iterations,
                     force_residual: r.force_residual,
                     max_overlap_rel: r.max_overlap_rel,
                     jammed: r.jammed,
@@ -689,10 +709,18 @@ impl<const D: usize> Bed<D> {
     /// load, so by Hertz their contact radii are zero and they conduct
     /// nothing): the relaxation is the whole of its increment.
     /// `jump`: the relaxation only (a jump's increment ends there unless unjammed).
-    fn settle(&mut self, target: &[WallLoad], path: SolvePath, tighten: i32, jump: bool) -> (FireReport, Option<TrustRegionReport>, usize) {
+    /// `loaded`: the predictor's state is expected to carry load (`relax`).
+    fn settle(
+        &mut self,
+        target: &[WallLoad],
+        path: SolvePath,
+        tighten: i32,
+        jump: bool,
+        loaded: bool,
+    ) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
-        let (mut fire, mut tr) = self.relax(target, tighten, None);
+        let (mut fire, mut tr) = self.relax(target, tighten, None, loaded);
         let mut sweeps = 0;
         while !jump && path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
@@ -716,8 +744,11 @@ impl<const D: usize> Bed<D> {
             if change <= 1e-3 * fire.max_overlap_rel * r_min {
                 break;
             }
-            let (f2, t2) = self.relax(target, tighten, None);
-            fire = f2;
+            let (f2, t2) = self.relax(target, tighten, None, false);
+            fire = FireReport {
+                iterations: fire.iterations + f2.iterations,
+                ..f2
+            };
             tr = match (tr, t2) {
                 (Some(a), Some(c)) => Some(TrustRegionReport {
                     iterations: a.iterations + c.iterations,
@@ -781,7 +812,9 @@ impl<const D: usize> Bed<D> {
         self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
         let projection = self.project_unjammed(target);
-        let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump);
+        // loaded: jammed before, or jamming now (the projection stalled)
+        let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
+        let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump, loaded);
         if jump && (fire.jammed || !fire.converged) {
             return Ok(None);
         }
@@ -903,7 +936,7 @@ impl<const D: usize> Bed<D> {
             // Newton failed: back to the relaxed state, relax further and try again
             retries += 1;
             self.state = saved;
-            (fire, tr, sweeps) = self.settle(target, path, retries as i32, false);
+            (fire, tr, sweeps) = self.settle(target, path, retries as i32, false, false);
         }
     }
 

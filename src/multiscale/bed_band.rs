@@ -95,6 +95,9 @@ impl BandComponent {
         // state to the trust region, and that reaches another minimum (the
         // 300-disc column's full bed: top force 4e-4 lower)
         bed.projection = None;
+        // nor FIRE before the trust region (`Bed::jammed_fire`): its inertia
+        // would rearrange the rigid bed the column compares against
+        bed.jammed_fire = None;
         bed.remove_rattlers = remove_rattlers;
         let supported = support.is_some();
         if let Some(flag) = support {

@@ -172,6 +172,10 @@ fn run_d<const D: usize>(c: &Case, out: &Path) -> Result<Outcome> {
     // solver's default, ~10% fewer iterations on average) reaches other
     // jammed states; pinned so that the page's figures are reproducible.
     bed.predictor = Predictor::Affine;
+    // and the trust region alone on loaded increments, as the page was
+    // made: FIRE first (the solver's default since 2026-12-18, 1.4-2.2x
+    // faster past jamming) reaches other jammed states of the same path
+    bed.jammed_fire = None;
     let phi0 = summarize(&bed).packing_fraction;
     let (mut steps, mut jam, mut error) = (Vec::new(), None, None);
     let mut max_residual = (0.0f64, 0.0f64);

@@ -1,0 +1,102 @@
+//! FIRE's iterations on fixed loaded increments, to compare its settings
+//! without the chaos of a whole path (docs/performance.md, "FIRE before the
+//! trust region"). The bench's polydisperse bed (R 3-5 mm SS304, seed 1) is
+//! compacted athermally in 1% increments to each `eps0` (past jamming) by
+//! the trust region alone; from that state a further 0.5%, 1% and 2% of
+//! affine compaction is relaxed by FIRE (`FireOptions::before_trust_region`)
+//! with each time-step rule, from the same start.
+//!
+//!     cargo run --release --example fire_increment -- D N eps0 [eps0 ...]
+
+use hotpress::bed::bench::poly_box_width;
+use hotpress::bed::boundary::BoundaryCondition;
+use hotpress::bed::fire::{relax, FireOptions, FireTimeStep};
+use hotpress::bed::{wall_names, Bed, BedSetup};
+use hotpress::material::Material;
+use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
+use hotpress::packing::SizeDistribution;
+use hotpress::system::Laws;
+
+const RULES: [(&str, FireTimeStep); 3] = [
+    ("0.3/sqrt(k_max)", FireTimeStep::StiffestContact(0.3)),
+    ("1.0/sqrt(max sum k)", FireTimeStep::StiffestParticle(1.0)),
+    ("1.2/sqrt(max sum k)", FireTimeStep::StiffestParticle(1.2)),
+];
+
+fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
+    let p = deposit::<D>(&DepositionSpec {
+        count: n,
+        width_m: vec![poly_box_width(D, n); D - 1],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed: 1,
+    })
+    .expect("deposit");
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let bc = BoundaryCondition::TopHot;
+    let mut bed = Bed::<D>::new(BedSetup {
+        packing: p,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(D),
+        wall_thermal: bc.thermal(D, 1e7),
+        laws: Laws::default(),
+    })
+    .expect("bed");
+    bed.jammed_fire = None;
+    let steps = (eps0 / 0.01).round().max(1.0) as usize;
+    for k in 1..=steps {
+        let e = eps0 * k as f64 / steps as f64;
+        bed.advance(&bc.loads(&size, e, 293.0, 293.0), 1, 8).expect("compaction");
+    }
+    let start = bed.positions();
+    let radii = bed.radii();
+    let fixed = vec![false; n];
+    for deps in [0.005, 0.01, 0.02] {
+        let loads = bc.loads(&size, eps0 + deps, 293.0, 293.0);
+        // affine about the bottom wall (the box's floor at 0)
+        let s = (1.0 - eps0 - deps) / (1.0 - eps0);
+        for (k, (name, rule)) in RULES.iter().enumerate() {
+            let mut pos = start.clone();
+            for x in pos.iter_mut() {
+                x[D - 1] *= s;
+            }
+            let opts = FireOptions {
+                time_step: *rule,
+                ..FireOptions::before_trust_region()
+            };
+            let c0 = hotpress::bench::thread_cpu_s();
+            let r = relax(&bed.system, &mut pos, &radii, &loads, &fixed, &opts);
+            let cpu = hotpress::bench::thread_cpu_s() - c0;
+            totals[k].0 += r.iterations;
+            totals[k].1 += cpu;
+            println!(
+                "| {D} | {n} | {eps0} (jammed {}) | {deps} | {name} | {} | {} | {cpu:.3} |",
+                bed.jammed, r.iterations, r.converged
+            );
+        }
+    }
+}
+
+fn main() {
+    let a: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: fire_increment D N eps0 [eps0 ...]";
+    let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
+    let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
+    let eps: Vec<f64> = a[2..].iter().map(|s| s.parse().expect(usage)).collect();
+    assert!(!eps.is_empty(), "{usage}");
+    println!("| D | N | from | further | time step | FIRE iterations | converged | CPU (s) |\n|---|---:|---|---:|---|---:|---|---:|");
+    let mut totals = vec![(0usize, 0.0f64); RULES.len()];
+    for &e in &eps {
+        match d {
+            2 => run::<2>(n, e, &mut totals),
+            3 => run::<3>(n, e, &mut totals),
+            _ => panic!("{usage}"),
+        }
+    }
+    for ((name, _), (its, cpu)) in RULES.iter().zip(&totals) {
+        println!("total {name}: {its} FIRE iterations, {cpu:.2} s CPU");
+    }
+}
