@@ -5,7 +5,7 @@
 //! region alone ("tr"): the figures of docs/performance.md, "The inexact
 //! step" and "FIRE before the trust region".
 //!
-//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance fire|tr]
+//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance fire|tr fire_tolerance]
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::TrustRegionOptions;
@@ -14,7 +14,7 @@ use hotpress::packing::SizeDistribution;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance fire|tr]";
+    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance fire|tr fire_tolerance]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
     let mut tr = TrustRegionOptions {
@@ -35,6 +35,7 @@ fn main() {
         Some("tr") => false,
         _ => panic!("{usage}"),
     };
+    let fire_tolerance: Option<f64> = a.get(7).map(|s| s.parse().expect(usage));
     let sizes = SizeDistribution::Uniform {
         min_radius_m: 3e-3,
         max_radius_m: 5e-3,
@@ -59,8 +60,8 @@ fn main() {
         t_hot: 493.0,
     };
     let (wall, cpu, note) = match d {
-        2 => load_path_with::<2>(&path, &|b| tune(b, &tr, fire_first), &mut show),
-        3 => load_path_with::<3>(&path, &|b| tune(b, &tr, fire_first), &mut show),
+        2 => load_path_with::<2>(&path, &|b| tune(b, &tr, fire_first, fire_tolerance), &mut show),
+        3 => load_path_with::<3>(&path, &|b| tune(b, &tr, fire_first, fire_tolerance), &mut show),
         _ => panic!("{usage}"),
     };
     let peak = hotpress::bed::bench::peak_memory().map_or(f64::NAN, |b| b as f64 / 1e6);
@@ -70,9 +71,12 @@ fn main() {
     );
 }
 
-fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: bool) {
+fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: bool, fire_tolerance: Option<f64>) {
     bed.trust_region = *tr;
     if !fire_first {
         bed.jammed_fire = None;
+    }
+    if let (Some(f), Some(t)) = (bed.jammed_fire.as_mut(), fire_tolerance) {
+        f.force_tolerance = t;
     }
 }

@@ -3,8 +3,9 @@
 //! trust region"). The bench's polydisperse bed (R 3-5 mm SS304, seed 1) is
 //! compacted athermally in 1% increments to each `eps0` (past jamming) by
 //! the trust region alone; from that state a further 0.5%, 1% and 2% of
-//! affine compaction is relaxed by FIRE (`FireOptions::before_trust_region`)
-//! with each time-step rule, from the same start.
+//! affine compaction is relaxed by FIRE (`FireOptions::before_trust_region`
+//! but to 1e-3 of the mean force) with each time-step rule, from the same
+//! start.
 //!
 //!     cargo run --release --example fire_increment -- D N eps0 [eps0 ...]
 
@@ -63,8 +64,10 @@ fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
             for x in pos.iter_mut() {
                 x[D - 1] *= s;
             }
+            // to 1e-3 of the mean force, as the rules were compared
             let opts = FireOptions {
                 time_step: *rule,
+                force_tolerance: 1e-3,
                 ..FireOptions::before_trust_region()
             };
             let c0 = hotpress::bench::thread_cpu_s();

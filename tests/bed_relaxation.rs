@@ -195,7 +195,7 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
     // trust region alone. FIRE must run exactly on the loaded increments
     // (none while the projection leaves the bed unjammed), and every jammed
     // increment must still end at the trust region's and Newton's 1e-10:
-    // FIRE's 1e-3 of the mean force is only the trust region's start
+    // FIRE's 1e-4 of the mean force is only the trust region's start
     let run = |fire_first: bool| {
         let (mut b, size) = bed(
             300,

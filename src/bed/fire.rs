@@ -38,14 +38,15 @@ pub enum FireTimeStep {
 
 impl FireOptions {
     /// FIRE as the first stage of a loaded increment, the trust region
-    /// finishing (`Bed::jammed_fire`): to 1e-3 of the mean contact force
-    /// (tighter costs more FIRE than it saves trust-region iterations:
+    /// finishing (`Bed::jammed_fire`): to 1e-4 of the mean contact force
+    /// (15% faster than 1e-3 on 2000-particle 2D and 3D paths, the same
+    /// on the 2077 bed and 2D 1e4, 1e-5 no faster than 1e-4:
     /// docs/performance.md, "FIRE before the trust region") within a
     /// budget of 1e5 iterations, the step 0.85 of the Gershgorin bound
     /// (half the iterations of `StiffestContact(0.3)` in 2D, 3/4 in 3D).
     pub fn before_trust_region() -> Self {
         FireOptions {
-            force_tolerance: 1e-3,
+            force_tolerance: 1e-4,
             overlap_tolerance: 1e-6,
             max_iterations: 100_000,
             time_step: FireTimeStep::StiffestParticle(1.2),
