@@ -750,18 +750,7 @@ impl<const D: usize> Bed<D> {
                 ..f2
             };
             tr = match (tr, t2) {
-                (Some(a), Some(c)) => Some(TrustRegionReport {
-                    iterations: a.iterations + c.iterations,
-                    factorizations: a.factorizations + c.factorizations,
-                    rejected_steps: a.rejected_steps + c.rejected_steps,
-                    extended_steps: a.extended_steps + c.extended_steps,
-                    rebuilds: a.rebuilds + c.rebuilds,
-                    iterative_steps: a.iterative_steps + c.iterative_steps,
-                    cg_iterations: a.cg_iterations + c.cg_iterations,
-                    cg_fallbacks: a.cg_fallbacks + c.cg_fallbacks,
-                    energy_decrease_j: a.energy_decrease_j + c.energy_decrease_j,
-                    ..c
-                }),
+                (Some(a), Some(c)) => Some(a.then(&c)),
                 (_, c) => c,
             };
         }

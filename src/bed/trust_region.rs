@@ -117,6 +117,25 @@ pub struct TrustRegionReport {
     pub converged: bool,
 }
 
+impl TrustRegionReport {
+    /// This minimisation followed by `later` (from where this one ended):
+    /// the counts summed, the end state's figures `later`'s.
+    pub fn then(&self, later: &TrustRegionReport) -> TrustRegionReport {
+        TrustRegionReport {
+            iterations: self.iterations + later.iterations,
+            factorizations: self.factorizations + later.factorizations,
+            rejected_steps: self.rejected_steps + later.rejected_steps,
+            extended_steps: self.extended_steps + later.extended_steps,
+            rebuilds: self.rebuilds + later.rebuilds,
+            iterative_steps: self.iterative_steps + later.iterative_steps,
+            cg_iterations: self.cg_iterations + later.cg_iterations,
+            cg_fallbacks: self.cg_fallbacks + later.cg_fallbacks,
+            energy_decrease_j: self.energy_decrease_j + later.energy_decrease_j,
+            ..*later
+        }
+    }
+}
+
 impl<const D: usize> Bed<D> {
     /// Minimises the Hertz energy over the particle positions at the
     /// current temperatures and wall loads, from the current state; the
