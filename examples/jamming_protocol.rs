@@ -16,7 +16,10 @@ use hotpress::system::Laws;
 
 fn main() {
     let eps_max: f64 = std::env::args().nth(1).map_or(0.20, |s| s.parse().expect("eps_max"));
-    println!("| seed | loaded increments | jams at | top wall force at {:.1}% (N) | Z | beta (ML) | CPU (s) |", 100.0 * eps_max);
+    println!(
+        "| seed | loaded increments | jams at | top wall force at {:.1}% (N) | Z | beta (ML) | CPU (s) |",
+        100.0 * eps_max
+    );
     println!("|---|---|---:|---:|---:|---:|---:|");
     for seed in 1..=3 {
         for fire_first in [false, true] {
