@@ -9,14 +9,11 @@
 //!
 //!     cargo run --release --example fire_increment -- D N eps0 [eps0 ...]
 
-use hotpress::bed::bench::poly_box_width;
+use hotpress::bed::bench::{bench_bed, poly_box_width};
 use hotpress::bed::boundary::BoundaryCondition;
 use hotpress::bed::fire::{relax, FireOptions, FireTimeStep};
-use hotpress::bed::{wall_names, Bed, BedSetup};
-use hotpress::material::Material;
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::SizeDistribution;
-use hotpress::system::Laws;
 
 const RULES: [(&str, FireTimeStep); 3] = [
     ("0.3/sqrt(k_max)", FireTimeStep::StiffestContact(0.3)),
@@ -36,16 +33,8 @@ fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
         seed: 1,
     })
     .expect("deposit");
-    let size: Vec<f64> = p.box_size.iter().copied().collect();
     let bc = BoundaryCondition::TopHot;
-    let mut bed = Bed::<D>::new(BedSetup {
-        packing: p,
-        materials: vec![Material::ss304()],
-        wall_names: wall_names(D),
-        wall_thermal: bc.thermal(D, 1e7),
-        laws: Laws::default(),
-    })
-    .expect("bed");
+    let (mut bed, size) = bench_bed::<D>(p).expect("bed");
     bed.jammed_fire = None;
     let steps = (eps0 / 0.01).round().max(1.0) as usize;
     for k in 1..=steps {

@@ -7,12 +7,10 @@
 //!     cargo run --release --example jamming_protocol -- [eps_max]
 
 use hotpress::analysis::summarize;
+use hotpress::bed::bench::bench_bed;
 use hotpress::bed::boundary::BoundaryCondition;
-use hotpress::bed::{wall_names, Bed, BedSetup};
-use hotpress::material::Material;
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::SizeDistribution;
-use hotpress::system::Laws;
 
 fn main() {
     let eps_max: f64 = std::env::args().nth(1).map_or(0.20, |s| s.parse().expect("eps_max"));
@@ -31,16 +29,8 @@ fn main() {
                 seed,
             })
             .expect("deposit");
-            let size: Vec<f64> = p.box_size.iter().copied().collect();
             let bc = BoundaryCondition::TopHot;
-            let mut bed = Bed::<2>::new(BedSetup {
-                packing: p,
-                materials: vec![Material::ss304()],
-                wall_names: wall_names(2),
-                wall_thermal: bc.thermal(2, 1e7),
-                laws: Laws::default(),
-            })
-            .expect("bed");
+            let (mut bed, size) = bench_bed::<2>(p).expect("bed");
             bed.predictor = hotpress::bed::predictor::Predictor::Affine; // as the chapter 6 report
             if !fire_first {
                 bed.jammed_fire = None;

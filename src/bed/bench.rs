@@ -43,6 +43,21 @@ pub fn load_path_timed<const D: usize>(
     load_path_with::<D>(&path, &|_| {}, &mut |_, _, _| {})
 }
 
+/// The bench's bed on a packing: SS304, the top wall held at a temperature
+/// and the bottom (`BoundaryCondition::TopHot`, h_w 1e7), the sides
+/// insulated; with the box size the wall loads are made from.
+pub fn bench_bed<const D: usize>(packing: crate::packing::Packing<D>) -> crate::error::Result<(Bed<D>, Vec<f64>)> {
+    let size: Vec<f64> = packing.box_size.iter().copied().collect();
+    let bed = Bed::<D>::new(BedSetup {
+        packing,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(D),
+        wall_thermal: BoundaryCondition::TopHot.thermal(D, 1e7),
+        laws: Laws::default(),
+    })?;
+    Ok((bed, size))
+}
+
 /// The bench's load path: `n` particles of `sizes` deposited on a floor
 /// `width` wide, the top wall moved to `eps` in `steps` increments while
 /// it heats to `t_hot`.
@@ -89,15 +104,8 @@ pub fn load_path_with<const D: usize>(
         Err(e) => return (f64::NAN, f64::NAN, format!("deposition failed: {e}")),
     };
     let deposition_cpu = crate::bench::thread_cpu_s() - c_dep;
-    let size: Vec<f64> = p.box_size.iter().copied().collect();
     let bc = BoundaryCondition::TopHot;
-    let mut bed = match Bed::<D>::new(BedSetup {
-        packing: p,
-        materials: vec![Material::ss304()],
-        wall_names: wall_names(D),
-        wall_thermal: bc.thermal(D, 1e7),
-        laws: Laws::default(),
-    }) {
+    let (mut bed, size) = match bench_bed::<D>(p) {
         Ok(b) => b,
         Err(e) => return (f64::NAN, f64::NAN, format!("{e}")),
     };

@@ -586,12 +586,8 @@ impl<const D: usize> Bed<D> {
                     force_tolerance: self.fire.force_tolerance * 1e-3f64.powi(tighten),
                     ..self.fire
                 };
-                let radii = self.radii();
-                let start = self.positions();
-                let mut pos = start.clone();
-                let fixed = self.driven.mask(pos.len());
-                let rep = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts);
-                self.commit_move(&start, &pos, target);
+                let fixed = self.driven.mask(self.n_particles());
+                let rep = self.fire_move(target, &opts, &fixed);
                 self.rebuild(None);
                 (rep, None)
             }
@@ -602,12 +598,8 @@ impl<const D: usize> Bed<D> {
                 // (docs/performance.md, "FIRE before the trust region")
                 let mut fire_iterations = 0;
                 if let (true, Some(opts)) = (loaded, self.jammed_fire) {
-                    let radii = self.radii();
-                    let start = self.positions();
-                    let mut pos = start.clone();
-                    let fixed = vec![false; pos.len()];
-                    fire_iterations = fire::relax(&self.system, &mut pos, &radii, target, &fixed, &opts).iterations;
-                    self.commit_move(&start, &pos, target);
+                    let free = vec![false; self.n_particles()];
+                    fire_iterations = self.fire_move(target, &opts, &free).iterations;
                 }
                 self.rebuild(None);
                 let mut opts = self.trust_region;
@@ -625,6 +617,17 @@ impl<const D: usize> Bed<D> {
                 (fire, Some(r))
             }
         }
+    }
+
+    /// Relaxes by FIRE from the current state at the current radii, the
+    /// particles with `fixed[i]` held, and commits the move.
+    fn fire_move(&mut self, target: &[WallLoad], opts: &FireOptions, fixed: &[bool]) -> FireReport {
+        let radii = self.radii();
+        let start = self.positions();
+        let mut pos = start.clone();
+        let rep = fire::relax(&self.system, &mut pos, &radii, target, fixed, opts);
+        self.commit_move(&start, &pos, target);
+        rep
     }
 
     /// Steady heat at fixed contacts: the radii (and with them every overlap

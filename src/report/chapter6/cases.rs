@@ -173,7 +173,7 @@ fn run_d<const D: usize>(c: &Case, out: &Path) -> Result<Outcome> {
     // jammed states; pinned so that the page's figures are reproducible.
     bed.predictor = Predictor::Affine;
     // and the trust region alone on loaded increments, as the page was
-    // made: FIRE first (the solver's default since 2026-12-18, 1.4-2.2x
+    // made: FIRE first (the solver's default since 2026-12-18, 1.5-3x
     // faster past jamming) reaches other jammed states of the same path
     bed.jammed_fire = None;
     let phi0 = summarize(&bed).packing_fraction;
