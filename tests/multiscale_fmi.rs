@@ -47,17 +47,21 @@ fn fmi_components_give_the_in_process_answer() {
             o,
         )
         .unwrap();
-        // the FMU's interface wall has h_w = 1e7 instead of the in-process
-        // perfect contact plane: ~1e-2 of one contact's resistance, ~1e-5 of
-        // this column's; everything else is the same code through FMI
+        // the same code through FMI, but for the interface wall: the FMU's
+        // conductance range stops at 1e12 where the in-process contact plane
+        // is perfect, which is ~2e-7 of one contact's resistance, ~1e-11 of
+        // this column's (measured: heat flow 1.6e-11, stress 1.5e-13; with
+        // the real wall's 1e7 there, as before the per-wall parameters, they
+        // were 1.6e-6 and 1.0e-8). Both runs solve the interface to 1e-9 of
+        // the zones' scales, which bounds what else may differ.
         assert!(
-            (a.stress_pa - b.stress_pa).abs() <= 1e-6 * a.stress_pa,
+            (a.stress_pa - b.stress_pa).abs() <= 1e-9 * a.stress_pa,
             "{zones:?}: {} vs {}",
             a.stress_pa,
             b.stress_pa
         );
         assert!(
-            (a.heat_flow_w - b.heat_flow_w).abs() <= 1e-4 * a.heat_flow_w.abs(),
+            (a.heat_flow_w - b.heat_flow_w).abs() <= 1e-9 * a.heat_flow_w.abs(),
             "{zones:?}: {} vs {}",
             a.heat_flow_w,
             b.heat_flow_w
@@ -65,16 +69,16 @@ fn fmi_components_give_the_in_process_answer() {
         if zones == Zones::Fixed(40, 40) {
             // the FMI run's field is made again in-process at its interface
             // values: its field errors are the in-process run's, up to the
-            // same h_w difference (~1e-5 of the column's resistance, so ~1e-5
-            // of dT in temperature and less in displacement)
+            // interface tolerance (measured 5.4e-12 in displacement, 2.8e-13
+            // in temperature; 5.4e-7 and 2.9e-8 with the 1e7 wall)
             let full = setup::run_full(&case).unwrap();
             let (ea, eb) = (setup::errors(&case, &a, &full), setup::errors(&case, &b, &full));
             assert!(!ea.field_reconstructed && eb.field_reconstructed);
             assert!(
-                (ea.displacement_max_rel - eb.displacement_max_rel).abs() <= 1e-5,
+                (ea.displacement_max_rel - eb.displacement_max_rel).abs() <= 1e-9,
                 "{ea:?} vs {eb:?}"
             );
-            assert!((ea.temperature_max_rel - eb.temperature_max_rel).abs() <= 1e-4, "{ea:?} vs {eb:?}");
+            assert!((ea.temperature_max_rel - eb.temperature_max_rel).abs() <= 1e-9, "{ea:?} vs {eb:?}");
         }
     }
 }
@@ -129,7 +133,8 @@ fn fmi_components_report_their_validity_warnings() {
             n_particles: 20,
             material: "teflon",
             radius_m: 3.175e-3,
-            h_wall: 1e7,
+            h_wall_left: 1e7,
+            h_wall_right: 1e7,
             t_ref_k: 293.0,
         };
         let mut z = fmi::chain(&fmi::load(&cp).unwrap(), "zone", &p).unwrap();

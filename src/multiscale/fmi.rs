@@ -5,11 +5,11 @@
 //! Newton scheme needs; the Dirichlet-Neumann schemes need a rod with force
 //! and heat-flow ends and use the in-process rod beside FMI chain zones.
 //!
-//! Limitation: the chain FMU has one `h_wall` for both walls, so a zone's
-//! interface wall gets the real wall's h_w instead of the perfect contact
-//! plane of the in-process zone. Its extra resistance 1 / (h_w pi a^2) is
-//! one per interface; at the default h_w = 1e7 it is about 1% of one
-//! contact's resistance 1 / (4 a k) (ss304), i.e. ~1e-2 / N of the column's.
+//! A zone's interface wall is the perfect contact plane of the in-process
+//! zone (h_w = inf, `setup.rs`); the chain FMU takes each wall's conductance
+//! (`left.h_wall`, `right.h_wall`) up to 1e12 W/(m2 K), so the plane's
+//! becomes 1e12 there. Its resistance 1 / (h_w pi a^2) is then ~2e-7 of one
+//! contact's 1 / (4 a k) (ss304, a ~ 1e-4 m): ~2e-7 / N of the column's.
 
 use hotpress_coupler::fmu::LoadReport;
 use hotpress_coupler::multiscale::{FmiComponent, MultiscaleError, Port, Result};
@@ -57,9 +57,15 @@ pub struct ChainParameters<'a> {
     pub n_particles: usize,
     pub material: &'a str,
     pub radius_m: f64,
-    pub h_wall: f64,
+    /// The left and right walls' surface conductances (inf: the contact plane).
+    pub h_wall_left: f64,
+    pub h_wall_right: f64,
     pub t_ref_k: f64,
 }
+
+/// The largest wall conductance the chain FMU takes (its variables' range),
+/// which stands for a perfectly conducting plane (module comment).
+pub const H_WALL_MAX: f64 = 1e12;
 
 /// An initialised chain instance wrapped as a component.
 pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiComponent> {
@@ -71,7 +77,10 @@ pub fn chain(fmu: &Arc<Fmu>, name: &str, p: &ChainParameters) -> Result<FmiCompo
     i.set_by_name("n_particles", &p.n_particles.to_string()).map_err(e)?;
     i.set_by_name("material", p.material).map_err(e)?;
     i.set_by_name("radius", &format!("{:e}", p.radius_m)).map_err(e)?;
-    i.set_by_name("h_wall", &format!("{:e}", p.h_wall.min(1e12))).map_err(e)?;
+    i.set_by_name("left.h_wall", &format!("{:e}", p.h_wall_left.min(H_WALL_MAX)))
+        .map_err(e)?;
+    i.set_by_name("right.h_wall", &format!("{:e}", p.h_wall_right.min(H_WALL_MAX)))
+        .map_err(e)?;
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
     Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))

@@ -165,13 +165,13 @@ impl Factory<'_> {
         Ok(match &self.backend {
             ComponentBackend::InProcess => Box::new(ChainComponent::new(&name, spec, self.case.path)?),
             ComponentBackend::Fmi { chain: fmu, .. } => {
-                let c = &self.case.chain;
                 let p = fmi::ChainParameters {
                     n_particles: n,
-                    material: &c.material.name,
-                    radius_m: c.radius_m,
-                    h_wall: c.h_wall_left,
-                    t_ref_k: c.t_ref_k,
+                    material: &spec.material.name,
+                    radius_m: spec.radius_m,
+                    h_wall_left: spec.h_wall_left,
+                    h_wall_right: spec.h_wall_right,
+                    t_ref_k: spec.t_ref_k,
                 };
                 Box::new(fmi::chain(fmu, &name, &p)?)
             }
