@@ -83,6 +83,63 @@ fn fmi_components_give_the_in_process_answer() {
     }
 }
 
+/// The Dirichlet-Neumann schemes through FMI: the rod FMU's ends take the
+/// zones' force and heat flow through its switches (`fmi::ROD_BINDINGS`),
+/// and each scheme, with either zone alone and with both, gives the
+/// in-process answer. Both runs solve the interface to 1e-9 and differ
+/// otherwise only by the FMU zone's interface wall (1e12 against a perfect
+/// plane: ~1e-11 of this column's resistance, above), so 1e-8 of the stress
+/// and of the heat flow bounds their difference.
+#[test]
+fn dirichlet_neumann_schemes_run_the_rod_fmu() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    for version in ["fmi2", "fmi3"] {
+        let (cp, rp) = (
+            root.join(version).join("hotpress_chain.fmu"),
+            root.join(version).join("hotpress_rod.fmu"),
+        );
+        if !cp.is_file() || !rp.is_file() {
+            eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
+            return;
+        }
+        let (chain, rod) = (fmi::load(&cp).unwrap(), fmi::load(&rp).unwrap());
+        let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 1000, 3.175e-3);
+        let case = CaseSpec::new(spec, 0.005, 293.0, 893.0);
+        for scheme in [Scheme::GaussSeidelAitken, Scheme::IqnIls] {
+            let o = DriverOptions {
+                scheme,
+                ..newton_options()
+            };
+            for zones in [Zones::Fixed(30, 0), Zones::Fixed(0, 30), Zones::Fixed(30, 30)] {
+                let a = setup::run_coupled(&case, ComponentBackend::InProcess, zones, o).unwrap();
+                let backend = ComponentBackend::Fmi {
+                    chain: chain.clone(),
+                    rod: Some(rod.clone()),
+                };
+                let b = setup::run_coupled(&case, backend, zones, o).unwrap();
+                let what = format!("{version} {scheme:?} {zones:?}");
+                assert!(
+                    b.result.interface_iterations > 1,
+                    "{what}: {} iterations",
+                    b.result.interface_iterations
+                );
+                assert!(
+                    (a.stress_pa - b.stress_pa).abs() <= 1e-8 * a.stress_pa,
+                    "{what}: {} vs {}",
+                    a.stress_pa,
+                    b.stress_pa
+                );
+                assert!(
+                    (a.heat_flow_w - b.heat_flow_w).abs() <= 1e-8 * a.heat_flow_w.abs(),
+                    "{what}: {} vs {}",
+                    a.heat_flow_w,
+                    b.heat_flow_w
+                );
+            }
+        }
+    }
+}
+
 /// The FMI components' validity warnings reach `CoupledResult::warnings`
 /// through the FMUs' `logValidity` category (FMI 2.0 and 3.0): teflon
 /// compacted 1% with one wall 300 K hotter has contact radii a/R ~ 0.21-0.22, past the 0.2 the small

@@ -232,6 +232,10 @@ impl Values {
         }
     }
 
+    pub fn bool(&self, vr: u32) -> bool {
+        matches!(self.get(vr), Some(Value::Bool(true)))
+    }
+
     pub fn string(&self, vr: u32) -> &str {
         match self.get(vr) {
             Some(Value::Str(s)) => s,

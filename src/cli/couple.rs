@@ -120,9 +120,9 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         }
         let (chain, report) = fmi::load_reported(&chain_fmu(args.fmu.as_deref())?, &import)?;
         loads.push(("chain", report));
-        // the rod FMU beside it, for the Newton scheme (Dirichlet ends)
+        // the rod FMU beside it (every scheme: its ends take either kind)
         let rod_path = chain.source().with_file_name("hotpress_rod.fmu");
-        let rod = if scheme == Scheme::Newton && rod_path.is_file() {
+        let rod = if rod_path.is_file() {
             let (rod, report) = fmi::load_reported(&rod_path, &import)?;
             loads.push(("rod", report));
             Some(rod)

@@ -1,9 +1,9 @@
 //! Components through FMI: chain zones as instances of the `hotpress_chain`
 //! FMU (design.md's variables) and the rod as an instance of `hotpress_rod`,
-//! loaded by the coupler's importer. The rod FMU takes displacements and
-//! temperatures at both ends only (Dirichlet-Dirichlet), which is what the
-//! Newton scheme needs; the Dirichlet-Neumann schemes need a rod with force
-//! and heat-flow ends and use the in-process rod beside FMI chain zones.
+//! loaded by the coupler's importer. Every scheme runs the rod FMU: Newton
+//! holds both its ends (displacement and temperature), the
+//! Dirichlet-Neumann schemes give one end a force and a heat flow, which
+//! the rod's ports reach through its switches (`ROD_BINDINGS`).
 //!
 //! A zone's interface wall is the perfect contact plane of the in-process
 //! zone (h_w = inf, `setup.rs`); the chain FMU takes each wall's conductance
@@ -12,7 +12,7 @@
 //! contact's 1 / (4 a k) (ss304, a ~ 1e-4 m): ~2e-7 / N of the column's.
 
 use hotpress_coupler::fmu::LoadReport;
-use hotpress_coupler::multiscale::{FmiComponent, MultiscaleError, Port, Result};
+use hotpress_coupler::multiscale::{FmiComponent, MultiscaleError, Port, PortBinding, Result};
 use hotpress_coupler::{Fmu, ImportOptions, Instance};
 use std::path::Path;
 use std::sync::Arc;
@@ -27,6 +27,69 @@ pub const PORTS: [Port; 8] = [
     Port::RightForce,
     Port::RightHeatFlow,
 ];
+
+/// The rod FMU's ports: a displacement (temperature) set holds the end,
+/// a force (heat flow) set gives it (the switch `*.force_given`
+/// (`*.heat_flow_given`) says which the FMU reads, as the in-process rod's
+/// last port set does); the end's displacement and temperature are read
+/// from `*.end_displacement` / `*.end_temperature` (as solved: a given end
+/// moves), its force and heat flow from the chain's names.
+pub const ROD_BINDINGS: [PortBinding<'static>; 8] = {
+    const fn b(port: Port, input: &'static str, output: &'static str, switch: &'static str, on: bool) -> PortBinding<'static> {
+        PortBinding {
+            port,
+            input,
+            output,
+            switch: Some((switch, on)),
+        }
+    }
+    [
+        b(
+            Port::LeftDisplacement,
+            "left.displacement",
+            "left.end_displacement",
+            "left.force_given",
+            false,
+        ),
+        b(
+            Port::LeftTemperature,
+            "left.temperature",
+            "left.end_temperature",
+            "left.heat_flow_given",
+            false,
+        ),
+        b(Port::LeftForce, "left.applied_force", "left.force", "left.force_given", true),
+        b(
+            Port::LeftHeatFlow,
+            "left.applied_heat_flow",
+            "left.heat_flow",
+            "left.heat_flow_given",
+            true,
+        ),
+        b(
+            Port::RightDisplacement,
+            "right.displacement",
+            "right.end_displacement",
+            "right.force_given",
+            false,
+        ),
+        b(
+            Port::RightTemperature,
+            "right.temperature",
+            "right.end_temperature",
+            "right.heat_flow_given",
+            false,
+        ),
+        b(Port::RightForce, "right.applied_force", "right.force", "right.force_given", true),
+        b(
+            Port::RightHeatFlow,
+            "right.applied_heat_flow",
+            "right.heat_flow",
+            "right.heat_flow_given",
+            true,
+        ),
+    ]
+};
 
 /// Loads an FMU through the unpack cache (`ImportOptions::cached`: unpacked
 /// once per archive, shared by every instance in this process).
@@ -111,5 +174,5 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    Ok(with_validity(FmiComponent::new(name, i, &PORTS)?))
+    Ok(with_validity(FmiComponent::with_bindings(name, i, &ROD_BINDINGS)?))
 }

@@ -20,7 +20,7 @@ use std::time::Instant;
 pub enum ComponentBackend {
     InProcess,
     /// Chain zones as instances of the chain FMU; the rod as an instance of
-    /// the rod FMU when given (Newton only: it has Dirichlet ends), else in-process.
+    /// the rod FMU when given (every scheme), else in-process.
     Fmi {
         chain: Arc<Fmu>,
         rod: Option<Arc<Fmu>>,
@@ -178,9 +178,7 @@ impl Factory<'_> {
         })
     }
 
-    /// The rod: an instance of the rod FMU when the backend has one (it has
-    /// Dirichlet ends only: the caller gives one for the Newton scheme only),
-    /// else in-process.
+    /// The rod: an instance of the rod FMU when the backend has one, else in-process.
     fn build_rod(&mut self, n: usize) -> Result<Box<dyn InterfaceComponent>> {
         let cells = n.min(self.case.rod_cells_max).max(1);
         let name = format!("rod ({n} particles)");

@@ -1,5 +1,7 @@
 //! An [`InterfaceComponent`] over an FMI co-simulation instance: ports map
-//! to the variables of the same name, `step` is one doStep, save/restore are
+//! to the variables of the same name (or as a [`PortBinding`] says: an FMU
+//! whose end takes either a displacement or a force reads the one set
+//! through a Boolean switch), `step` is one doStep, save/restore are
 //! fmiGetFMUstate/fmiSetFMUstate, derivatives are fmiGetDirectionalDerivative.
 
 use super::component::{InterfaceComponent, Port};
@@ -7,10 +9,35 @@ use super::{MultiscaleError, Result};
 use crate::{FmuState, Instance};
 use std::collections::HashMap;
 
+/// How one port reaches an FMU's variables: `set` writes the Real `input`
+/// (and first the Boolean `switch` to its value, when the FMU's end takes
+/// this port or another through a switch), `get` reads the Real `output`.
+#[derive(Debug, Clone, Copy)]
+pub struct PortBinding<'a> {
+    pub port: Port,
+    pub input: &'a str,
+    pub output: &'a str,
+    pub switch: Option<(&'a str, bool)>,
+}
+
+impl PortBinding<'static> {
+    /// The port's own variable for both (the chain FMU's ports).
+    pub fn same_name(port: Port) -> Self {
+        PortBinding {
+            port,
+            input: port.fmi_name(),
+            output: port.fmi_name(),
+            switch: None,
+        }
+    }
+}
+
 pub struct FmiComponent {
     name: String,
     instance: Instance,
-    vrs: HashMap<Port, u32>,
+    /// Per port: the input written by `set` (with its switch), the output read by `get`.
+    inputs: HashMap<Port, (u32, Option<(u32, bool)>)>,
+    outputs: HashMap<Port, u32>,
     time: f64,
     saved: Option<(FmuState, f64)>,
     /// The instance's directional derivatives are used when the FMU provides them.
@@ -35,19 +62,40 @@ const VALIDITY: &str = "] logValidity: ";
 impl FmiComponent {
     /// Wraps an initialised instance (in step mode) whose ports exist as Real variables.
     pub fn new(name: &str, instance: Instance, ports: &[Port]) -> Result<Self> {
-        let mut vrs = HashMap::new();
-        for &p in ports {
-            let vr = instance.real_vr(p.fmi_name()).map_err(|e| MultiscaleError::Component {
-                component: name.to_string(),
-                message: e.to_string(),
-            })?;
-            vrs.insert(p, vr);
+        let bindings: Vec<PortBinding> = ports.iter().map(|&p| PortBinding::same_name(p)).collect();
+        Self::with_bindings(name, instance, &bindings)
+    }
+
+    /// Wraps an initialised instance (in step mode) with its ports bound as given.
+    pub fn with_bindings(name: &str, instance: Instance, bindings: &[PortBinding]) -> Result<Self> {
+        let err = |e: crate::Error| MultiscaleError::Component {
+            component: name.to_string(),
+            message: e.to_string(),
+        };
+        let (mut inputs, mut outputs) = (HashMap::new(), HashMap::new());
+        for b in bindings {
+            let switch = match b.switch {
+                Some((var, on)) => {
+                    let v = instance.fmu().variable(var).map_err(err)?;
+                    if v.var_type != crate::model_description::VarType::Boolean {
+                        return Err(MultiscaleError::Component {
+                            component: name.to_string(),
+                            message: format!("the switch {var} of port {} is {:?}, not Boolean", b.port.fmi_name(), v.var_type),
+                        });
+                    }
+                    Some((v.value_reference, on))
+                }
+                None => None,
+            };
+            inputs.insert(b.port, (instance.real_vr(b.input).map_err(err)?, switch));
+            outputs.insert(b.port, instance.real_vr(b.output).map_err(err)?);
         }
         let use_derivatives = instance.fmu().capabilities().provides_directional_derivative;
         Ok(FmiComponent {
             name: name.into(),
             instance,
-            vrs,
+            inputs,
+            outputs,
             time: 0.0,
             saved: None,
             use_derivatives,
@@ -77,11 +125,21 @@ impl FmiComponent {
         self
     }
 
-    fn vr(&self, p: Port) -> Result<u32> {
-        self.vrs.get(&p).copied().ok_or_else(|| MultiscaleError::Component {
+    fn no_port(&self, p: Port) -> MultiscaleError {
+        MultiscaleError::Component {
             component: self.name.clone(),
             message: format!("no port {}", p.fmi_name()),
-        })
+        }
+    }
+
+    /// The output a port is read from.
+    fn vr(&self, p: Port) -> Result<u32> {
+        self.outputs.get(&p).copied().ok_or_else(|| self.no_port(p))
+    }
+
+    /// The input a port is written to, and its switch.
+    fn input_vr(&self, p: Port) -> Result<(u32, Option<(u32, bool)>)> {
+        self.inputs.get(&p).copied().ok_or_else(|| self.no_port(p))
     }
 
     fn err(&self, e: crate::Error) -> MultiscaleError {
@@ -98,7 +156,10 @@ impl InterfaceComponent for FmiComponent {
     }
 
     fn set(&mut self, port: Port, value: f64) -> Result<()> {
-        let vr = self.vr(port)?;
+        let (vr, switch) = self.input_vr(port)?;
+        if let Some((s, on)) = switch {
+            self.instance.set_boolean(&[s], &[on]).map_err(|e| self.err(e))?;
+        }
         self.instance.set_real(&[vr], &[value]).map_err(|e| self.err(e))?;
         self.pending.push((port, value));
         Ok(())
@@ -156,7 +217,7 @@ impl InterfaceComponent for FmiComponent {
         if !self.use_derivatives {
             return Ok(None);
         }
-        let (o, i) = (self.vr(output)?, self.vr(input)?);
+        let (o, i) = (self.vr(output)?, self.input_vr(input)?.0);
         let d = self.instance.directional_derivative(&[o], &[i], &[1.0]).map_err(|e| self.err(e))?;
         Ok(Some(d[0]))
     }
@@ -166,7 +227,7 @@ impl InterfaceComponent for FmiComponent {
             return Ok(None);
         }
         let o = outputs.iter().map(|&p| self.vr(p)).collect::<Result<Vec<u32>>>()?;
-        let i = self.vr(input)?;
+        let i = self.input_vr(input)?.0;
         let d = self.instance.directional_derivative(&o, &[i], &[1.0]).map_err(|e| self.err(e))?;
         Ok(Some(d))
     }

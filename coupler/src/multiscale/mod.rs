@@ -22,7 +22,7 @@ pub mod schemes;
 
 pub use component::{InterfaceComponent, Port};
 pub use driver::{CoupledResult, Driver, DriverOptions, StepRecord, WallLoads, ZoneFactory, ZoneKind, Zones};
-pub use fmi_component::FmiComponent;
+pub use fmi_component::{FmiComponent, PortBinding};
 pub use interface::{Interface, InterfaceProblem};
 pub use schemes::{Scheme, SchemeReport};
 

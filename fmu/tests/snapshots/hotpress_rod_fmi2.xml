@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{8bae4a2d-c4ac-5f95-de4a-85fda994c52b}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{795221b8-d317-3f13-e3b0-ea0f0450865d}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_rod" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>
@@ -132,26 +132,78 @@
     <ScalarVariable name="probe_100.temperature" valueReference="28" description="Temperature at the right end" causality="output" variability="continuous" initial="calculated">
       <Real unit="K"/>
     </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="left.force_given" valueReference="50" description="The left end takes left.applied_force instead of left.displacement" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="right.force_given" valueReference="51" description="The right end takes right.applied_force instead of right.displacement" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="left.heat_flow_given" valueReference="52" description="The left end takes left.applied_heat_flow instead of left.temperature" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="right.heat_flow_given" valueReference="53" description="The right end takes right.applied_heat_flow instead of right.temperature" causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="left.applied_force" valueReference="54" description="Force on the left end, compressive positive (with left.force_given)" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000000" max="1000000000000" start="0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="right.applied_force" valueReference="55" description="Force on the right end, compressive positive (with right.force_given)" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000000" max="1000000000000" start="0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="left.applied_heat_flow" valueReference="56" description="Heat flow out of the rod through the left end (with left.heat_flow_given)" causality="input" variability="continuous">
+      <Real unit="W" min="-1000000000000" max="1000000000000" start="0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="right.applied_heat_flow" valueReference="57" description="Heat flow out of the rod through the right end (with right.heat_flow_given)" causality="input" variability="continuous">
+      <Real unit="W" min="-1000000000000" max="1000000000000" start="0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="left.end_displacement" valueReference="58" description="Motion of the left end into the rod, as solved" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="right.end_displacement" valueReference="59" description="Motion of the right end into the rod, as solved" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="left.end_temperature" valueReference="60" description="Temperature of the left end, as solved" causality="output" variability="continuous" initial="calculated">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="right.end_temperature" valueReference="61" description="Temperature of the right end, as solved" causality="output" variability="continuous" initial="calculated">
+      <Real unit="K"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="10" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="11" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="19" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="20" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="21" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="22" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="23" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="24" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="25" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="26" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="27" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="6 7 8 9 33 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -171,6 +223,10 @@
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

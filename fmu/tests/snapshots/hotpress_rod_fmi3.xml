@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{4ab544fc-e3d8-45d8-156a-aa8534cb3772}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{ce37e06e-52c7-ac26-f4d2-aa1cdfb3bfb0}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="hotpress_rod" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>
@@ -54,25 +54,41 @@
     <Float64 name="probe_75.temperature" valueReference="26" description="Temperature at three quarters of the rod" causality="output" variability="continuous" initial="calculated" unit="K"/>
     <Float64 name="probe_75.displacement" valueReference="27" description="Displacement at three quarters of the rod" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="probe_100.temperature" valueReference="28" description="Temperature at the right end" causality="output" variability="continuous" initial="calculated" unit="K"/>
+    <Boolean name="left.force_given" valueReference="50" description="The left end takes left.applied_force instead of left.displacement" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Boolean name="right.force_given" valueReference="51" description="The right end takes right.applied_force instead of right.displacement" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Boolean name="left.heat_flow_given" valueReference="52" description="The left end takes left.applied_heat_flow instead of left.temperature" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Boolean name="right.heat_flow_given" valueReference="53" description="The right end takes right.applied_heat_flow instead of right.temperature" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Float64 name="left.applied_force" valueReference="54" description="Force on the left end, compressive positive (with left.force_given)" causality="input" variability="continuous" unit="N" min="-1000000000000" max="1000000000000" start="0"/>
+    <Float64 name="right.applied_force" valueReference="55" description="Force on the right end, compressive positive (with right.force_given)" causality="input" variability="continuous" unit="N" min="-1000000000000" max="1000000000000" start="0"/>
+    <Float64 name="left.applied_heat_flow" valueReference="56" description="Heat flow out of the rod through the left end (with left.heat_flow_given)" causality="input" variability="continuous" unit="W" min="-1000000000000" max="1000000000000" start="0"/>
+    <Float64 name="right.applied_heat_flow" valueReference="57" description="Heat flow out of the rod through the right end (with right.heat_flow_given)" causality="input" variability="continuous" unit="W" min="-1000000000000" max="1000000000000" start="0"/>
+    <Float64 name="left.end_displacement" valueReference="58" description="Motion of the left end into the rod, as solved" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="right.end_displacement" valueReference="59" description="Motion of the right end into the rod, as solved" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="left.end_temperature" valueReference="60" description="Temperature of the left end, as solved" causality="output" variability="continuous" initial="calculated" unit="K"/>
+    <Float64 name="right.end_temperature" valueReference="61" description="Temperature of the right end, as solved" causality="output" variability="continuous" initial="calculated" unit="K"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="10" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="11" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="12" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="13" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="14" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="15" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="16" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="19" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="20" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="21" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="22" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="23" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="24" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="25" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="26" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="27" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="28" dependencies="6 7 8 9" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="10" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="11" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="12" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="13" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="14" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="15" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="16" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="19" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="20" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="21" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="22" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="23" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="24" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="25" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="26" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="27" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="28" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="58" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="59" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="60" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="61" dependencies="6 7 8 9 54 55 56 57" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
@@ -90,5 +106,9 @@
     <InitialUnknown valueReference="26"/>
     <InitialUnknown valueReference="27"/>
     <InitialUnknown valueReference="28"/>
+    <InitialUnknown valueReference="58"/>
+    <InitialUnknown valueReference="59"/>
+    <InitialUnknown valueReference="60"/>
+    <InitialUnknown valueReference="61"/>
   </ModelStructure>
 </fmiModelDescription>
