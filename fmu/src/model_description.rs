@@ -1,8 +1,13 @@
 //! modelDescription.xml for FMI 2.0 and 3.0, written from the model's
 //! variable table (the same one the glue serves values from), with the
 //! schemas' element order. The GUID (FMI 2) / instantiation token (FMI 3) is
-//! derived from the document itself, so any change of the interface changes
-//! it and an old binary refuses a new description (and the reverse).
+//! a hash of what the document is written from (the table, the model's
+//! header, the FMI version, this writer's revision and the crate version),
+//! so any change of the interface changes it and an old binary refuses a
+//! new description (and the reverse). It is made from the table, not from
+//! the text, because every instantiation checks it: writing the document
+//! to hash it was ~0.2 ms per library, a sixth of `hotpress couple`'s
+//! coupled run (docs/multiscale.md, "Where the time goes").
 
 use crate::logging::CATEGORIES;
 use crate::model::ModelInfo;
@@ -263,11 +268,79 @@ fn fmi3(info: &ModelInfo) -> String {
     out
 }
 
-/// The GUID / token of a document written with the placeholder: two FNV-1a
-/// hashes (of the text and of the text salted) shaped like a GUID.
-fn token_of(text: &str) -> String {
-    let a = fnv1a(text.as_bytes());
-    let b = fnv1a(format!("hotpress{text}").as_bytes());
+/// The revision of this writer: bump it when the document written for the
+/// same table changes (an attribute, an element, a capability flag), so
+/// that the token changes with it (the snapshot test says so).
+pub const WRITER_REVISION: u32 = 1;
+
+/// Everything the document of `info` for FMI `fmi` is written from, as
+/// bytes: strings length-prefixed, numbers fixed-width, enums by index.
+fn fingerprint(info: &ModelInfo, fmi: u32) -> Vec<u8> {
+    let mut b = Vec::with_capacity(8192);
+    let text = |b: &mut Vec<u8>, s: &str| {
+        b.extend_from_slice(&(s.len() as u64).to_le_bytes());
+        b.extend_from_slice(s.as_bytes());
+    };
+    let real = |b: &mut Vec<u8>, x: Option<f64>| match x {
+        None => b.push(0),
+        Some(x) => {
+            b.push(1);
+            b.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
+    };
+    b.extend_from_slice(&WRITER_REVISION.to_le_bytes());
+    text(&mut b, env!("CARGO_PKG_VERSION"));
+    b.extend_from_slice(&fmi.to_le_bytes());
+    text(&mut b, info.name);
+    text(&mut b, info.description);
+    let (t0, t1, dt) = info.default_experiment;
+    for x in [t0, t1, dt] {
+        real(&mut b, Some(x));
+    }
+    for c in CATEGORIES {
+        text(&mut b, c.0);
+        text(&mut b, c.1);
+    }
+    for v in info.variables {
+        text(&mut b, v.name);
+        b.extend_from_slice(&v.vr.to_le_bytes());
+        b.extend_from_slice(&[v.ty as u8, v.causality as u8, v.variability as u8, v.versions as u8]);
+        match v.start {
+            Start::None => b.push(0),
+            Start::Real(x) => {
+                b.push(1);
+                real(&mut b, Some(x));
+            }
+            Start::Int(i) => {
+                b.push(2);
+                b.extend_from_slice(&i.to_le_bytes());
+            }
+            Start::Bool(x) => b.extend_from_slice(&[3, x as u8]),
+            Start::Str(s) => {
+                b.push(4);
+                text(&mut b, s);
+            }
+        }
+        text(&mut b, v.unit.unwrap_or("\0"));
+        real(&mut b, v.min);
+        real(&mut b, v.max);
+        text(&mut b, v.description);
+        b.extend_from_slice(&v.dimension.map_or(u64::MAX, u64::from).to_le_bytes());
+        b.extend_from_slice(&(v.depends_on.len() as u64).to_le_bytes());
+        for d in v.depends_on {
+            b.extend_from_slice(&d.to_le_bytes());
+        }
+    }
+    b
+}
+
+/// The GUID / token of `info`'s document: two FNV-1a hashes (of its
+/// fingerprint and of the fingerprint salted) shaped like a GUID.
+fn token_of(info: &ModelInfo, fmi: u32) -> String {
+    let mut bytes = fingerprint(info, fmi);
+    let a = fnv1a(&bytes);
+    bytes.extend_from_slice(b"hotpress");
+    let b = fnv1a(&bytes);
     let hex = format!("{a:016x}{b:016x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -282,11 +355,11 @@ fn token_of(text: &str) -> String {
 /// modelDescription.xml of `info` for FMI `fmi` (2 or 3), and its GUID / token.
 pub fn generate(info: &ModelInfo, fmi: u32) -> (String, String) {
     let text = if fmi == 2 { fmi2(info) } else { fmi3(info) };
-    let token = token_of(&text);
+    let token = token_of(info, fmi);
     (text.replace(PLACEHOLDER, &token), token)
 }
 
-/// Just the GUID / token (what Instantiate checks).
+/// Just the GUID / token (what Instantiate checks), without writing the document.
 pub fn token(info: &ModelInfo, fmi: u32) -> String {
-    generate(info, fmi).1
+    token_of(info, fmi)
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{42ce4062-2131-d689-93bf-868e6c8f223b}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_chain" guid="{08228b8d-4db0-1708-bc9a-036f17d4fa52}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_chain" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="K"><BaseUnit K="1"/></Unit>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hotpress_chain" instantiationToken="{4f4bc5e2-1907-0411-6936-1df39276ac2f}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="hotpress_chain" instantiationToken="{a43f2388-1053-0f37-f8d0-d0dc78879a95}" description="1D chain of spheres pressed and heated between two walls (Hertz contacts, contact conductance, thermal expansion)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="hotpress_chain" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="K"><BaseUnit K="1"/></Unit>

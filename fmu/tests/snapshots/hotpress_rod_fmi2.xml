@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{795221b8-d317-3f13-e3b0-ea0f0450865d}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="hotpress_rod" guid="{54260d74-620f-a46b-280d-45d742c210c1}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="hotpress_rod" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{ce37e06e-52c7-ac26-f4d2-aa1cdfb3bfb0}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="hotpress_rod" instantiationToken="{eb0b032e-b796-7954-959e-eea35884c786}" description="1D thermoelastic continuum rod standing for a chain of spheres (effective properties of chapters 4-5)" generationTool="hotpress-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="hotpress_rod" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false" maxOutputDerivativeOrder="0"/>
   <UnitDefinitions>
     <Unit name="1/K"><BaseUnit K="-1"/></Unit>
