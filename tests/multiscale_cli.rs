@@ -83,6 +83,7 @@ fn bad_input_names_the_field() {
         (vec!["--backend", "gpu"], "backend"),
         (vec!["--tolerance", "0"], "tolerance"),
         (vec!["--rod-cells", "0"], "rod-cells"),
+        (vec!["--zone-derivatives", "exact"], "zone-derivatives"),
         (vec!["--particles", "0"], "particles"),
     ] {
         let mut a = vec!["couple", "--backend", "in-process"];

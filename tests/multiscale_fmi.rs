@@ -83,6 +83,47 @@ fn fmi_components_give_the_in_process_answer() {
     }
 }
 
+/// Newton through FMI with the zones' sensitivities from the chain FMU's
+/// directional derivatives (`zone_derivatives`) and by differences (the
+/// default): both converge the interface to 1e-9 in the same iterations,
+/// so their answers agree to that tolerance (measured: to 10 digits).
+#[test]
+fn newton_with_the_fmus_derivatives_gives_the_answer_of_differences() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    let (cp, rp) = (root.join("fmi2/hotpress_chain.fmu"), root.join("fmi2/hotpress_rod.fmu"));
+    if !cp.is_file() || !rp.is_file() {
+        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
+        return;
+    }
+    let (chain, rod) = (fmi::load(&cp).unwrap(), fmi::load(&rp).unwrap());
+    let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 3000, 3.175e-3);
+    let mut case = CaseSpec::new(spec, 0.005, 293.0, 1493.0);
+    assert!(!case.zone_derivatives, "differences are the default");
+    let run = |case: &CaseSpec| {
+        let backend = ComponentBackend::Fmi {
+            chain: chain.clone(),
+            rod: Some(rod.clone()),
+        };
+        setup::run_coupled(case, backend, Zones::Fixed(40, 40), newton_options()).unwrap()
+    };
+    let a = run(&case);
+    case.zone_derivatives = true;
+    let b = run(&case);
+    assert_eq!(a.result.interface_iterations, b.result.interface_iterations);
+    assert!(
+        (a.stress_pa - b.stress_pa).abs() <= 1e-9 * a.stress_pa,
+        "{} vs {}",
+        a.stress_pa,
+        b.stress_pa
+    );
+    assert!(
+        (a.heat_flow_w - b.heat_flow_w).abs() <= 1e-9 * a.heat_flow_w.abs(),
+        "{} vs {}",
+        a.heat_flow_w,
+        b.heat_flow_w
+    );
+}
+
 /// The Dirichlet-Neumann schemes through FMI: the rod FMU's ends take the
 /// zones' force and heat flow through its switches (`fmi::ROD_BINDINGS`),
 /// and each scheme, with either zone alone and with both, gives the

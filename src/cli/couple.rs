@@ -52,6 +52,11 @@ pub struct CoupleArgs {
     /// the stroke instead of 2.3e-4; docs/multiscale.md)
     #[arg(long, default_value_t = 100)]
     pub rod_cells: usize,
+    /// Newton's zone sensitivities through FMI: `differences` (of zone
+    /// solves: the faster, docs/multiscale.md) or `fmi` (the chain FMU's
+    /// directional derivatives).
+    #[arg(long, default_value = "differences")]
+    pub zone_derivatives: String,
     #[arg(long)]
     pub json: Option<PathBuf>,
 }
@@ -156,6 +161,11 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         bail!("invalid rod-cells: {} (allowed: 1 to 1e8)", args.rod_cells);
     }
     case.rod_cells_max = args.rod_cells;
+    case.zone_derivatives = match args.zone_derivatives.as_str() {
+        "fmi" => true,
+        "differences" => false,
+        other => bail!("invalid zone-derivatives: {other} (allowed: fmi, differences)"),
+    };
     let options = DriverOptions {
         scheme,
         interface_tolerance: (1e-3 * args.tolerance).clamp(1e-10, 1e-6),
@@ -183,6 +193,7 @@ pub fn run(args: CoupleArgs) -> Result<()> {
         "interface_iterations": r.interface_iterations,
         "interface_iterations_all_layouts": r.total_iterations,
         "scheme": scheme.name(),
+        "zone_derivatives": args.zone_derivatives,
         "backend": backend_name,
         "error_estimate": r.estimate,
         "wall_time_s": c.wall_time_s,

@@ -37,6 +37,13 @@ pub struct CaseSpec {
     pub rod_cells_max: usize,
     pub expansion: ExpansionModel,
     pub path: PathOptions,
+    /// Through FMI, Newton takes the zones' sensitivities from the chain
+    /// FMU's directional derivatives (true) or by differences of zone
+    /// solves (false, the default: as fast at 200-particle zones, 12% faster
+    /// at the README's 16 and 2.6x at 2000, the same iterations and answers
+    /// to 10 digits; docs/multiscale.md, "Schemes"); in-process zones
+    /// always difference.
+    pub zone_derivatives: bool,
 }
 
 impl CaseSpec {
@@ -49,6 +56,7 @@ impl CaseSpec {
             rod_cells_max: 2000,
             expansion: ExpansionModel::Improved(AlphaForm::Full),
             path: PathOptions::default(),
+            zone_derivatives: false,
         }
     }
 
@@ -173,7 +181,7 @@ impl Factory<'_> {
                     h_wall_right: spec.h_wall_right,
                     t_ref_k: spec.t_ref_k,
                 };
-                Box::new(fmi::chain(fmu, &name, &p)?)
+                Box::new(fmi::chain(fmu, &name, &p)?.with_derivatives(self.case.zone_derivatives))
             }
         })
     }
