@@ -269,9 +269,14 @@ const ATTEMPTS: [usize; 3] = [1, 8, 64];
 /// contact terms, the same numbers `Chain::solution` gives for them (tested
 /// bit for bit) without evaluating every contact of the chain each step.
 fn real_outputs(chain: &Chain) -> [(u32, f64); 20] {
+    outputs_at(chain, chain.state(), &chain.load())
+}
+
+/// The real outputs of `chain`'s system at state `st` under `load` (the
+/// chain's own state, or one moved along a sensitivity).
+fn outputs_at(chain: &Chain, st: &State<1>, load: &ChainLoad) -> [(u32, f64); 20] {
     let sys = chain.system();
-    let st = chain.state();
-    let loads = walls(&chain.load());
+    let loads = walls(load);
     let wall = |w: usize| {
         hotpress::contact::wall(&hotpress::assembly::wall_state(
             sys,
@@ -396,9 +401,11 @@ impl ChainModel {
             .ok_or_else(|| ModelError::Error("the chain is not initialised yet".into()))
     }
 
-    /// The chain moved along the linearised solution by `eps`: state x + eps dx at load u + eps du.
-    fn moved(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> Result<Chain, ModelError> {
-        let mut c = chain.clone();
+    /// The outputs of the chain moved along the linearised solution by
+    /// `eps`: state x + eps dx at load u + eps du. Only the state is copied
+    /// and moved: copying the whole `Chain` (its solver's workspace too)
+    /// made a 2000-particle zone's derivatives 2.3x dearer.
+    fn moved_outputs(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> [(u32, f64); 20] {
         let l0 = chain.load();
         let l = ChainLoad {
             left_displacement_m: l0.left_displacement_m + eps * du[0],
@@ -411,8 +418,7 @@ impl ChainModel {
         let du: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
         let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
         st.commit(chain.system(), &du, &dtheta, &walls(&l));
-        c.set_state(st, l).map_err(|e| ModelError::Error(e.to_string()))?;
-        Ok(c)
+        outputs_at(chain, &st, &l)
     }
 
     /// Sensitivity of the real outputs to the input direction `du`, by the
@@ -521,12 +527,12 @@ impl ChainModel {
             if dt_max > 0.0 {
                 h = h.min(1e-2 * t_level / dt_max);
             }
-            let central = |h: f64| -> Result<[f64; 20], ModelError> {
-                let yp = real_outputs(&Self::moved(chain, &dx, &e, h)?);
-                let ym = real_outputs(&Self::moved(chain, &dx, &e, -h)?);
-                Ok(std::array::from_fn(|k| (yp[k].1 - ym[k].1) / (2.0 * h)))
+            let central = |h: f64| -> [f64; 20] {
+                let yp = Self::moved_outputs(chain, &dx, &e, h);
+                let ym = Self::moved_outputs(chain, &dx, &e, -h);
+                std::array::from_fn(|k| (yp[k].1 - ym[k].1) / (2.0 * h))
             };
-            let (d1, d2) = (central(h)?, central(2.0 * h)?);
+            let (d1, d2) = (central(h), central(2.0 * h));
             for (k, o) in out.iter_mut().enumerate() {
                 o.1 += s * (4.0 * d1[k] - d2[k]) / 3.0;
             }

@@ -39,10 +39,9 @@ pub struct CaseSpec {
     pub path: PathOptions,
     /// Through FMI, Newton takes the zones' sensitivities from the chain
     /// FMU's directional derivatives (true) or by differences of zone
-    /// solves (false, the default: as fast at 200-particle zones, 12% faster
-    /// at the README's 16 and 2.6x at 2000, the same iterations and answers
-    /// to 10 digits; docs/multiscale.md, "Schemes"); in-process zones
-    /// always difference.
+    /// solves (false, the default: 5-35% faster from the README's 16- to
+    /// 2000-particle zones, the same iterations and answers to 10 digits;
+    /// docs/multiscale.md, "Schemes"); in-process zones always difference.
     pub zone_derivatives: bool,
 }
 
