@@ -10,6 +10,20 @@ use hotpress::multiscale::setup::{self, CaseSpec, ComponentBackend};
 use hotpress_coupler::multiscale::driver::{DriverOptions, Zones};
 use hotpress_coupler::multiscale::{InterfaceComponent, Port, Scheme};
 use std::path::Path;
+use std::sync::Arc;
+
+/// The chain and rod FMUs of `version` ("fmi2" or "fmi3") that `hotpress
+/// fmu --out target/fmu` packed (scripts/test does it first), loaded; None,
+/// said on stderr, when they are not there (the test then passes vacuously).
+fn fmus(version: &str) -> Option<(Arc<hotpress_coupler::Fmu>, Arc<hotpress_coupler::Fmu>)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu").join(version);
+    let (cp, rp) = (root.join("hotpress_chain.fmu"), root.join("hotpress_rod.fmu"));
+    if !cp.is_file() || !rp.is_file() {
+        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
+        return None;
+    }
+    Some((fmi::load(&cp).unwrap(), fmi::load(&rp).unwrap()))
+}
 
 /// Newton at the interface to 1e-9, one load step: the options both FMI tests use.
 fn newton_options() -> DriverOptions {
@@ -24,14 +38,7 @@ fn newton_options() -> DriverOptions {
 
 #[test]
 fn fmi_components_give_the_in_process_answer() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let (cp, rp) = (root.join("fmi2/hotpress_chain.fmu"), root.join("fmi2/hotpress_rod.fmu"));
-    if !cp.is_file() || !rp.is_file() {
-        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
-        return;
-    }
-    let chain = fmi::load(&cp).unwrap();
-    let rod = fmi::load(&rp).unwrap();
+    let Some((chain, rod)) = fmus("fmi2") else { return };
     let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 3000, 3.175e-3);
     let case = CaseSpec::new(spec, 0.005, 293.0, 1493.0);
     let o = newton_options();
@@ -89,13 +96,7 @@ fn fmi_components_give_the_in_process_answer() {
 /// so their answers agree to that tolerance (measured: to 10 digits).
 #[test]
 fn newton_with_the_fmus_derivatives_gives_the_answer_of_differences() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let (cp, rp) = (root.join("fmi2/hotpress_chain.fmu"), root.join("fmi2/hotpress_rod.fmu"));
-    if !cp.is_file() || !rp.is_file() {
-        eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
-        return;
-    }
-    let (chain, rod) = (fmi::load(&cp).unwrap(), fmi::load(&rp).unwrap());
+    let Some((chain, rod)) = fmus("fmi2") else { return };
     let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 3000, 3.175e-3);
     let mut case = CaseSpec::new(spec, 0.005, 293.0, 1493.0);
     assert!(!case.zone_derivatives, "differences are the default");
@@ -133,17 +134,8 @@ fn newton_with_the_fmus_derivatives_gives_the_answer_of_differences() {
 /// and of the heat flow bounds their difference.
 #[test]
 fn dirichlet_neumann_schemes_run_the_rod_fmu() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
     for version in ["fmi2", "fmi3"] {
-        let (cp, rp) = (
-            root.join(version).join("hotpress_chain.fmu"),
-            root.join(version).join("hotpress_rod.fmu"),
-        );
-        if !cp.is_file() || !rp.is_file() {
-            eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
-            return;
-        }
-        let (chain, rod) = (fmi::load(&cp).unwrap(), fmi::load(&rp).unwrap());
+        let Some((chain, rod)) = fmus(version) else { return };
         let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 1000, 3.175e-3);
         let case = CaseSpec::new(spec, 0.005, 293.0, 893.0);
         for scheme in [Scheme::GaussSeidelAitken, Scheme::IqnIls] {
@@ -190,7 +182,6 @@ fn dirichlet_neumann_schemes_run_the_rod_fmu() {
 /// and for `logValidity` only: no call trace or solver chatter is logged.
 #[test]
 fn fmi_components_report_their_validity_warnings() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
     let o = newton_options();
     let case =
         |m: &str, eps: f64, dt: f64| CaseSpec::new(ChainSpec::new(Material::preset(m).unwrap(), 1000, 3.175e-3), eps, 293.0, 293.0 + dt);
@@ -200,17 +191,10 @@ fn fmi_components_report_their_validity_warnings() {
         k
     };
     for version in ["fmi2", "fmi3"] {
-        let (cp, rp) = (
-            root.join(version).join("hotpress_chain.fmu"),
-            root.join(version).join("hotpress_rod.fmu"),
-        );
-        if !cp.is_file() || !rp.is_file() {
-            eprintln!("skipped: no FMUs in {} (run hotpress fmu --out target/fmu)", root.display());
-            return;
-        }
+        let Some((chain, rod)) = fmus(version) else { return };
         let backend = || ComponentBackend::Fmi {
-            chain: fmi::load(&cp).unwrap(),
-            rod: Some(fmi::load(&rp).unwrap()),
+            chain: chain.clone(),
+            rod: Some(rod.clone()),
         };
         let c = case("teflon", 0.01, 300.0);
         let a = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Fixed(16, 16), o).unwrap();
@@ -235,7 +219,7 @@ fn fmi_components_report_their_validity_warnings() {
             h_wall_right: 1e7,
             t_ref_k: 293.0,
         };
-        let mut z = fmi::chain(&fmi::load(&cp).unwrap(), "zone", &p).unwrap();
+        let mut z = fmi::chain(&chain, "zone", &p).unwrap();
         z.save().unwrap();
         z.restore().unwrap();
         z.set(Port::RightDisplacement, 0.05 * 20.0 * 2.0 * 3.175e-3).unwrap();
