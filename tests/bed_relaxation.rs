@@ -246,3 +246,54 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
     assert_eq!(fire_off, 0, "jammed_fire None: the trust region alone");
     assert!(jammed_off >= 3, "{jammed_off} jammed steps with the trust region alone");
 }
+
+#[test]
+fn an_increment_after_a_stalled_projection_skips_it_and_follows_the_same_path() {
+    // 600 SS304 discs (R = 4 mm) compacted athermally in 0.8% steps: the
+    // projection of the 15th stalls at its cap (the bed is at jamming; the
+    // trust region finishes it unjammed), so the 16th skips it and relaxes
+    // as loaded (`ProjectionOptions::skip_after_stall`). Run with the skip
+    // off, the 16th's projection stalls too and is undone (its overlaps are
+    // past the hand-off), so both runs relax that increment from the same
+    // predictor: the paths must be the same to the last bit
+    let run = |skip: bool| {
+        let (mut b, size) = bed(
+            600,
+            0.2,
+            SizeDistribution::Monodisperse { radius_m: 4e-3 },
+            BoundaryCondition::TopHot,
+            1,
+        );
+        let mut o = b.projection.expect("projection on by default");
+        assert!(o.skip_after_stall, "the skip is the default");
+        o.skip_after_stall = skip;
+        b.projection = Some(o);
+        let bc = BoundaryCondition::TopHot;
+        let mut reports = Vec::new();
+        for k in 1..=20 {
+            let to: Vec<WallLoad> = bc.loads(&size, 0.16 * k as f64 / 20.0, 293.0, 293.0);
+            let was_jammed = b.jammed;
+            let reps = b.advance(&to, 1, 8).unwrap_or_else(|e| panic!("step {k} (skip {skip}): {e}"));
+            reports.extend(reps.into_iter().map(|r| (k, was_jammed, r)));
+        }
+        let walls: Vec<f64> = hotpress::analysis::summarize(&b).walls.iter().map(|w| w.force_n).collect();
+        (reports, b.positions(), walls)
+    };
+    let (with_skip, x_skip, f_skip) = run(true);
+    let (without, x_off, f_off) = run(false);
+    // where the skip happened: an unjammed bed after a stalled projection
+    let skipped: Vec<usize> = with_skip
+        .iter()
+        .filter(|(_, was_jammed, r)| !was_jammed && r.projection.is_none())
+        .map(|(k, _, _)| *k)
+        .collect();
+    assert!(!skipped.is_empty(), "no increment skipped its projection");
+    for k in &skipped {
+        let (_, _, r) = without.iter().find(|(j, _, _)| j == k).unwrap();
+        let p = r.projection.expect("without the skip the projection runs");
+        assert!(!p.converged, "step {k}: the projection the skip saved would have converged: {p:?}");
+    }
+    assert_eq!(f_skip, f_off, "the wall forces differ");
+    assert_eq!(x_skip, x_off, "the positions differ");
+    assert!(f_skip.iter().any(|&f| f > 0.0), "the bed carries load at the end");
+}
