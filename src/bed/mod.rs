@@ -195,8 +195,6 @@ pub struct Bed<const D: usize> {
     pub jumps: bool,
     /// The last converged increment's motion, for the extrapolated predictor.
     history: Option<History<D>>,
-    /// The last projection that ran did not converge (`ProjectionOptions::skip_after_stall`).
-    projection_stalled: bool,
 }
 
 impl<const D: usize> Bed<D> {
@@ -289,7 +287,6 @@ impl<const D: usize> Bed<D> {
             predictor: Predictor::Extrapolated,
             jumps: false,
             history: None,
-            projection_stalled: false,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -677,12 +674,9 @@ impl<const D: usize> Bed<D> {
     /// state with the trust region (FIRE and driven beds relax as they
     /// did). A projection that stalls is kept as the trust region's start
     /// when its overlaps are small (`PROJECTION_HANDOFF`), else undone.
-    fn project_unjammed(&mut self, target: &[WallLoad], continuing: bool) -> Option<ProjectionReport> {
+    fn project_unjammed(&mut self, target: &[WallLoad]) -> Option<ProjectionReport> {
         let opts = self.projection?;
         if self.jammed || self.relaxation != Relaxation::TrustRegion || !self.driven.is_empty() {
-            return None;
-        }
-        if opts.skip_after_stall && self.projection_stalled && continuing {
             return None;
         }
         let radii = self.radii();
@@ -809,13 +803,9 @@ impl<const D: usize> Bed<D> {
         }
         self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
-        // the same wall motion as the last increment's (not reversed, not heating only)
-        let continuing = self.history.as_ref().is_some_and(|h| h.ratio(&wall_step) > 0.0);
-        let skipped = !self.jammed && self.projection_stalled && continuing && self.projection.is_some_and(|o| o.skip_after_stall);
-        let projection = self.project_unjammed(target, continuing);
-        // loaded: jammed before, or jamming now (the projection stalled, or
-        // was skipped after one that stalled)
-        let loaded = self.jammed || skipped || projection.is_some_and(|p| !p.converged);
+        let projection = self.project_unjammed(target);
+        // loaded: jammed before, or jamming now (the projection stalled)
+        let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
         let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump, loaded);
         if jump && (fire.jammed || !fire.converged) {
             return Ok(None);
@@ -920,11 +910,6 @@ impl<const D: usize> Bed<D> {
                 self.set_temperatures(&temps);
                 self.jammed = jammed;
                 self.history = Some(History::new(&start, &self.state.geometry.displacement, &affine, wall_step));
-                if let Some(p) = projection {
-                    self.projection_stalled = !p.converged;
-                } else if !continuing {
-                    self.projection_stalled = false;
-                }
                 return Ok(Some(report));
             };
             if retries >= 2 {

@@ -67,13 +67,6 @@ pub struct ProjectionOptions {
     pub over_relaxation_max: f64,
     /// Largest push of one contact in one sweep, relative to the smallest radius.
     pub step_cap_rel: f64,
-    /// After an increment whose projection did not converge (the bed is at
-    /// jamming), the increments that continue the same wall motion skip it
-    /// and relax as loaded (`Bed::increment`): near jamming a projection
-    /// that cannot fit runs to its cap and is undone, so skipping it leaves
-    /// the path as it was (the 2077 peer scene: the same answer bit for
-    /// bit, two undone 5000-sweep projections fewer).
-    pub skip_after_stall: bool,
 }
 
 impl Default for ProjectionOptions {
@@ -87,7 +80,6 @@ impl Default for ProjectionOptions {
             over_relaxation: 1.95,
             over_relaxation_max: 1.99,
             step_cap_rel: 0.1,
-            skip_after_stall: true,
         }
     }
 }
