@@ -34,7 +34,7 @@ pub struct ReportArgs {
     /// chapter6 only: do not run; write the page and figures again from OUT/cases.json.
     #[arg(long)]
     pub reanalyse: bool,
-    /// chapter6 only: run only the cases whose names start with one of these (comma-separated).
+    /// chapter6 only: run only the cases whose names start with one of these (comma-separated); they replace their earlier results in OUT/cases.json and the other cases are kept.
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
 }

@@ -34,6 +34,9 @@ pub struct Case {
     pub t_hot: f64,
     pub seed: u64,
     pub draw: bool,
+    /// FIRE first on loaded increments (`Bed::jammed_fire`, the solver's
+    /// default); false: the trust region alone, as the 2D page was made.
+    pub fire_first: bool,
 }
 
 fn wall_temperature(t_hot: f64, eps: f64) -> f64 {
@@ -72,6 +75,7 @@ pub fn list(o: &Options) -> Vec<Case> {
         t_hot,
         seed,
         draw,
+        fire_first: false,
     };
     let seeds = if o.quick { 1 } else { o.seeds.max(1) };
     let mut v = Vec::new();
@@ -132,6 +136,12 @@ pub fn list(o: &Options) -> Vec<Case> {
                 dim: 3,
                 width_m: vec![side, side],
                 count: o.cube,
+                // The trust region alone factorises the 3N x 3N Hessian at
+                // every iteration past jamming: the 2000-sphere cube took
+                // 279-356 s CPU so, the cube of 1e4 did not finish in 85 min;
+                // FIRE first took the 2000 cube's path in 24 s
+                // (examples/cube_protocol.rs, docs/beds.md)
+                fire_first: true,
                 ..primary(String::new(), t_hot, 1, true)
             });
         }
@@ -172,10 +182,13 @@ fn run_d<const D: usize>(c: &Case, out: &Path) -> Result<Outcome> {
     // solver's default, ~10% fewer iterations on average) reaches other
     // jammed states; pinned so that the page's figures are reproducible.
     bed.predictor = Predictor::Affine;
-    // and the trust region alone on loaded increments, as the page was
-    // made: FIRE first (the solver's default since 2026-12-18, 1.5-3x
-    // faster past jamming) reaches other jammed states of the same path
-    bed.jammed_fire = None;
+    // and, for the 2D cases, the trust region alone on loaded increments,
+    // as the page was made: FIRE first (the solver's default since
+    // 2026-12-18, 1.5-3x faster past jamming) reaches other jammed states
+    // of the same path
+    if !c.fire_first {
+        bed.jammed_fire = None;
+    }
     let phi0 = summarize(&bed).packing_fraction;
     let (mut steps, mut jam, mut error) = (Vec::new(), None, None);
     let mut max_residual = (0.0f64, 0.0f64);

@@ -62,20 +62,110 @@ pub(crate) const PAST_JAMMING: f64 = 0.025;
 pub fn run(out: &Path, o: &Options) -> Result<()> {
     std::fs::create_dir_all(out)?;
     let data = out.join("cases.json");
+    let read = || -> Result<Vec<Outcome>> {
+        let text = std::fs::read_to_string(&data).with_context(|| format!("reading {}", data.display()))?;
+        serde_json::from_str(&text).with_context(|| format!("{} is not this report's data", data.display()))
+    };
     let all: Vec<Outcome> = if o.reanalyse {
-        let text = std::fs::read_to_string(&data).with_context(|| format!("--reanalyse: reading {}", data.display()))?;
-        serde_json::from_str(&text).with_context(|| format!("--reanalyse: {} is not this report's data", data.display()))?
+        read().context("--reanalyse")?
     } else {
-        let mut all = Vec::new();
-        for c in cases::list(o) {
-            all.push(cases::run(&c, out)?);
+        // `--only` replaces its cases in an earlier run's data and keeps the
+        // others, so that one case can be run again (the cube at another
+        // size) and the page still shows every case
+        let earlier = if !o.only.is_empty() && data.exists() { read().context("--only")? } else { Vec::new() };
+        let list = cases::list(o);
+        let done = run_cases(&list, |finished| {
             // write as we go: a long report leaves partial results
+            let all = merge(&earlier, finished);
             crate::atomic_write::write(&data, serde_json::to_string(&all)?.as_bytes())?;
             crate::atomic_write::write(&out.join("README.md"), tables::readme(&all, o, false).as_bytes())?;
-        }
-        all
+            Ok(())
+        }, out)?;
+        merge(&earlier, &done)
     };
     figures::draw(out, &all)?;
     crate::atomic_write::write(&out.join("README.md"), tables::readme(&all, o, true).as_bytes())?;
     Ok(())
+}
+
+/// The earlier run's cases with those run now put in their place (the
+/// cases new to it appended, in the list's order).
+fn merge(earlier: &[Outcome], now: &[Outcome]) -> Vec<Outcome> {
+    let mut all: Vec<Outcome> = earlier
+        .iter()
+        .map(|e| now.iter().find(|n| n.name == e.name).unwrap_or(e).clone())
+        .collect();
+    all.extend(now.iter().filter(|n| !earlier.iter().any(|e| e.name == n.name)).cloned());
+    all
+}
+
+/// Runs the cases on as many threads as rayon has (each case on its own
+/// thread, so that its CPU time is its own), calling `progress` with the
+/// finished ones, in the list's order, after each.
+fn run_cases(list: &[cases::Case], progress: impl Fn(&[Outcome]) -> Result<()> + Sync, out: &Path) -> Result<Vec<Outcome>> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; list.len()]);
+    let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let threads = rayon::current_num_threads().clamp(1, list.len().max(1));
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                if k >= list.len() || failure.lock().unwrap().is_some() {
+                    return;
+                }
+                let r = cases::run(&list[k], out).and_then(|outcome| {
+                    let mut res = results.lock().unwrap();
+                    res[k] = Some(outcome);
+                    let finished: Vec<Outcome> = res.iter().flatten().cloned().collect();
+                    progress(&finished)
+                });
+                if let Err(e) = r {
+                    failure.lock().unwrap().get_or_insert(e.context(format!("case {}", list[k].name)));
+                    return;
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().unwrap() {
+        return Err(e);
+    }
+    Ok(results.into_inner().unwrap().into_iter().flatten().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn named(name: &str, cpu_s: f64) -> Outcome {
+        Outcome {
+            name: name.into(),
+            dim: 2,
+            t_hot: T_REF,
+            seed: 1,
+            particles: 10,
+            phi0: 0.7,
+            steps: Vec::new(),
+            jam: None,
+            cpu_s,
+            wall_s: 0.0,
+            max_residual: (0.0, 0.0),
+            error: None,
+        }
+    }
+
+    #[test]
+    fn only_replaces_its_cases_and_keeps_the_others_in_place() {
+        let earlier = [named("a", 1.0), named("cube3d_athermal", 1.0), named("c", 1.0)];
+        let now = [named("cube3d_athermal", 2.0), named("cube3d_493K", 2.0)];
+        let all = merge(&earlier, &now);
+        let names: Vec<&str> = all.iter().map(|o| o.name.as_str()).collect();
+        assert_eq!(names, ["a", "cube3d_athermal", "c", "cube3d_493K"]);
+        // the case run now is the one kept, not the earlier run's
+        assert_eq!(all[1].cpu_s, 2.0);
+        assert_eq!(all[0].cpu_s, 1.0);
+        assert_eq!(merge(&[], &now).len(), 2);
+    }
 }

@@ -7,7 +7,7 @@ use crate::analysis::distribution::Fit;
 use crate::analysis::BedSummary;
 use serde::{Deserialize, Serialize};
 
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 pub struct Step {
     pub eps: f64,
     /// Top-wall temperature (K).
@@ -15,7 +15,7 @@ pub struct Step {
     pub s: BedSummary,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 pub struct Outcome {
     pub name: String,
     pub dim: usize,

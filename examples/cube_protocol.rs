@@ -1,0 +1,100 @@
+//! The chapter 6 report's 3D cube, increment by increment: monodisperse 4 mm
+//! SS304 spheres deposited on a square floor sized for a cube, compacted
+//! with the report's protocol (4% steps to 8%, 1% to 12%, then 0.5%; the
+//! top wall ramped to `t_hot` by 8%), every increment from the affine
+//! predictor, with the trust region alone on loaded increments ("tr", as
+//! the report's 2D page was made) or FIRE first ("fire", the solver's
+//! default). Prints where the time goes, per increment, until `past` of
+//! compaction past jamming (docs/beds.md, "Chapter 6", the 3D item).
+//!
+//!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past]
+
+use hotpress::analysis::summarize;
+use hotpress::bed::boundary::BoundaryCondition;
+use hotpress::bed::predictor::Predictor;
+use hotpress::bed::{wall_names, Bed, BedSetup};
+use hotpress::bench::thread_cpu_s;
+use hotpress::material::Material;
+use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
+use hotpress::packing::SizeDistribution;
+use hotpress::system::Laws;
+
+const R: f64 = 4e-3;
+
+fn main() {
+    let a: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: cube_protocol N tr|fire [t_hot past]";
+    let n: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
+    let fire_first = match a.get(1).map(String::as_str) {
+        Some("fire") => true,
+        Some("tr") => false,
+        _ => panic!("{usage}"),
+    };
+    let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
+    let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
+    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3) / 0.58).cbrt();
+    let c0 = thread_cpu_s();
+    let p = deposit::<3>(&DepositionSpec {
+        count: n,
+        width_m: vec![side, side],
+        sizes: SizeDistribution::Monodisperse { radius_m: R },
+        material_fractions: vec![],
+        seed: 1,
+    })
+    .expect("deposit");
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let bc = BoundaryCondition::TopHot;
+    let mut bed = Bed::<3>::new(BedSetup {
+        packing: p,
+        materials: vec![Material::ss304()],
+        wall_names: wall_names(3),
+        wall_thermal: bc.thermal(3, 1e7),
+        laws: Laws::default(),
+    })
+    .expect("bed");
+    bed.predictor = Predictor::Affine;
+    if !fire_first {
+        bed.jammed_fire = None;
+    }
+    println!("{n} spheres, floor {side:.4} m, deposit phi {:.4}, deposition {:.1} s CPU", summarize(&bed).packing_fraction, thread_cpu_s() - c0);
+    println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
+    println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let (mut e, mut jam, c_path) = (0.0f64, None::<f64>, thread_cpu_s());
+    loop {
+        e += if jam.is_some() || e >= 0.12 - 1e-9 {
+            0.005
+        } else if e < 0.08 - 1e-9 {
+            0.04
+        } else {
+            0.01
+        };
+        let t = 293.0 + (t_hot - 293.0) * (e / 0.08).min(1.0);
+        let c = thread_cpu_s();
+        let reports = bed.advance(&bc.loads(&size, e, 293.0, t), 1, 8).expect("increment");
+        let cpu = thread_cpu_s() - c;
+        let sum = |f: &dyn Fn(&hotpress::bed::IncrementReport) -> usize| reports.iter().map(f).sum::<usize>();
+        let s = summarize(&bed);
+        if s.jammed && jam.is_none() {
+            jam = Some(e);
+        }
+        let top = s.walls.iter().find(|w| w.name == "top").map_or(f64::NAN, |w| w.force_n);
+        println!(
+            "| {:.3} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} | {top:.3e} | {cpu:.1} | {:.0} |",
+            e,
+            s.jammed,
+            sum(&|r| r.projection.as_ref().map_or(0, |p| p.sweeps)),
+            sum(&|r| r.fire.iterations),
+            sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.iterations)),
+            sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.factorizations)),
+            sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.iterative_steps)),
+            sum(&|r| r.newton_iterations),
+            s.coordination,
+            if s.jammed { s.force_distribution.beta_mle.value } else { f64::NAN },
+            hotpress::bench::memory::peak_rss_bytes().map_or(f64::NAN, |b| b as f64 / 1e6),
+        );
+        if jam.is_some_and(|j| e >= j + past - 1e-9) || e > 0.4 {
+            break;
+        }
+    }
+    println!("path {:.1} s CPU, jammed at {:?}", thread_cpu_s() - c_path, jam);
+}
