@@ -7,7 +7,7 @@
 //! default). Prints where the time goes, per increment, until `past` of
 //! compaction past jamming (docs/beds.md, "Chapter 6", the 3D item).
 //!
-//!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past]
+//!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past fire_tolerance]
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -23,7 +23,7 @@ const R: f64 = 4e-3;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: cube_protocol N tr|fire [t_hot past]";
+    let usage = "usage: cube_protocol N tr|fire [t_hot past fire_tolerance]";
     let n: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let fire_first = match a.get(1).map(String::as_str) {
         Some("fire") => true,
@@ -55,6 +55,9 @@ fn main() {
     bed.predictor = Predictor::Affine;
     if !fire_first {
         bed.jammed_fire = None;
+    }
+    if let (Some(t), Some(f)) = (a.get(4), bed.jammed_fire.as_mut()) {
+        f.force_tolerance = t.parse().expect(usage);
     }
     println!("{n} spheres, floor {side:.4} m, deposit phi {:.4}, deposition {:.1} s CPU", summarize(&bed).packing_fraction, thread_cpu_s() - c0);
     println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
