@@ -8,6 +8,10 @@
 //! compaction past jamming (docs/beds.md, "Chapter 6", the 3D item).
 //!
 //!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past fire_tolerance]
+//!
+//! With `HP_COMPARE_LAGGED=1` the path runs without the lagged-factor step
+//! (`TrustRegionOptions::lagged`) and each loaded increment is also run
+//! from the same state with it, at two tolerances: paired counts and CPU.
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -53,14 +57,22 @@ fn main() {
     })
     .expect("bed");
     bed.predictor = Predictor::Affine;
+    let compare = std::env::var("HP_COMPARE_LAGGED").is_ok();
+    if compare {
+        bed.trust_region.lagged = None;
+    }
     if !fire_first {
         bed.jammed_fire = None;
     }
     if let (Some(t), Some(f)) = (a.get(4), bed.jammed_fire.as_mut()) {
         f.force_tolerance = t.parse().expect(usage);
     }
-    println!("{n} spheres, floor {side:.4} m, deposit phi {:.4}, deposition {:.1} s CPU", summarize(&bed).packing_fraction, thread_cpu_s() - c0);
-    println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
+    println!(
+        "{n} spheres, floor {side:.4} m, deposit phi {:.4}, deposition {:.1} s CPU",
+        summarize(&bed).packing_fraction,
+        thread_cpu_s() - c0
+    );
+    println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps (lagged) | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let (mut e, mut jam, c_path) = (0.0f64, None::<f64>, thread_cpu_s());
     loop {
@@ -72,6 +84,32 @@ fn main() {
             0.01
         };
         let t = 293.0 + (t_hot - 293.0) * (e / 0.08).min(1.0);
+        if bed.jammed && compare {
+            for lag in [None, Some((1e-6, 25)), Some((1e-3, 50))] {
+                let mut b = bed.clone();
+                b.trust_region.lagged = lag.map(|(rel_tolerance, max_iterations)| hotpress::linear::CgOptions {
+                    rel_tolerance,
+                    max_iterations,
+                });
+                let c = thread_cpu_s();
+                let reports = b.advance(&bc.loads(&size, e, 293.0, t), 1, 8).expect("increment");
+                let tr = reports
+                    .iter()
+                    .filter_map(|r| r.trust_region.as_ref())
+                    .fold(Default::default(), |a: hotpress::bed::trust_region::TrustRegionReport, r| a.then(r));
+                let top = summarize(&b).walls.iter().find(|w| w.name == "top").map_or(f64::NAN, |w| w.force_n);
+                println!(
+                    "  lagged {lag:?}: TR {} its, {} factorisations, {} CG steps ({} lagged, {} CG its), FIRE {}, top {top:.6e} N, {:.2} s CPU",
+                    tr.iterations,
+                    tr.factorizations,
+                    tr.iterative_steps,
+                    tr.lagged_steps,
+                    tr.cg_iterations,
+                    reports.iter().map(|r| r.fire.iterations).sum::<usize>(),
+                    thread_cpu_s() - c
+                );
+            }
+        }
         let c = thread_cpu_s();
         let reports = bed.advance(&bc.loads(&size, e, 293.0, t), 1, 8).expect("increment");
         let cpu = thread_cpu_s() - c;
@@ -82,7 +120,7 @@ fn main() {
         }
         let top = s.walls.iter().find(|w| w.name == "top").map_or(f64::NAN, |w| w.force_n);
         println!(
-            "| {:.3} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} | {top:.3e} | {cpu:.1} | {:.0} |",
+            "| {:.3} | {} | {} | {} | {} | {} | {} ({}) | {} | {:.2} | {:.3} | {top:.3e} | {cpu:.1} | {:.0} |",
             e,
             s.jammed,
             sum(&|r| r.projection.as_ref().map_or(0, |p| p.sweeps)),
@@ -90,6 +128,7 @@ fn main() {
             sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.iterations)),
             sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.factorizations)),
             sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.iterative_steps)),
+            sum(&|r| r.trust_region.as_ref().map_or(0, |t| t.lagged_steps)),
             sum(&|r| r.newton_iterations),
             s.coordination,
             if s.jammed { s.force_distribution.beta_mle.value } else { f64::NAN },

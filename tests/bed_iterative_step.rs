@@ -18,6 +18,12 @@ use nalgebra::{DMatrix, DVector};
 /// stiffness of a spring k n n^T (a contact's normal block) to the four
 /// blocks, plus `shift` on the diagonal. Returns it with its dense copy.
 fn spring_matrix(nb: usize, edges: usize, shift: f64, seed: u64) -> (BlockMatrix<3>, DMatrix<f64>) {
+    let (m, d, _) = springs(nb, edges, shift, seed);
+    (m, d)
+}
+
+/// `spring_matrix` and its pairs.
+fn springs(nb: usize, edges: usize, shift: f64, seed: u64) -> (BlockMatrix<3>, DMatrix<f64>, Vec<(usize, usize)>) {
     let mut rng = Pcg32::new(seed);
     let mut pairs = Vec::new();
     while pairs.len() < edges {
@@ -48,7 +54,7 @@ fn spring_matrix(nb: usize, edges: usize, shift: f64, seed: u64) -> (BlockMatrix
         m.add(r, r, shift);
         d[(r, r)] += shift;
     }
-    (m, d)
+    (m, d, pairs)
 }
 
 #[test]
@@ -179,4 +185,110 @@ fn floppy_3d_deposit_converges_with_cg_steps() {
         steps += t.iterative_steps;
     }
     assert!(steps > 0, "CG was not used: {reps:?}");
+}
+
+#[test]
+fn an_earlier_factor_preconditions_the_next_damping_in_a_few_iterations() {
+    // the trust region's lagged step: the Cholesky of H + 3 lambda I, the
+    // damping one accepted step before, preconditions H + lambda I to a
+    // condition number of at most 3, so CG converges by a factor of at least
+    // (sqrt 3 - 1) / (sqrt 3 + 1) = 0.27 per iteration: 1e-10 in <= 18
+    use hotpress::linear::{LinearSystem, SparseCholesky};
+    let (nb, shift) = (80, 0.05);
+    let (m, d, pairs) = springs(nb, 240, shift, 5);
+    let mut rng = Pcg32::new(6);
+    let b: Vec<f64> = (0..m.dim()).map(|_| rng.uniform() - 0.5).collect();
+    let mut lu = SparseCholesky::<3>::new();
+    lu.set_pattern(nb, pairs.iter().copied());
+    let mut cg = BlockJacobiCg::<3>::new();
+    let opts = CgOptions {
+        rel_tolerance: 1e-10,
+        max_iterations: 18,
+    };
+    let mut x = vec![0.0; m.dim()];
+    // no factor yet: nothing to precondition with
+    fill(&mut lu, &d, 2.0 * shift);
+    assert!(lu.solve_lagged(&mut cg, &b, &mut x, &opts).is_none());
+    lu.factorize().expect("SPD");
+    // the same pattern, the damping a third of what was factorised
+    lu.reset(m.dim());
+    fill(&mut lu, &d, 0.0);
+    let out = lu.solve_lagged(&mut cg, &b, &mut x, &opts).expect("a factor of this pattern");
+    assert!(matches!(out, CgOutcome::Converged { .. }), "{out:?}");
+    let exact = d.clone().cholesky().expect("SPD").solve(&DVector::from_column_slice(&b));
+    let err = (DVector::from_column_slice(&x) - &exact).norm() / exact.norm();
+    // 1e-10 of the residual times a condition number of ~1e3
+    assert!(err < 1e-7, "relative error {err:e} after {out:?}");
+    // a new pattern forgets the factor
+    lu.set_pattern(nb, pairs.iter().copied().skip(1));
+    assert!(lu.solve_lagged(&mut cg, &b, &mut x, &opts).is_none());
+}
+
+/// Adds the dense matrix `d` to `lu`'s values, plus `shift` on the diagonal.
+fn fill(lu: &mut hotpress::linear::SparseCholesky<3>, d: &DMatrix<f64>, shift: f64) {
+    use hotpress::linear::LinearSystem;
+    for r in 0..d.nrows() {
+        for c in 0..d.ncols() {
+            if d[(r, c)] != 0.0 {
+                lu.add(r, c, d[(r, c)]);
+            }
+        }
+        lu.add(r, r, shift);
+    }
+}
+
+#[test]
+fn lagged_factor_steps_reach_the_same_jammed_state_with_fewer_factorisations() {
+    // a polydisperse 3D deposit pressed past jamming, then one more loaded
+    // increment (FIRE first, then the trust region with CG first forced
+    // on), run from the same state with and without the lagged step: the
+    // same minimum, the lagged run factorising less
+    let p = deposit::<3>(&DepositionSpec {
+        count: 300,
+        width_m: vec![0.04, 0.04],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed: 3,
+    })
+    .unwrap();
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let mut jammed = bed3(p);
+    jammed.trust_region.iterative_from_unknowns = [0, 0];
+    jammed
+        .advance(&BoundaryCondition::TopHot.loads(&size, 0.25, 293.0, 293.0), 1, 0)
+        .unwrap();
+    assert!(jammed.jammed);
+    // block Jacobi capped at 10 iterations, so that it falls back to the
+    // Cholesky as it does on large beds at low damping (this bed's CG
+    // converges within its default 100)
+    jammed.trust_region.cg.max_iterations = 10;
+    let to = BoundaryCondition::TopHot.loads(&size, 0.255, 293.0, 293.0);
+    let run = |lagged: bool| {
+        let mut b = jammed.clone();
+        if !lagged {
+            b.trust_region.lagged = None;
+        }
+        let reps = b.advance(&to, 1, 0).unwrap();
+        let t = reps
+            .iter()
+            .filter_map(|r| r.trust_region.as_ref())
+            .fold(Default::default(), |a: hotpress::bed::trust_region::TrustRegionReport, r| a.then(r));
+        (b, t)
+    };
+    let (plain, tp) = run(false);
+    let (lagged, tl) = run(true);
+    assert!(plain.jammed && lagged.jammed);
+    assert_eq!(tp.lagged_steps, 0);
+    assert!(tl.lagged_steps > 0, "{tl:?}");
+    assert!(tl.factorizations < tp.factorizations, "{tl:?}\n{tp:?}");
+    let dx = plain
+        .positions()
+        .iter()
+        .zip(lagged.positions())
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(dx < 1e-8 * 3e-3, "largest position difference {dx:e} m");
 }

@@ -54,6 +54,14 @@ pub struct TrustRegionOptions {
     /// max_iterations the iteration falls back to the Cholesky, and so do
     /// later iterations while lambda is no larger than where CG last failed.
     pub cg: CgOptions,
+    /// Where CG first is on and block Jacobi does not converge: CG
+    /// preconditioned by the Cholesky factor of an earlier iteration (the
+    /// same pattern; another damping, stiffnesses a step away) before a new
+    /// factorisation. A factor of H + lambda' I preconditions H + lambda I
+    /// to a condition number of at most lambda' / lambda, 3 after one
+    /// accepted step's fall of the damping, so a few triangular solves
+    /// replace a factorisation (`None`: factorise).
+    pub lagged: Option<CgOptions>,
 }
 
 impl TrustRegionOptions {
@@ -86,6 +94,14 @@ impl Default for TrustRegionOptions {
                 rel_tolerance: 1e-2,
                 max_iterations: 100,
             },
+            // 2000-sphere cube past jamming, each increment from the same
+            // state: 5-13 factorisations without, 1-3 with, the same
+            // iterations and top force to 7 digits (1e-6 and 25: 1-3, one
+            // increment 3 iterations more; docs/performance.md)
+            lagged: Some(CgOptions {
+                rel_tolerance: 1e-3,
+                max_iterations: 50,
+            }),
         }
     }
 }
@@ -103,6 +119,9 @@ pub struct TrustRegionReport {
     pub cg_iterations: usize,
     /// CG solves that did not converge and fell back to the Cholesky.
     pub cg_fallbacks: usize,
+    /// Steps solved by CG preconditioned with an earlier factor
+    /// (`TrustRegionOptions::lagged`; among `iterative_steps`).
+    pub lagged_steps: usize,
     /// Candidate-pair rebuilds during the minimisation.
     pub rebuilds: usize,
     /// max |grad U| / largest contact force at the end.
@@ -130,6 +149,7 @@ impl TrustRegionReport {
             iterative_steps: self.iterative_steps + later.iterative_steps,
             cg_iterations: self.cg_iterations + later.cg_iterations,
             cg_fallbacks: self.cg_fallbacks + later.cg_fallbacks,
+            lagged_steps: self.lagged_steps + later.lagged_steps,
             energy_decrease_j: self.energy_decrease_j + later.energy_decrease_j,
             ..*later
         }
@@ -242,6 +262,33 @@ impl<const D: usize> Bed<D> {
                         rep.cg_fallbacks += 1;
                         cg_floor = lambda;
                     }
+                }
+            }
+            if let (true, None, Some(lag)) = (iterative, curvature, opts.lagged) {
+                for (b, g) in rhs.iter_mut().zip(&grad) {
+                    *b = -g;
+                }
+                match self.mech_lu.solve_lagged(&mut cg, &rhs, &mut step, &lag) {
+                    Some(CgOutcome::Converged { iterations }) => {
+                        rep.cg_iterations += iterations;
+                        let a = self.mech_lu.assembled();
+                        a.mul_vec_symmetric(&step, &mut a_step);
+                        let dad: f64 = step.iter().zip(&a_step).map(|(d, q)| d * q).sum();
+                        let dd: f64 = step.iter().map(|d| d * d).sum();
+                        curvature = Some(dad - lambda * dd);
+                        rep.iterative_steps += 1;
+                        rep.lagged_steps += 1;
+                    }
+                    Some(CgOutcome::NotPositiveDefinite { iterations }) => {
+                        // p^T A p <= 0 whatever the preconditioner: A is indefinite
+                        rep.cg_iterations += iterations;
+                        lambda *= nu;
+                        nu *= 2.0;
+                        rep.rejected_steps += 1;
+                        continue;
+                    }
+                    Some(CgOutcome::NotConverged { iterations }) => rep.cg_iterations += iterations,
+                    None => {}
                 }
             }
             if curvature.is_none() {

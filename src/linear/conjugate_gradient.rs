@@ -66,13 +66,31 @@ impl<const B: usize> BlockJacobiCg<B> {
 
     /// Solves A x = b approximately from x = 0 (A symmetric, both triangles stored).
     pub fn solve(&mut self, a: &BlockMatrix<B>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> CgOutcome {
+        if !self.factor_diagonal(a) {
+            x.fill(0.0);
+            return CgOutcome::NotPositiveDefinite { iterations: 0 };
+        }
+        let diag_l = std::mem::take(&mut self.diag_l);
+        let out = self.solve_with(a, b, x, opts, |r, z| block_jacobi::<B>(&diag_l, r, z));
+        self.diag_l = diag_l;
+        out
+    }
+
+    /// The same with the preconditioner `precondition(r, z)`: z = M^-1 r,
+    /// M symmetric positive definite (the trust region passes the Cholesky
+    /// factor of an earlier iteration's matrix: `TrustRegionOptions::lagged`).
+    pub fn solve_with(
+        &mut self,
+        a: &BlockMatrix<B>,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &CgOptions,
+        mut precondition: impl FnMut(&[f64], &mut [f64]),
+    ) -> CgOutcome {
         let n = a.dim();
         assert_eq!(b.len(), n, "right-hand side length");
         assert_eq!(x.len(), n, "solution length");
         x.fill(0.0);
-        if !self.factor_diagonal(a) {
-            return CgOutcome::NotPositiveDefinite { iterations: 0 };
-        }
         for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             v.resize(n, 0.0);
         }
@@ -82,7 +100,7 @@ impl<const B: usize> BlockJacobiCg<B> {
             return CgOutcome::Converged { iterations: 0 };
         }
         let stop = opts.rel_tolerance * b_norm;
-        self.precondition();
+        precondition(&self.r, &mut self.z);
         self.p.copy_from_slice(&self.z);
         let mut rz = dot(&self.r, &self.z);
         for it in 1..=opts.max_iterations {
@@ -101,7 +119,7 @@ impl<const B: usize> BlockJacobiCg<B> {
             if dot(&self.r, &self.r).sqrt() <= stop {
                 return CgOutcome::Converged { iterations: it };
             }
-            self.precondition();
+            precondition(&self.r, &mut self.z);
             let rz_new = dot(&self.r, &self.z);
             let beta = rz_new / rz;
             rz = rz_new;
@@ -142,25 +160,26 @@ impl<const B: usize> BlockJacobiCg<B> {
         }
         true
     }
+}
 
-    /// z = M^-1 r, block by block (forward then backward substitution).
-    fn precondition(&mut self) {
-        for (i, l) in self.diag_l.chunks_exact(B * B).enumerate() {
-            let (r, z) = (&self.r[i * B..(i + 1) * B], &mut self.z[i * B..(i + 1) * B]);
-            for a in 0..B {
-                let mut s = r[a];
-                for k in 0..a {
-                    s -= l[a * B + k] * z[k];
-                }
-                z[a] = s / l[a * B + a];
+/// z = M^-1 r for the block-Jacobi preconditioner: each diagonal block's
+/// Cholesky factor `diag_l` (row-major B x B), forward then backward substitution.
+fn block_jacobi<const B: usize>(diag_l: &[f64], r_all: &[f64], z_all: &mut [f64]) {
+    for (i, l) in diag_l.chunks_exact(B * B).enumerate() {
+        let (r, z) = (&r_all[i * B..(i + 1) * B], &mut z_all[i * B..(i + 1) * B]);
+        for a in 0..B {
+            let mut s = r[a];
+            for k in 0..a {
+                s -= l[a * B + k] * z[k];
             }
-            for a in (0..B).rev() {
-                let mut s = z[a];
-                for k in a + 1..B {
-                    s -= l[k * B + a] * z[k];
-                }
-                z[a] = s / l[a * B + a];
+            z[a] = s / l[a * B + a];
+        }
+        for a in (0..B).rev() {
+            let mut s = z[a];
+            for k in a + 1..B {
+                s -= l[k * B + a] * z[k];
             }
+            z[a] = s / l[a * B + a];
         }
     }
 }

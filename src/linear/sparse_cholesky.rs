@@ -9,6 +9,7 @@
 //! analysis is redone only when the pattern changes.
 
 use super::block_pattern::BlockMatrix;
+use super::conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
 use super::LinearSystem;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
@@ -26,7 +27,11 @@ pub struct SparseCholesky<const B: usize> {
     symbolic_llt: Option<Arc<SymbolicCholesky<usize>>>,
     l_values: Vec<f64>,
     scratch: Scratch,
+    /// The factor is of the current values.
     llt_ok: bool,
+    /// A factor of the current pattern exists (perhaps of earlier values:
+    /// `solve_lagged`).
+    factor_ok: bool,
     /// How many symbolic and numeric factorisations were done (for tests and benchmarks).
     pub symbolic_count: usize,
     pub numeric_count: usize,
@@ -50,6 +55,7 @@ impl<const B: usize> SparseCholesky<B> {
             l_values: Vec::new(),
             scratch: Scratch::default(),
             llt_ok: false,
+            factor_ok: false,
             symbolic_count: 0,
             numeric_count: 0,
             symbolic_cpu_s: 0.0,
@@ -69,6 +75,7 @@ impl<const B: usize> SparseCholesky<B> {
     fn forget_pattern(&mut self) {
         self.symbolic_llt = None;
         self.llt_ok = false;
+        self.factor_ok = false;
     }
 
     /// Stored entries (structural nonzeros of the matrix, not of the factor).
@@ -83,6 +90,32 @@ impl<const B: usize> SparseCholesky<B> {
             self.forget_pattern();
         }
         &self.matrix
+    }
+
+    /// Solves the current matrix by conjugate gradients preconditioned with
+    /// the factor of the last successful factorisation, which may be of
+    /// other values on the same pattern (an earlier trust-region iteration:
+    /// another damping, stiffnesses a step away). `None` when there is no
+    /// such factor (none yet, a failed one, or the pattern changed since).
+    pub fn solve_lagged(&mut self, cg: &mut BlockJacobiCg<B>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> Option<CgOutcome> {
+        if self.matrix.merge_extra() {
+            self.forget_pattern();
+        }
+        if !self.factor_ok {
+            return None;
+        }
+        let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
+        let llt = LltRef::new(s, &self.l_values);
+        let mut mem = MemBuffer::new(s.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Some(cg.solve_with(&self.matrix, b, x, opts, |r, z| {
+            z.copy_from_slice(r);
+            llt.solve_in_place_with_conj(
+                Conj::No,
+                faer::ColMut::from_slice_mut(z).as_mat_mut(),
+                Par::Seq,
+                MemStack::new(&mut mem),
+            );
+        }))
     }
 
     /// Entries of the factor L (its fill; 0 before the first factorisation).
@@ -134,6 +167,7 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
             self.forget_pattern();
         }
         self.llt_ok = false;
+        self.factor_ok = false;
         if self.symbolic_llt.is_none() {
             let c0 = crate::bench::thread_cpu_s();
             let (fwd, inv) = self.block_ordering()?;
@@ -168,6 +202,7 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
             Ok(_) => {
                 self.numeric_count += 1;
                 self.llt_ok = true;
+                self.factor_ok = true;
                 Ok(())
             }
             Err(LltError::NonPositivePivot { index }) => Err(index),

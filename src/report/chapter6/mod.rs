@@ -72,15 +72,23 @@ pub fn run(out: &Path, o: &Options) -> Result<()> {
         // `--only` replaces its cases in an earlier run's data and keeps the
         // others, so that one case can be run again (the cube at another
         // size) and the page still shows every case
-        let earlier = if !o.only.is_empty() && data.exists() { read().context("--only")? } else { Vec::new() };
+        let earlier = if !o.only.is_empty() && data.exists() {
+            read().context("--only")?
+        } else {
+            Vec::new()
+        };
         let list = cases::list(o);
-        let done = run_cases(&list, |finished| {
-            // write as we go: a long report leaves partial results
-            let all = merge(&earlier, finished);
-            crate::atomic_write::write(&data, serde_json::to_string(&all)?.as_bytes())?;
-            crate::atomic_write::write(&out.join("README.md"), tables::readme(&all, o, false).as_bytes())?;
-            Ok(())
-        }, out)?;
+        let done = run_cases(
+            &list,
+            |finished| {
+                // write as we go: a long report leaves partial results
+                let all = merge(&earlier, finished);
+                crate::atomic_write::write(&data, serde_json::to_string(&all)?.as_bytes())?;
+                crate::atomic_write::write(&out.join("README.md"), tables::readme(&all, o, false).as_bytes())?;
+                Ok(())
+            },
+            out,
+        )?;
         merge(&earlier, &done)
     };
     figures::draw(out, &all)?;
