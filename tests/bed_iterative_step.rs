@@ -268,9 +268,10 @@ fn lagged_factor_steps_reach_the_same_jammed_state_with_fewer_factorisations() {
     let to = BoundaryCondition::TopHot.loads(&size, 0.255, 293.0, 293.0);
     let run = |lagged: bool| {
         let mut b = jammed.clone();
-        if !lagged {
-            b.trust_region.lagged = None;
-        }
+        b.trust_region.lagged = lagged.then_some(CgOptions {
+            rel_tolerance: 1e-3,
+            max_iterations: 50,
+        });
         let reps = b.advance(&to, 1, 0).unwrap();
         let t = reps
             .iter()

@@ -60,7 +60,8 @@ pub struct TrustRegionOptions {
     /// factorisation. A factor of H + lambda' I preconditions H + lambda I
     /// to a condition number of at most lambda' / lambda, 3 after one
     /// accepted step's fall of the damping, so a few triangular solves
-    /// replace a factorisation (`None`: factorise).
+    /// replace a factorisation (`None`, the default: factorise; measured,
+    /// it saved factorisations but not time).
     pub lagged: Option<CgOptions>,
 }
 
@@ -94,14 +95,13 @@ impl Default for TrustRegionOptions {
                 rel_tolerance: 1e-2,
                 max_iterations: 100,
             },
-            // 2000-sphere cube past jamming, each increment from the same
-            // state: 5-13 factorisations without, 1-3 with, the same
-            // iterations and top force to 7 digits (1e-6 and 25: 1-3, one
-            // increment 3 iterations more; docs/performance.md)
-            lagged: Some(CgOptions {
-                rel_tolerance: 1e-3,
-                max_iterations: 50,
-            }),
+            // off: on the 2000-sphere cube past jamming, each increment from
+            // the same state, Some(1e-3 in 50) took 1-3 factorisations
+            // instead of 5-13 for the same iterations and top force, but
+            // the same CPU; on the cube of 1e4 its triangular solves were
+            // 53% of the run and a factorisation 2.5% (docs/performance.md,
+            // "The chapter 6 cube at 1e4")
+            lagged: None,
         }
     }
 }

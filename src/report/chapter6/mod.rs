@@ -124,7 +124,18 @@ fn run_cases(list: &[cases::Case], progress: impl Fn(&[Outcome]) -> Result<()> +
                 if k >= list.len() || failure.lock().unwrap().is_some() {
                     return;
                 }
+                eprintln!("chapter6: [{}/{}] {} ...", k + 1, list.len(), list[k].name);
                 let r = cases::run(&list[k], out).and_then(|outcome| {
+                    eprintln!(
+                        "chapter6: [{}/{}] {} done: {}, {:.1} s CPU",
+                        k + 1,
+                        list.len(),
+                        outcome.name,
+                        outcome
+                            .jam
+                            .map_or("not jammed".to_string(), |j| format!("jammed at {:.1}%", 100.0 * j)),
+                        outcome.cpu_s
+                    );
                     let mut res = results.lock().unwrap();
                     res[k] = Some(outcome);
                     let finished: Vec<Outcome> = res.iter().flatten().cloned().collect();
