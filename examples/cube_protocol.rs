@@ -21,6 +21,7 @@ use hotpress::bench::thread_cpu_s;
 use hotpress::material::Material;
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::SizeDistribution;
+use hotpress::report::chapter6::{cube_side, next_strain, wall_temperature};
 use hotpress::system::Laws;
 
 const R: f64 = 4e-3;
@@ -36,7 +37,7 @@ fn main() {
     };
     let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
     let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
-    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3) / 0.58).cbrt();
+    let side = cube_side(n);
     let c0 = thread_cpu_s();
     let p = deposit::<3>(&DepositionSpec {
         count: n,
@@ -76,14 +77,8 @@ fn main() {
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let (mut e, mut jam, c_path) = (0.0f64, None::<f64>, thread_cpu_s());
     loop {
-        e += if jam.is_some() || e >= 0.12 - 1e-9 {
-            0.005
-        } else if e < 0.08 - 1e-9 {
-            0.04
-        } else {
-            0.01
-        };
-        let t = 293.0 + (t_hot - 293.0) * (e / 0.08).min(1.0);
+        e = next_strain(e, jam.is_some());
+        let t = wall_temperature(t_hot, e);
         if bed.jammed && compare {
             for lag in [None, Some((1e-6, 25)), Some((1e-3, 50))] {
                 let mut b = bed.clone();

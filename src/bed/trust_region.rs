@@ -25,6 +25,7 @@
 use super::energy::{energy_change, gradient_hessian, EnergyScales};
 use super::Bed;
 use crate::geometry::Increment;
+use crate::linear::block_pattern::BlockMatrix;
 use crate::linear::{BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
 use crate::system::Vector;
 use serde::Serialize;
@@ -245,10 +246,7 @@ impl<const D: usize> Bed<D> {
                 rep.cg_iterations += out.iterations();
                 match out {
                     CgOutcome::Converged { .. } => {
-                        a.mul_vec_symmetric(&step, &mut a_step);
-                        let dad: f64 = step.iter().zip(&a_step).map(|(d, q)| d * q).sum();
-                        let dd: f64 = step.iter().map(|d| d * d).sum();
-                        curvature = Some(dad - lambda * dd);
+                        curvature = Some(step_curvature(a, &step, &mut a_step, lambda));
                         rep.iterative_steps += 1;
                     }
                     CgOutcome::NotPositiveDefinite { .. } => {
@@ -271,11 +269,7 @@ impl<const D: usize> Bed<D> {
                 match self.mech_lu.solve_lagged(&mut cg, &rhs, &mut step, &lag) {
                     Some(CgOutcome::Converged { iterations }) => {
                         rep.cg_iterations += iterations;
-                        let a = self.mech_lu.assembled();
-                        a.mul_vec_symmetric(&step, &mut a_step);
-                        let dad: f64 = step.iter().zip(&a_step).map(|(d, q)| d * q).sum();
-                        let dd: f64 = step.iter().map(|d| d * d).sum();
-                        curvature = Some(dad - lambda * dd);
+                        curvature = Some(step_curvature(self.mech_lu.assembled(), &step, &mut a_step, lambda));
                         rep.iterative_steps += 1;
                         rep.lagged_steps += 1;
                     }
@@ -382,6 +376,14 @@ impl<const D: usize> Bed<D> {
         }
         rep
     }
+}
+
+/// d^T H d of an inexact step d, from A = H + lambda I (one product with A).
+fn step_curvature<const B: usize>(a: &BlockMatrix<B>, step: &[f64], a_step: &mut [f64], lambda: f64) -> f64 {
+    a.mul_vec_symmetric(step, a_step);
+    let dad: f64 = step.iter().zip(a_step.iter()).map(|(d, q)| d * q).sum();
+    let dd: f64 = step.iter().map(|d| d * d).sum();
+    dad - lambda * dd
 }
 
 /// max |grad U| relative to the largest contact force (0 without contacts).

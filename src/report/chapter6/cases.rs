@@ -39,13 +39,14 @@ pub struct Case {
     pub fire_first: bool,
 }
 
-fn wall_temperature(t_hot: f64, eps: f64) -> f64 {
+/// The hot wall's temperature at strain `eps` of the report's protocol.
+pub fn wall_temperature(t_hot: f64, eps: f64) -> f64 {
     T_REF + (t_hot - T_REF) * (eps / RAMP_END).min(1.0)
 }
 
 /// The next strain of the stroke: coarse through the floppy phase, 0.5%
 /// steps from 12% and once jammed.
-fn next_strain(e: f64, jammed: bool) -> f64 {
+pub fn next_strain(e: f64, jammed: bool) -> f64 {
     if jammed || e >= 0.12 - 1e-9 {
         e + 0.005
     } else if e < RAMP_END - 1e-9 {
@@ -57,7 +58,7 @@ fn next_strain(e: f64, jammed: bool) -> f64 {
 
 /// The floor side of a cube-shaped 3D deposit of `n` spheres of radius R
 /// (a rolling deposit fills ~0.58 of its volume).
-fn cube_side(n: usize) -> f64 {
+pub fn cube_side(n: usize) -> f64 {
     (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3) / 0.58).cbrt()
 }
 

@@ -16,6 +16,8 @@
 //! the first jammed increment (an unjammed one conducts nothing).
 
 mod cases;
+// the protocol, for the examples that trace one case (examples/cube_protocol.rs)
+pub use cases::{cube_side, next_strain, wall_temperature};
 mod figures;
 mod outcome;
 mod statements;
@@ -136,6 +138,7 @@ fn run_cases(list: &[cases::Case], progress: impl Fn(&[Outcome]) -> Result<()> +
                             .map_or("not jammed".to_string(), |j| format!("jammed at {:.1}%", 100.0 * j)),
                         outcome.cpu_s
                     );
+                    // held while `progress` writes, so two cases never write at once
                     let mut res = results.lock().unwrap();
                     res[k] = Some(outcome);
                     let finished: Vec<Outcome> = res.iter().flatten().cloned().collect();
