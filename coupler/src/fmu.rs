@@ -35,6 +35,18 @@ pub struct ImportOptions {
     /// is then inflated once, and loading it again in this process returns
     /// the already loaded `Fmu` (one library for every instance).
     pub cache: Option<PathBuf>,
+    /// With the cache: an archive whose binary has the same bytes (SHA-256)
+    /// as one already loaded in this process shares that library instead
+    /// of a dlopen of its own (`LoadReport::shared_binary`).
+    ///
+    /// Off by default: the two FMUs then share the library's globals and
+    /// the path it reports for itself (dladdr), which breaks a binary that
+    /// keeps per-model state in globals or finds its files next to itself
+    /// (a generic runtime shipped in several FMUs). hotpress's own FMUs are
+    /// safe (per-instance state only, the model chosen by the instantiation
+    /// token, resources from fmuResourceLocation) and `hotpress couple`
+    /// turns it on for them.
+    pub share_binaries: bool,
 }
 
 impl ImportOptions {
@@ -56,6 +68,9 @@ pub struct LoadReport {
     pub hashed: bool,
     /// The `Fmu` was already loaded in this process and is shared.
     pub reused: bool,
+    /// Another FMU loaded in this process carries the same binary (by the
+    /// SHA-256 the unpack cache recorded): its library was shared, no dlopen.
+    pub shared_binary: bool,
     pub hash_s: f64,
     /// Unpacking, or the cache entry's check (plus unpacking on a miss).
     pub unpack_s: f64,
@@ -69,6 +84,37 @@ pub struct LoadReport {
 /// An FMU loaded from the cache in this process, by content hash.
 type LoadedEntry = (String, Weak<Fmu>);
 static LOADED: LazyLock<Mutex<Vec<LoadedEntry>>> = LazyLock::new(|| Mutex::new(Vec::new()));
+
+/// A binary loaded from the cache in this process, by the SHA-256 of its
+/// bytes (`ImportOptions::share_binaries`).
+///
+/// hotpress's chain and rod FMUs ship one library that serves both models
+/// (chosen by the instantiation token); sharing it saves the second dlopen,
+/// 0.3-0.7 ms of page faults on this VM, a quarter of the README's coupled run.
+type LoadedLibrary = (String, Weak<Library>);
+static LIBRARIES: LazyLock<Mutex<Vec<LoadedLibrary>>> = LazyLock::new(|| Mutex::new(Vec::new()));
+
+/// Opens `binary`, or shares the library already loaded with the same content hash.
+fn open_library(binary: &Path, sha: Option<&str>, report: &mut LoadReport) -> Result<Arc<Library>, Error> {
+    let open = || {
+        // SAFETY: loading runs the FMU's initialisers: trusting the FMU's
+        // code is inherent to importing it.
+        unsafe { Library::new(binary) }.map(Arc::new).map_err(|source| Error::Load {
+            path: binary.to_path_buf(),
+            source,
+        })
+    };
+    let Some(sha) = sha else { return open() };
+    let mut loaded = LIBRARIES.lock().unwrap_or_else(|e| e.into_inner());
+    loaded.retain(|(_, w)| w.strong_count() > 0);
+    if let Some(lib) = loaded.iter().find(|(h, _)| h == sha).and_then(|(_, w)| w.upgrade()) {
+        report.shared_binary = true;
+        return Ok(lib);
+    }
+    let lib = open()?;
+    loaded.push((sha.to_string(), Arc::downgrade(&lib)));
+    Ok(lib)
+}
 
 /// Where the unpacked files live.
 enum Unpacked {
@@ -96,9 +142,10 @@ pub struct Fmu {
     pub md: ModelDescription,
     pub(crate) api: Api,
     by_name: HashMap<String, usize>,
-    /// The binary; its function pointers in `api` are valid while it lives.
-    /// Declared before `dir` so it is unloaded before the folder goes.
-    _lib: Library,
+    /// The binary (perhaps shared: `open_library`); its function pointers
+    /// in `api` are valid while it lives. Declared before `dir` so it is
+    /// unloaded before the folder goes.
+    _lib: Arc<Library>,
     dir: Unpacked,
     source: PathBuf,
 }
@@ -136,11 +183,11 @@ impl Fmu {
     pub fn load_reported(path: &Path, options: &ImportOptions) -> Result<(Arc<Fmu>, LoadReport), Error> {
         let start = Instant::now();
         let mut report = LoadReport::default();
-        let (dir, hash) = match &options.cache {
+        let (dir, hash, file_hashes) = match &options.cache {
             None => {
                 let dir = zip_unpack::unpack(path, options.limits)?;
                 report.unpack_s = start.elapsed().as_secs_f64();
-                (Unpacked::Private(dir), None)
+                (Unpacked::Private(dir), None, HashMap::new())
             }
             Some(root) => {
                 let c = unpack_cache::unpack_cached(path, options.limits, root)?;
@@ -155,10 +202,10 @@ impl Fmu {
                     report.total_s = start.elapsed().as_secs_f64();
                     return Ok((f, report));
                 }
-                (Unpacked::Cached(c.dir), Some(c.content_hash))
+                (Unpacked::Cached(c.dir), Some(c.content_hash), c.file_hashes)
             }
         };
-        let fmu = Fmu::open_unpacked(path, dir, options, &mut report)?;
+        let fmu = Fmu::open_unpacked(path, dir, &file_hashes, options, &mut report)?;
         if let Some(h) = hash {
             LOADED.lock().unwrap_or_else(|e| e.into_inner()).push((h, Arc::downgrade(&fmu)));
         }
@@ -166,7 +213,14 @@ impl Fmu {
         Ok((fmu, report))
     }
 
-    fn open_unpacked(path: &Path, dir: Unpacked, options: &ImportOptions, report: &mut LoadReport) -> Result<Arc<Fmu>, Error> {
+    /// `file_hashes`: the cache's SHA-256 of each unpacked file (empty for a private unpack).
+    fn open_unpacked(
+        path: &Path,
+        dir: Unpacked,
+        file_hashes: &HashMap<PathBuf, String>,
+        options: &ImportOptions,
+        report: &mut LoadReport,
+    ) -> Result<Arc<Fmu>, Error> {
         let t_parse = Instant::now();
         let md_path = dir.path().join("modelDescription.xml");
         if !md_path.is_file() {
@@ -198,7 +252,8 @@ impl Fmu {
             model: md.model_name.clone(),
         })?;
         let folder = platform_folder(md.fmi_version);
-        let binary = dir.path().join("binaries").join(folder).join(format!("{}.so", cs.model_identifier));
+        let binary_rel = Path::new("binaries").join(folder).join(format!("{}.so", cs.model_identifier));
+        let binary = dir.path().join(&binary_rel);
         if !binary.is_file() {
             let found = fs::read_dir(dir.path().join("binaries"))
                 .map(|entries| {
@@ -211,7 +266,7 @@ impl Fmu {
                 })
                 .unwrap_or_default();
             return Err(Error::MissingBinary {
-                expected: PathBuf::from("binaries").join(folder).join(format!("{}.so", cs.model_identifier)),
+                expected: binary_rel,
                 found: if found.is_empty() { "none".into() } else { found },
             });
         }
@@ -220,12 +275,8 @@ impl Fmu {
         for p in &options.preload {
             preload(p)?;
         }
-        // SAFETY: loading runs the FMU's initialisers: trusting the FMU's
-        // code is inherent to importing it.
-        let lib = unsafe { Library::new(&binary) }.map_err(|source| Error::Load {
-            path: binary.clone(),
-            source,
-        })?;
+        let sha = file_hashes.get(&binary_rel).filter(|_| options.share_binaries);
+        let lib = open_library(&binary, sha.map(String::as_str), report)?;
         let api = match md.fmi_version {
             FmiVersion::V2 => Api::V2(Fmi2Api::load(&lib)?),
             FmiVersion::V3 => Api::V3(Fmi3Api::load(&lib)?),

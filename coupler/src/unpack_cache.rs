@@ -14,16 +14,21 @@
 //!   when two runs race, one rename wins and the other run checks and uses
 //!   the winner's entry. A reader never sees a half-written entry.
 //! - Partial or stale entries detected: the manifest (`.hotpress-manifest`,
-//!   written last) names every file with its size and mtime; an entry whose
+//!   written last) names every file with its size, mtime and SHA-256; an entry whose
 //!   manifest is missing, names another hash, or disagrees with a file on
 //!   disk (deleted, truncated, rewritten) is moved aside and unpacked anew.
 //! - Untrusted archives: unpacking is `zip_unpack::unpack_into`, with its
 //!   path checks and size limits. The root must belong to this user and not
 //!   be writable by group or others (it holds code that will be loaded).
 //!
+//! - Files known by content: the manifest's SHA-256 of each file lets the
+//!   importer load one copy of a binary that two archives both carry (the
+//!   hotpress chain and rod FMUs ship the same library): `fmu.rs`.
+//!
 //! FMUs must not write to their unpacked folder (FMI 3.0 sec. 2.5; FMI 2.0
 //! treats resources as read-only input): one entry serves every instance.
 
+use std::collections::HashMap;
 use std::fs::{self, File};
 use std::io::{self, Read, Write};
 use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
@@ -36,7 +41,8 @@ use crate::zip_unpack::{self, UnpackError, UnpackLimits};
 
 /// The manifest file inside an entry (written last).
 pub const MANIFEST: &str = ".hotpress-manifest";
-const FORMAT: &str = "hotpress-fmu-cache 1";
+/// Version 2 added each file's SHA-256 (version 1 entries are unpacked anew).
+const FORMAT: &str = "hotpress-fmu-cache 2";
 /// Staging folders older than this are leftovers of a crashed run.
 const STALE_STAGING: Duration = Duration::from_secs(24 * 3600);
 /// Entries kept when a new one is unpacked: the most recently used ones...
@@ -69,6 +75,8 @@ pub struct CachedUnpack {
     /// Wall time of the hash (or memo look-up) and of the entry check plus any unpacking (s).
     pub hash_s: f64,
     pub entry_s: f64,
+    /// SHA-256 of each unpacked file (lower-case hex), by its path inside the entry.
+    pub file_hashes: HashMap<PathBuf, String>,
 }
 
 /// `HOTPRESS_FMU_CACHE`, else `$XDG_CACHE_HOME/hotpress/fmu`, else
@@ -213,25 +221,34 @@ fn mtime_ns(m: &fs::Metadata) -> i128 {
     m.mtime() as i128 * 1_000_000_000 + m.mtime_nsec() as i128
 }
 
-/// Checks an entry against its manifest; Err(reason) when it is not usable.
-fn check_entry(dir: &Path, hash: &str) -> Result<(), String> {
+/// Checks an entry against its manifest; its files' hashes, or Err(reason) when it is not usable.
+fn check_entry(dir: &Path, hash: &str) -> Result<HashMap<PathBuf, String>, String> {
     let text = fs::read_to_string(dir.join(MANIFEST)).map_err(|e| format!("no readable manifest ({e})"))?;
     let mut lines = text.lines();
     let header = format!("{FORMAT} {hash}");
     if lines.next() != Some(header.as_str()) {
-        return Err("manifest header does not name this archive".into());
+        return Err("manifest header does not name this archive in this format".into());
     }
-    for (files, line) in lines.enumerate() {
+    let mut hashes = HashMap::new();
+    for line in lines {
         if line == "end" {
-            return if files > 0 { Ok(()) } else { Err("manifest lists no files".into()) };
+            return if hashes.is_empty() {
+                Err("manifest lists no files".into())
+            } else {
+                Ok(hashes)
+            };
         }
-        let mut parts = line.splitn(3, ' ');
-        let (Some(size), Some(mtime), Some(rel)) = (parts.next(), parts.next(), parts.next()) else {
-            return Err(format!("malformed manifest line {line:?}"));
+        let malformed = || format!("malformed manifest line {line:?}");
+        let mut parts = line.splitn(4, ' ');
+        let (Some(size), Some(mtime), Some(sha), Some(rel)) = (parts.next(), parts.next(), parts.next(), parts.next()) else {
+            return Err(malformed());
         };
         let (Ok(size), Ok(mtime)) = (size.parse::<u64>(), mtime.parse::<i128>()) else {
-            return Err(format!("malformed manifest line {line:?}"));
+            return Err(malformed());
         };
+        if !is_hash(sha) {
+            return Err(malformed());
+        }
         let rel = zip_unpack::safe_relative_path(rel).map_err(|e| e.to_string())?;
         let m = fs::symlink_metadata(dir.join(&rel)).map_err(|e| format!("{} is missing ({e})", rel.display()))?;
         if !m.is_file() || m.size() != size {
@@ -240,25 +257,31 @@ fn check_entry(dir: &Path, hash: &str) -> Result<(), String> {
         if mtime_ns(&m) != mtime {
             return Err(format!("{} was modified after it was unpacked", rel.display()));
         }
+        hashes.insert(rel, sha.to_string());
     }
     Err("manifest is truncated (no end line)".into())
 }
 
-/// Unpacks into a staging folder under root and writes the manifest.
-fn stage(fmu: &Path, limits: UnpackLimits, root: &Path, hash: &str) -> Result<tempfile::TempDir, UnpackError> {
+/// Unpacks into a staging folder under root and writes the manifest
+/// (hashing every file once, here, so that a hit never reads them).
+fn stage(fmu: &Path, limits: UnpackLimits, root: &Path, hash: &str) -> Result<(tempfile::TempDir, HashMap<PathBuf, String>), UnpackError> {
     let staging = tempfile::Builder::new()
         .prefix(".staging-")
         .tempdir_in(root)
         .map_err(UnpackError::TempDir)?;
     let files = zip_unpack::unpack_into(fmu, limits, staging.path())?;
     let mut manifest = format!("{FORMAT} {hash}\n");
+    let mut hashes = HashMap::new();
     for f in &files {
         let name = f.rel.to_string_lossy();
         if name.contains('\n') || name.contains('\r') || f.rel.to_str().is_none() {
             return Err(cache_err(root, format!("entry name {name:?} cannot be recorded in the manifest")));
         }
-        let m = fs::metadata(staging.path().join(&f.rel)).map_err(io_cache(root))?;
-        manifest.push_str(&format!("{} {} {}\n", m.size(), mtime_ns(&m), name));
+        let path = staging.path().join(&f.rel);
+        let m = fs::metadata(&path).map_err(io_cache(root))?;
+        let sha = sha256_file(&path).map_err(io_cache(&path))?;
+        manifest.push_str(&format!("{} {} {} {}\n", m.size(), mtime_ns(&m), sha, name));
+        hashes.insert(f.rel.clone(), sha);
     }
     if files.is_empty() {
         return Err(cache_err(root, "the archive has no files"));
@@ -266,7 +289,7 @@ fn stage(fmu: &Path, limits: UnpackLimits, root: &Path, hash: &str) -> Result<te
     manifest.push_str("end\n");
     let mp = staging.path().join(MANIFEST);
     fs::write(&mp, manifest).map_err(io_cache(&mp))?;
-    Ok(staging)
+    Ok((staging, hashes))
 }
 
 /// Moves an entry aside (atomically) and removes it.
@@ -338,20 +361,21 @@ pub fn unpack_cached(fmu: &Path, limits: UnpackLimits, root: &Path) -> Result<Ca
     let hash_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let dir = root.join(&hash);
-    let done = |outcome| CachedUnpack {
+    let done = |outcome, file_hashes| CachedUnpack {
         dir: dir.clone(),
         content_hash: hash.clone(),
         outcome,
         hashed,
         hash_s,
         entry_s: t1.elapsed().as_secs_f64(),
+        file_hashes,
     };
     let mut replaced = None;
     if dir.exists() {
         match check_entry(&dir, &hash) {
-            Ok(()) => {
+            Ok(files) => {
                 touch(&dir);
-                return Ok(done(CacheOutcome::Hit));
+                return Ok(done(CacheOutcome::Hit, files));
             }
             Err(why) => {
                 evict(root, &dir)?;
@@ -360,20 +384,21 @@ pub fn unpack_cached(fmu: &Path, limits: UnpackLimits, root: &Path) -> Result<Ca
         }
     }
     sweep(root);
-    let staging = stage(fmu, limits, root, &hash)?;
+    let (staging, files) = stage(fmu, limits, root, &hash)?;
     for _ in 0..3 {
         match fs::rename(staging.path(), &dir) {
             Ok(()) => {
                 // the staging TempDir now names nothing; dropping it is a no-op
-                return Ok(done(match replaced {
+                let outcome = match replaced {
                     Some(why) => CacheOutcome::Replaced(why),
                     None => CacheOutcome::Unpacked,
-                }));
+                };
+                return Ok(done(outcome, files));
             }
             Err(_) if dir.exists() => {
                 // another run installed it first: use theirs if it checks out
-                if check_entry(&dir, &hash).is_ok() {
-                    return Ok(done(CacheOutcome::Raced));
+                if let Ok(theirs) = check_entry(&dir, &hash) {
+                    return Ok(done(CacheOutcome::Raced, theirs));
                 }
                 evict(root, &dir)?;
             }
@@ -433,6 +458,44 @@ mod tests {
         assert!(b.hashed, "the memo must not survive a rewrite (ctime changes)");
         assert_ne!(a.content_hash, b.content_hash);
         assert_eq!(fs::read(b.dir.join("binaries/linux64/m.so")).unwrap(), b"binary two");
+    }
+
+    #[test]
+    fn every_file_is_known_by_its_hash_and_old_manifests_are_replaced() {
+        let (_t, root, fmu) = setup();
+        let a = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
+        let so = PathBuf::from("binaries/linux64/m.so");
+        let expect = hex(&Sha256::digest(b"binary one"));
+        assert_eq!(a.file_hashes.get(&so), Some(&expect));
+        assert_eq!(a.file_hashes.len(), 2, "{:?}", a.file_hashes);
+        // a hit reads the hashes from the manifest, not from the files
+        let b = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
+        assert_eq!(b.outcome, CacheOutcome::Hit);
+        assert_eq!(b.file_hashes, a.file_hashes);
+        // an entry written by format 1 (no hashes) is unpacked anew
+        let m = a.dir.join(MANIFEST);
+        let text = fs::read_to_string(&m).unwrap();
+        let v1: String = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                let mut p: Vec<&str> = l.split(' ').collect();
+                if i == 0 {
+                    p[1] = "1";
+                } else if p.len() == 4 {
+                    p.remove(2);
+                }
+                p.join(" ") + "\n"
+            })
+            .collect();
+        fs::write(&m, v1).unwrap();
+        let c = unpack_cached(&fmu, UnpackLimits::default(), &root).unwrap();
+        assert!(
+            matches!(&c.outcome, CacheOutcome::Replaced(w) if w.contains("format")),
+            "{:?}",
+            c.outcome
+        );
+        assert_eq!(c.file_hashes, a.file_hashes);
     }
 
     #[test]

@@ -268,3 +268,87 @@ fn fmi2_log_messages_are_formatted() {
     let e = inst.do_step(0.0, 0.1).unwrap_err();
     assert!(e.to_string().contains("fail_at reached") && !e.to_string().contains("%s"), "{e}");
 }
+
+/// With `share_binaries`, two archives with the same binary share one dlopen
+/// through the cache (`LoadReport::shared_binary`), their instances stay independent, and the
+/// library outlives the FMU that loaded it; another binary is loaded anew.
+#[test]
+fn archives_with_the_same_binary_share_one_library() {
+    let root = tempfile::TempDir::new().unwrap();
+    let options = ImportOptions {
+        cache: Some(root.path().join("cache")),
+        share_binaries: true,
+        ..Default::default()
+    };
+    let so = std::fs::read(common::trivial_so()).unwrap();
+    let md_b = common::FMI2_MD.replace("modelName=\"trivial\"", "modelName=\"trivial_b\"");
+    let a = common::pack(
+        "shared_a.fmu",
+        &[
+            ("modelDescription.xml", common::FMI2_MD.into()),
+            ("binaries/linux64/trivial.so", so.clone()),
+        ],
+    );
+    let b = common::pack(
+        "shared_b.fmu",
+        &[("modelDescription.xml", md_b.into()), ("binaries/linux64/trivial.so", so.clone())],
+    );
+    let (fa, ra) = Fmu::load_reported(&a, &options).unwrap();
+    let (fb, rb) = Fmu::load_reported(&b, &options).unwrap();
+    assert!(!ra.shared_binary && !ra.reused, "{ra:?}");
+    assert!(rb.shared_binary && !rb.reused, "another archive, the same library: {rb:?}");
+    assert_eq!(fb.md.model_name, "trivial_b");
+
+    // y = k t for a unit input: each instance keeps its own k
+    let run = |fmu: &std::sync::Arc<Fmu>, k: f64| {
+        let mut inst = Instance::new(fmu, "t", false).unwrap();
+        inst.set_real_by_name("k", k).unwrap();
+        inst.setup_experiment(0.0, Some(1.0), None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.exit_initialization_mode().unwrap();
+        inst.set_by_name("u", "1").unwrap();
+        inst.do_step(0.0, 0.5).unwrap();
+        inst
+    };
+    let mut ia = run(&fa, 2.0);
+    let mut ib = run(&fb, 3.0);
+    assert_relative_eq!(ia.get_by_name("y").unwrap(), 1.0, epsilon = 1e-12);
+    assert_relative_eq!(ib.get_by_name("y").unwrap(), 1.5, epsilon = 1e-12);
+    drop(ia);
+    drop(fa); // the library stays loaded for fb
+    ib.do_step(0.5, 0.5).unwrap();
+    assert_relative_eq!(ib.get_by_name("y").unwrap(), 3.0, epsilon = 1e-12);
+    drop(ib);
+
+    // other bytes: its own library
+    let mut other = so;
+    other.extend_from_slice(b"\0trailing bytes change the hash, not the ELF");
+    let c = common::pack(
+        "shared_c.fmu",
+        &[
+            ("modelDescription.xml", common::FMI2_MD.into()),
+            ("binaries/linux64/trivial.so", other),
+        ],
+    );
+    let (_fc, rc) = Fmu::load_reported(&c, &options).unwrap();
+    assert!(!rc.shared_binary, "{rc:?}");
+
+    // off (the default): the same bytes get their own library
+    let d = common::pack(
+        "shared_d.fmu",
+        &[
+            ("modelDescription.xml", common::FMI3_MD.into()),
+            ("binaries/x86_64-linux/trivial.so", std::fs::read(common::trivial_so()).unwrap()),
+        ],
+    );
+    let (_fb2, _) = Fmu::load_reported(&b, &options).unwrap();
+    let (_fd, rd) = Fmu::load_reported(
+        &d,
+        &ImportOptions {
+            share_binaries: false,
+            ..options.clone()
+        },
+    )
+    .unwrap();
+    assert!(!rd.shared_binary, "{rd:?}");
+}

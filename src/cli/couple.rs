@@ -107,7 +107,11 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     let path = args.chain.path_options()?;
     let zones = parse_zones(&args.zones, args.tolerance, args.zone_start)?;
     let scheme = Scheme::parse(&args.scheme)?;
-    let mut import = ImportOptions::cached();
+    // hotpress's chain and rod FMUs carry one library (ImportOptions::share_binaries)
+    let mut import = ImportOptions {
+        share_binaries: true,
+        ..ImportOptions::cached()
+    };
     match args.fmu_cache.as_deref() {
         None => {}
         Some("off") => import.cache = None,
@@ -291,6 +295,7 @@ fn load_json(r: &LoadReport) -> serde_json::Value {
             Some(CacheOutcome::Replaced(why)) => format!("replaced ({why})"),
         },
         "reused_in_process": r.reused,
+        "shared_binary": r.shared_binary,
         "hashed": r.hashed,
         "hash_s": r.hash_s,
         "unpack_s": r.unpack_s,

@@ -91,10 +91,15 @@ pub const ROD_BINDINGS: [PortBinding<'static>; 8] = {
     ]
 };
 
-/// Loads an FMU through the unpack cache (`ImportOptions::cached`: unpacked
-/// once per archive, shared by every instance in this process).
+/// Loads a hotpress FMU through the unpack cache (`ImportOptions::cached`:
+/// unpacked once per archive, shared by every instance in this process),
+/// the chain and rod FMUs sharing their one library (`share_binaries`).
 pub fn load(path: &Path) -> Result<Arc<Fmu>> {
-    Ok(load_reported(path, &ImportOptions::cached())?.0)
+    let options = ImportOptions {
+        share_binaries: true,
+        ..ImportOptions::cached()
+    };
+    Ok(load_reported(path, &options)?.0)
 }
 
 /// Loads with the given import options, and what the load cost.
