@@ -37,6 +37,10 @@ fn main() {
     };
     let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
     let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
+    // HP_SERIAL=1: the kernels off rayon's pool (parallel.rs), for paired runs
+    if std::env::var_os("HP_SERIAL").is_some() {
+        hotpress::parallel::set_enabled(false);
+    }
     let side = cube_side(n);
     let c0 = thread_cpu_s();
     let p = deposit::<3>(&DepositionSpec {
@@ -75,7 +79,7 @@ fn main() {
     );
     println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps (lagged) | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
-    let (mut e, mut jam, c_path) = (0.0f64, None::<f64>, thread_cpu_s());
+    let (mut e, mut jam, c_path, w_path) = (0.0f64, None::<f64>, thread_cpu_s(), std::time::Instant::now());
     loop {
         e = next_strain(e, jam.is_some());
         let t = wall_temperature(t_hot, e);
@@ -133,5 +137,10 @@ fn main() {
             break;
         }
     }
-    println!("path {:.1} s CPU, jammed at {:?}", thread_cpu_s() - c_path, jam);
+    println!(
+        "path {:.1} s CPU ({:.1} s wall), jammed at {:?}",
+        thread_cpu_s() - c_path,
+        w_path.elapsed().as_secs_f64(),
+        jam
+    );
 }

@@ -28,6 +28,7 @@ pub mod load_path;
 pub mod neighbors;
 pub mod newton;
 pub mod packing;
+pub mod parallel;
 pub mod peer;
 pub mod plot;
 pub mod report;

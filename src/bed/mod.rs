@@ -450,6 +450,12 @@ impl<const D: usize> Bed<D> {
     /// Moves the bed to `to` in `increments` equal steps (halved on failure,
     /// up to `max_cuts` times). Returns one report per converged increment.
     pub fn advance(&mut self, to: &[WallLoad], increments: usize, max_cuts: usize) -> Result<Vec<IncrementReport>> {
+        // the factorisations and the CG products may run on rayon's pool:
+        // their CPU is this solve's (parallel.rs)
+        crate::parallel::charging_helpers(|| self.advance_charged(to, increments, max_cuts))
+    }
+
+    fn advance_charged(&mut self, to: &[WallLoad], increments: usize, max_cuts: usize) -> Result<Vec<IncrementReport>> {
         if to.len() != self.system.walls.len() {
             return Err(Error::invalid(
                 "wall loads",

@@ -16,7 +16,9 @@ pub struct BenchRow {
     pub median_s: f64,
     pub min_s: f64,
     pub max_s: f64,
-    /// Median CPU time of the benchmarking thread (s): on a shared machine
+    /// Median CPU time of the benchmarking thread (s), with the CPU rayon's
+    /// pool spent for it inside the bed's solves (`parallel.rs`; before
+    /// 2026-12-20 the pool's share was not counted): on a shared machine
     /// this is what the case costs, whatever else runs beside it.
     pub cpu_median_s: f64,
     /// Peak resident memory of the process while the case ran (bytes), where measured.
@@ -36,13 +38,29 @@ pub struct Timing {
     pub cpu_median_s: f64,
 }
 
-/// CPU time of the calling thread (user + system), seconds.
-pub fn thread_cpu_s() -> f64 {
+fn rusage_s(who: libc::c_int) -> f64 {
     let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
     // SAFETY: getrusage writes into the struct we own.
-    unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut ru) };
+    unsafe { libc::getrusage(who, &mut ru) };
     let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
     tv(ru.ru_utime) + tv(ru.ru_stime)
+}
+
+/// CPU time of the calling thread (user + system), seconds, plus the CPU
+/// rayon's pool spent for it (`parallel::charging_helpers`): a solve that
+/// hands a kernel to the pool waits while the pool works.
+pub fn thread_cpu_s() -> f64 {
+    own_thread_cpu_s() + crate::parallel::charged_s()
+}
+
+/// CPU time of the calling thread alone (user + system), seconds.
+pub fn own_thread_cpu_s() -> f64 {
+    rusage_s(libc::RUSAGE_THREAD)
+}
+
+/// CPU time of the whole process (user + system, every thread), seconds.
+pub fn process_cpu_s() -> f64 {
+    rusage_s(libc::RUSAGE_SELF)
 }
 
 /// Runs `f` `repeats` times and returns its timing and the last result.

@@ -6,7 +6,10 @@
 //! as a numeric factorisation of the 2077 bed and ran at every rebuild),
 //! factorised supernodal (faer's heuristic chose simplicial there, 2-3x
 //! slower), into a factor kept between factorisations; the symbolic
-//! analysis is redone only when the pattern changes.
+//! analysis is redone only when the pattern changes. A factor of at least
+//! `parallel_from_len` entries is factorised on rayon's pool (faer's
+//! parallel supernodal Cholesky: the same factor bit for bit, 1.2-1.6x
+//! faster on 2 cores at 1-3e4 unknowns, slower below ~3e6 entries).
 
 use super::block_pattern::BlockMatrix;
 use super::conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
@@ -20,6 +23,14 @@ use faer::sparse::linalg::{amd, SupernodalThreshold};
 use faer::sparse::SymbolicSparseColMat;
 use faer::{Conj, Par, Side};
 use std::sync::Arc;
+
+/// Factors with at least this many entries are factorised in parallel by
+/// default. Measured on 3D contact-network Hessians (2 cores, 3x3 blocks,
+/// ~10 blocks a row; `cargo run --release --example cholesky_parallel`,
+/// sequential / parallel): 6.2e5 entries 0.008 / 0.016 s, 2.2e6 0.043 /
+/// 0.045 s, 6.2e6 0.124 / 0.103 s, 9.8e6 0.241 / 0.191 s, 2.5e7 0.874 /
+/// 0.615 s.
+pub const PARALLEL_FROM_LEN: usize = 5_000_000;
 
 #[derive(Debug, Clone)]
 pub struct SparseCholesky<const B: usize> {
@@ -39,6 +50,11 @@ pub struct SparseCholesky<const B: usize> {
     /// in the numeric factorisations (for benchmarks).
     pub symbolic_cpu_s: f64,
     pub numeric_cpu_s: f64,
+    /// Factors with at least this many entries are factorised on rayon's
+    /// pool when `parallel::enabled()` (default `PARALLEL_FROM_LEN`).
+    pub parallel_from_len: usize,
+    /// Numeric factorisations done in parallel.
+    pub parallel_count: usize,
 }
 
 impl<const B: usize> Default for SparseCholesky<B> {
@@ -60,6 +76,8 @@ impl<const B: usize> SparseCholesky<B> {
             numeric_count: 0,
             symbolic_cpu_s: 0.0,
             numeric_cpu_s: 0.0,
+            parallel_from_len: PARALLEL_FROM_LEN,
+            parallel_count: 0,
         }
     }
 
@@ -185,19 +203,29 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
         }
         let c0 = crate::bench::thread_cpu_s();
         let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
-        let mem = self
-            .scratch
-            .get(s.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
-        let r = s.factorize_numeric_llt(
-            &mut self.l_values,
-            self.matrix.as_ref(),
-            Side::Lower,
-            LltRegularization::default(),
-            Par::Seq,
-            MemStack::new(mem),
-            Default::default(),
-        );
-        self.numeric_cpu_s += crate::bench::thread_cpu_s() - c0;
+        let parallel = crate::parallel::enabled() && s.len_val() >= self.parallel_from_len;
+        let par = if parallel { Par::rayon(0) } else { Par::Seq };
+        let mem = self.scratch.get(s.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        // the pool's work counts as this factorisation's (the process's CPU:
+        // the bed charges it to the solve, `parallel::charging_helpers`)
+        let p0 = crate::bench::process_cpu_s();
+        let r = s
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                self.matrix.as_ref(),
+                Side::Lower,
+                LltRegularization::default(),
+                par,
+                MemStack::new(mem),
+                Default::default(),
+            )
+            .map(|_| ());
+        self.parallel_count += parallel as usize;
+        self.numeric_cpu_s += if parallel {
+            crate::bench::process_cpu_s() - p0
+        } else {
+            crate::bench::thread_cpu_s() - c0
+        };
         match r {
             Ok(_) => {
                 self.numeric_count += 1;
@@ -265,6 +293,50 @@ mod tests {
     fn rnd(seed: &mut u64) -> f64 {
         *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
+    /// The parallel factorisation (threshold 0, a pool of two threads) gives
+    /// the sequential one's solution bit for bit: faer splits the
+    /// elimination tree's independent subtrees, not any one sum.
+    #[test]
+    fn a_parallel_factorisation_is_the_sequential_one_bit_for_bit() {
+        let nb = 400;
+        let mut seed = 3u64;
+        let pairs: Vec<(usize, usize)> = (0..nb)
+            .flat_map(|i| [(i, (i + 1) % nb), (i, (i + 20) % nb), (i, (i * 7 + 3) % nb)])
+            .filter(|(a, b)| a != b)
+            .collect();
+        let values: Vec<f64> = (0..pairs.len() * 9).map(|_| rnd(&mut seed)).collect();
+        let solve = |parallel_from_len: usize| -> (Vec<f64>, usize) {
+            let mut ch = SparseCholesky::<3>::new();
+            ch.parallel_from_len = parallel_from_len;
+            ch.set_pattern(nb, pairs.iter().copied());
+            ch.reset(3 * nb);
+            for (k, &(m, n)) in pairs.iter().enumerate() {
+                let b: [f64; 9] = std::array::from_fn(|i| values[9 * k + i]);
+                let t: [f64; 9] = std::array::from_fn(|i| b[(i % 3) * 3 + i / 3]);
+                ch.add_block(m, n, 3, &b);
+                ch.add_block(n, m, 3, &t);
+            }
+            for i in 0..3 * nb {
+                ch.add(i, i, 20.0);
+            }
+            ch.factorize().expect("diagonally dominant");
+            let mut x: Vec<f64> = (0..3 * nb).map(|i| (i as f64).sin()).collect();
+            ch.solve(&mut x);
+            (x, ch.parallel_count)
+        };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let (seq, n_seq) = pool.install(|| solve(usize::MAX));
+        let (par, n_par) = pool.install(|| solve(0));
+        assert_eq!((n_seq, n_par), (0, 1), "the threshold decides");
+        assert!(seq.iter().zip(&par).all(|(a, b)| a.to_bits() == b.to_bits()));
+        // off for the process: sequential whatever the threshold
+        let guard = crate::parallel::Restore::set(false);
+        let (off, n_off) = pool.install(|| solve(0));
+        drop(guard);
+        assert_eq!(n_off, 0);
+        assert!(seq.iter().zip(&off).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 
     #[test]

@@ -119,6 +119,9 @@ fn run_cases(list: &[cases::Case], progress: impl Fn(&[Outcome]) -> Result<()> +
     let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; list.len()]);
     let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
     let threads = rayon::current_num_threads().clamp(1, list.len().max(1));
+    // cases side by side take the cores: no kernels on the pool too, whose
+    // CPU would be charged to whichever case waits for it (parallel.rs)
+    let _serial = (threads > 1).then(|| crate::parallel::Restore::set(false));
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| loop {
