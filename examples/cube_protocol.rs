@@ -12,6 +12,8 @@
 //! With `HP_COMPARE_LAGGED=1` the path runs without the lagged-factor step
 //! (`TrustRegionOptions::lagged`) and each loaded increment is also run
 //! from the same state with it, at two tolerances: paired counts and CPU.
+//! With `HP_SERIAL=1` the switchable kernels stay off rayon's pool
+//! (`hotpress::parallel`), for paired runs with and without them.
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
