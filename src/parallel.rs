@@ -19,6 +19,8 @@ static ENABLED: AtomicBool = AtomicBool::new(true);
 
 thread_local! {
     static CHARGED_S: Cell<f64> = const { Cell::new(0.0) };
+    /// Inside a `charging_helpers` call: an inner one charges nothing more.
+    static CHARGING: Cell<bool> = const { Cell::new(false) };
 }
 
 /// Lets the switchable kernels use rayon's pool (the default), or not, process-wide.
@@ -37,14 +39,25 @@ pub fn charged_s() -> f64 {
 }
 
 /// Runs `f`, charging the pool's CPU over it to this thread when the
-/// kernels are enabled (module comment). Not nested: an inner charge would
-/// be counted twice.
+/// kernels are enabled (module comment). A call inside another charges
+/// nothing itself: the outer one counts the whole.
 pub fn charging_helpers<T>(f: impl FnOnce() -> T) -> T {
-    if !enabled() {
+    if !enabled() || CHARGING.with(|c| c.get()) {
         return f();
     }
     let (p0, t0) = (crate::bench::process_cpu_s(), crate::bench::own_thread_cpu_s());
-    let r = f();
+    CHARGING.with(|c| c.set(true));
+    // reset even if `f` unwinds, so a later solve on this thread is charged
+    struct Done;
+    impl Drop for Done {
+        fn drop(&mut self) {
+            CHARGING.with(|c| c.set(false));
+        }
+    }
+    let r = {
+        let _done = Done;
+        f()
+    };
     let helpers = (crate::bench::process_cpu_s() - p0) - (crate::bench::own_thread_cpu_s() - t0);
     CHARGED_S.with(|c| c.set(c.get() + helpers.max(0.0)));
     r
@@ -65,5 +78,39 @@ impl Restore {
 impl Drop for Restore {
     fn drop(&mut self) {
         set_enabled(self.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A charge inside a charge is counted once: the outer call's whole.
+    #[test]
+    fn a_nested_charge_counts_once() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        // work on the pool while this thread waits
+        let spin = || {
+            pool.install(|| {
+                rayon::join(
+                    || (0..20_000_000u64).fold(0u64, |a, x| a.wrapping_add(x * x)),
+                    || (0..20_000_000u64).fold(0u64, |a, x| a.wrapping_add(x ^ 7)),
+                )
+            })
+        };
+        if !pool.install(enabled) {
+            return; // switched off by another test in this process
+        }
+        let c0 = charged_s();
+        let inner = std::cell::Cell::new(0.0);
+        std::hint::black_box(charging_helpers(|| {
+            let i0 = charged_s();
+            std::hint::black_box(charging_helpers(spin));
+            inner.set(charged_s() - i0);
+            spin()
+        }));
+        assert_eq!(inner.get(), 0.0, "the inner call charged");
+        assert!(!CHARGING.with(|c| c.get()));
+        assert!(charged_s() >= c0);
     }
 }

@@ -208,7 +208,7 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
         let mem = self.scratch.get(s.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
         // the pool's work counts as this factorisation's (the process's CPU:
         // the bed charges it to the solve, `parallel::charging_helpers`)
-        let p0 = crate::bench::process_cpu_s();
+        let p0 = if parallel { crate::bench::process_cpu_s() } else { 0.0 };
         let r = s
             .factorize_numeric_llt(
                 &mut self.l_values,
