@@ -7,13 +7,17 @@
 //! default). Prints where the time goes, per increment, until `past` of
 //! compaction past jamming (docs/beds.md, "Chapter 6", the 3D item).
 //!
-//!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past fire_tolerance]
+//!     cargo run --release --example cube_protocol -- N tr|fire [t_hot past fire_tolerance fire_iterations]
 //!
 //! With `HP_COMPARE_LAGGED=1` the path runs without the lagged-factor step
 //! (`TrustRegionOptions::lagged`) and each loaded increment is also run
 //! from the same state with it, at two tolerances: paired counts and CPU.
 //! With `HP_SERIAL=1` the switchable kernels stay off rayon's pool
 //! (`hotpress::parallel`), for paired runs with and without them.
+//! With `HP_JUMP=x` the first increment after one whose projection stalled
+//! (unjammed, near jamming) goes x of strain further in one step.
+//! With `HP_LOG=debug` (or `trace`) the solver's log goes to stderr, each
+//! line stamped with the seconds since the start.
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -28,9 +32,22 @@ use hotpress::system::Laws;
 
 const R: f64 = 4e-3;
 
+/// The solver's log on stderr with the wall seconds since the start.
+struct Stderr(std::time::Instant);
+
+impl log::Log for Stderr {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        eprintln!("{:9.3} {} {}: {}", self.0.elapsed().as_secs_f64(), r.target(), r.level(), r.args());
+    }
+    fn flush(&self) {}
+}
+
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: cube_protocol N tr|fire [t_hot past fire_tolerance]";
+    let usage = "usage: cube_protocol N tr|fire [t_hot past fire_tolerance fire_iterations]";
     let n: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let fire_first = match a.get(1).map(String::as_str) {
         Some("fire") => true,
@@ -39,6 +56,11 @@ fn main() {
     };
     let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
     let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
+    if let Ok(level) = std::env::var("HP_LOG") {
+        let logger = Box::leak(Box::new(Stderr(std::time::Instant::now())));
+        log::set_logger(logger).expect("one logger");
+        log::set_max_level(level.parse().expect("HP_LOG: error, warn, info, debug or trace"));
+    }
     // HP_SERIAL=1: the kernels off rayon's pool (parallel.rs), for paired runs
     if std::env::var_os("HP_SERIAL").is_some() {
         hotpress::parallel::set_enabled(false);
@@ -74,6 +96,9 @@ fn main() {
     if let (Some(t), Some(f)) = (a.get(4), bed.jammed_fire.as_mut()) {
         f.force_tolerance = t.parse().expect(usage);
     }
+    if let (Some(m), Some(f)) = (a.get(5), bed.jammed_fire.as_mut()) {
+        f.max_iterations = m.parse().expect(usage);
+    }
     println!(
         "{n} spheres, floor {side:.4} m, deposit phi {:.4}, deposition {:.1} s CPU",
         summarize(&bed).packing_fraction,
@@ -81,9 +106,18 @@ fn main() {
     );
     println!("| eps | jammed | sweeps | FIRE its | TR its | factorisations | CG steps (lagged) | Newton | Z | beta | top force (N) | CPU (s) | RSS (MB) |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    // HP_JUMP=x: once an unjammed increment's projection stalls (the bed
+    // near jamming, where every relaxation crawls), the next increment
+    // goes x further in one step, past the jamming point
+    let jump: Option<f64> = std::env::var("HP_JUMP").ok().map(|v| v.parse().expect("HP_JUMP: a strain"));
+    let mut stalled = false;
     let (mut e, mut jam, c_path, w_path) = (0.0f64, None::<f64>, thread_cpu_s(), std::time::Instant::now());
     loop {
-        e = next_strain(e, jam.is_some());
+        e = match jump {
+            // the last increment's projection stalled short of jamming: on
+            Some(j) if jam.is_none() && stalled => e + j,
+            _ => next_strain(e, jam.is_some()),
+        };
         let t = wall_temperature(t_hot, e);
         if bed.jammed && compare {
             for lag in [None, Some((1e-6, 25)), Some((1e-3, 50))] {
@@ -116,6 +150,7 @@ fn main() {
         let cpu = thread_cpu_s() - c;
         let sum = |f: &dyn Fn(&hotpress::bed::IncrementReport) -> usize| reports.iter().map(f).sum::<usize>();
         let s = summarize(&bed);
+        stalled = reports.iter().any(|r| r.projection.as_ref().is_some_and(|p| !p.converged));
         if s.jammed && jam.is_none() {
             jam = Some(e);
         }

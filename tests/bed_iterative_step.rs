@@ -285,11 +285,17 @@ fn lagged_factor_steps_reach_the_same_jammed_state_with_fewer_factorisations() {
     assert_eq!(tp.lagged_steps, 0);
     assert!(tl.lagged_steps > 0, "{tl:?}");
     assert!(tl.factorizations < tp.factorizations, "{tl:?}\n{tp:?}");
+    // the load-bearing particles: a rattler carries no load, so nothing
+    // fixes where in its cage it ends (on this deposit one of the two
+    // rattlers ended 7e-8 R apart, the load-bearing ones within 3e-11 R)
+    assert_eq!(plain.rattler, lagged.rattler);
     let dx = plain
         .positions()
         .iter()
         .zip(lagged.positions())
-        .map(|(a, b)| (a - b).norm())
+        .zip(&plain.rattler)
+        .filter(|(_, &r)| !r)
+        .map(|((a, b), _)| (a - b).norm())
         .fold(0.0, f64::max);
     assert!(dx < 1e-8 * 3e-3, "largest position difference {dx:e} m");
 }

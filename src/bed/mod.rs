@@ -536,6 +536,7 @@ impl<const D: usize> Bed<D> {
                     dlam = (dlam * 2.0).min(full);
                 }
                 Err(e) => {
+                    log::debug!("increment to {lam_try} of the move failed, cut {}: {e}", cuts + 1);
                     self.state = saved.0;
                     self.loads = saved.1;
                     self.system = saved.2;
@@ -613,6 +614,7 @@ impl<const D: usize> Bed<D> {
                     opts.initial_damping = d.clamp(1e-12, opts.initial_damping);
                 }
                 let r = self.minimise_energy(&opts);
+                log::debug!("relax: FIRE {fire_iterations} iterations, then the trust region {r:?}");
                 let fire = FireReport {
                     iterations: fire_iterations,
                     force_residual: r.force_residual,

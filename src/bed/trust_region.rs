@@ -339,6 +339,13 @@ impl<const D: usize> Bed<D> {
                     rep.extended_steps += 1;
                 }
             }
+            log::trace!(
+                "trust region {it}: residual {:.3e}, overlap {:.3e} R, lambda {:.3e} k, rho {rho:.3}, alpha {alpha:.3}, {}",
+                rep.force_residual,
+                sc.max_overlap_rel,
+                lambda / k_scale,
+                if curvature.is_some() { "CG" } else { "Cholesky" }
+            );
             if rho > 1e-4 {
                 self.state
                     .geometry

@@ -8,9 +8,12 @@
 //! 2D is exact (event by event: the fall, then a roll about one support
 //! until the next contact, both solved in closed form), so every particle
 //! touches its supports to round-off. 3D settles each sphere by projected
-//! descent (a step down, then overlaps projected out, with the step halved
-//! when it stalls, down to 1e-12 R), which rests the sphere in its pocket
-//! touching its supports within 1e-12 R.
+//! descent (a step down, tangent to the supports it rolls on, then
+//! overlaps projected out and the sphere pulled back onto those supports,
+//! with the step halved when it stalls, down to 1e-13 R), which rests the
+//! sphere in its pocket touching its supports within 1e-9 of the contact
+//! distance (99.5% of the spheres of a 2000 cube: the rest, wedged against
+//! a wall, stop at the iteration cap or when the step underflows).
 
 use super::rng::Pcg32;
 use super::{assign_materials, Packing, SizeDistribution};
@@ -288,6 +291,7 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
     let bin = |x: f64, y: f64| (((x / bw) as usize).min(nx - 1), ((y / bw) as usize).min(ny - 1));
     let mut placed: Vec<[f64; 3]> = Vec::with_capacity(radii.len());
     let mut near: Vec<usize> = Vec::new();
+    let (mut supports, mut sliding): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
     for (i, &r) in radii.iter().enumerate() {
         let mut p = [r + (w[0] - 2.0 * r) * rng.uniform(), r + (w[1] - 2.0 * r) * rng.uniform(), 0.0];
         // start just above the highest particle of the column
@@ -323,12 +327,14 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
             }
             // touching constraints: outward normals of supports and walls
             let mut normals: Vec<[f64; 3]> = Vec::new();
+            supports.clear();
             for &j in &near {
                 let q = placed[j];
                 let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
                 let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
                 if len < (r + radii[j]) * (1.0 + 1e-9) {
                     normals.push([d[0] / len, d[1] / len, d[2] / len]);
+                    supports.push(j);
                 }
             }
             for (c, lo, hi) in [(0, r, w[0] - r), (1, r, w[1] - r)] {
@@ -351,12 +357,39 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
             if speed < 1e-9 {
                 break; // stable on its supports
             }
+            // the supports the sphere rolls on (the step is tangent to
+            // them): a straight step leaves each a gap of ~h^2 / 2R, beyond
+            // the 1e-9 that finds them again, and without pulling the
+            // sphere back onto them it fell off, hit the next sphere, and
+            // chattered in its pocket until the iteration cap (a fifth of
+            // the spheres of a cube, 7 ms each)
+            sliding.clear();
+            sliding.extend(
+                supports
+                    .iter()
+                    .zip(&normals)
+                    .filter(|(_, n)| (n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]).abs() < 1e-9 * speed)
+                    .map(|(&j, _)| j),
+            );
             for c in 0..3 {
                 p[c] += h * dir[c];
             }
             let mut clean = false;
             for _sweep in 0..100 {
                 let mut moved = false;
+                for &j in &sliding {
+                    let q = placed[j];
+                    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let want = r + radii[j];
+                    if len > want * (1.0 + 1e-13) {
+                        let f = want / len;
+                        for c in 0..3 {
+                            p[c] = q[c] + d[c] * f;
+                        }
+                        moved = true;
+                    }
+                }
                 for &j in &near {
                     let q = placed[j];
                     let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
@@ -500,6 +533,48 @@ mod tests {
         let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 4e-3f64.powi(3) / 0.58).cbrt();
         let p = deposit::<3>(&spec(n, vec![w, w], 1)).unwrap();
         assert_eq!(p.len(), n);
+    }
+
+    #[test]
+    fn every_3d_sphere_comes_to_rest_in_its_pocket() {
+        // resting: on the floor, or no descent left under the constraints
+        // of the spheres placed before it (touching within 1e-9) and the
+        // walls. Before the sphere was held on the supports it rolls on,
+        // 31% of a 2000 cube chattered in their pockets until the cap
+        // (357 of these 500 were at rest); a few (~0.5%) still stop at the cap or
+        // when the step underflows, wedged against a wall, hence 99%
+        let n = 500;
+        let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 4e-3f64.powi(3) / 0.58).cbrt();
+        let p = deposit::<3>(&spec(n, vec![w, w], 1)).unwrap();
+        let r = 4e-3;
+        let mut resting = 0;
+        for (i, x) in p.positions.iter().enumerate() {
+            if x[2] <= r * (1.0 + 1e-12) {
+                resting += 1;
+                continue;
+            }
+            let mut normals = Vec::new();
+            for y in &p.positions[..i] {
+                let d = [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if len < 2.0 * r * (1.0 + 1e-9) {
+                    normals.push([d[0] / len, d[1] / len, d[2] / len]);
+                }
+            }
+            for c in 0..2 {
+                if x[c] <= r * (1.0 + 1e-12) {
+                    normals.push(if c == 0 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] });
+                }
+                if x[c] >= (w - r) * (1.0 - 1e-12) {
+                    normals.push(if c == 0 { [-1.0, 0.0, 0.0] } else { [0.0, -1.0, 0.0] });
+                }
+            }
+            let d = descent_direction(&normals);
+            if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() < 1e-9 {
+                resting += 1;
+            }
+        }
+        assert!(resting as f64 >= 0.99 * n as f64, "{resting} of {n} at rest");
     }
 
     #[test]
