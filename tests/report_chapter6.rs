@@ -14,6 +14,7 @@ fn a_small_cube_jams_and_only_replaces_its_own_cases() {
     let dir = tempfile::tempdir().unwrap();
     let o = Options {
         cube: 100,
+        cube_seeds: 1,
         only: vec!["cube3d".into()],
         ..Default::default()
     };

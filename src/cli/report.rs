@@ -31,6 +31,9 @@ pub struct ReportArgs {
     /// chapter6 only: spheres in the 3D cube, 0 (no cube) or 100-100000.
     #[arg(long, default_value_t = 2000)]
     pub cube: usize,
+    /// chapter6 only: packings (deposition seeds) of the 3D cube pair, 1-20.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=20))]
+    pub cube_seeds: u64,
     /// chapter6 only: do not run; write the page and figures again from OUT/cases.json.
     #[arg(long)]
     pub reanalyse: bool,
@@ -53,6 +56,7 @@ pub fn run(a: ReportArgs) -> anyhow::Result<()> {
                 quick: a.quick,
                 seeds: a.seeds,
                 cube: a.cube,
+                cube_seeds: a.cube_seeds,
                 reanalyse: a.reanalyse,
                 only: a.only.clone(),
             };

@@ -131,20 +131,22 @@ pub fn list(o: &Options) -> Vec<Case> {
     }
     if o.cube > 0 {
         let side = cube_side(o.cube);
-        for (name, t_hot) in [("cube3d_athermal", T_REF), ("cube3d_493K", 493.0)] {
-            v.push(Case {
-                name: name.into(),
-                dim: 3,
-                width_m: vec![side, side],
-                count: o.cube,
-                // The trust region alone factorises the 3N x 3N Hessian at
-                // every iteration past jamming: the 2000-sphere cube took
-                // 279-356 s CPU so, the cube of 1e4 did not finish in 85 min;
-                // FIRE first took the 2000 cube's path in 24 s
-                // (examples/cube_protocol.rs, docs/beds.md)
-                fire_first: true,
-                ..primary(String::new(), t_hot, 1, true)
-            });
+        for seed in 1..=o.cube_seeds.max(1) {
+            for (base, t_hot) in [("cube3d_athermal", T_REF), ("cube3d_493K", 493.0)] {
+                v.push(Case {
+                    name: if seed == 1 { base.into() } else { format!("{base}_seed{seed}") },
+                    dim: 3,
+                    width_m: vec![side, side],
+                    count: o.cube,
+                    // The trust region alone factorises the 3N x 3N Hessian at
+                    // every iteration past jamming: the 2000-sphere cube took
+                    // 279-356 s CPU so, the cube of 1e4 did not finish in 85 min;
+                    // FIRE first took the 2000 cube's path in 24 s
+                    // (examples/cube_protocol.rs, docs/beds.md)
+                    fire_first: true,
+                    ..primary(String::new(), t_hot, seed, seed == 1)
+                });
+            }
         }
     }
     if !o.only.is_empty() {

@@ -38,6 +38,9 @@ pub struct Options {
     pub seeds: u64,
     /// Spheres in the 3D cube (0: no cube).
     pub cube: usize,
+    /// Packings (deposition seeds 1..=cube_seeds) of the cube pair: the 3D
+    /// question is answered seed by seed, as the 2D one.
+    pub cube_seeds: u64,
     /// Do not run: read DIR/cases.json of an earlier run and write the
     /// tables and figures again.
     pub reanalyse: bool,
@@ -51,6 +54,7 @@ impl Default for Options {
             quick: false,
             seeds: 3,
             cube: 2000,
+            cube_seeds: 3,
             reanalyse: false,
             only: Vec::new(),
         }

@@ -404,29 +404,60 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         }
     }
 
-    // 12. the 3D question
-    if let (Some(a), Some(h)) = (find(all, "cube3d_athermal"), find(all, "cube3d_493K")) {
-        if let (Some(ba), Some(bh)) = (a.beta(), h.beta()) {
-            let d = bh.value - ba.value;
-            let u = (ba.std_error.powi(2) + bh.std_error.powi(2)).sqrt();
-            let eq = at_common(&[h, a]).map_or("the stress ranges do not overlap".into(), |(p, f)| {
-                format!(
-                    "at equal stress ({}) {:+.3} +/- {:.3}",
-                    mpa(p),
-                    f[0].value - f[1].value,
-                    (f[0].std_error.powi(2) + f[1].std_error.powi(2)).sqrt()
-                )
-            });
-            row(
-                "Future work (7): the same study in 3D. Does beta fall with heating there too?",
-                format!("cube of {} spheres, at equal strain: athermal {}, 493 K {} (difference {d:+.3} +/- {u:.3}); {eq}", a.particles, fit(&ba), fit(&bh)),
-                match sign(d, u) {
-                    Sign::Smaller => "yes, it falls",
-                    Sign::Larger => "no: it rises, as in 2D",
-                    Sign::Same => "no significant change",
+    // 12. the 3D question, seed by seed as the 2D one (row 3)
+    let cubes: Vec<(&Outcome, &Outcome)> = (1..=o.cube_seeds.max(1))
+        .filter_map(|s| {
+            let tag = |base: &str| if s == 1 { base.to_string() } else { format!("{base}_seed{s}") };
+            Some((find(all, &tag("cube3d_493K"))?, find(all, &tag("cube3d_athermal"))?))
+        })
+        .collect();
+    let strain: Vec<(f64, f64)> = cubes
+        .iter()
+        .filter_map(|(h, a)| {
+            let (bh, ba) = (h.beta()?, a.beta()?);
+            Some((bh.value - ba.value, (bh.std_error.powi(2) + ba.std_error.powi(2)).sqrt()))
+        })
+        .collect();
+    if let Some(&(h1, a1)) = cubes.first().filter(|_| !strain.is_empty()) {
+        let stress: Vec<(f64, f64)> = cubes
+            .iter()
+            .filter_map(|(h, a)| {
+                let (_, f) = at_common(&[h, a])?;
+                Some((f[0].value - f[1].value, (f[0].std_error.powi(2) + f[1].std_error.powi(2)).sqrt()))
+            })
+            .collect();
+        let show = |d: &[(f64, f64)]| d.iter().map(|x| format!("{:+.3}", x.0)).collect::<Vec<_>>().join(", ");
+        let (dm, du) = paired(&strain);
+        let (eq, at_stress) = if stress.is_empty() {
+            ("the stress ranges do not overlap".to_string(), "")
+        } else {
+            let (pm, pu) = paired(&stress);
+            (
+                format!("at equal stress {} (mean {pm:+.3} +/- {pu:.3})", show(&stress)),
+                if sign(pm, pu) == Sign::Same {
+                    " At equal top-wall stress the difference is within its uncertainty: as in 2D, heating between walls that do not give way acts on the force distribution as extra compression."
+                } else {
+                    " At equal top-wall stress the difference remains: heating changes the 3D force distribution beyond the extra compression."
                 },
-                "One packing, shared up to jamming; statistical errors only. The issue asks for ~20k spheres; the size run here and why is in docs/beds.md.".into(),
-            );
-        }
+            )
+        };
+        let betas = |c: &Outcome| c.beta().map_or("-".into(), |b| format!("{:.3}", b.value));
+        row(
+            "Future work (7): the same study in 3D. Does beta fall with heating there too?",
+            format!(
+                "cubes of {} spheres, {} packings; 493 K minus athermal at equal strain, seed by seed: {} (mean {dm:+.3} +/- {du:.3}); {eq}. Seed 1: athermal {}, 493 K {}",
+                a1.particles,
+                strain.len(),
+                show(&strain),
+                betas(a1),
+                betas(h1)
+            ),
+            match sign(dm, du) {
+                Sign::Smaller => "yes, it falls",
+                Sign::Larger => "no: it rises, as in 2D",
+                Sign::Same => "no significant change",
+            },
+            format!("Each heated and athermal pair shares its packing up to jamming; the uncertainty is the standard error over the packings (one packing: the two fits' errors).{at_stress} The issue asks for ~20k spheres; the size run here and why is in docs/beds.md."),
+        );
     }
 }
