@@ -42,13 +42,19 @@ impl FireOptions {
     /// (15% faster than 1e-3 on 2000-particle 2D and 3D paths, the same
     /// on the 2077 bed and 2D 1e4, 1e-5 no faster than 1e-4:
     /// docs/performance.md, "FIRE before the trust region") within a
-    /// budget of 1e5 iterations, the step 0.85 of the Gershgorin bound
+    /// budget of 1e6 iterations, the step 0.85 of the Gershgorin bound
     /// (half the iterations of `StiffestContact(0.3)` in 2D, 3/4 in 3D).
+    /// The budget was 1e5: the jamming increment of a 4000-sphere cube ran
+    /// FIRE to it and then 1892 trust-region iterations (374 s CPU); FIRE
+    /// converges there in 2.25e5 iterations and the trust region finishes
+    /// in 24 (73 s). An iteration of FIRE costs a force evaluation, one of
+    /// the trust region a factorisation (docs/performance.md, "FIRE's
+    /// budget").
     pub fn before_trust_region() -> Self {
         FireOptions {
             force_tolerance: 1e-4,
             overlap_tolerance: 1e-6,
-            max_iterations: 100_000,
+            max_iterations: 1_000_000,
             time_step: FireTimeStep::StiffestParticle(1.2),
         }
     }
