@@ -26,6 +26,9 @@ fn main() {
         "mean z {mean_z:.5} m, phi below {half:.4} m: {:.4}",
         below * 4.0 / 3.0 * std::f64::consts::PI * 4e-3f64.powi(3) / (side * side * half)
     );
+    // a checksum: the same deposit gives the same sum to the last bit
+    let sum: f64 = p.positions.iter().map(|x| x[0] + x[1] + x[2]).sum();
+    println!("sum of the coordinates {sum:.17e}");
     let top = p.positions.iter().map(|x| x[2]).fold(0.0, f64::max);
     println!(
         "{n} spheres on a floor of {side:.4} m: {:.2} s CPU, top centre at {top:.4} m",

@@ -92,19 +92,6 @@ pub fn relax<const D: usize>(
     fixed: &[bool],
     opts: &FireOptions,
 ) -> FireReport {
-    let report = relax_inner(sys, positions, radii, loads, fixed, opts);
-    log::debug!("FIRE: {report:?}");
-    report
-}
-
-fn relax_inner<const D: usize>(
-    sys: &ParticleSystem<D>,
-    positions: &mut [Vector<D>],
-    radii: &[f64],
-    loads: &[WallLoad],
-    fixed: &[bool],
-    opts: &FireOptions,
-) -> FireReport {
     let n = positions.len();
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut list = MovingPairs::new(positions, radii, 0.3 * r_min);

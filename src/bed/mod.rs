@@ -634,6 +634,7 @@ impl<const D: usize> Bed<D> {
         let start = self.positions();
         let mut pos = start.clone();
         let rep = fire::relax(&self.system, &mut pos, &radii, target, fixed, opts);
+        log::debug!("FIRE: {rep:?}");
         self.commit_move(&start, &pos, target);
         rep
     }

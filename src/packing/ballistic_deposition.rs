@@ -329,9 +329,7 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
             let mut normals: Vec<[f64; 3]> = Vec::new();
             supports.clear();
             for &j in &near {
-                let q = placed[j];
-                let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                let (d, len) = offset(&p, &placed[j]);
                 if len < (r + radii[j]) * (1.0 + 1e-9) {
                     normals.push([d[0] / len, d[1] / len, d[2] / len]);
                     supports.push(j);
@@ -378,23 +376,16 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
             for _sweep in 0..100 {
                 let mut moved = false;
                 for &j in &sliding {
-                    let q = placed[j];
-                    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                    let want = r + radii[j];
+                    let (q, want) = (placed[j], r + radii[j]);
+                    let (d, len) = offset(&p, &q);
                     if len > want * (1.0 + 1e-13) {
-                        let f = want / len;
-                        for c in 0..3 {
-                            p[c] = q[c] + d[c] * f;
-                        }
+                        p = at_distance(&q, &d, len, want);
                         moved = true;
                     }
                 }
                 for &j in &near {
-                    let q = placed[j];
-                    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                    let want = r + radii[j];
+                    let (q, want) = (placed[j], r + radii[j]);
+                    let (d, len) = offset(&p, &q);
                     // an overlap of round-off is left: a projection lands
                     // within an ulp of touching, on either side, and with
                     // two or more supports the sweeps re-projected such
@@ -402,10 +393,7 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     // rejected and halved (the deposition of 600 spheres
                     // spent ~90% of its time so)
                     if len < want * (1.0 - 1e-13) && len > 0.0 {
-                        let f = want / len;
-                        for c in 0..3 {
-                            p[c] = q[c] + d[c] * f;
-                        }
+                        p = at_distance(&q, &d, len, want);
                         moved = true;
                     }
                 }
@@ -445,6 +433,18 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
         cols[bx * ny + by].push(i);
     }
     placed
+}
+
+/// p - q and its length.
+fn offset(p: &[f64; 3], q: &[f64; 3]) -> ([f64; 3], f64) {
+    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+    (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+}
+
+/// The point along q + d at distance `want` from q (|d| = len).
+fn at_distance(q: &[f64; 3], d: &[f64; 3], len: f64, want: f64) -> [f64; 3] {
+    let f = want / len;
+    [q[0] + d[0] * f, q[1] + d[1] * f, q[2] + d[2] * f]
 }
 
 /// The steepest descent under gravity (-z) that does not move into any of
@@ -555,8 +555,7 @@ mod tests {
             }
             let mut normals = Vec::new();
             for y in &p.positions[..i] {
-                let d = [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
-                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                let (d, len) = offset(&[x[0], x[1], x[2]], &[y[0], y[1], y[2]]);
                 if len < 2.0 * r * (1.0 + 1e-9) {
                     normals.push([d[0] / len, d[1] / len, d[2] / len]);
                 }

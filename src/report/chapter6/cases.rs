@@ -56,6 +56,15 @@ pub fn next_strain(e: f64, jammed: bool) -> f64 {
     }
 }
 
+/// The name of `base`'s case for deposition seed `seed` (seed 1: `base`).
+pub(crate) fn tagged(base: &str, seed: u64) -> String {
+    if seed == 1 {
+        base.to_string()
+    } else {
+        format!("{base}_seed{seed}")
+    }
+}
+
 /// The floor side of a cube-shaped 3D deposit of `n` spheres of radius R
 /// (a rolling deposit fills ~0.58 of its volume).
 pub fn cube_side(n: usize) -> f64 {
@@ -81,15 +90,8 @@ pub fn list(o: &Options) -> Vec<Case> {
     let seeds = if o.quick { 1 } else { o.seeds.max(1) };
     let mut v = Vec::new();
     for seed in 1..=seeds {
-        let tag = |base: &str| {
-            if seed == 1 {
-                base.to_string()
-            } else {
-                format!("{base}_seed{seed}")
-            }
-        };
-        v.push(primary(tag("primary_athermal"), T_REF, seed, seed == 1));
-        v.push(primary(tag("primary_493K"), 493.0, seed, seed == 1));
+        v.push(primary(tagged("primary_athermal", seed), T_REF, seed, seed == 1));
+        v.push(primary(tagged("primary_493K", seed), 493.0, seed, seed == 1));
     }
     if o.quick {
         return v;
@@ -134,7 +136,7 @@ pub fn list(o: &Options) -> Vec<Case> {
         for seed in 1..=o.cube_seeds.max(1) {
             for (base, t_hot) in [("cube3d_athermal", T_REF), ("cube3d_493K", 493.0)] {
                 v.push(Case {
-                    name: if seed == 1 { base.into() } else { format!("{base}_seed{seed}") },
+                    name: tagged(base, seed),
                     dim: 3,
                     width_m: vec![side, side],
                     count: o.cube,

@@ -8,6 +8,7 @@
 //! of one seed share their packing up to jamming (unjammed increments
 //! solve no heat), so their difference is taken seed by seed.
 
+use super::cases::tagged;
 use super::outcome::{common_stress, Outcome};
 use super::tables::fit;
 use super::Options;
@@ -75,6 +76,35 @@ fn paired(d: &[(f64, f64)]) -> (f64, f64) {
         None => d.first().map_or(0.0, |x| x.1),
     };
     (mean(&v), u)
+}
+
+/// (heated, athermal) pairs of seeds 1..=seeds that both finished.
+fn seed_pairs<'a>(all: &'a [Outcome], hot: &str, cold: &str, seeds: u64) -> Vec<(&'a Outcome, &'a Outcome)> {
+    (1..=seeds.max(1))
+        .filter_map(|s| Some((find(all, &tagged(hot, s))?, find(all, &tagged(cold, s))?)))
+        .collect()
+}
+
+/// beta heated minus athermal of each pair with its uncertainty: at equal
+/// strain (the final states) and at the pair's common stress.
+type Differences = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+fn differences(pairs: &[(&Outcome, &Outcome)]) -> Differences {
+    let diff = |h: &Fit, a: &Fit| (h.value - a.value, (h.std_error.powi(2) + a.std_error.powi(2)).sqrt());
+    let strain = pairs.iter().filter_map(|(h, a)| Some(diff(&h.beta()?, &a.beta()?))).collect();
+    let stress = pairs
+        .iter()
+        .filter_map(|(h, a)| {
+            let (_, f) = at_common(&[h, a])?;
+            Some(diff(&f[0], &f[1]))
+        })
+        .collect();
+    (strain, stress)
+}
+
+/// The differences, signed, to three decimals.
+fn show(d: &[(f64, f64)]) -> String {
+    d.iter().map(|x| format!("{:+.3}", x.0)).collect::<Vec<_>>().join(", ")
 }
 
 pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
@@ -152,29 +182,10 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
     }
 
     // 3. beta falls with heating, seed by seed
-    let pairs: Vec<(&Outcome, &Outcome)> = (1..=o.seeds.max(1))
-        .filter_map(|s| {
-            let tag = |base: &str| if s == 1 { base.to_string() } else { format!("{base}_seed{s}") };
-            Some((find(all, &tag("primary_493K"))?, find(all, &tag("primary_athermal"))?))
-        })
-        .collect();
+    let pairs = seed_pairs(all, "primary_493K", "primary_athermal", o.seeds);
     if !pairs.is_empty() {
-        let strain: Vec<(f64, f64)> = pairs
-            .iter()
-            .filter_map(|(h, a)| {
-                let (bh, ba) = (h.beta()?, a.beta()?);
-                Some((bh.value - ba.value, (bh.std_error.powi(2) + ba.std_error.powi(2)).sqrt()))
-            })
-            .collect();
-        let stress: Vec<(f64, f64)> = pairs
-            .iter()
-            .filter_map(|(h, a)| {
-                let (_, f) = at_common(&[h, a])?;
-                Some((f[0].value - f[1].value, (f[0].std_error.powi(2) + f[1].std_error.powi(2)).sqrt()))
-            })
-            .collect();
+        let (strain, stress) = differences(&pairs);
         let (dm, du) = paired(&strain);
-        let show = |d: &[(f64, f64)]| d.iter().map(|x| format!("{:+.3}", x.0)).collect::<Vec<_>>().join(", ");
         let verdict = match sign(dm, du) {
             Sign::Smaller => "agrees",
             Sign::Larger => "differs: beta rises",
@@ -405,28 +416,9 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
     }
 
     // 12. the 3D question, seed by seed as the 2D one (row 3)
-    let cubes: Vec<(&Outcome, &Outcome)> = (1..=o.cube_seeds.max(1))
-        .filter_map(|s| {
-            let tag = |base: &str| if s == 1 { base.to_string() } else { format!("{base}_seed{s}") };
-            Some((find(all, &tag("cube3d_493K"))?, find(all, &tag("cube3d_athermal"))?))
-        })
-        .collect();
-    let strain: Vec<(f64, f64)> = cubes
-        .iter()
-        .filter_map(|(h, a)| {
-            let (bh, ba) = (h.beta()?, a.beta()?);
-            Some((bh.value - ba.value, (bh.std_error.powi(2) + ba.std_error.powi(2)).sqrt()))
-        })
-        .collect();
+    let cubes = seed_pairs(all, "cube3d_493K", "cube3d_athermal", o.cube_seeds);
+    let (strain, stress) = differences(&cubes);
     if let Some(&(h1, a1)) = cubes.first().filter(|_| !strain.is_empty()) {
-        let stress: Vec<(f64, f64)> = cubes
-            .iter()
-            .filter_map(|(h, a)| {
-                let (_, f) = at_common(&[h, a])?;
-                Some((f[0].value - f[1].value, (f[0].std_error.powi(2) + f[1].std_error.powi(2)).sqrt()))
-            })
-            .collect();
-        let show = |d: &[(f64, f64)]| d.iter().map(|x| format!("{:+.3}", x.0)).collect::<Vec<_>>().join(", ");
         let (dm, du) = paired(&strain);
         let (eq, at_stress) = if stress.is_empty() {
             ("the stress ranges do not overlap".to_string(), "")
