@@ -134,6 +134,9 @@ pub struct WallTerms<const D: usize> {
     pub df_dt: f64,
     pub dq_du: Vector<D>,
     pub dq_dt: f64,
+    /// Conductance (W/K): d(heat)/d(T - T_wall) at fixed radius, which is
+    /// all a wall's temperature changes (the load sensitivity of chain/sensitivity.rs).
+    pub conductance: f64,
 }
 
 #[inline]
@@ -150,6 +153,7 @@ pub fn wall<const D: usize>(s: &WallState<D>) -> WallTerms<D> {
             df_dt: 0.0,
             dq_du: Vector::<D>::zeros(),
             dq_dt: 0.0,
+            conductance: 0.0,
         };
     }
     let r = s.radius_ref + dr;
@@ -169,5 +173,6 @@ pub fn wall<const D: usize>(s: &WallState<D>) -> WallTerms<D> {
         df_dt: (h.d_overlap + h.d_radius) * drt,
         dq_du: s.normal * (-dt * dcond_da * da_dg),
         dq_dt: cond + dt * dcond_da * (da_dg + da_dr) * drt,
+        conductance: cond,
     }
 }

@@ -269,3 +269,45 @@ fn a_microkelvin_cell_runs_through_the_driver_and_matches_the_full_chain() {
         e.heat_flow_rel
     );
 }
+
+/// Newton with the zones' own linearisation (`zone_derivatives`, the
+/// default: chain/sensitivity.rs) and with differences of zone solves: both
+/// converge the interface to 1e-9, so for several materials and loads they
+/// end at the same answer to that tolerance, in as many iterations or
+/// fewer (exact derivatives cannot need more than differences away from
+/// round-off).
+#[test]
+fn zone_derivatives_give_the_answer_of_differences() {
+    for (material, eps, dt) in [
+        ("ss304", 0.005, 1200.0),
+        ("ss304", 0.025, 1200.0),
+        ("teflon", 0.005, 100.0),
+        ("aluminium", 0.01, 300.0),
+    ] {
+        let mut c = case(material, 600, eps, dt);
+        assert!(c.zone_derivatives, "the zones' derivatives are the default");
+        let run = |c: &CaseSpec| setup::run_coupled(c, ComponentBackend::InProcess, Zones::Fixed(40, 60), opts(Scheme::Newton)).unwrap();
+        let a = run(&c);
+        c.zone_derivatives = false;
+        let b = run(&c);
+        let its = |r: &setup::Coupled| r.result.interface_iterations;
+        assert!(
+            its(&a) <= its(&b),
+            "{material} {eps} {dt}: {} iterations against {}",
+            its(&a),
+            its(&b)
+        );
+        assert!(
+            (a.stress_pa - b.stress_pa).abs() <= 1e-9 * b.stress_pa,
+            "{material}: {} vs {}",
+            a.stress_pa,
+            b.stress_pa
+        );
+        assert!(
+            (a.heat_flow_w - b.heat_flow_w).abs() <= 1e-9 * b.heat_flow_w.abs(),
+            "{material}: {} vs {}",
+            a.heat_flow_w,
+            b.heat_flow_w
+        );
+    }
+}

@@ -91,15 +91,17 @@ fn fmi_components_give_the_in_process_answer() {
 }
 
 /// Newton through FMI with the zones' sensitivities from the chain FMU's
-/// directional derivatives (`zone_derivatives`) and by differences (the
-/// default): both converge the interface to 1e-9 in the same iterations,
-/// so their answers agree to that tolerance (measured: to 10 digits).
+/// directional derivatives (`zone_derivatives`, the default) and by
+/// differences: both converge the interface to 1e-9 in the same
+/// iterations, so their answers agree to that tolerance (measured: to 13
+/// digits).
 #[test]
 fn newton_with_the_fmus_derivatives_gives_the_answer_of_differences() {
     let Some((chain, rod)) = fmus("fmi2") else { return };
     let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 3000, 3.175e-3);
     let mut case = CaseSpec::new(spec, 0.005, 293.0, 1493.0);
-    assert!(!case.zone_derivatives, "differences are the default");
+    assert!(case.zone_derivatives, "the zones' derivatives are the default");
+    case.zone_derivatives = false;
     let run = |case: &CaseSpec| {
         let backend = ComponentBackend::Fmi {
             chain: chain.clone(),

@@ -8,9 +8,9 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
 use crate::variables::{Causality as C, Start as S, Values, VarType as T, Variability as V, Variable, Versions};
+use hotpress::chain::sensitivity::LoadSensitivity;
 use hotpress::chain::{Chain, ChainLoad, ChainSpec};
 use hotpress::geometry::Geometry;
-use hotpress::linear::{BlockTridiagonal, LinearSystem};
 use hotpress::load_path::PathOptions;
 use hotpress::material::{Material, PRESETS};
 use hotpress::newton::State;
@@ -221,6 +221,18 @@ pub const INFO: ModelInfo = ModelInfo {
 #[derive(Default)]
 pub struct ChainModel {
     chain: Option<Chain>,
+    /// The linearisation at the chain's current state, made on the first
+    /// directional derivative there; every change of the state resets it.
+    linearisation: Linearisation,
+}
+
+/// What `ChainModel::linearised` knows of the current state's Jacobian.
+#[derive(Debug, Default)]
+enum Linearisation {
+    #[default]
+    Unknown,
+    Regular(LoadSensitivity),
+    Singular,
 }
 
 fn load(values: &Values) -> ChainLoad {
@@ -268,15 +280,11 @@ const ATTEMPTS: [usize; 3] = [1, 8, 64];
 /// contacts and the probes' contacts evaluated with the library's own
 /// contact terms, the same numbers `Chain::solution` gives for them (tested
 /// bit for bit) without evaluating every contact of the chain each step.
+/// `ChainModel::linearised` reads their derivatives the same way.
 fn real_outputs(chain: &Chain) -> [(u32, f64); 20] {
-    outputs_at(chain, chain.state(), &chain.load())
-}
-
-/// The real outputs of `chain`'s system at state `st` under `load` (the
-/// chain's own state, or one moved along a sensitivity).
-fn outputs_at(chain: &Chain, st: &State<1>, load: &ChainLoad) -> [(u32, f64); 20] {
+    let (st, load) = (chain.state(), chain.load());
     let sys = chain.system();
-    let loads = walls(load);
+    let loads = walls(&load);
     let wall = |w: usize| {
         hotpress::contact::wall(&hotpress::assembly::wall_state(
             sys,
@@ -401,143 +409,49 @@ impl ChainModel {
             .ok_or_else(|| ModelError::Error("the chain is not initialised yet".into()))
     }
 
-    /// The outputs of the chain moved along the linearised solution by
-    /// `eps`: state x + eps dx at load u + eps du. Only the state is copied
-    /// and moved: copying the whole `Chain` (its solver's workspace too)
-    /// made a 2000-particle zone's derivatives 2.3x dearer.
-    fn moved_outputs(chain: &Chain, dx: &[f64], du: &[f64; 4], eps: f64) -> [(u32, f64); 20] {
-        let l0 = chain.load();
-        let l = ChainLoad {
-            left_displacement_m: l0.left_displacement_m + eps * du[0],
-            right_displacement_m: l0.right_displacement_m + eps * du[1],
-            t_left_k: l0.t_left_k + eps * du[2],
-            t_right_k: l0.t_right_k + eps * du[3],
-        };
-        let mut st = chain.state().clone();
-        let n = st.temperatures_k.len();
-        let du: Vec<Vector<1>> = (0..n).map(|i| Vector::<1>::new(eps * dx[2 * i])).collect();
-        let dtheta: Vec<f64> = (0..n).map(|i| eps * dx[2 * i + 1]).collect();
-        st.commit(chain.system(), &du, &dtheta, &walls(&l));
-        outputs_at(chain, &st, &l)
-    }
-
     /// Sensitivity of the real outputs to the input direction `du`, by the
-    /// implicit function theorem: J dx = -(dF/du) du, with J the Jacobian the
-    /// solver assembles and the block-tridiagonal LU it uses, at the converged
-    /// state. The explicit parts (dF/du, and the outputs' dependence on the
-    /// state and the loads) are central differences of the residual and of the
-    /// output map, which need no further solves; they are taken one input at
-    /// a time, with a step suited to its unit (m or K), and combined linearly.
-    /// Returns None where J is singular (unloaded contacts, insulated chain).
-    fn linearised(chain: &Chain, du: &[f64; 4]) -> Result<Option<[(u32, f64); 20]>, ModelError> {
-        let sys = chain.system();
-        let st = chain.state();
-        let l0 = chain.load();
-        let n_unk = sys.n_unknowns();
-        let free = vec![true; n_unk];
+    /// implicit function theorem on the solver's Jacobian at the converged
+    /// state, factorised once per state and kept for every later call at it
+    /// (a coupler asks for one column per call): the library's
+    /// [`LoadSensitivity`], whose derivatives of the dR/du rows and of the
+    /// outputs are closed form. Returns None where J is singular (unloaded
+    /// contacts, insulated chain).
+    fn linearised(chain: &Chain, sens: &mut Linearisation, du: &[f64; 4]) -> Option<[(u32, f64); 20]> {
         let mut out = real_outputs(chain).map(|(vr, _)| (vr, 0.0));
         if du.iter().all(|s| *s == 0.0) {
-            return Ok(Some(out));
+            return Some(out);
         }
-        let min_overlap = chain
-            .solution()
-            .contacts
-            .iter()
-            .map(|c| c.overlap_m)
-            .filter(|o| *o > 0.0)
-            .fold(f64::INFINITY, f64::min);
-        if !min_overlap.is_finite() {
-            return Ok(None);
+        let sens = match sens {
+            Linearisation::Unknown => {
+                *sens = LoadSensitivity::new(chain).map_or(Linearisation::Singular, Linearisation::Regular);
+                match sens {
+                    Linearisation::Regular(s) => s,
+                    _ => return None,
+                }
+            }
+            Linearisation::Regular(s) => s,
+            Linearisation::Singular => return None,
+        };
+        let d = sens.along(chain, du)?;
+        let n = chain.system().n_particles();
+        let (left, right) = (d.wall(chain, 0), d.wall(chain, 1));
+        out[..5].copy_from_slice(&[
+            (VR_LEFT_FORCE, left.force),
+            (VR_RIGHT_FORCE, right.force),
+            (VR_LEFT_HEAT_FLOW, left.heat),
+            (VR_RIGHT_HEAT_FLOW, right.heat),
+            (VR_STRESS, right.force / chain.spec().cell_area()),
+        ]);
+        // the probes as `outputs_at` reads them
+        for (k, f) in PROBE_FRACTIONS.iter().enumerate() {
+            let i = (f * (n - 1) as f64).round() as usize;
+            let vr = VR_PROBES + 3 * k as u32;
+            let force = if i + 1 < n { d.pair(chain, i).force } else { right.force };
+            out[5 + 3 * k] = (vr, d.temperature(i));
+            out[6 + 3 * k] = (vr + 1, d.displacement(i));
+            out[7 + 3 * k] = (vr + 2, force);
         }
-        let mut jac = BlockTridiagonal::<2>::new();
-        let mut r0 = vec![0.0; n_unk];
-        let mut rp = vec![0.0; n_unk];
-        let mut rm = vec![0.0; n_unk];
-        hotpress::assembly::assemble(
-            sys,
-            &st.geometry,
-            None,
-            &st.temperatures_k,
-            &walls(&l0),
-            &free,
-            &mut r0,
-            Some(&mut jac),
-        );
-        if jac.factorize().is_err() {
-            return Ok(None);
-        }
-        for (j, &s) in du.iter().enumerate() {
-            if s == 0.0 {
-                continue;
-            }
-            let mut e = [0.0; 4];
-            e[j] = 1.0;
-            // small against the smallest loaded overlap, or against the temperature level
-            let eps = if j < 2 {
-                1e-6 * min_overlap
-            } else {
-                1e-6 * l0.t_left_k.max(l0.t_right_k)
-            };
-            let load_at = |h: f64| {
-                let l = ChainLoad {
-                    left_displacement_m: l0.left_displacement_m + h * e[0],
-                    right_displacement_m: l0.right_displacement_m + h * e[1],
-                    t_left_k: l0.t_left_k + h * e[2],
-                    t_right_k: l0.t_right_k + h * e[3],
-                };
-                walls(&l)
-            };
-            hotpress::assembly::assemble::<1, BlockTridiagonal<2>>(
-                sys,
-                &st.geometry,
-                None,
-                &st.temperatures_k,
-                &load_at(eps),
-                &free,
-                &mut rp,
-                None,
-            );
-            hotpress::assembly::assemble::<1, BlockTridiagonal<2>>(
-                sys,
-                &st.geometry,
-                None,
-                &st.temperatures_k,
-                &load_at(-eps),
-                &free,
-                &mut rm,
-                None,
-            );
-            let mut dx: Vec<f64> = rp.iter().zip(&rm).map(|(p, m)| -(p - m) / (2.0 * eps)).collect();
-            jac.solve(&mut dx);
-            if dx.iter().any(|v| !v.is_finite()) {
-                return Ok(None);
-            }
-            // The output map along (dx, e): central differences with Richardson
-            // extrapolation, at a step of 1% of the smallest overlap (or of the
-            // temperature level): large enough that round-off in T ~ 300 K or
-            // F ~ 100 N stays below 1e-8 relative, small enough that the O(h^4)
-            // truncation is too.
-            let du_max = dx.iter().step_by(2).fold(e[0].abs().max(e[1].abs()), |a, b| a.max(b.abs()));
-            let dt_max = dx.iter().skip(1).step_by(2).fold(e[2].abs().max(e[3].abs()), |a, b| a.max(b.abs()));
-            let t_level = l0.t_left_k.max(l0.t_right_k);
-            let mut h = f64::INFINITY;
-            if du_max > 0.0 {
-                h = h.min(1e-2 * min_overlap / du_max);
-            }
-            if dt_max > 0.0 {
-                h = h.min(1e-2 * t_level / dt_max);
-            }
-            let central = |h: f64| -> [f64; 20] {
-                let yp = Self::moved_outputs(chain, &dx, &e, h);
-                let ym = Self::moved_outputs(chain, &dx, &e, -h);
-                std::array::from_fn(|k| (yp[k].1 - ym[k].1) / (2.0 * h))
-            };
-            let (d1, d2) = (central(h), central(2.0 * h));
-            for (k, o) in out.iter_mut().enumerate() {
-                o.1 += s * (4.0 * d1[k] - d2[k]) / 3.0;
-            }
-        }
-        Ok(Some(out))
+        Some(out)
     }
 
     /// Fallback where J is singular: central differences of full solves from
@@ -608,12 +522,15 @@ impl Model for ChainModel {
         let its = solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&chain, values, log, its);
         self.chain = Some(chain);
+        self.linearisation = Linearisation::Unknown;
         Ok(())
     }
 
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
         let target = load(values);
         target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
+        // the state changes (or may have, on failure): its linearisation goes
+        self.linearisation = Linearisation::Unknown;
         let chain = self.chain()?;
         let its = solve_with_retries(chain, target, log, t + h)?;
         write_outputs(chain, values, log, its);
@@ -628,6 +545,7 @@ impl Model for ChainModel {
         match s.downcast_ref::<Option<Chain>>() {
             Some(c) => {
                 self.chain = c.clone();
+                self.linearisation = Linearisation::Unknown;
                 Ok(())
             }
             None => Err(ModelError::Error("the FMU state is not a chain state".into())),
@@ -725,7 +643,10 @@ impl Model for ChainModel {
         out: &mut [f64],
     ) -> Result<(), ModelError> {
         let _ = values;
-        let chain = self.chain()?;
+        let chain = self
+            .chain
+            .as_ref()
+            .ok_or_else(|| ModelError::Error("the chain is not initialised yet".into()))?;
         let mut du = [0.0f64; 4];
         for (k, s) in knowns.iter().zip(seed) {
             match INPUTS.iter().position(|i| i == k) {
@@ -737,8 +658,7 @@ impl Model for ChainModel {
                 }
             }
         }
-        let chain = &*chain;
-        let sens = match Self::linearised(chain, &du)? {
+        let sens = match Self::linearised(chain, &mut self.linearisation, &du) {
             Some(s) => s,
             None => Self::by_full_solves(chain, &du)?,
         };
@@ -885,7 +805,7 @@ mod tests {
             [0.0, 0.0, 0.0, 1.0],
             [0.3, -0.2, 0.5, 0.7],
         ] {
-            let a = ChainModel::linearised(chain, &du).unwrap().expect("regular Jacobian");
+            let a = ChainModel::linearised(chain, &mut Linearisation::Unknown, &du).expect("regular Jacobian");
             let b = ChainModel::by_full_solves(chain, &du).unwrap();
             for ((vr, x), (_, y)) in a.iter().zip(&b) {
                 // FD of full solves (to a 1e-13 residual): truncation ~ (step /

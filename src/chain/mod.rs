@@ -3,6 +3,7 @@
 //! chain stands for a column of cross-section A_cell = (2 R_ref)^2.
 
 pub mod predictor;
+pub mod sensitivity;
 mod solution;
 
 pub use solution::{ChainContact, ChainParticle, ChainSolution};
@@ -233,7 +234,8 @@ impl Chain {
 
     /// The Jacobian of the last Newton iteration, factorised. Not of the
     /// current state when the guess needed no iteration (Newton then checks
-    /// the residual alone): sensitivities assemble their own (the FMU does).
+    /// the residual alone): sensitivities assemble their own
+    /// ([`sensitivity::LoadSensitivity`]).
     pub fn jacobian(&self) -> &BlockTridiagonal<2> {
         &self.jac
     }

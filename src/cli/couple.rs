@@ -52,10 +52,11 @@ pub struct CoupleArgs {
     /// the stroke instead of 2.3e-4; docs/multiscale.md)
     #[arg(long, default_value_t = 100)]
     pub rod_cells: usize,
-    /// Newton's zone sensitivities through FMI: `differences` (of zone
-    /// solves: the faster, docs/multiscale.md) or `fmi` (the chain FMU's
-    /// directional derivatives).
-    #[arg(long, default_value = "differences")]
+    /// Newton's zone sensitivities: `derivatives` (the zones' own
+    /// linearisation: the chain FMU's directional derivatives, or the
+    /// library's in process; the faster, docs/multiscale.md; `fmi` is an
+    /// alias) or `differences` (of zone solves).
+    #[arg(long, default_value = "derivatives")]
     pub zone_derivatives: String,
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -79,7 +80,9 @@ pub fn parse_zones(s: &str, tolerance: f64, start: usize) -> Result<Zones> {
     }
 }
 
-/// The chain FMU: the given path, target/fmu, or packed now with `hotpress fmu`.
+/// The chain FMU: the given path, target/fmu, or packed now with `hotpress
+/// fmu` (also when the FMU library built beside this executable is newer
+/// than the packed FMU: a rebuilt workspace must not run a stale FMU).
 pub fn chain_fmu(explicit: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = explicit {
         if !p.is_file() {
@@ -88,10 +91,16 @@ pub fn chain_fmu(explicit: Option<&Path>) -> Result<PathBuf> {
         return Ok(p.to_path_buf());
     }
     let default = PathBuf::from("target/fmu/fmi2/hotpress_chain.fmu");
-    if default.is_file() {
-        return Ok(default);
-    }
     let exe = std::env::current_exe().context("locating the hotpress executable")?;
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let library = exe.with_file_name("libhotpress_fmu.so");
+    match (modified(&default), modified(&library)) {
+        (Some(fmu), Some(lib)) if lib > fmu => {
+            eprintln!("{} is older than {}: packing it again", default.display(), library.display())
+        }
+        (Some(_), _) => return Ok(default),
+        (None, _) => {}
+    }
     let status = std::process::Command::new(exe)
         .args(["fmu", "--out", "target/fmu"])
         .status()
@@ -166,9 +175,9 @@ pub fn run(args: CoupleArgs) -> Result<()> {
     }
     case.rod_cells_max = args.rod_cells;
     case.zone_derivatives = match args.zone_derivatives.as_str() {
-        "fmi" => true,
+        "derivatives" | "fmi" => true,
         "differences" => false,
-        other => bail!("invalid zone-derivatives: {other} (allowed: fmi, differences)"),
+        other => bail!("invalid zone-derivatives: {other} (allowed: derivatives (alias fmi), differences)"),
     };
     let options = DriverOptions {
         scheme,

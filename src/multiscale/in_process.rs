@@ -1,6 +1,7 @@
 //! In-process components: a chain zone over `chain::Chain` and the rod over
 //! `continuum::Rod`, with the port conventions of the FMUs.
 
+use crate::chain::sensitivity::LoadSensitivity;
 use crate::chain::{Chain, ChainLoad, ChainSolution, ChainSpec};
 use crate::continuum::{EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal};
 use crate::load_path::PathOptions;
@@ -21,6 +22,12 @@ pub struct ChainComponent {
     saved: Option<Chain>,
     solution: Option<ChainSolution>,
     opts: PathOptions,
+    /// Answer `derivatives` from the solved state's [`LoadSensitivity`]
+    /// (else the scheme differences zone solves).
+    use_derivatives: bool,
+    /// The linearisation of the current solved state, made on first use;
+    /// `Some(None)`: its Jacobian is singular.
+    sensitivity: Option<Option<LoadSensitivity>>,
 }
 
 impl ChainComponent {
@@ -35,11 +42,30 @@ impl ChainComponent {
             saved: None,
             solution,
             opts,
+            use_derivatives: false,
+            sensitivity: None,
         })
+    }
+
+    /// Uses (or not) the solved state's sensitivities for `derivatives`.
+    pub fn with_derivatives(mut self, on: bool) -> Self {
+        self.use_derivatives = on;
+        self
     }
 
     pub fn solution(&self) -> Option<&ChainSolution> {
         self.solution.as_ref()
+    }
+}
+
+/// The load column of an input port ([`ChainLoad`]'s order).
+fn load_column(p: Port) -> Option<usize> {
+    match p {
+        Port::LeftDisplacement => Some(0),
+        Port::RightDisplacement => Some(1),
+        Port::LeftTemperature => Some(2),
+        Port::RightTemperature => Some(3),
+        _ => None,
     }
 }
 
@@ -61,6 +87,7 @@ impl InterfaceComponent for ChainComponent {
 
     fn step(&mut self) -> Result<()> {
         self.solution = None;
+        self.sensitivity = None;
         self.chain.solve(self.load, &self.opts).map_err(|e| err(&self.name, e))?;
         self.solution = Some(self.chain.solution());
         Ok(())
@@ -92,7 +119,38 @@ impl InterfaceComponent for ChainComponent {
             .ok_or_else(|| err(&self.name, "restore without a saved state"))?;
         self.chain.clone_from(c);
         self.solution = None;
+        self.sensitivity = None;
         Ok(())
+    }
+
+    /// The column d outputs / d input of the solved state by the implicit
+    /// function theorem (chain/sensitivity.rs): one factorisation per state,
+    /// shared by its columns. None (the scheme differences) when switched
+    /// off, before a solve, or where the Jacobian is singular.
+    fn derivatives(&mut self, outputs: &[Port], input: Port) -> Result<Option<Vec<f64>>> {
+        if !self.use_derivatives || self.solution.is_none() {
+            return Ok(None);
+        }
+        let j = load_column(input).ok_or_else(|| err(&self.name, format!("{} is an output of a chain", input.fmi_name())))?;
+        let chain = &self.chain;
+        let Some(sens) = self.sensitivity.get_or_insert_with(|| LoadSensitivity::new(chain)) else {
+            return Ok(None);
+        };
+        let mut dl = [0.0; 4];
+        dl[j] = 1.0;
+        let Some(d) = sens.along(chain, &dl) else { return Ok(None) };
+        outputs
+            .iter()
+            .map(|&o| match o {
+                // the solution's ports: force on each wall, heat from the bed into it
+                Port::LeftForce => Ok(d.wall(chain, 0).force),
+                Port::RightForce => Ok(d.wall(chain, 1).force),
+                Port::LeftHeatFlow => Ok(d.wall(chain, 0).heat),
+                Port::RightHeatFlow => Ok(d.wall(chain, 1).heat),
+                p => Err(err(&self.name, format!("{} is an input of a chain", p.fmi_name()))),
+            })
+            .collect::<Result<Vec<f64>>>()
+            .map(Some)
     }
 
     fn warnings(&mut self) -> Result<Vec<String>> {

@@ -37,11 +37,13 @@ pub struct CaseSpec {
     pub rod_cells_max: usize,
     pub expansion: ExpansionModel,
     pub path: PathOptions,
-    /// Through FMI, Newton takes the zones' sensitivities from the chain
-    /// FMU's directional derivatives (true) or by differences of zone
-    /// solves (false, the default: 5-35% faster from the README's 16- to
-    /// 2000-particle zones, the same iterations and answers to 10 digits;
-    /// docs/multiscale.md, "Schemes"); in-process zones always difference.
+    /// Newton takes the zones' sensitivities from the zones' own
+    /// linearisation (true, the default: the chain FMU's directional
+    /// derivatives through FMI, `chain::sensitivity` in process; one
+    /// factorisation per iterate) or by differences of zone solves (false).
+    /// The derivatives are as fast at the README's 16-particle zones and
+    /// 20-35% faster at 200 and 2000, with the same iterations and answers
+    /// to 1e-13 (docs/multiscale.md, "Schemes").
     pub zone_derivatives: bool,
 }
 
@@ -55,7 +57,7 @@ impl CaseSpec {
             rod_cells_max: 2000,
             expansion: ExpansionModel::Improved(AlphaForm::Full),
             path: PathOptions::default(),
-            zone_derivatives: false,
+            zone_derivatives: true,
         }
     }
 
@@ -170,7 +172,9 @@ impl Factory<'_> {
         }
         let name = format!("{kind:?} zone ({n} particles)").to_lowercase();
         Ok(match &self.backend {
-            ComponentBackend::InProcess => Box::new(ChainComponent::new(&name, spec, self.case.path)?),
+            ComponentBackend::InProcess => {
+                Box::new(ChainComponent::new(&name, spec, self.case.path)?.with_derivatives(self.case.zone_derivatives))
+            }
             ComponentBackend::Fmi { chain: fmu, .. } => {
                 let p = fmi::ChainParameters {
                     n_particles: n,
