@@ -311,3 +311,28 @@ fn zone_derivatives_give_the_answer_of_differences() {
         );
     }
 }
+
+/// The microkelvin cell where the interface iterate cycles at round-off
+/// (aluminium, N = 1e5, eps = 0, Delta T = 1e-6 K, auto zones with the
+/// options and the 100-cell rod `hotpress couple` uses): the displacement
+/// cycles by 1.4e-6 of its scale against the tolerance 1e-6, above the
+/// floor the scheme estimates, and the run failed after 200 iterations; the
+/// cycle test (schemes.rs) stops it, and the answer matches the full chain.
+/// 1e-5: the rod's model error at this load plus round-off (the ss304 twin
+/// above). (With a 2000-cell rod the cycle is 1.6e-5 wide, more than the
+/// test accepts, and the run fails as before: the width is the rod's.)
+#[test]
+fn an_interface_cycling_at_round_off_stops_and_matches_the_full_chain() {
+    let mut c = case("aluminium", 100_000, 0.0, 1e-6);
+    c.rod_cells_max = 100;
+    let o = DriverOptions {
+        interface_tolerance: 1e-6,
+        max_iterations: 200,
+        ..opts(Scheme::Newton)
+    };
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Auto { tolerance: 0.01, start: 16 }, o).unwrap();
+    let full = setup::run_full(&c).unwrap();
+    let e = setup::errors(&c, &r, &full);
+    println!("zones {},{}: {e:?}", r.result.left_particles, r.result.right_particles);
+    assert!(e.stress_rel <= 1e-5 && e.heat_flow_rel <= 1e-5, "{e:?}");
+}

@@ -191,6 +191,8 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
             // convergence test on the step stays a test on the error.
             let mut rod_j: Option<Vec<Vec<f64>>> = None;
             let mut last_step = f64::INFINITY;
+            // the previous step, in the unknowns' scales, if a fresh Jacobian made it (the cycle test)
+            let mut prev_dz: Option<Vec<f64>> = None;
             for it in 1..=o.max_iterations {
                 let eval = p.zone_fluxes(x).and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
                 let (zone, r) = match eval {
@@ -270,7 +272,27 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                         .zip(&s)
                         .zip(&floor)
                         .all(|((d, c), f)| d.abs() <= (o.tolerance * c).max(*f));
-                if (last <= o.tolerance && (fresh || contracted)) || at_floor {
+                // Two fresh Jacobians' steps in a row, the second undoing the
+                // first (to a quarter of itself), both near the tolerance:
+                // the iterate cycles between two points, which smooth fluxes
+                // and exact slopes cannot make; the balance is at the
+                // components' round-off, to the cycle's width. It ends at the
+                // cycle's midpoint. (Aluminium, N = 1e5, eps = 0, 1e-6 K: u
+                // cycles by 1.4e-6 of its scale, 30x the floor estimated
+                // above; docs/multiscale.md, "Not done".)
+                let cycling = fresh
+                    && !contracted
+                    && last <= CYCLE_NEAR_TOLERANCE * o.tolerance
+                    && prev_dz.as_ref().is_some_and(|p| {
+                        let back = dz.iter().zip(p).fold(0.0f64, |m, (a, b)| m.max((a + b).abs()));
+                        back <= 0.25 * last
+                    });
+                if cycling {
+                    for (xi, d) in x.iter_mut().zip(&dx) {
+                        *xi -= 0.5 * d;
+                    }
+                }
+                if (last <= o.tolerance && (fresh || contracted)) || at_floor || cycling {
                     finish(p, x)?;
                     return Ok(SchemeReport {
                         iterations: it,
@@ -278,6 +300,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                         at_roundoff_floor: last > o.tolerance,
                     });
                 }
+                prev_dz = fresh.then(|| dz.clone());
                 if !contracted {
                     rod_j = None;
                 }
@@ -287,6 +310,11 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
         }
     }
 }
+
+/// How far above the tolerance a cycling iterate may stop (the cycle test
+/// in the Newton scheme): near it, where only round-off is left; a cycle
+/// wider than this is reported as a failure.
+const CYCLE_NEAR_TOLERANCE: f64 = 2.0;
 
 /// Round-off floor of each interface unknown (same units as x): a
 /// temperature is known to its ulps, and a displacement no better than the
