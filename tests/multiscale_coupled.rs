@@ -330,7 +330,16 @@ fn an_interface_cycling_at_round_off_stops_and_matches_the_full_chain() {
         max_iterations: 200,
         ..opts(Scheme::Newton)
     };
-    let r = setup::run_coupled(&c, ComponentBackend::InProcess, Zones::Auto { tolerance: 0.01, start: 16 }, o).unwrap();
+    let r = setup::run_coupled(
+        &c,
+        ComponentBackend::InProcess,
+        Zones::Auto {
+            tolerance: 0.01,
+            start: 16,
+        },
+        o,
+    )
+    .unwrap();
     let full = setup::run_full(&c).unwrap();
     let e = setup::errors(&c, &r, &full);
     println!("zones {},{}: {e:?}", r.result.left_particles, r.result.right_particles);

@@ -8,12 +8,12 @@
 //! 2D is exact (event by event: the fall, then a roll about one support
 //! until the next contact, both solved in closed form), so every particle
 //! touches its supports to round-off. 3D settles each sphere by projected
-//! descent (a step down, tangent to the supports it rolls on, then
-//! overlaps projected out and the sphere pulled back onto those supports,
-//! with the step halved when it stalls, down to 1e-13 R), which rests the
-//! sphere in its pocket touching its supports within 1e-9 of the contact
-//! distance (99.5% of the spheres of a 2000 cube: the rest, wedged against
-//! a wall, stop at the iteration cap or when the step underflows).
+//! descent (a step of length h down, tangent to the supports it rolls on,
+//! then the sphere put back onto those supports exactly where it rolls on
+//! two of them (a wall and a sphere, or two spheres) and overlaps projected
+//! out, with the step halved when it stalls, down to 1e-13 R), which rests
+//! the sphere in its pocket touching its supports within 1e-9 of the
+//! contact distance (every sphere of cubes of 500 and 2000, 9999 of 1e4).
 
 use super::rng::Pcg32;
 use super::{assign_materials, Packing, SizeDistribution};
@@ -292,6 +292,7 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
     let mut placed: Vec<[f64; 3]> = Vec::with_capacity(radii.len());
     let mut near: Vec<usize> = Vec::new();
     let (mut supports, mut sliding): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+    let mut walls: Vec<(usize, f64, f64)> = Vec::new();
     for (i, &r) in radii.iter().enumerate() {
         let mut p = [r + (w[0] - 2.0 * r) * rng.uniform(), r + (w[1] - 2.0 * r) * rng.uniform(), 0.0];
         // start just above the highest particle of the column
@@ -335,17 +336,20 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     supports.push(j);
                 }
             }
+            // the side walls it touches: (axis, plane of its centre, outward normal)
+            walls.clear();
             for (c, lo, hi) in [(0, r, w[0] - r), (1, r, w[1] - r)] {
                 if p[c] <= lo * (1.0 + 1e-12) {
-                    let mut n = [0.0; 3];
-                    n[c] = 1.0;
-                    normals.push(n);
+                    walls.push((c, lo, 1.0));
                 }
                 if p[c] >= hi * (1.0 - 1e-12) {
-                    let mut n = [0.0; 3];
-                    n[c] = -1.0;
-                    normals.push(n);
+                    walls.push((c, hi, -1.0));
                 }
+            }
+            for &(c, _, sign) in &walls {
+                let mut n = [0.0; 3];
+                n[c] = sign;
+                normals.push(n);
             }
             if p[2] <= r * (1.0 + 1e-12) {
                 break; // on the floor
@@ -369,17 +373,53 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     .filter(|(_, n)| (n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]).abs() < 1e-9 * speed)
                     .map(|(&j, _)| j),
             );
+            // A wall it slides along holds it: its projections onto spheres
+            // stay in the wall's plane. Projected along the centre line and
+            // clamped back, a sphere squeezed between a wall and a support
+            // (normals ~170 degrees apart) converged by ~2% a sweep, the
+            // sweeps hit their cap, the step was rejected, and the sphere
+            // crept along the wall until the iteration cap (8 of a 2000
+            // cube; docs/beds.md).
+            let plane = match walls
+                .iter()
+                .filter(|&&(c, _, _)| dir[c].abs() < 1e-9 * speed)
+                .collect::<Vec<_>>()
+                .as_slice()
+            {
+                [&(c, v, _)] => Some((c, v)),
+                _ => None,
+            };
+            let project = |p: &[f64; 3], q: &[f64; 3], d: &[f64; 3], len: f64, want: f64| match plane {
+                Some((c, v)) => at_distance_in_plane(p, q, want, c, v).unwrap_or_else(|| at_distance(q, d, len, want)),
+                None => at_distance(q, d, len, want),
+            };
+            // a step of length h along the descent (|dir| is the slope's
+            // sine: unscaled, a sphere in a nearly level groove crept by h
+            // sin and descended by h sin^2, below the 1e-3 h sin the test
+            // for an undone step asks, and stopped, still rolling)
             for c in 0..3 {
-                p[c] += h * dir[c];
+                p[c] += h * dir[c] / speed;
             }
             let mut clean = false;
             for _sweep in 0..100 {
                 let mut moved = false;
+                // two spheres it rolls between: onto the circle where both
+                // touch it at once (the same slow alternation as against a
+                // wall where they sit on opposite sides of it)
+                let off = |p: &[f64; 3], j: usize| (offset(p, &placed[j]).1 - (r + radii[j])).abs() > 1e-13 * (r + radii[j]);
+                if let ([a, b], None) = (sliding.as_slice(), plane) {
+                    if off(&p, *a) || off(&p, *b) {
+                        if let Some(x) = on_two_spheres(&p, &placed[*a], r + radii[*a], &placed[*b], r + radii[*b]) {
+                            p = x;
+                            moved = true;
+                        }
+                    }
+                }
                 for &j in &sliding {
                     let (q, want) = (placed[j], r + radii[j]);
                     let (d, len) = offset(&p, &q);
                     if len > want * (1.0 + 1e-13) {
-                        p = at_distance(&q, &d, len, want);
+                        p = project(&p, &q, &d, len, want);
                         moved = true;
                     }
                 }
@@ -393,7 +433,7 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
                     // rejected and halved (the deposition of 600 spheres
                     // spent ~90% of its time so)
                     if len < want * (1.0 - 1e-13) && len > 0.0 {
-                        p = at_distance(&q, &d, len, want);
+                        p = project(&p, &q, &d, len, want);
                         moved = true;
                     }
                 }
@@ -445,6 +485,51 @@ fn offset(p: &[f64; 3], q: &[f64; 3]) -> ([f64; 3], f64) {
 fn at_distance(q: &[f64; 3], d: &[f64; 3], len: f64, want: f64) -> [f64; 3] {
     let f = want / len;
     [q[0] + d[0] * f, q[1] + d[1] * f, q[2] + d[2] * f]
+}
+
+/// The point at distance `want` from q nearest to p within the plane x_c =
+/// v (a sphere held on a wall): q's foot in the plane plus the in-plane
+/// offset of p, scaled to the circle's radius. None where the plane misses
+/// the sphere of radius `want` or p is over q's foot.
+fn at_distance_in_plane(p: &[f64; 3], q: &[f64; 3], want: f64, c: usize, v: f64) -> Option<[f64; 3]> {
+    let rho2 = want * want - (q[c] - v) * (q[c] - v);
+    let mut foot = *q;
+    foot[c] = v;
+    let (mut d, _) = offset(p, &foot);
+    d[c] = 0.0;
+    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if rho2 <= 0.0 || len == 0.0 {
+        return None;
+    }
+    let mut out = at_distance(&foot, &d, len, rho2.sqrt());
+    out[c] = v;
+    Some(out)
+}
+
+/// The point nearest to p at distance a from qa and b from qb: on the
+/// circle where the two spheres meet, of centre qa + t e (e the unit axis
+/// qa -> qb, t = (a^2 - b^2 + D^2) / 2D) and radius sqrt(a^2 - t^2), in
+/// the direction of p's offset from the axis. None where the spheres do
+/// not meet or p is on the axis.
+fn on_two_spheres(p: &[f64; 3], qa: &[f64; 3], a: f64, qb: &[f64; 3], b: f64) -> Option<[f64; 3]> {
+    let (axis, dist) = offset(qb, qa);
+    if dist == 0.0 {
+        return None;
+    }
+    let e = [axis[0] / dist, axis[1] / dist, axis[2] / dist];
+    let t = (a * a - b * b + dist * dist) / (2.0 * dist);
+    let rho2 = a * a - t * t;
+    let c = [qa[0] + t * e[0], qa[1] + t * e[1], qa[2] + t * e[2]];
+    let (mut d, _) = offset(p, &c);
+    let along = d[0] * e[0] + d[1] * e[1] + d[2] * e[2];
+    for k in 0..3 {
+        d[k] -= along * e[k];
+    }
+    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if rho2 <= 0.0 || len == 0.0 {
+        return None;
+    }
+    Some(at_distance(&c, &d, len, rho2.sqrt()))
 }
 
 /// The steepest descent under gravity (-z) that does not move into any of
@@ -540,10 +625,13 @@ mod tests {
         // resting: on the floor, or no descent left under the constraints
         // of the spheres placed before it (touching within 1e-9) and the
         // walls. Before the sphere was held on the supports it rolls on,
-        // 31% of a 2000 cube chattered in their pockets until the cap
-        // (357 of these 500 were at rest); a few (~0.5%) still stop at the cap or
-        // when the step underflows, wedged against a wall, hence 99%
-        let n = 500;
+        // 31% of a 2000 cube chattered in their pockets until the cap; with
+        // it, 11 of 2000 still stopped early: 8 squeezed between a wall and
+        // a sphere (alternating projections onto the two, ~2% closer a
+        // sweep) crept to the cap, and 3 in nearly level grooves, stepping
+        // h sin and descending h sin^2, took their steps for undone. Now all
+        // 2000 rest (9999 of 1e4); at most 2 may not
+        let n = 2000;
         let w = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 4e-3f64.powi(3) / 0.58).cbrt();
         let p = deposit::<3>(&spec(n, vec![w, w], 1)).unwrap();
         let r = 4e-3;
@@ -573,7 +661,7 @@ mod tests {
                 resting += 1;
             }
         }
-        assert!(resting as f64 >= 0.99 * n as f64, "{resting} of {n} at rest");
+        assert!(resting + 2 >= n, "{resting} of {n} at rest");
     }
 
     #[test]
