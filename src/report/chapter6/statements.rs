@@ -6,7 +6,12 @@
 //! twice over, the packing-to-packing scatter of beta at equal stress
 //! (measured over the primary pair's seeds). A heated and an athermal run
 //! of one seed share their packing up to jamming (unjammed increments
-//! solve no heat), so their difference is taken seed by seed.
+//! solve no heat), so their difference is taken seed by seed, and a mean
+//! difference over n packings differs from zero when it exceeds the 95%
+//! two-sided Student t quantile for n - 1 degrees of freedom times its
+//! standard error (4.30 for 3 packings; 2 standard errors, which these
+//! rows used before, is an 82% interval there, and the 3D verdict flipped
+//! sign between two deposits of the same statistics; docs/beds.md).
 
 use super::cases::tagged;
 use super::outcome::{common_stress, Outcome};
@@ -50,7 +55,12 @@ enum Sign {
 }
 
 fn sign(diff: f64, u: f64) -> Sign {
-    if diff.abs() <= 2.0 * u {
+    sign_k(diff, u, 2.0)
+}
+
+/// `sign` with the coverage factor k (|diff| <= k u is no difference).
+fn sign_k(diff: f64, u: f64, k: f64) -> Sign {
+    if diff.abs() <= k * u {
         Sign::Same
     } else if diff > 0.0 {
         Sign::Larger
@@ -67,15 +77,49 @@ fn list(v: &[(String, f64)], digits: usize) -> String {
     v.iter().map(|(k, x)| format!("{k} {x:.digits$}")).collect::<Vec<_>>().join(", ")
 }
 
-/// A paired difference over seeds: mean and its uncertainty (the standard
-/// error over seeds, or the two fits' errors for one seed).
-fn paired(d: &[(f64, f64)]) -> (f64, f64) {
+/// The 97.5% quantile of Student's t with `dof` degrees of freedom (the
+/// coverage factor of a two-sided 95% interval from a sample standard
+/// error); the normal 1.96 from 31 on.
+fn t95(dof: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101,
+        2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+    ];
+    T.get(dof.max(1) - 1).copied().unwrap_or(1.96)
+}
+
+/// A paired difference over seeds: mean, its uncertainty (the standard
+/// error over seeds, or the two fits' errors for one seed) and the
+/// coverage factor of its 95% interval (Student's t over the seeds; 2 for
+/// one seed, whose fit errors are not estimated from the seeds).
+struct Paired {
+    mean: f64,
+    u: f64,
+    k: f64,
+}
+
+impl Paired {
+    fn sign(&self) -> Sign {
+        sign_k(self.mean, self.u, self.k)
+    }
+
+    /// "mean +/- u", and the 95% half-width where it comes from few seeds.
+    fn show(&self, n: usize) -> String {
+        let mut out = format!("mean {:+.3} +/- {:.3}", self.mean, self.u);
+        if n > 1 {
+            let _ = write!(out, "; 95% for {n}: +/- {:.3}", self.k * self.u);
+        }
+        out
+    }
+}
+
+fn paired(d: &[(f64, f64)]) -> Paired {
     let v: Vec<f64> = d.iter().map(|x| x.0).collect();
-    let u = match spread(&v) {
-        Some(s) => s / (v.len() as f64).sqrt(),
-        None => d.first().map_or(0.0, |x| x.1),
+    let (u, k) = match spread(&v) {
+        Some(s) => (s / (v.len() as f64).sqrt(), t95(v.len() - 1)),
+        None => (d.first().map_or(0.0, |x| x.1), 2.0),
     };
-    (mean(&v), u)
+    Paired { mean: mean(&v), u, k }
 }
 
 /// (heated, athermal) pairs of seeds 1..=seeds that both finished.
@@ -185,8 +229,8 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
     let pairs = seed_pairs(all, "primary_493K", "primary_athermal", o.seeds);
     if !pairs.is_empty() {
         let (strain, stress) = differences(&pairs);
-        let (dm, du) = paired(&strain);
-        let verdict = match sign(dm, du) {
+        let ps = paired(&strain);
+        let verdict = match ps.sign() {
             Sign::Smaller => "agrees",
             Sign::Larger => "differs: beta rises",
             Sign::Same => "no significant change",
@@ -194,11 +238,12 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         let why = if stress.is_empty() {
             "The heated and athermal stress ranges do not overlap: no comparison at equal stress.".to_string()
         } else {
-            let (pm, pu) = paired(&stress);
+            let pp = paired(&stress);
             format!(
-                "Heating a jammed bed between walls that do not give way adds load: the particles expand, so at the same strain the heated bed is deeper past jamming. At equal top-wall stress the differences are {} (mean {pm:+.3} +/- {pu:.3}): {}",
+                "Heating a jammed bed between walls that do not give way adds load: the particles expand, so at the same strain the heated bed is deeper past jamming. At equal top-wall stress the differences are {} ({}): {}",
                 show(&stress),
-                if sign(pm, pu) == Sign::Same {
+                pp.show(stress.len()),
+                if pp.sign() == Sign::Same {
                     "none beyond the uncertainty, so heating acts on the force distribution as extra compression. The dissertation's statement came from an unjammed deposit network solved to 1e-2."
                 } else {
                     "heating changes the force distribution beyond the extra compression (the temperature gradient makes the expansion, hence the load, non-uniform)."
@@ -208,8 +253,9 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         row(
             "beta falls as the bed is heated: more forces above the mean (6.5.4, 7)",
             format!(
-                "493 K minus athermal at equal strain, seed by seed: {} (mean {dm:+.3} +/- {du:.3})",
-                show(&strain)
+                "493 K minus athermal at equal strain, seed by seed: {} ({})",
+                show(&strain),
+                ps.show(strain.len())
             ),
             verdict,
             why,
@@ -419,14 +465,14 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
     let cubes = seed_pairs(all, "cube3d_493K", "cube3d_athermal", o.cube_seeds);
     let (strain, stress) = differences(&cubes);
     if let Some(&(h1, a1)) = cubes.first().filter(|_| !strain.is_empty()) {
-        let (dm, du) = paired(&strain);
+        let ps = paired(&strain);
         let (eq, at_stress) = if stress.is_empty() {
             ("the stress ranges do not overlap".to_string(), "")
         } else {
-            let (pm, pu) = paired(&stress);
+            let pp = paired(&stress);
             (
-                format!("at equal stress {} (mean {pm:+.3} +/- {pu:.3})", show(&stress)),
-                if sign(pm, pu) == Sign::Same {
+                format!("at equal stress {} ({})", show(&stress), pp.show(stress.len())),
+                if pp.sign() == Sign::Same {
                     " At equal top-wall stress the difference is within its uncertainty: as in 2D, heating between walls that do not give way acts on the force distribution as extra compression."
                 } else {
                     " At equal top-wall stress the difference remains: heating changes the 3D force distribution beyond the extra compression."
@@ -437,19 +483,20 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
         row(
             "Future work (7): the same study in 3D. Does beta fall with heating there too?",
             format!(
-                "cubes of {} spheres, {} packings; 493 K minus athermal at equal strain, seed by seed: {} (mean {dm:+.3} +/- {du:.3}); {eq}. Seed 1: athermal {}, 493 K {}",
+                "cubes of {} spheres, {} packings; 493 K minus athermal at equal strain, seed by seed: {} ({}); {eq}. Seed 1: athermal {}, 493 K {}",
                 a1.particles,
                 strain.len(),
                 show(&strain),
+                ps.show(strain.len()),
                 betas(a1),
                 betas(h1)
             ),
-            match sign(dm, du) {
+            match ps.sign() {
                 Sign::Smaller => "yes, it falls",
                 Sign::Larger => "no: it rises, as in 2D",
                 Sign::Same => "no significant change",
             },
-            format!("Each heated and athermal pair shares its packing up to jamming; the uncertainty is the standard error over the packings (one packing: the two fits' errors).{at_stress} The issue asks for ~20k spheres; the size run here and why is in docs/beds.md."),
+            format!("Each heated and athermal pair shares its packing up to jamming; the uncertainty is the standard error over the packings (one packing: the two fits' errors), and a difference counts beyond the 95% Student t interval over the packings.{at_stress} The issue asks for ~20k spheres; the size run here and why is in docs/beds.md."),
         );
     }
 }
