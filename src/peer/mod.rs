@@ -236,9 +236,9 @@ pub fn bed_bench_rows(rep: &bed_report::BedCaseReport) -> Vec<BenchRow> {
 /// examples/scenes/bed_2077_hot.toml (the bed jams only past ~16 %:
 /// docs/beds.md), a little past jamming, and 27 % for the 3D bed, chosen
 /// when its deposit jammed at 25 % (bench/peers/liggghts/bed3d_jamming_scan.toml);
-/// the deposit since 2026-12-20 (spheres held on their supports as they
-/// roll) jams at 19 %, so 27 % is ~8 % past (docs/peers.md): both end
-/// with a static state with load to compare.
+/// the deposit since 2026-12-20 (every sphere at rest, 9429ca4) jams at
+/// 20 %, so 27 % is ~7 % past (docs/peers.md): both end with a static
+/// state with load to compare.
 pub fn default_bed_strain(case: PeerCase) -> f64 {
     match case {
         PeerCase::Bed3d => 0.27,
