@@ -276,17 +276,48 @@ fn spec(values: &Values) -> Result<ChainSpec, String> {
 /// Increments tried in turn before a step is discarded.
 const ATTEMPTS: [usize; 3] = [1, 8, 64];
 
+/// The 20 real outputs in their order, from the wall contacts' (force,
+/// heat) and, per probe particle i = round(f (N - 1)), its temperature and
+/// displacement and the force of pair i (particles i and i + 1; the right
+/// wall's at the last particle). Heat of a wall term runs from the
+/// particle into the wall: the FMU's sign at both walls. The outputs and
+/// their derivatives (`ChainModel::linearised`) fill it alike.
+fn output_layout(
+    n: usize,
+    cell_area: f64,
+    [(left_f, left_q), (right_f, right_q)]: [(f64, f64); 2],
+    particle: impl Fn(usize) -> (f64, f64),
+    pair_force: impl Fn(usize) -> f64,
+) -> [(u32, f64); 20] {
+    let mut out = [(0u32, 0.0f64); 20];
+    out[..5].copy_from_slice(&[
+        (VR_LEFT_FORCE, left_f),
+        (VR_RIGHT_FORCE, right_f),
+        (VR_LEFT_HEAT_FLOW, left_q),
+        (VR_RIGHT_HEAT_FLOW, right_q),
+        (VR_STRESS, right_f / cell_area),
+    ]);
+    for (k, f) in PROBE_FRACTIONS.iter().enumerate() {
+        let i = (f * (n - 1) as f64).round() as usize;
+        let vr = VR_PROBES + 3 * k as u32;
+        let (t, u) = particle(i);
+        out[5 + 3 * k] = (vr, t);
+        out[6 + 3 * k] = (vr + 1, u);
+        out[7 + 3 * k] = (vr + 2, if i + 1 < n { pair_force(i) } else { right_f });
+    }
+    out
+}
+
 /// The real outputs at the chain's state, by value reference: the two wall
 /// contacts and the probes' contacts evaluated with the library's own
 /// contact terms, the same numbers `Chain::solution` gives for them (tested
 /// bit for bit) without evaluating every contact of the chain each step.
-/// `ChainModel::linearised` reads their derivatives the same way.
 fn real_outputs(chain: &Chain) -> [(u32, f64); 20] {
     let (st, load) = (chain.state(), chain.load());
     let sys = chain.system();
     let loads = walls(&load);
     let wall = |w: usize| {
-        hotpress::contact::wall(&hotpress::assembly::wall_state(
+        let t = hotpress::contact::wall(&hotpress::assembly::wall_state(
             sys,
             &st.geometry,
             w,
@@ -294,33 +325,16 @@ fn real_outputs(chain: &Chain) -> [(u32, f64); 20] {
             None,
             &st.temperatures_k,
             &loads,
-        ))
+        ));
+        (t.force, t.heat)
     };
-    let (left, right) = (wall(0), wall(1));
-    let n = sys.n_particles();
-    let mut out = [(0u32, 0.0f64); 20];
-    // heat of a wall term runs from the particle into the wall: the FMU's sign at both walls
-    out[..5].copy_from_slice(&[
-        (VR_LEFT_FORCE, left.force),
-        (VR_RIGHT_FORCE, right.force),
-        (VR_LEFT_HEAT_FLOW, left.heat),
-        (VR_RIGHT_HEAT_FLOW, right.heat),
-        (VR_STRESS, right.force / chain.spec().cell_area()),
-    ]);
-    for (k, f) in PROBE_FRACTIONS.iter().enumerate() {
-        let i = (f * (n - 1) as f64).round() as usize;
-        let vr = VR_PROBES + 3 * k as u32;
-        // pair i joins particles i and i + 1 (the chain adds them left to right)
-        let force = if i + 1 < n {
-            hotpress::contact::pair(&hotpress::assembly::pair_state(sys, &st.geometry, i, None, &st.temperatures_k)).force
-        } else {
-            right.force
-        };
-        out[5 + 3 * k] = (vr, st.temperatures_k[i]);
-        out[6 + 3 * k] = (vr + 1, st.geometry.displacement[i][0]);
-        out[7 + 3 * k] = (vr + 2, force);
-    }
-    out
+    output_layout(
+        sys.n_particles(),
+        chain.spec().cell_area(),
+        [wall(0), wall(1)],
+        |i| (st.temperatures_k[i], st.geometry.displacement[i][0]),
+        |i| hotpress::contact::pair(&hotpress::assembly::pair_state(sys, &st.geometry, i, None, &st.temperatures_k)).force,
+    )
 }
 
 /// Writes the step's outputs. The FMI 3 arrays are only emptied here: the
@@ -417,9 +431,8 @@ impl ChainModel {
     /// outputs are closed form. Returns None where J is singular (unloaded
     /// contacts, insulated chain).
     fn linearised(chain: &Chain, sens: &mut Linearisation, du: &[f64; 4]) -> Option<[(u32, f64); 20]> {
-        let mut out = real_outputs(chain).map(|(vr, _)| (vr, 0.0));
         if du.iter().all(|s| *s == 0.0) {
-            return Some(out);
+            return Some(real_outputs(chain).map(|(vr, _)| (vr, 0.0)));
         }
         let sens = match sens {
             Linearisation::Unknown => {
@@ -433,25 +446,17 @@ impl ChainModel {
             Linearisation::Singular => return None,
         };
         let d = sens.along(chain, du)?;
-        let n = chain.system().n_particles();
-        let (left, right) = (d.wall(chain, 0), d.wall(chain, 1));
-        out[..5].copy_from_slice(&[
-            (VR_LEFT_FORCE, left.force),
-            (VR_RIGHT_FORCE, right.force),
-            (VR_LEFT_HEAT_FLOW, left.heat),
-            (VR_RIGHT_HEAT_FLOW, right.heat),
-            (VR_STRESS, right.force / chain.spec().cell_area()),
-        ]);
-        // the probes as `outputs_at` reads them
-        for (k, f) in PROBE_FRACTIONS.iter().enumerate() {
-            let i = (f * (n - 1) as f64).round() as usize;
-            let vr = VR_PROBES + 3 * k as u32;
-            let force = if i + 1 < n { d.pair(chain, i).force } else { right.force };
-            out[5 + 3 * k] = (vr, d.temperature(i));
-            out[6 + 3 * k] = (vr + 1, d.displacement(i));
-            out[7 + 3 * k] = (vr + 2, force);
-        }
-        Some(out)
+        let wall = |w: usize| {
+            let c = d.wall(chain, w);
+            (c.force, c.heat)
+        };
+        Some(output_layout(
+            chain.system().n_particles(),
+            chain.spec().cell_area(),
+            [wall(0), wall(1)],
+            |i| (d.temperature(i), d.displacement(i)),
+            |i| d.pair(chain, i).force,
+        ))
     }
 
     /// Fallback where J is singular: central differences of full solves from
