@@ -329,7 +329,8 @@ pub struct Errors {
 pub fn field_in_process(case: &CaseSpec, r: &CoupledResult) -> anyhow::Result<Option<Vec<[f64; 3]>>> {
     let n = case.chain.n_particles;
     let (nl, nr) = (r.left_particles, r.right_particles);
-    if r.interfaces.is_empty() || nl + nr >= n {
+    let whole = nl + nr >= n;
+    if r.interfaces.is_empty() && !whole {
         return Ok(None);
     }
     let w = case.loads()?;
@@ -355,6 +356,11 @@ pub fn field_in_process(case: &CaseSpec, r: &CoupledResult) -> anyhow::Result<Op
     };
     let wall_l = (w.left_displacement_m, w.t_left_k);
     let wall_r = (w.right_displacement_m, w.t_right_k);
+    if whole {
+        // zones of every particle: one zone, the whole chain between the walls
+        solve(f.zone(ZoneKind::Full, n)?.as_mut(), wall_l, wall_r, 0.0)?;
+        return Ok(Some(field));
+    }
     // the rod's ends: the interfaces (right end: motion into the rod is -u), or the walls
     let rod_l = left.map_or(wall_l, |i| (i[1], i[2]));
     let rod_r = right.map_or(wall_r, |i| (-i[1], i[2]));
