@@ -238,3 +238,20 @@ fn fmi_components_report_their_validity_warnings() {
         );
     }
 }
+
+/// Zones of every particle through FMI are one FMU instance of the whole
+/// chain, which exposes no field: the field errors rebuild it in process
+/// as that one zone between the walls (they were NaN), and they equal the
+/// full chain's to its solver's tolerance (1e-9 of the stroke and of dT).
+#[test]
+fn zones_of_everything_through_fmi_have_field_errors() {
+    let Some((chain, rod)) = fmus("fmi2") else { return };
+    let spec = ChainSpec::new(Material::preset("ss304").unwrap(), 300, 3.175e-3);
+    let case = CaseSpec::new(spec, 0.005, 293.0, 893.0);
+    let backend = ComponentBackend::Fmi { chain, rod: Some(rod) };
+    let r = setup::run_coupled(&case, backend, Zones::Fixed(300, 0), newton_options()).unwrap();
+    let full = setup::run_full(&case).unwrap();
+    let e = setup::errors(&case, &r, &full);
+    assert!(e.field_reconstructed, "{e:?}");
+    assert!(e.displacement_max_rel <= 1e-9 && e.temperature_max_rel <= 1e-9, "{e:?}");
+}
