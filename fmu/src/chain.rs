@@ -8,7 +8,7 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError, ModelInfo, Snapshot};
 use crate::state_bytes::{Reader, Writer};
 use crate::variables::{Causality as C, Start as S, Values, VarType as T, Variability as V, Variable, Versions};
-use hotpress::chain::sensitivity::LoadSensitivity;
+use hotpress::chain::sensitivity::Linearisation;
 use hotpress::chain::{Chain, ChainLoad, ChainSpec};
 use hotpress::geometry::Geometry;
 use hotpress::load_path::PathOptions;
@@ -226,15 +226,6 @@ pub struct ChainModel {
     linearisation: Linearisation,
 }
 
-/// What `ChainModel::linearised` knows of the current state's Jacobian.
-#[derive(Debug, Default)]
-enum Linearisation {
-    #[default]
-    Unknown,
-    Regular(LoadSensitivity),
-    Singular,
-}
-
 fn load(values: &Values) -> ChainLoad {
     ChainLoad {
         left_displacement_m: values.real(VR_LEFT_DISPLACEMENT),
@@ -434,18 +425,7 @@ impl ChainModel {
         if du.iter().all(|s| *s == 0.0) {
             return Some(real_outputs(chain).map(|(vr, _)| (vr, 0.0)));
         }
-        let sens = match sens {
-            Linearisation::Unknown => {
-                *sens = LoadSensitivity::new(chain).map_or(Linearisation::Singular, Linearisation::Regular);
-                match sens {
-                    Linearisation::Regular(s) => s,
-                    _ => return None,
-                }
-            }
-            Linearisation::Regular(s) => s,
-            Linearisation::Singular => return None,
-        };
-        let d = sens.along(chain, du)?;
+        let d = sens.of(chain)?.along(chain, du)?;
         let wall = |w: usize| {
             let c = d.wall(chain, w);
             (c.force, c.heat)
@@ -527,7 +507,7 @@ impl Model for ChainModel {
         let its = solve_with_retries(&mut chain, target, log, 0.0).map_err(|e| ModelError::Error(format!("initial equilibrium: {e}")))?;
         write_outputs(&chain, values, log, its);
         self.chain = Some(chain);
-        self.linearisation = Linearisation::Unknown;
+        self.linearisation.reset();
         Ok(())
     }
 
@@ -535,7 +515,7 @@ impl Model for ChainModel {
         let target = load(values);
         target.validate().map_err(|e| ModelError::Error(e.to_string()))?;
         // the state changes (or may have, on failure): its linearisation goes
-        self.linearisation = Linearisation::Unknown;
+        self.linearisation.reset();
         let chain = self.chain()?;
         let its = solve_with_retries(chain, target, log, t + h)?;
         write_outputs(chain, values, log, its);
@@ -550,7 +530,7 @@ impl Model for ChainModel {
         match s.downcast_ref::<Option<Chain>>() {
             Some(c) => {
                 self.chain = c.clone();
-                self.linearisation = Linearisation::Unknown;
+                self.linearisation.reset();
                 Ok(())
             }
             None => Err(ModelError::Error("the FMU state is not a chain state".into())),
@@ -810,7 +790,7 @@ mod tests {
             [0.0, 0.0, 0.0, 1.0],
             [0.3, -0.2, 0.5, 0.7],
         ] {
-            let a = ChainModel::linearised(chain, &mut Linearisation::Unknown, &du).expect("regular Jacobian");
+            let a = ChainModel::linearised(chain, &mut Linearisation::default(), &du).expect("regular Jacobian");
             let b = ChainModel::by_full_solves(chain, &du).unwrap();
             for ((vr, x), (_, y)) in a.iter().zip(&b) {
                 // FD of full solves (to a 1e-13 residual): truncation ~ (step /

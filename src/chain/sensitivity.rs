@@ -15,12 +15,12 @@
 //!   (contact.rs): d(force) = n . k_uu (du_n - du_m) + dF/dT_m dT_m + dF/dT_n dT_n
 //!   (n . dn = 0 for the unit normal).
 //!
-//! Load columns are numbered as [`ChainLoad`]'s fields: left displacement,
+//! Load columns are numbered as [`ChainLoad`](super::ChainLoad)'s fields: left displacement,
 //! right displacement, left temperature, right temperature.
 
-use super::{Chain, ChainLoad};
+use super::Chain;
 use crate::assembly::{assemble, pair_state, wall_state};
-use crate::contact;
+use crate::contact::{self, WallState, WallTerms};
 use crate::linear::{BlockTridiagonal, LinearSystem};
 use crate::system::Vector;
 
@@ -47,15 +47,9 @@ impl LoadSensitivity {
         let sys = chain.system();
         let st = chain.state();
         let n_unk = sys.n_unknowns();
-        let loaded = crate::assembly::contacts(sys, &st.geometry, &st.temperatures_k, &chain.load().walls())
-            .iter()
-            .any(|c| c.overlap_m > 0.0);
-        if !loaded {
-            return None;
-        }
         let mut jac = BlockTridiagonal::<2>::new();
         let mut r = vec![0.0; n_unk];
-        assemble(
+        let scales = assemble(
             sys,
             &st.geometry,
             None,
@@ -65,6 +59,9 @@ impl LoadSensitivity {
             &mut r,
             Some(&mut jac),
         );
+        if scales.max_force <= 0.0 {
+            return None;
+        }
         jac.factorize().ok()?;
         Some(LoadSensitivity {
             jac,
@@ -74,14 +71,11 @@ impl LoadSensitivity {
 
     /// dR/dl_j in closed form: only wall j % 2's particle has nonzero rows.
     fn load_rows(chain: &Chain, j: usize) -> Vec<f64> {
-        let sys = chain.system();
-        let st = chain.state();
         let w = j % 2;
-        let s = wall_state(sys, &st.geometry, w, 0, None, &st.temperatures_k, &chain.load().walls());
-        let t = contact::wall(&s);
-        let mut rows = vec![0.0; sys.n_unknowns()];
+        let (s, t) = wall_terms(chain, w);
+        let mut rows = vec![0.0; chain.system().n_unknowns()];
         if t.overlap > 0.0 {
-            let i = sys.walls[w].candidates[0];
+            let i = chain.system().walls[w].candidates[0];
             // residual rows: force on i += F n, heat into i -= q (assembly.rs)
             if j < 2 {
                 rows[2 * i] = -(t.k_uu * s.normal)[0];
@@ -106,9 +100,8 @@ impl LoadSensitivity {
         self.columns[j].as_deref()
     }
 
-    /// The state's derivative along the load direction `dl`, at particle i:
-    /// (du_i, dT_i) for each i in `particles`. None where a column is not
-    /// finite (J numerically singular).
+    /// The state's derivative along the load direction `dl` (per unit of
+    /// it). None where a column is not finite (J numerically singular).
     pub fn along(&mut self, chain: &Chain, dl: &[f64; 4]) -> Option<Direction> {
         let n = chain.system().n_particles();
         let mut dx = vec![0.0; 2 * n];
@@ -120,6 +113,34 @@ impl LoadSensitivity {
             }
         }
         Some(Direction { dx, dl: *dl })
+    }
+}
+
+/// Wall w's contact (its only candidate, the end particle) at the chain's state.
+fn wall_terms(chain: &Chain, w: usize) -> (WallState<1>, WallTerms<1>) {
+    let st = chain.state();
+    let s = wall_state(chain.system(), &st.geometry, w, 0, None, &st.temperatures_k, &chain.load().walls());
+    let t = contact::wall(&s);
+    (s, t)
+}
+
+/// The linearisation of a component's current solved state, made on first
+/// use and dropped when the state changes (`reset`): the columns a coupler
+/// asks for one at a time share one factorisation. The chain FMU and the
+/// in-process zones keep one each.
+#[derive(Debug, Clone, Default)]
+pub struct Linearisation(Option<Option<LoadSensitivity>>);
+
+impl Linearisation {
+    /// The state changed.
+    pub fn reset(&mut self) {
+        self.0 = None;
+    }
+
+    /// The sensitivity of `chain`'s state (the one this was last reset
+    /// for), made now if not yet; None where its Jacobian is singular.
+    pub fn of(&mut self, chain: &Chain) -> Option<&mut LoadSensitivity> {
+        self.0.get_or_insert_with(|| LoadSensitivity::new(chain)).as_mut()
     }
 }
 
@@ -139,26 +160,13 @@ impl Direction {
         self.dx[2 * i + 1]
     }
 
-    /// The load's own change along the direction.
-    pub fn load(&self) -> ChainLoad {
-        ChainLoad {
-            left_displacement_m: self.dl[0],
-            right_displacement_m: self.dl[1],
-            t_left_k: self.dl[2],
-            t_right_k: self.dl[3],
-        }
-    }
-
     /// Wall `w`'s force and heat (particle -> wall), as `contact::wall` gives them.
     pub fn wall(&self, chain: &Chain, w: usize) -> ContactDerivative {
-        let sys = chain.system();
-        let st = chain.state();
-        let s = wall_state(sys, &st.geometry, w, 0, None, &st.temperatures_k, &chain.load().walls());
-        let t = contact::wall(&s);
+        let (s, t) = wall_terms(chain, w);
         if t.overlap <= 0.0 {
             return ContactDerivative { force: 0.0, heat: 0.0 };
         }
-        let i = sys.walls[w].candidates[0];
+        let i = chain.system().walls[w].candidates[0];
         // the wall moved by d is the particle moved by -d n
         let du = Vector::<1>::new(self.displacement(i)) - s.normal * self.dl[w];
         let dt = self.temperature(i);
@@ -189,7 +197,7 @@ impl Direction {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::chain::ChainSpec;
+    use crate::chain::{ChainLoad, ChainSpec};
     use crate::load_path::PathOptions;
     use crate::material::Material;
 

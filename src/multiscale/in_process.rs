@@ -1,7 +1,7 @@
 //! In-process components: a chain zone over `chain::Chain` and the rod over
 //! `continuum::Rod`, with the port conventions of the FMUs.
 
-use crate::chain::sensitivity::LoadSensitivity;
+use crate::chain::sensitivity::Linearisation;
 use crate::chain::{Chain, ChainLoad, ChainSolution, ChainSpec};
 use crate::continuum::{EndCondition, Mechanical, Rod, RodBoundary, RodSolution, RodSpec, Thermal};
 use crate::load_path::PathOptions;
@@ -22,12 +22,10 @@ pub struct ChainComponent {
     saved: Option<Chain>,
     solution: Option<ChainSolution>,
     opts: PathOptions,
-    /// Answer `derivatives` from the solved state's [`LoadSensitivity`]
-    /// (else the scheme differences zone solves).
+    /// Answer `derivatives` from the solved state's linearisation (else
+    /// the scheme differences zone solves).
     use_derivatives: bool,
-    /// The linearisation of the current solved state, made on first use;
-    /// `Some(None)`: its Jacobian is singular.
-    sensitivity: Option<Option<LoadSensitivity>>,
+    linearisation: Linearisation,
 }
 
 impl ChainComponent {
@@ -43,7 +41,7 @@ impl ChainComponent {
             solution,
             opts,
             use_derivatives: false,
-            sensitivity: None,
+            linearisation: Linearisation::default(),
         })
     }
 
@@ -87,7 +85,7 @@ impl InterfaceComponent for ChainComponent {
 
     fn step(&mut self) -> Result<()> {
         self.solution = None;
-        self.sensitivity = None;
+        self.linearisation.reset();
         self.chain.solve(self.load, &self.opts).map_err(|e| err(&self.name, e))?;
         self.solution = Some(self.chain.solution());
         Ok(())
@@ -119,7 +117,7 @@ impl InterfaceComponent for ChainComponent {
             .ok_or_else(|| err(&self.name, "restore without a saved state"))?;
         self.chain.clone_from(c);
         self.solution = None;
-        self.sensitivity = None;
+        self.linearisation.reset();
         Ok(())
     }
 
@@ -133,7 +131,7 @@ impl InterfaceComponent for ChainComponent {
         }
         let j = load_column(input).ok_or_else(|| err(&self.name, format!("{} is an output of a chain", input.fmi_name())))?;
         let chain = &self.chain;
-        let Some(sens) = self.sensitivity.get_or_insert_with(|| LoadSensitivity::new(chain)) else {
+        let Some(sens) = self.linearisation.of(chain) else {
             return Ok(None);
         };
         let mut dl = [0.0; 4];

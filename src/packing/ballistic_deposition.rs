@@ -380,13 +380,9 @@ fn deposit_3d(radii: &[f64], w: [f64; 2], rng: &mut Pcg32) -> Vec<[f64; 3]> {
             // sweeps hit their cap, the step was rejected, and the sphere
             // crept along the wall until the iteration cap (8 of a 2000
             // cube; docs/beds.md).
-            let plane = match walls
-                .iter()
-                .filter(|&&(c, _, _)| dir[c].abs() < 1e-9 * speed)
-                .collect::<Vec<_>>()
-                .as_slice()
-            {
-                [&(c, v, _)] => Some((c, v)),
+            let mut held = walls.iter().filter(|&&(c, _, _)| dir[c].abs() < 1e-9 * speed);
+            let plane = match (held.next(), held.next()) {
+                (Some(&(c, v, _)), None) => Some((c, v)),
                 _ => None,
             };
             let project = |p: &[f64; 3], q: &[f64; 3], d: &[f64; 3], len: f64, want: f64| match plane {
