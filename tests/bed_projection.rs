@@ -4,6 +4,7 @@
 //! answer; a bed that jams is handed to the trust region and converges as
 //! without the projection.
 
+use hotpress::bed::projection::{ProjectionOptions, ProjectionReport};
 use hotpress::bed::{boundary::BoundaryCondition, wall_names, Bed, BedSetup};
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::lattice::{lattice, LatticeKind};
@@ -131,4 +132,44 @@ fn a_lattice_that_cannot_fit_is_left_to_the_trust_region() {
     for (a, b) in ta.iter().zip(&tb) {
         assert!((a - b).abs() < 1e-7, "{a} vs {b}");
     }
+}
+
+/// Momentum (projection.rs) is what makes the projection pay on wide beds:
+/// on a deposit of 1000 discs squeezed 6% in 3 increments it reaches an
+/// overlap-free, unjammed bed in ~500 sweeps; plain Gauss-Seidel has not
+/// within its cap of 5000 sweeps an increment (overlaps of ~1e-6 R left:
+/// the slow, diffusive relaxation momentum exists to cut).
+#[test]
+fn momentum_reaches_an_overlap_free_bed_in_fewer_sweeps() {
+    let p = deposit::<2>(&DepositionSpec {
+        count: 1000,
+        width_m: vec![0.2],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed: 5,
+    })
+    .unwrap();
+    let bc = BoundaryCondition::TopHot;
+    let size = vec![p.box_size[0], p.box_size[1]];
+    let to = bc.loads(&size, 0.06, 293.0, 393.0);
+    let run = |momentum: bool| {
+        let mut b = bed(p.clone(), bc.thermal(2, 1e7));
+        b.projection = b.projection.map(|o| ProjectionOptions { momentum, ..o });
+        let reps = b.advance(&to, 3, 0).unwrap();
+        let projected: Vec<ProjectionReport> = reps.iter().filter_map(|r| r.projection).collect();
+        (b, reps, projected)
+    };
+    let (b, reps, fast) = run(true);
+    assert_eq!(fast.len(), 3);
+    assert!(fast.iter().all(|p| p.converged) && reps.iter().all(|r| !r.jammed), "{fast:?}");
+    assert!(largest_overlap(&b) < 0.0);
+    let sweeps: usize = fast.iter().map(|p| p.sweeps).sum();
+    let cap = ProjectionOptions::default().sweep_cap(1000, 2);
+    assert!(10 * sweeps <= cap, "momentum took {sweeps} sweeps");
+    // plain Gauss-Seidel: the first increment is not overlap-free at the cap
+    let (_, _, plain) = run(false);
+    assert!(!plain[0].converged && plain[0].sweeps == cap, "{:?}", plain[0]);
 }

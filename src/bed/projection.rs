@@ -8,18 +8,27 @@
 //! touching (stiffness ~ overlap^(1/2)) and contacts open and close at
 //! every step. This reaches one by projecting instead: Gauss-Seidel sweeps
 //! over the candidate pairs and walls, each overlapping pair pushed apart
-//! along its centre line, half each, each particle in a wall pushed out of
-//! it. At `over_relaxation` 1 a push ends at touching (plus `slack_rel`):
-//! the least Euclidean motion the contact requires, like the trust
-//! region's identity damping, and the hard-contact limit of the overdamped
-//! path. Over-relaxed (SOR, default 1.95) a push overshoots, leaving the
-//! pair a gap of up to 0.95 of its overlap: the arrangement reached is an
-//! overlap-free one near the predictor, not the nearest. A sweep costs
-//! O(pairs): ~0.1 ms at 2077 discs against ~4 ms for a trust-region
-//! iteration's factorisation.
+//! along its centre line to touching (plus `slack_rel`), half each, each
+//! particle in a wall pushed out of it: the least Euclidean motion the
+//! contact requires, like the trust region's identity damping, and the
+//! hard-contact limit of the overdamped path. A sweep costs O(pairs):
+//! ~0.1 ms at 2077 discs against ~4 ms for a trust-region iteration's
+//! factorisation.
 //!
-//! A jammed bed has no overlap-free arrangement: its overlaps stop
-//! shrinking, the projection says so (`converged: false`), and the energy
+//! The sweeps are accelerated by momentum: before each sweep every particle
+//! moves on by beta_k times its motion in the last one, beta_k = (k - 1) /
+//! (k + 2) (Nesterov), and k restarts from 0 whenever the summed overlap
+//! rises (the adaptive restart of O'Donoghue and Candes, 2015, "Adaptive
+//! restart for accelerated gradient schemes"), which is what keeps the
+//! momentum safe where contacts open and close. Plain Gauss-Seidel needs
+//! ~L^2 sweeps for a bed L particles across (the overlaps relax like a
+//! diffusion); momentum brings that towards L. It replaced over-relaxation
+//! (SOR at omega 1.95-1.99, tuned by bed width), which took 52 164 sweeps
+//! for the 6% increment of a 2D bed of 1e5 discs where this takes 1350
+//! (docs/performance.md, "Momentum in place of over-relaxation").
+//!
+//! A jammed bed has no overlap-free arrangement: its summed overlap stops
+//! falling, the projection says so (`converged: false`), and the energy
 //! minimisation and Newton take over from where it stopped.
 
 use crate::neighbors::MovingPairs;
@@ -30,43 +39,31 @@ use serde::Serialize;
 pub struct ProjectionOptions {
     /// Most sweeps over the contacts for a bed up to `reference_width`
     /// particles across, and (L / reference_width)^2 times this for a
-    /// bed L = N^(1/D) across: the sweeps of an unjammed increment grow
-    /// with L, by more than L as the bed nears jamming (2D at omega 1.99,
-    /// L = 316: 1674, 21 002, 46 312 sweeps at 3, 4, 5% of stroke), and
-    /// the trust region that takes over at the cap costs far more there.
-    /// A bed that cannot fit is caught by the stall test, not the cap.
+    /// bed L = N^(1/D) across: a safety net for the worst case of
+    /// Gauss-Seidel (~L^2 sweeps); a bed that cannot fit is caught by the
+    /// stall test long before.
     pub max_sweeps: usize,
-    /// The width (particles across) at which `max_sweeps` and
-    /// `over_relaxation` were tuned: the 2077 bed is 46 across.
+    /// The width (particles across) of the sweep cap's rule: the 2077 bed
+    /// is 46 across.
     pub reference_width: f64,
     /// A projected contact is left open by this times its contact distance,
     /// so that round-off of the positions (~1e-16 of the box, 1e-14 of a
     /// radius) cannot leave it overlapping.
     pub slack_rel: f64,
     /// Every `stall_window` sweeps the summed overlap must be below
-    /// `stall_factor` times its value at the last check; if not, the
-    /// over-relaxation is halved towards 1, and below 1.2 the bed is taken
-    /// as jammed (it cannot fit).
+    /// `stall_factor` times its value at the last check, else the bed is
+    /// taken as jammed (it cannot fit). An unjammed bed's summed overlap
+    /// falls ~0.3-0.5x per 200 sweeps (2D 1e4 and 1e5); a jammed one's
+    /// 0.95-0.97x, then flattens to 0.999x, at its least overlap
+    /// (docs/performance.md). Calling an unjammed bed jammed costs time
+    /// (the energy minimisation finds the same kind of state), not accuracy.
     pub stall_window: usize,
     pub stall_factor: f64,
-    /// Over-relaxation of each push (1 = to touching; SOR), halved towards
-    /// 1 at a stall before the bed is called jammed. The affine predictor
-    /// squeezes every contact along the stroke alike and the overlaps relax
-    /// like a diffusion through the bed: plain Gauss-Seidel needs ~L^2
-    /// sweeps across L particles, SOR near its optimum ~L. The optimum of a
-    /// Laplacian, 2 - 2 pi / L, is not this problem's: `over_relaxation`
-    /// up to `reference_width` across, 2 - (2 - over_relaxation) L_ref / L
-    /// beyond, at most `over_relaxation_max`, fitted to scans
-    /// (docs/performance.md): on the 2077 bed (L = 46) 1.87 / 1.9 / 1.93 /
-    /// 1.95 / 1.99 took 7709 / 4847 / 2363 / 2160 / 1973 sweeps for the 8%
-    /// stroke; 2D 1e4 (L = 100, 5%)
-    /// 1.9 / 1.95 / 1.97 / 1.99 took 19 500 / 9800 / 8100 / 7800; 2D 1e5
-    /// (L = 316) 1.95 / 1.99 took 44 427 / 21 002 for the 4% increment; 3D
-    /// 2000 (L = 13) 1.9 / 1.95 took 868 / 752.
-    pub over_relaxation: f64,
-    pub over_relaxation_max: f64,
     /// Largest push of one contact in one sweep, relative to the smallest radius.
     pub step_cap_rel: f64,
+    /// The sweeps accelerated by momentum (module comment); off, plain
+    /// Gauss-Seidel.
+    pub momentum: bool,
 }
 
 impl Default for ProjectionOptions {
@@ -75,26 +72,22 @@ impl Default for ProjectionOptions {
             max_sweeps: 5000,
             reference_width: 50.0,
             slack_rel: 1e-9,
-            stall_window: 500,
-            stall_factor: 1.0,
-            over_relaxation: 1.95,
-            over_relaxation_max: 1.99,
+            stall_window: 200,
+            stall_factor: 0.9,
             step_cap_rel: 0.1,
+            momentum: true,
         }
     }
 }
 
 impl ProjectionOptions {
-    /// The over-relaxation and the sweep cap for `n` particles in `d`
-    /// dimensions, L = n^(1/d) across: 1.95 and 5000 up to L = 50 (the
-    /// 2077 bed, every 3D bed up to 1.25e5 particles); beyond, omega rises
-    /// towards 1.99 and the cap as L^2.
-    pub fn for_bed(&self, n: usize, d: usize) -> (f64, usize) {
+    /// The sweep cap for `n` particles in `d` dimensions, L = n^(1/d)
+    /// across: `max_sweeps` up to L = `reference_width`, beyond that
+    /// growing as L^2.
+    pub fn sweep_cap(&self, n: usize, d: usize) -> usize {
         let width = (n.max(1) as f64).powf(1.0 / d.max(1) as f64);
         let wide = (width / self.reference_width).max(1.0);
-        let omega = (2.0 - (2.0 - self.over_relaxation) / wide).min(self.over_relaxation_max.max(self.over_relaxation));
-        let sweeps = (self.max_sweeps as f64 * wide * wide).round() as usize;
-        (omega, sweeps)
+        (self.max_sweeps as f64 * wide * wide).round() as usize
     }
 }
 
@@ -103,10 +96,8 @@ pub struct ProjectionReport {
     pub sweeps: usize,
     /// Candidate-pair rebuilds (a particle moved half the margin).
     pub rebuilds: usize,
-    /// Stalls at which the over-relaxation was reduced.
-    pub omega_cuts: usize,
-    /// The over-relaxation it started with (`ProjectionOptions::for_bed`).
-    pub over_relaxation: f64,
+    /// Momentum restarts (the summed overlap rose).
+    pub restarts: usize,
     /// Largest overlap / smaller radius found by the last sweep (0 when converged).
     pub max_overlap_rel: f64,
     /// Every contact open: the bed is unjammed at these walls.
@@ -146,12 +137,27 @@ pub fn project<const D: usize>(
     };
     let mut list = MovingPairs::new(positions, radii, margin);
     let mut at_walls = near_walls(positions);
-    let mut last_check = f64::INFINITY;
-    let (mut omega, max_sweeps) = opts.for_bed(n, D);
-    rep.over_relaxation = omega;
+    let max_sweeps = opts.sweep_cap(n, D);
     let cap = opts.step_cap_rel * r_min;
+    // the positions before the last sweep, for the momentum
+    let mut before: Vec<Vector<D>> = positions.to_vec();
+    // sweeps since the last restart
+    let mut run = 0usize;
+    let (mut last_total, mut last_check) = (f64::INFINITY, f64::INFINITY);
     for sweep in 1..=max_sweeps {
         rep.sweeps = sweep;
+        // momentum: fixed particles never move, so theirs is zero
+        let beta = if run == 0 || !opts.momentum {
+            0.0
+        } else {
+            (run as f64 - 1.0) / (run as f64 + 2.0)
+        };
+        for (x, b) in positions.iter_mut().zip(before.iter_mut()) {
+            let now = *x;
+            *x += (now - *b) * beta;
+            *b = now;
+        }
+        run += 1;
         let (mut worst, mut total) = (0.0f64, 0.0f64);
         for &(m, k) in &list.pairs {
             if fixed[m] && fixed[k] {
@@ -169,7 +175,7 @@ pub fn project<const D: usize>(
             total += overlap;
             // capped: a deep overlap is undone over several sweeps instead
             // of throwing a particle across its neighbours
-            let push = d * ((omega * (reach * (1.0 + opts.slack_rel) - len)).min(cap) / len);
+            let push = d * ((reach * (1.0 + opts.slack_rel) - len).min(cap) / len);
             match (fixed[m], fixed[k]) {
                 (false, false) => {
                     positions[m] -= push * 0.5;
@@ -187,7 +193,7 @@ pub fn project<const D: usize>(
                 }
                 worst = worst.max(overlap / radii[i]);
                 total += overlap;
-                positions[i] += w.normal * (omega * (overlap + opts.slack_rel * radii[i])).min(cap);
+                positions[i] += w.normal * (overlap + opts.slack_rel * radii[i]).min(cap);
             }
         }
         rep.max_overlap_rel = worst;
@@ -197,15 +203,14 @@ pub fn project<const D: usize>(
             rep.converged = true;
             return rep;
         }
+        if total > last_total {
+            run = 0;
+            rep.restarts += 1;
+        }
+        last_total = total;
         if sweep % opts.stall_window == 0 {
             if total >= opts.stall_factor * last_check {
-                // over-relaxed sweeps can cycle where contacts switch:
-                // relax less before calling the bed jammed
-                if omega - 1.0 < 0.2 {
-                    return rep;
-                }
-                omega = 1.0 + 0.5 * (omega - 1.0);
-                rep.omega_cuts += 1;
+                return rep;
             }
             last_check = total;
         }
@@ -266,34 +271,27 @@ mod tests {
 
     #[test]
     fn a_pair_is_pushed_apart_along_its_centre_line_half_each() {
-        // 1e-3 overlap, tilted: at omega 1 both move 5e-4 along the line and
-        // end touching plus the slack (round-off of 1e-16 relative)
+        // 1e-3 overlap, tilted: both move 5e-4 along the line and end
+        // touching plus the slack (round-off of 1e-16 relative); the
+        // momentum is zero on the first two sweeps (beta_1 = 0)
         let (r, ov) = (1.0, 1e-3);
         let dir = Vector::<2>::new(0.6, 0.8);
         let a = Vector::<2>::new(10.0, 10.0);
         let b = a + dir * (2.0 * r - ov);
         let (sys, loads) = system(&[[a[0], a[1]], [b[0], b[1]]], r, 20.0);
-        let mut x = positions(&sys);
-        let opts = ProjectionOptions {
-            over_relaxation: 1.0,
-            ..Default::default()
-        };
-        let rep = project(&sys, &mut x, &[r, r], &loads, &[false, false], &opts);
-        assert!(rep.converged && rep.sweeps == 2, "{rep:?}");
-        let gap = (x[1] - x[0]).norm() - 2.0 * r;
-        assert!((gap - 2.0 * opts.slack_rel).abs() < 1e-14, "gap {gap:e}");
-        for (moved, sign) in [(x[0] - a, -1.0), (x[1] - b, 1.0)] {
-            let along = dir * (sign * 0.5 * (ov + 2.0 * opts.slack_rel));
-            assert!((moved - along).norm() < 1e-14, "{moved:?} vs {along:?}");
+        let opts = ProjectionOptions::default();
+        for momentum in [true, false] {
+            let mut x = positions(&sys);
+            let o = ProjectionOptions { momentum, ..opts };
+            let rep = project(&sys, &mut x, &[r, r], &loads, &[false, false], &o);
+            assert!(rep.converged && rep.sweeps == 2 && rep.restarts == 0, "{rep:?}");
+            let gap = (x[1] - x[0]).norm() - 2.0 * r;
+            assert!((gap - 2.0 * opts.slack_rel).abs() < 1e-14, "gap {gap:e}");
+            for (moved, sign) in [(x[0] - a, -1.0), (x[1] - b, 1.0)] {
+                let along = dir * (sign * 0.5 * (ov + 2.0 * opts.slack_rel));
+                assert!((moved - along).norm() < 1e-14, "{moved:?} vs {along:?}");
+            }
         }
-        // over-relaxed the push overshoots: the gap is 0.95 of the overlap
-        let mut y = positions(&sys);
-        let rep = project(&sys, &mut y, &[r, r], &loads, &[false, false], &Default::default());
-        assert!(rep.converged, "{rep:?}");
-        let gap = (y[1] - y[0]).norm() - 2.0 * r;
-        let omega = ProjectionOptions::default().over_relaxation;
-        let expected = (omega - 1.0) * ov + omega * 2.0 * r * opts.slack_rel;
-        assert!((gap - expected).abs() < 1e-14, "gap {gap:e}, expected {expected:e}");
     }
 
     #[test]
@@ -303,7 +301,6 @@ mod tests {
         let mut x = positions(&sys);
         // uncapped: one push to touching plus the slack
         let opts = ProjectionOptions {
-            over_relaxation: 1.0,
             step_cap_rel: 1.0,
             ..Default::default()
         };
@@ -334,20 +331,17 @@ mod tests {
         assert!(x.iter().all(|p| p.iter().all(|v| v.is_finite())));
     }
 
-    /// The size rule: the measured settings at the sizes they were measured
-    /// at, 1.95 and 5000 sweeps where every bench bed and chapter 6 bed lies.
+    /// The sweep cap: 5000 up to 50 across (every chapter 6 bed, every 3D
+    /// bed up to 1.25e5), then as L^2.
     #[test]
-    fn over_relaxation_and_sweep_cap_follow_the_bed_width() {
+    fn the_sweep_cap_follows_the_bed_width() {
         let o = ProjectionOptions::default();
         // L = 46 (the 2077 bed), 13 (3D 2000), 46 (3D 1e5): the floor
         for (n, d) in [(2077, 2), (2000, 3), (100_000, 3), (3, 2)] {
-            assert_eq!(o.for_bed(n, d), (1.95, 5000), "{n} in {d}D");
+            assert_eq!(o.sweep_cap(n, d), 5000, "{n} in {d}D");
         }
-        // L = 100, twice the reference: 2 - 0.05 / 2 = 1.975, 4 x 5000 sweeps
-        let (w, s) = o.for_bed(10_000, 2);
-        assert!((w - 1.975).abs() < 1e-12 && s == 20_000, "{w} {s}");
-        // L = 316: omega capped at 1.99, 5000 (316.2 / 50)^2 = 200 000 sweeps
-        let (w, s) = o.for_bed(100_000, 2);
-        assert!(w == 1.99 && s == 200_000, "{w} {s}");
+        // L = 100, twice the reference: 4 x 5000; L = 316: 5000 (316.2 / 50)^2
+        assert_eq!(o.sweep_cap(10_000, 2), 20_000);
+        assert_eq!(o.sweep_cap(100_000, 2), 200_000);
     }
 }
