@@ -32,6 +32,32 @@ fn seeds<'a>(all: &'a [Outcome], base: &str) -> Vec<&'a Outcome> {
         .collect()
 }
 
+/// How beta moves along the primary beds' jammed paths (athermal and 493 K,
+/// every seed): its range, the largest change between neighbouring
+/// states, and on how many paths it ends above where it started.
+fn path_spread(all: &[Outcome]) -> String {
+    let paths: Vec<Vec<f64>> = seeds(all, "primary_athermal")
+        .into_iter()
+        .chain(seeds(all, "primary_493K"))
+        .map(|c| c.path().iter().map(|p| p.beta.value).collect::<Vec<f64>>())
+        .filter(|b| b.len() >= 2)
+        .collect();
+    if paths.is_empty() {
+        return String::new();
+    }
+    let all_b = paths.iter().flatten();
+    let (lo, hi) = all_b.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &b| (l.min(b), h.max(b)));
+    let step = paths
+        .iter()
+        .flat_map(|b| b.windows(2).map(|w| (w[1] - w[0]).abs()))
+        .fold(0.0, f64::max);
+    let up = paths.iter().filter(|b| b.last() > b.first()).count();
+    format!(
+        ": over the {} primary paths (athermal and 493 K) it spans {lo:.2}-{hi:.2}, moves by up to {step:.2} between neighbouring states where the network rearranges, and ends above its value at jamming on {up} of them (beta_vs_stress.png)",
+        paths.len()
+    )
+}
+
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
@@ -221,7 +247,10 @@ pub fn write(md: &mut String, all: &[Outcome], o: &Options) {
             } else {
                 "differs"
             },
-            "A single beta depends on where along the jammed path it is read: near jamming the tail is exponential with beta ~1.2-1.5, deeper in it narrows (beta 2-3). The dissertation's figure was read at 8% of an unjammed deposit network, ours at the stated stress of a jammed one.".into(),
+            format!(
+                "A single beta depends on where along the jammed path it is read{}. The dissertation's figure was read at 8% of an unjammed deposit network, ours at the stated stress of a jammed one.",
+                path_spread(all)
+            ),
         );
     }
 
