@@ -24,15 +24,20 @@ fn bed(p: Packing<2>, thermal: Vec<WallThermal>) -> Bed<2> {
 }
 
 fn deposit_300() -> Packing<2> {
+    discs(300, 0.1, 3)
+}
+
+/// A polydisperse (R 3-5 mm) deposit of `count` discs on a floor `width_m` wide.
+fn discs(count: usize, width_m: f64, seed: u64) -> Packing<2> {
     deposit::<2>(&DepositionSpec {
-        count: 300,
-        width_m: vec![0.1],
+        count,
+        width_m: vec![width_m],
         sizes: SizeDistribution::Uniform {
             min_radius_m: 3e-3,
             max_radius_m: 5e-3,
         },
         material_fractions: vec![],
-        seed: 3,
+        seed,
     })
     .unwrap()
 }
@@ -141,17 +146,7 @@ fn a_lattice_that_cannot_fit_is_left_to_the_trust_region() {
 /// the slow, diffusive relaxation momentum exists to cut).
 #[test]
 fn momentum_reaches_an_overlap_free_bed_in_fewer_sweeps() {
-    let p = deposit::<2>(&DepositionSpec {
-        count: 1000,
-        width_m: vec![0.2],
-        sizes: SizeDistribution::Uniform {
-            min_radius_m: 3e-3,
-            max_radius_m: 5e-3,
-        },
-        material_fractions: vec![],
-        seed: 5,
-    })
-    .unwrap();
+    let p = discs(1000, 0.2, 5);
     let bc = BoundaryCondition::TopHot;
     let size = vec![p.box_size[0], p.box_size[1]];
     let to = bc.loads(&size, 0.06, 293.0, 393.0);
