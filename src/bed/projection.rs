@@ -158,6 +158,13 @@ pub fn project<const D: usize>(
             *b = now;
         }
         run += 1;
+        // the candidates for the positions this sweep starts from (the
+        // momentum moved them): a sweep that finds no overlap has then
+        // seen every pair that could overlap
+        if list.refresh(positions, radii) {
+            at_walls = near_walls(positions);
+            rep.rebuilds += 1;
+        }
         let (mut worst, mut total) = (0.0f64, 0.0f64);
         for &(m, k) in &list.pairs {
             if fixed[m] && fixed[k] {
@@ -213,10 +220,6 @@ pub fn project<const D: usize>(
                 return rep;
             }
             last_check = total;
-        }
-        if list.refresh(positions, radii) {
-            at_walls = near_walls(positions);
-            rep.rebuilds += 1;
         }
     }
     rep
