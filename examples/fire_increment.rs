@@ -5,7 +5,9 @@
 //! the trust region alone; from that state a further 0.5%, 1% and 2% of
 //! affine compaction is relaxed by FIRE (`FireOptions::before_trust_region`
 //! but to 1e-3 of the mean force) with each time-step rule, from the same
-//! start.
+//! start: one step for all at 0.85 of the Gershgorin bound, and a mass per
+//! particle (its contact stiffnesses) at 0.71 and 0.85 of it
+//! (docs/performance.md, "FIRE with per-particle masses").
 //!
 //!     cargo run --release --example fire_increment -- D N eps0 [eps0 ...]
 
@@ -16,9 +18,9 @@ use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::SizeDistribution;
 
 const RULES: [(&str, FireTimeStep); 3] = [
-    ("0.3/sqrt(k_max)", FireTimeStep::StiffestContact(0.3)),
-    ("1.0/sqrt(max sum k)", FireTimeStep::StiffestParticle(1.0)),
     ("1.2/sqrt(max sum k)", FireTimeStep::StiffestParticle(1.2)),
+    ("masses sum k, 1.0", FireTimeStep::ParticleMasses(1.0)),
+    ("masses sum k, 1.2", FireTimeStep::ParticleMasses(1.2)),
 ];
 
 fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
@@ -57,7 +59,7 @@ fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
             let opts = FireOptions {
                 time_step: *rule,
                 force_tolerance: 1e-3,
-                ..FireOptions::before_trust_region()
+                ..FireOptions::before_trust_region(D)
             };
             let c0 = hotpress::bench::thread_cpu_s();
             let r = relax(&bed.system, &mut pos, &radii, &loads, &fixed, &opts);

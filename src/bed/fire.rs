@@ -34,28 +34,52 @@ pub enum FireTimeStep {
     /// c / sqrt(largest sum of a particle's contact stiffnesses), the
     /// Gershgorin bound: the same margin in 2D and 3D.
     StiffestParticle(f64),
+    /// Each particle's own mass: the sum of its contact stiffnesses, made
+    /// again at every iteration (Jacobi preconditioning, floored at
+    /// `MASS_FLOOR` of the largest), and the step c in those units. The
+    /// Gershgorin bound of M^-1 K is 2 in every row, so c < sqrt(2) is
+    /// stable as above, and a lightly loaded particle moves at its own
+    /// pace instead of the stiffest one's. FIRE's mixing is then done in
+    /// the mass metric (|v|_M, |f|_M^-1: plain FIRE in the coordinates
+    /// M^(1/2) x).
+    ParticleMasses(f64),
 }
 
 impl FireOptions {
-    /// FIRE as the first stage of a loaded increment, the trust region
-    /// finishing (`Bed::jammed_fire`): to 1e-4 of the mean contact force
-    /// (15% faster than 1e-3 on 2000-particle 2D and 3D paths, the same
-    /// on the 2077 bed and 2D 1e4, 1e-5 no faster than 1e-4:
-    /// docs/performance.md, "FIRE before the trust region") within a
-    /// budget of 1e6 iterations, the step 0.85 of the Gershgorin bound
-    /// (half the iterations of `StiffestContact(0.3)` in 2D, 3/4 in 3D).
+    /// FIRE as the first stage of a loaded increment of a bed of dimension
+    /// `d`, the trust region finishing (`Bed::jammed_fire`): to 1e-4 of the
+    /// mean contact force (15% faster than 1e-3 on 2000-particle 2D and 3D
+    /// paths, the same on the 2077 bed and 2D 1e4, 1e-5 no faster than
+    /// 1e-4: docs/performance.md, "FIRE before the trust region") within a
+    /// budget of 1e6 iterations.
+    ///
+    /// The step: in 2D one for all at 0.85 of the Gershgorin bound
+    /// (`StiffestParticle(1.2)`, half the iterations of
+    /// `StiffestContact(0.3)`); in 3D each particle with its own mass
+    /// (`ParticleMasses(1.2)`): on fixed loaded increments of 2000 spheres
+    /// 2.0x fewer iterations than `StiffestParticle(1.2)`, on the 2000-sphere
+    /// path 3.2x, on the 4000-sphere cube 1.5x (1.26x of its CPU). In 2D the
+    /// masses saved 15-20% on fixed increments but took more FIRE and
+    /// trust-region iterations on both whole paths measured (2000 and 1e4
+    /// discs), so 2D keeps the one step (docs/performance.md, "FIRE with
+    /// per-particle masses").
+    ///
     /// The budget was 1e5: the jamming increment of a 4000-sphere cube ran
     /// FIRE to it and then 1892 trust-region iterations (374 s CPU); FIRE
     /// converges there in 2.25e5 iterations and the trust region finishes
     /// in 24 (73 s). An iteration of FIRE costs a force evaluation, one of
     /// the trust region a factorisation (docs/performance.md, "FIRE's
     /// budget").
-    pub fn before_trust_region() -> Self {
+    pub fn before_trust_region(d: usize) -> Self {
         FireOptions {
             force_tolerance: 1e-4,
             overlap_tolerance: 1e-6,
             max_iterations: 1_000_000,
-            time_step: FireTimeStep::StiffestParticle(1.2),
+            time_step: if d == 3 {
+                FireTimeStep::ParticleMasses(1.2)
+            } else {
+                FireTimeStep::StiffestParticle(1.2)
+            },
         }
     }
 }
@@ -81,6 +105,13 @@ pub struct FireReport {
     pub jammed: bool,
     pub converged: bool,
 }
+
+/// The smallest mass of `FireTimeStep::ParticleMasses`, relative to the
+/// largest: a particle with no or only grazing contacts would otherwise
+/// take unbounded steps (the step cap still holds it). 1e-3 and 1e-1 gave
+/// the same iterations within 5% on the 2D fixed increments of
+/// docs/performance.md ("FIRE with per-particle masses").
+const MASS_FLOOR: f64 = 1e-2;
 
 /// Relaxes `positions` (absolute, per particle) with walls at `loads`,
 /// radii `radii`; particles with `fixed[i]` do not move.
@@ -113,6 +144,8 @@ pub fn relax<const D: usize>(
     // per particle: the sum of its contacts' stiffnesses (Gershgorin)
     let mut k_sum = vec![0.0f64; n];
     let mut f = vec![Vector::<D>::zeros(); n];
+    // unit masses but with `FireTimeStep::ParticleMasses`
+    let mut mass = vec![1.0f64; n];
     let (f_inc, f_dec, alpha0, f_alpha, n_min) = (1.1, 0.5, 0.1, 0.99, 5usize);
     let mut alpha = alpha0;
     let mut since_neg = 0usize;
@@ -190,23 +223,32 @@ pub fn relax<const D: usize>(
         if it == opts.max_iterations {
             break;
         }
-        // unit masses: the stable explicit step is 2/sqrt(lambda_max)
+        // the stable explicit step is 2/sqrt(lambda_max of M^-1 K)
+        let k_top = k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
         let dt_stable = match opts.time_step {
             FireTimeStep::StiffestContact(c) => c / k_max.max(f64::MIN_POSITIVE).sqrt(),
-            FireTimeStep::StiffestParticle(c) => c / k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE).sqrt(),
+            FireTimeStep::StiffestParticle(c) => c / k_top.sqrt(),
+            FireTimeStep::ParticleMasses(c) => c,
         };
+        if let FireTimeStep::ParticleMasses(_) = opts.time_step {
+            let floor = MASS_FLOOR * k_top;
+            for (m, k) in mass.iter_mut().zip(&k_sum) {
+                *m = k.max(floor);
+            }
+        }
         if dt == 0.0 {
             dt = 0.2 * dt_stable;
         }
         dt_max = dt_stable.max(dt_max * 0.0 + dt_stable);
         // FIRE mixing
         let p: f64 = (0..n).map(|i| f[i].dot(&v[i])).sum();
-        let vn = v.iter().map(|x| x.norm_squared()).sum::<f64>().sqrt();
-        let fnorm = f.iter().map(|x| x.norm_squared()).sum::<f64>().sqrt();
+        // the norms of the mass metric: |v|_M and |f|_M^-1
+        let vn = (0..n).map(|i| mass[i] * v[i].norm_squared()).sum::<f64>().sqrt();
+        let fnorm = (0..n).map(|i| f[i].norm_squared() / mass[i]).sum::<f64>().sqrt();
         if p > 0.0 {
             if fnorm > 0.0 {
                 for i in 0..n {
-                    v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / fnorm);
+                    v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / (fnorm * mass[i]));
                 }
             }
             since_neg += 1;
@@ -228,7 +270,7 @@ pub fn relax<const D: usize>(
             if fixed[i] {
                 continue;
             }
-            v[i] += f[i] * dt;
+            v[i] += f[i] * (dt / mass[i]);
             let mut dx = v[i] * dt;
             let l = dx.norm();
             if l > step_cap {
