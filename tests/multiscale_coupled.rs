@@ -242,8 +242,9 @@ fn the_interface_at_a_microkelvin_stops_at_round_off_and_matches_the_full_chain(
     );
     // stopped at the floor (the step is above the tolerance) long before the limit (100)
     assert!(rep.iterations <= 20 && rep.residual > o.tolerance && rep.residual < 1e-4, "{rep:?}");
-    // measured 5.9e-6 and 5.0e-6: the rod's model error at this load (the
-    // teflon twin: 3.2e-6) plus ~1e-6 of round-off; 1e-5 bounds both
+    // measured 3.9e-6 and 4.0e-6 (5.2e-6 before the floor counted the rod's
+    // cells): the rod's model error at this load (the teflon twin: 3.2e-6)
+    // plus ~1e-6 of round-off; 1e-5 bounds both
     assert!(el <= 1e-5 && er <= 1e-5, "{el:.2e} {er:.2e}");
 }
 
@@ -260,8 +261,10 @@ fn a_microkelvin_cell_runs_through_the_driver_and_matches_the_full_chain() {
     let full = setup::run_full(&c).unwrap();
     let e = setup::errors(&c, &r, &full);
     println!("stress {:.2e}, heat flow {:.2e}", e.stress_rel, e.heat_flow_rel);
-    // measured 6.1e-6 and 3.0e-6 (the test above: the rod's model error at
-    // this load plus ~1e-6 of round-off); 1e-5 bounds both
+    // measured 6.1e-6 and 6.8e-6 (the test above: the rod's model error at
+    // this load plus round-off; 3.9e-6 and 1.1e-6 before the floor counted
+    // the rod's cells, which stopped an iteration later: 6.8e-6 of the
+    // zones' 0.1 uK drop is 12 ulps of 293 K); 1e-5 bounds both
     assert!(
         e.stress_rel <= 1e-5 && e.heat_flow_rel <= 1e-5,
         "{:.2e} {:.2e}",
@@ -316,11 +319,12 @@ fn zone_derivatives_give_the_answer_of_differences() {
 /// (aluminium, N = 1e5, eps = 0, Delta T = 1e-6 K, auto zones with the
 /// options and the 100-cell rod `hotpress couple` uses): the displacement
 /// cycles by 1.4e-6 of its scale against the tolerance 1e-6, above the
-/// floor the scheme estimates, and the run failed after 200 iterations; the
-/// cycle test (schemes.rs) stops it, and the answer matches the full chain.
+/// floor the scheme estimated then, and the run failed after 200
+/// iterations; the cycle test (schemes.rs) stopped it, and since the floor
+/// counts the rod's cells the floor stops it first (7 iterations instead of
+/// 8 on the cycling layout); the answer matches the full chain.
 /// 1e-5: the rod's model error at this load plus round-off (the ss304 twin
-/// above). (With a 2000-cell rod the cycle is 1.6e-5 wide, more than the
-/// test accepts, and the run fails as before: the width is the rod's.)
+/// above). (With a 2000-cell rod the cycle is 20x wider: the test below.)
 #[test]
 fn an_interface_cycling_at_round_off_stops_and_matches_the_full_chain() {
     let mut c = case("aluminium", 100_000, 0.0, 1e-6);
@@ -344,4 +348,69 @@ fn an_interface_cycling_at_round_off_stops_and_matches_the_full_chain() {
     let e = setup::errors(&c, &r, &full);
     println!("zones {},{}: {e:?}", r.result.left_particles, r.result.right_particles);
     assert!(e.stress_rel <= 1e-5 && e.heat_flow_rel <= 1e-5, "{e:?}");
+}
+
+/// The same microkelvin cell with a 2000-cell rod (`rod_cells_max = 2000`,
+/// `hotpress couple ... --rod-cells 2000`). The width of the round-off
+/// 2-cycle is the rod's: it gives its end heat flow as G_cell (T_0 - T_1)
+/// of absolute nodal temperatures, G_cell = cells x its conductance, so the
+/// heat flow is a staircase of steps G_cell ulp(293 K), and the interface
+/// temperature 2-cycles by 325 ulps (16 with 100 cells), the displacement
+/// by 2.7e-5 of its scale (1.4e-6 with 100). Before the floor counted the
+/// rod's cells (schemes.rs, `roundoff_floor`) this failed in both forms
+/// below after 200 iterations ("scaled residual 1.579e-5 > tolerance
+/// 1.0e-6" with auto zones, 2.731e-5 with the zones fixed), the cycle
+/// being 16x and 27x the tolerance, beyond the cycle test's 2x.
+///
+/// - auto zones: converges, and the answer is the full chain's to 1e-5,
+///   the bound of the 100-cell test above (measured 0: the indicator grows
+///   the zones to the whole chain, as it does with 100 cells);
+/// - the layout that cycled (25916 + 25916 particles, the auto zones' first
+///   growth), zones fixed: stops at the round-off floor in a few iterations,
+///   at the answer of the same layout with a 100-cell rod to 1e-4. Measured
+///   1.8e-5 in stress and 2.8e-5 in heat flow. The two rods'
+///   discretisations differ by less than 1e-5 (100 against 500 cells:
+///   2.4e-6 and 8.4e-6); the rest is where on the rod's staircase the
+///   iterate stopped: within the cycle, whose 325 ulps of T (1.85e-11 K)
+///   are 7e-5 of the zones' temperature drop (0.27 uK; the heat flow is
+///   proportional to it) and 4e-5 of the mean rise (0.5 uK; the thermal
+///   force is): 1e-4 bounds both. (Against
+///   the full chain this layout is 2.8e-2 off in stress: the rod's model
+///   error, which is why the auto zones grow.)
+///
+/// ~1 s in release, as scripts/test runs the tests.
+#[test]
+fn a_2000_cell_rod_cycling_at_round_off_stops_at_the_floor_and_matches() {
+    let mut c = case("aluminium", 100_000, 0.0, 1e-6);
+    c.rod_cells_max = 2000;
+    let o = DriverOptions {
+        interface_tolerance: 1e-6,
+        max_iterations: 200,
+        ..opts(Scheme::Newton)
+    };
+    let auto = Zones::Auto {
+        tolerance: 0.01,
+        start: 16,
+    };
+    let r = setup::run_coupled(&c, ComponentBackend::InProcess, auto, o).unwrap();
+    let full = setup::run_full(&c).unwrap();
+    let e = setup::errors(&c, &r, &full);
+    println!("auto: zones {},{}: {e:?}", r.result.left_particles, r.result.right_particles);
+    assert!(e.stress_rel <= 1e-5 && e.heat_flow_rel <= 1e-5, "{e:?}");
+
+    let zones = Zones::Fixed(25_916, 25_916);
+    let a = setup::run_coupled(&c, ComponentBackend::InProcess, zones, o).unwrap();
+    let step = &a.result.steps[0];
+    assert!(step.roundoff_floor && step.interface_iterations <= 20, "{step:?}");
+    c.rod_cells_max = 100;
+    let b = setup::run_coupled(&c, ComponentBackend::InProcess, zones, o).unwrap();
+    let (es, eq) = (
+        (a.stress_pa - b.stress_pa).abs() / b.stress_pa,
+        (a.heat_flow_w - b.heat_flow_w).abs() / b.heat_flow_w.abs(),
+    );
+    println!(
+        "fixed: {} iterations, step {:.3e}; 2000 against 100 cells: stress {es:.2e}, heat flow {eq:.2e}",
+        step.interface_iterations, step.residual
+    );
+    assert!(es <= 1e-4 && eq <= 1e-4, "{es:.2e} {eq:.2e}");
 }

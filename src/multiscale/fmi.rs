@@ -179,5 +179,6 @@ pub fn rod(fmu: &Arc<Fmu>, name: &str, p: &RodParameters) -> Result<FmiComponent
     i.set_by_name("T_ref", &format!("{:e}", p.t_ref_k)).map_err(e)?;
     i.set_by_name("model", p.model).map_err(e)?;
     i.initialize(0.0, None).map_err(e)?;
-    Ok(with_validity(FmiComponent::with_bindings(name, i, &ROD_BINDINGS)?))
+    // the rod FMU is the library's rod: its end heat flow is differenced over one of its cells
+    Ok(with_validity(FmiComponent::with_bindings(name, i, &ROD_BINDINGS)?).with_heat_flow_roundoff_gain(p.cells as f64))
 }

@@ -264,6 +264,12 @@ impl InterfaceComponent for RodComponent {
             .as_ref()
             .map(|s| s.nodes.iter().map(|n| [n.x_m, n.displacement_m, n.temperature_k]).collect()))
     }
+
+    /// The end heat flow is G_cell (T_0 - T_1), G_cell = cells x the rod's
+    /// conductance (continuum/solver.rs), of absolute nodal temperatures.
+    fn heat_flow_roundoff_gain(&self) -> Option<f64> {
+        Some(self.rod.spec().cells as f64)
+    }
 }
 
 /// Validity warnings as the coupled result carries them: "kind: message".

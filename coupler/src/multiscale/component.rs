@@ -80,4 +80,15 @@ pub trait InterfaceComponent {
     fn warnings(&mut self) -> Result<Vec<String>> {
         Ok(Vec::new())
     }
+    /// How much the round-off of the end heat flows is amplified: the
+    /// conductance they are differenced over over the body's whole
+    /// conductance. A rod of M equal cells gives its end heat flow as
+    /// G_cell (T_0 - T_1) with G_cell = M G, so an ulp of a nodal
+    /// temperature moves it as much as M ulps of an end temperature do
+    /// (the Newton interface scheme's round-off floor, schemes.rs). None
+    /// (the default): no amplification known beyond the ulps of the
+    /// temperatures themselves.
+    fn heat_flow_roundoff_gain(&self) -> Option<f64> {
+        None
+    }
 }

@@ -54,6 +54,8 @@ pub struct FmiComponent {
     pending: Vec<(Port, f64)>,
     restored: bool,
     replay: Option<Vec<(Port, f64)>>,
+    /// `heat_flow_roundoff_gain`, as the one who built the instance knows it.
+    heat_roundoff_gain: Option<f64>,
 }
 
 /// The log line's prefix of a validity message (`LogSink`'s "[status] category: ").
@@ -104,6 +106,7 @@ impl FmiComponent {
             pending: Vec::new(),
             restored: false,
             replay: None,
+            heat_roundoff_gain: None,
         })
     }
 
@@ -116,6 +119,13 @@ impl FmiComponent {
     /// flag would otherwise send those too) and returns its messages.
     pub fn with_validity_logging(mut self, category: &str, quiet: &[&str]) -> Self {
         self.validity = Some((category.to_string(), quiet.iter().map(|q| q.to_string()).collect()));
+        self
+    }
+
+    /// Reports `gain` as the heat flows' round-off amplification (a rod FMU:
+    /// its cell count; [`InterfaceComponent::heat_flow_roundoff_gain`]).
+    pub fn with_heat_flow_roundoff_gain(mut self, gain: f64) -> Self {
+        self.heat_roundoff_gain = Some(gain);
         self
     }
 
@@ -256,6 +266,10 @@ impl InterfaceComponent for FmiComponent {
             .map_err(|e| self.err(e))?;
         replayed?;
         Ok(self.warnings.clone())
+    }
+
+    fn heat_flow_roundoff_gain(&self) -> Option<f64> {
+        self.heat_roundoff_gain
     }
 }
 

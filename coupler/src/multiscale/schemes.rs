@@ -193,6 +193,8 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
             let mut last_step = f64::INFINITY;
             // the previous step, in the unknowns' scales, if a fresh Jacobian made it (the cycle test)
             let mut prev_dz: Option<Vec<f64>> = None;
+            // the rod's heat flows' round-off amplification (its cell count)
+            let rod_gain = p.rod.heat_flow_roundoff_gain().unwrap_or(0.0);
             for it in 1..=o.max_iterations {
                 let eval = p.zone_fluxes(x).and_then(|z| p.residual_parts(&z, x).map(|r| (z, r)));
                 let (zone, r) = match eval {
@@ -235,7 +237,7 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                     j[i + 1][i] += m[2];
                     j[i + 1][i + 1] += m[3];
                 }
-                let floor = roundoff_floor(&j, x);
+                let floor = roundoff_floor(&j, &jz, rod_j.as_deref().expect("made above"), x, rod_gain);
                 // columns in the unknowns' scales, rows equilibrated (forces and
                 // heat flows differ by many orders of magnitude)
                 let mut rhs: Vec<f64> = r.iter().map(|a| -a).collect();
@@ -277,9 +279,12 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
                 // the iterate cycles between two points, which smooth fluxes
                 // and exact slopes cannot make; the balance is at the
                 // components' round-off, to the cycle's width. It ends at the
-                // cycle's midpoint. (Aluminium, N = 1e5, eps = 0, 1e-6 K: u
-                // cycles by 1.4e-6 of its scale, 30x the floor estimated
-                // above; docs/multiscale.md, "Not done".)
+                // cycle's midpoint. A cycle wider than 2x the tolerance and
+                // than the floor is refused: it can be Newton jumping a
+                // contact that opens and closes. (The round-off cycles met so
+                // far, aluminium, N = 1e5, eps = 0, 1e-6 K, rods of 100 to
+                // 2000 cells, are inside the floor since it counts the rod's
+                // cells: `roundoff_floor`; docs/multiscale.md, "Schemes".)
                 let cycling = fresh
                     && !contracted
                     && last <= CYCLE_NEAR_TOLERANCE * o.tolerance
@@ -316,28 +321,61 @@ pub fn solve(p: &mut InterfaceProblem, x: &mut [f64], o: &SchemeOptions, step: u
 /// wider than this is reported as a failure.
 const CYCLE_NEAR_TOLERANCE: f64 = 2.0;
 
-/// Round-off floor of each interface unknown (same units as x): a
-/// temperature is known to its ulps, and a displacement no better than the
-/// displacement whose force balances that of a temperature's ulps (the
-/// force row of J: dr/dT over dr/du). 64 ulps: the components' fluxes sum
-/// round-off over every particle and node. Below the floor only where the
-/// load itself is at round-off (1e-6 K of blocked expansion at eps = 0).
-fn roundoff_floor(j: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
-    let ulps = |v: f64| 64.0 * f64::EPSILON * v.abs();
-    (0..x.len())
-        .map(|k| {
-            // unknowns come in (u, T) pairs, force row first
-            let i = k - k % 2;
-            let t = ulps(x[i + 1]);
-            if k % 2 == 1 {
-                t
-            } else if j[i][i] != 0.0 {
-                t * (j[i][i + 1] / j[i][i]).abs()
-            } else {
-                0.0
-            }
-        })
-        .collect()
+/// Round-off floor of each interface unknown (same units as x): how far
+/// from the balance an iterate can be that round-off alone keeps Newton
+/// from seeing. Unknowns come in (u, T) pairs, force row first; `j` is the
+/// whole Jacobian, `jz` the zones' 2x2 blocks (dF/du, dF/dT, dQ/du, dQ/dT)
+/// and `rod_j` the rod's part (d residual / dx with the zones held, so
+/// minus the rod's force and plus its heat flow), unscaled.
+///
+/// Temperature: 64 ulps of itself (the components' fluxes sum round-off
+/// over every particle and node), plus the rod's heat flow round-off as a
+/// temperature: the rod gives its end heat flow as G_cell (T_0 - T_1) of
+/// absolute nodal temperatures, G_cell = `rod_gain` (its cells) x its
+/// whole conductance G (|dQ_rod/dT_end|, from `rod_j`), so the heat flow
+/// is a staircase in the end temperature, steps of G_cell ulp(T) every
+/// cells ulps; 2 ulps of T_1 (its rounding and that of the last Newton
+/// correction; the staircase measured 1.4 G_cell ulp peak to peak), over
+/// the heat row's slope |dr_Q/dT|. At 293 K: G_cell / |dr_Q/dT| ~ 31 for a
+/// 100-cell rod, ~620 for a 2000-cell one (aluminium, N = 1e5, eps = 0,
+/// 1e-6 K; its 2-cycle at round-off is 16 and 325 ulps of T wide).
+///
+/// Displacement: the displacement whose force balances the force the
+/// temperatures' floors can make, each component's on its own: the sum of
+/// |dF/dT| of the zone and of the rod at every temperature of the force
+/// row, times that temperature's floor, over |dr_F/du|. Not the net dr_F/dT
+/// of J, in which the zone's and the rod's thermal forces cancel (to 1/60
+/// at eps = 0): their round-off does not, a zone's force follows a change
+/// of its end temperature of a few hundred ulps only coarsely (measured:
+/// flat below 1e-12 K, a tenth of its derivative to 1e-10 K), and the
+/// rod's force moves with the other interface's temperature, which a
+/// single interface's dr_F/dT leaves out.
+///
+/// Below the floor only where the load itself is at round-off (1e-6 K of
+/// blocked expansion at eps = 0): at ordinary loads the floor is ulps of
+/// the temperatures against a tolerance times scales of whole kelvins, and
+/// never reached. Nothing here widens with the step or the tolerance, so a
+/// cycle of a contact opening and closing (steps of the load's size) is
+/// not inside it.
+fn roundoff_floor(j: &[Vec<f64>], jz: &[[f64; 4]], rod_j: &[Vec<f64>], x: &[f64], rod_gain: f64) -> Vec<f64> {
+    let ulp = |v: f64| f64::EPSILON * v.abs();
+    let n = x.len();
+    let mut floor = vec![0.0; n];
+    for i in (0..n).step_by(2) {
+        let t = ulp(x[i + 1]);
+        let heat_slope = j[i + 1][i + 1].abs();
+        let rod_heat = 2.0 * rod_gain * rod_j[i + 1][i + 1].abs() * t;
+        floor[i + 1] = 64.0 * t + if heat_slope > 0.0 { rod_heat / heat_slope } else { 0.0 };
+    }
+    for i in (0..n).step_by(2) {
+        if j[i][i] == 0.0 {
+            continue;
+        }
+        let zone_force = jz[i / 2][1].abs() * floor[i + 1];
+        let rod_force: f64 = (1..n).step_by(2).map(|k| rod_j[i][k].abs() * floor[k]).sum();
+        floor[i] = (zone_force + rod_force) / j[i][i].abs();
+    }
+    floor
 }
 
 /// Leaves every component solved at x (the state the next step starts from).
@@ -396,5 +434,23 @@ mod tests {
         let x = gauss(vec![vec![0.0, 2.0], vec![3.0, 1.0]], vec![4.0, 5.0]).unwrap();
         assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15);
         assert!(gauss(vec![vec![1.0, 2.0], vec![2.0, 4.0]], vec![1.0, 2.0]).is_none());
+    }
+
+    /// One interface whose zone's and rod's thermal forces nearly cancel in
+    /// J (2.0 - 1.9): u's floor takes both, and T's the rod's cells.
+    #[test]
+    fn the_floor_counts_the_rods_cells_and_each_thermal_force() {
+        let jz = [[-1.0, 2.0, 0.0, -3.0]];
+        let rod_j = vec![vec![-1.0, -1.9], vec![0.0, -1.0]];
+        let j = vec![vec![-2.0, 0.1], vec![0.0, -4.0]];
+        let x = [0.0, 256.0];
+        let t = 256.0 * f64::EPSILON;
+        let f = roundoff_floor(&j, &jz, &rod_j, &x, 0.0);
+        assert_eq!(f[1], 64.0 * t);
+        assert!((f[0] - (2.0 + 1.9) * 64.0 * t / 2.0).abs() <= 1e-15 * f[0]);
+        // 100 cells: 2 ulps of G_cell = 100 |dQ_rod/dT| over |dr_Q/dT| = 4
+        let f = roundoff_floor(&j, &jz, &rod_j, &x, 100.0);
+        assert!((f[1] - 114.0 * t).abs() <= 1e-15 * f[1]);
+        assert!((f[0] - 3.9 * 114.0 * t / 2.0).abs() <= 1e-15 * f[0]);
     }
 }
