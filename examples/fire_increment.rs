@@ -59,7 +59,7 @@ fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
             let opts = FireOptions {
                 time_step: *rule,
                 force_tolerance: 1e-3,
-                ..FireOptions::before_trust_region(D)
+                ..FireOptions::before_trust_region()
             };
             let c0 = hotpress::bench::thread_cpu_s();
             let r = relax(&bed.system, &mut pos, &radii, &loads, &fixed, &opts);

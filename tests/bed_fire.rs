@@ -1,7 +1,7 @@
-//! FIRE with a mass per particle (`FireTimeStep::ParticleMasses`, the
-//! default before the trust region) against one step for all
-//! (`StiffestParticle`): the same equilibrium, and the soft particles no
-//! longer wait for the stiff ones.
+//! FIRE with a mass per particle (`FireTimeStep::ParticleMasses`, an
+//! option) against one step for all (`StiffestParticle`, the default
+//! before the trust region): the same equilibrium, and the soft particles
+//! no longer wait for the stiff ones.
 //!
 //! The case has a closed answer: a square (2D) or simple cubic (3D) lattice
 //! compressed uniaxially is independent chains (tests/bed_lattice.rs), here
@@ -71,7 +71,7 @@ fn relaxed<const D: usize>(rule: FireTimeStep) -> (FireReport, Vec<Vector<D>>, B
     let opts = FireOptions {
         time_step: rule,
         force_tolerance: 1e-9,
-        ..FireOptions::before_trust_region(D)
+        ..FireOptions::before_trust_region()
     };
     let fixed = vec![false; pos.len()];
     let rep = relax(&bed.system, &mut pos, &bed.radii(), &loads, &fixed, &opts);

@@ -41,28 +41,28 @@ pub enum FireTimeStep {
     /// stable as above, and a lightly loaded particle moves at its own
     /// pace instead of the stiffest one's. FIRE's mixing is then done in
     /// the mass metric (|v|_M, |f|_M^-1: plain FIRE in the coordinates
-    /// M^(1/2) x).
+    /// M^(1/2) x). The velocity is kept when the mass changes, so a
+    /// contact that closes raises the particle's kinetic energy: not
+    /// dissipative, unlike the rest of FIRE (not measured whether it
+    /// matters; docs/performance.md, "FIRE with per-particle masses").
     ParticleMasses(f64),
 }
 
 impl FireOptions {
-    /// FIRE as the first stage of a loaded increment of a bed of dimension
-    /// `d`, the trust region finishing (`Bed::jammed_fire`): to 1e-4 of the
-    /// mean contact force (15% faster than 1e-3 on 2000-particle 2D and 3D
-    /// paths, the same on the 2077 bed and 2D 1e4, 1e-5 no faster than
-    /// 1e-4: docs/performance.md, "FIRE before the trust region") within a
-    /// budget of 1e6 iterations.
+    /// FIRE as the first stage of a loaded increment, the trust region
+    /// finishing (`Bed::jammed_fire`): to 1e-4 of the mean contact force
+    /// (15% faster than 1e-3 on 2000-particle 2D and 3D paths, the same
+    /// on the 2077 bed and 2D 1e4, 1e-5 no faster than 1e-4:
+    /// docs/performance.md, "FIRE before the trust region") within a
+    /// budget of 1e6 iterations, the step 0.85 of the Gershgorin bound
+    /// (half the iterations of `StiffestContact(0.3)` in 2D, 3/4 in 3D).
     ///
-    /// The step: in 2D one for all at 0.85 of the Gershgorin bound
-    /// (`StiffestParticle(1.2)`, half the iterations of
-    /// `StiffestContact(0.3)`); in 3D each particle with its own mass
-    /// (`ParticleMasses(1.2)`): on fixed loaded increments of 2000 spheres
-    /// 2.0x fewer iterations than `StiffestParticle(1.2)`, on the 2000-sphere
-    /// path 3.2x, on the 4000-sphere cube 1.5x (1.26x of its CPU). In 2D the
-    /// masses saved 15-20% on fixed increments but took more FIRE and
-    /// trust-region iterations on both whole paths measured (2000 and 1e4
-    /// discs), so 2D keeps the one step (docs/performance.md, "FIRE with
-    /// per-particle masses").
+    /// A mass per particle (`ParticleMasses(1.2)`) took 2.0x fewer
+    /// iterations than this on fixed 3D increments and 1.2x fewer in 2D,
+    /// and less CPU on three 3D paths, but more on both 2D paths measured
+    /// and 2.2x the CPU over the chapter 6 report's six cubes (one 7.5x):
+    /// not the default (docs/performance.md, "FIRE with per-particle
+    /// masses").
     ///
     /// The budget was 1e5: the jamming increment of a 4000-sphere cube ran
     /// FIRE to it and then 1892 trust-region iterations (374 s CPU); FIRE
@@ -70,16 +70,12 @@ impl FireOptions {
     /// in 24 (73 s). An iteration of FIRE costs a force evaluation, one of
     /// the trust region a factorisation (docs/performance.md, "FIRE's
     /// budget").
-    pub fn before_trust_region(d: usize) -> Self {
+    pub fn before_trust_region() -> Self {
         FireOptions {
             force_tolerance: 1e-4,
             overlap_tolerance: 1e-6,
             max_iterations: 1_000_000,
-            time_step: if d == 3 {
-                FireTimeStep::ParticleMasses(1.2)
-            } else {
-                FireTimeStep::StiffestParticle(1.2)
-            },
+            time_step: FireTimeStep::StiffestParticle(1.2),
         }
     }
 }

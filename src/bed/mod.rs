@@ -276,7 +276,7 @@ impl<const D: usize> Bed<D> {
                 ..Default::default()
             },
             fire: FireOptions::default(),
-            jammed_fire: Some(FireOptions::before_trust_region(D)),
+            jammed_fire: Some(FireOptions::before_trust_region()),
             relaxation: Relaxation::TrustRegion,
             trust_region: TrustRegionOptions::default(),
             projection: Some(ProjectionOptions::default()),
