@@ -155,3 +155,26 @@ fn closed_forms_have_the_limits_of_section_5_3() {
         max_relative = 1e-9
     );
 }
+
+#[test]
+fn a_long_fine_rod_converges_to_the_closed_form() {
+    // 99 900 particles of 3.175 mm (634 m) in 2000 cells at eps = 0.1 and a
+    // uniform temperature: the compatibility row sums 2000 terms of ~0.03 m
+    // to ~63 m against a tolerance of 1e-12 m (its scale is capped at 1 m).
+    // A plain sum drifted by ~5e-12 m with s, and Newton cycled at that
+    // level until its iteration cap (the rod of `hotpress couple
+    // --particles 100000 --strain 0.1 --rod-cells 2000` failed so); the
+    // compensated sum is good to a few ulps of the total, and the answer
+    // is the closed form's to the round-off of a few Newton steps (1e-10,
+    // as for the short rods above)
+    for cells in [100usize, 2000] {
+        let s = RodSpec::for_chain(
+            &ChainSpec::new(Material::ss304(), 99_900, 3.175e-3),
+            cells,
+            ExpansionModel::Conventional,
+        );
+        let r = continuum::solve(s.clone(), &RodBoundary::strain(&s, 0.1, 293.0, 293.0)).unwrap_or_else(|e| panic!("{cells} cells: {e}"));
+        let l = loading(&s, 0.1, 293.0, 293.0);
+        assert_relative_eq!(r.stress_pa, closed_form::conventional_stress(&l).unwrap(), max_relative = 1e-10);
+    }
+}

@@ -117,6 +117,34 @@ pub(super) struct Problem<'a> {
     pub s_target: Option<f64>,
 }
 
+/// A sum with Neumaier's compensation (Kahan's, robust to terms larger than
+/// the running sum): the error is ~2 ulps of the total plus O(n eps^2) of
+/// the terms' magnitudes, where a plain sum's grows with the count.
+struct Neumaier {
+    sum: f64,
+    carry: f64,
+}
+
+impl Neumaier {
+    fn new(first: f64) -> Self {
+        Neumaier { sum: first, carry: 0.0 }
+    }
+
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.carry += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+
+    fn total(&self) -> f64 {
+        self.sum + self.carry
+    }
+}
+
 /// Residual and analytic Jacobian at (t, s); `cl` are the cell laws at t.
 pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut Linearised) -> Result<()> {
     let (spec, bc, h) = (p.spec, p.bc, p.h);
@@ -190,7 +218,12 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
         *rs_scale = st.max(1e-300);
         *rs_floor = ulps * st.abs();
     } else {
-        let mut sum = p.shortening;
+        // compensated (Neumaier) sum: the row adds one term per cell, and a
+        // plain sum of a 2000-cell rod's (0.04 m each, 80 m in all at eps =
+        // 0.1) drifted by 5e-12 m, 40x the floor below, so Newton cycled
+        // there without converging; compensated, its error is a few ulps of
+        // the total whatever the cells
+        let mut sum = Neumaier::new(p.shortening);
         let mut sb = 0.0;
         let mut amax = 0.0f64;
         // the thermal strain a(theta) is a function of theta = T_mid - T_ref,
@@ -199,7 +232,7 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
         // the 1e-12 tolerance, and the row cannot get below it
         let mut floor = ulps * p.shortening.abs();
         for (e, c) in cl.iter().enumerate() {
-            sum += h * (c.a - c.b * s);
+            sum.add(h * (c.a - c.b * s));
             sb += h * c.b;
             amax = amax.max(c.a.abs());
             let d = 0.5 * h * (c.da - c.db * s);
@@ -208,7 +241,7 @@ pub(super) fn assemble(p: &Problem, t: &[f64], s: f64, cl: &[CellLaw], lin: &mut
             let t_mid = 0.5 * (t[e] + t[e + 1]);
             floor += h * ((c.da - c.db * s).abs() * ulps * t_mid.abs() + ulps * (c.a.abs() + (c.b * s).abs()));
         }
-        *rs = sum;
+        *rs = sum.total();
         *dss = -sb;
         *rs_scale = rs_scale.min(spec.length_m * (s.abs() + amax) + p.shortening.abs()).max(1e-300);
         *rs_floor = floor;
