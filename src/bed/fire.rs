@@ -43,8 +43,9 @@ pub enum FireTimeStep {
     /// the mass metric (|v|_M, |f|_M^-1: plain FIRE in the coordinates
     /// M^(1/2) x). The velocity is kept when the mass changes, so a
     /// contact that closes raises the particle's kinetic energy: not
-    /// dissipative, unlike the rest of FIRE (not measured whether it
-    /// matters; docs/performance.md, "FIRE with per-particle masses").
+    /// dissipative, unlike the rest of FIRE. Keeping the momentum instead
+    /// was tried and did not make the masses pay on the chapter 6 cubes
+    /// (docs/performance.md, "FIRE with per-particle masses").
     ParticleMasses(f64),
 }
 
