@@ -141,7 +141,7 @@ pub fn relax<const D: usize>(
     // per particle: the sum of its contacts' stiffnesses (Gershgorin)
     let mut k_sum = vec![0.0f64; n];
     let mut f = vec![Vector::<D>::zeros(); n];
-    // unit masses but with `FireTimeStep::ParticleMasses`
+    // 1 for every particle, except with `FireTimeStep::ParticleMasses`
     let mut mass = vec![1.0f64; n];
     let (f_inc, f_dec, alpha0, f_alpha, n_min) = (1.1, 0.5, 0.1, 0.99, 5usize);
     let mut alpha = alpha0;
@@ -221,14 +221,15 @@ pub fn relax<const D: usize>(
             break;
         }
         // the stable explicit step is 2/sqrt(lambda_max of M^-1 K)
-        let k_top = k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+        // only the rules that use it pay for this pass (not StiffestContact's driven beds)
+        let k_top = || k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
         let dt_stable = match opts.time_step {
             FireTimeStep::StiffestContact(c) => c / k_max.max(f64::MIN_POSITIVE).sqrt(),
-            FireTimeStep::StiffestParticle(c) => c / k_top.sqrt(),
+            FireTimeStep::StiffestParticle(c) => c / k_top().sqrt(),
             FireTimeStep::ParticleMasses(c) => c,
         };
         if let FireTimeStep::ParticleMasses(_) = opts.time_step {
-            let floor = MASS_FLOOR * k_top;
+            let floor = MASS_FLOOR * k_top();
             for (m, k) in mass.iter_mut().zip(&k_sum) {
                 *m = k.max(floor);
             }
