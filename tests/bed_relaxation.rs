@@ -246,3 +246,44 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
     assert_eq!(fire_off, 0, "jammed_fire None: the trust region alone");
     assert!(jammed_off >= 3, "{jammed_off} jammed steps with the trust region alone");
 }
+
+#[test]
+fn the_heat_at_fixed_contacts_is_solved_on_one_temperature_per_particle() {
+    // the 300-disc heated path above: a jammed increment alternates heat at
+    // fixed contacts and relaxations (docs/beds.md, Pipeline 3). The heat
+    // solves are on a scalar system (`HeatOnly`, src/linear/heat_only.rs):
+    // on the blocks of D + 1 of the coupled Newton faer's LU filled the
+    // displacement rows' structural zeros as the coupled system (2D 1e4:
+    // 109 MB of factor, docs/performance.md "The jammed beds' memory").
+    // The increments still end at 1e-10 on forces and heat flows.
+    let (mut b, size) = bed(
+        300,
+        0.15,
+        SizeDistribution::Monodisperse { radius_m: 4e-3 },
+        BoundaryCondition::TopHot,
+        1,
+    );
+    let bc = BoundaryCondition::TopHot;
+    let mut swept = 0;
+    for k in 1..=13 {
+        let f = k as f64 / 13.0;
+        let to: Vec<WallLoad> = bc.loads(&size, 0.13 * f, 293.0, 293.0 + 200.0 * f);
+        let reps = b.advance(&to, 1, 8).unwrap_or_else(|e| panic!("step {k}: {e}"));
+        for r in &reps {
+            if r.jammed {
+                swept += r.coupling_sweeps;
+                assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
+            }
+        }
+    }
+    assert!(swept >= 3, "{swept} heat sweeps on the jammed increments");
+    assert!(b.heat_lu.numeric_count > 0, "the heat sweeps did not use the scalar system");
+    // one unknown per particle against D + 1: 1/9 of the entries in 2D (the
+    // two patterns' candidate pairs may differ by the rattlers' few)
+    assert!(
+        3 * b.heat_lu.nnz() < b.jac.nnz(),
+        "scalar heat system {} entries against the coupled {}",
+        b.heat_lu.nnz(),
+        b.jac.nnz()
+    );
+}

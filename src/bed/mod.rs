@@ -48,7 +48,7 @@ pub mod trust_region;
 use crate::assembly::{self, ContactKind, ContactRecord};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
-use crate::linear::SparseCholesky;
+use crate::linear::{SparseCholesky, SparseLu};
 use crate::load_path::{choose_path, SolvePath};
 use crate::material::Material;
 use crate::neighbors::candidate_pairs;
@@ -161,6 +161,8 @@ pub struct Bed<const D: usize> {
     /// Neighbour margin relative to the smallest radius.
     pub margin_rel: f64,
     pub jac: BedLu,
+    /// The heat at fixed contacts: one temperature per particle (`HeatOnly`).
+    pub heat_lu: SparseLu<1>,
     /// Whether `jac`'s pattern is that of the current candidate pairs.
     jac_pattern_current: bool,
     /// The Hessian of the Hertz energy (blocks of D) for the trust region.
@@ -268,6 +270,7 @@ impl<const D: usize> Bed<D> {
             rattlers_without_neighbours: 0,
             margin_rel: 0.25,
             jac: BedLu::for_dimension(D),
+            heat_lu: SparseLu::new(),
             jac_pattern_current: false,
             mech_lu: SparseCholesky::new(),
             ws: Workspace::default(),
@@ -664,8 +667,12 @@ impl<const D: usize> Bed<D> {
                 st.geometry.wall_gap[w][c] += dr[i];
             }
         }
-        self.newton_pattern();
-        let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut self.jac, &mut self.ws);
+        // every displacement is fixed: a scalar system of the temperatures
+        // (the blocks of D + 1 filled as the coupled system, `HeatOnly`)
+        debug_assert!(free.iter().enumerate().all(|(r, &f)| !f || r % (D + 1) == D));
+        self.heat_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
+        let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
+        let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut lu, &mut self.ws);
         if r.converged {
             // the temperature steps as Newton committed them (a difference of
             // absolute temperatures would lose 6e-14 K of each)
@@ -717,7 +724,8 @@ impl<const D: usize> Bed<D> {
     /// (temperatures fixed) until the radii change by less than 1e-3 of the
     /// largest overlap: thermal expansion of a first-loaded network moves
     /// the radii by more than its overlaps, which a coupled Newton cannot
-    /// bridge. An unjammed bed does no heat solve (its contacts carry no
+    /// bridge. The heat solves are on one temperature per particle
+    /// (`HeatOnly`). An unjammed bed does no heat solve (its contacts carry no
     /// load, so by Hertz their contact radii are zero and they conduct
     /// nothing): the relaxation is the whole of its increment.
     /// `jump`: the relaxation only (a jump's increment ends there unless unjammed).
@@ -881,16 +889,23 @@ impl<const D: usize> Bed<D> {
                 if !free.iter().any(|&f| f) {
                     continue;
                 }
-                self.newton_pattern();
-                let r = newton::solve(
-                    &self.system,
-                    &mut self.state,
-                    target,
-                    free,
-                    &self.newton,
-                    &mut self.jac,
-                    &mut self.ws,
-                );
+                let heat_only = free.iter().enumerate().all(|(r, &f)| !f || r % b == D);
+                let r = if heat_only {
+                    self.heat_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
+                    let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
+                    newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws)
+                } else {
+                    self.newton_pattern();
+                    newton::solve(
+                        &self.system,
+                        &mut self.state,
+                        target,
+                        free,
+                        &self.newton,
+                        &mut self.jac,
+                        &mut self.ws,
+                    )
+                };
                 report.newton_iterations += r.iterations;
                 log::debug!(
                     "stage (jammed {jammed}, rattlers {}, {path:?}, retry {retries}): {r:?}",

@@ -8,12 +8,14 @@ pub mod block_pattern;
 pub mod block_tridiagonal;
 pub mod conjugate_gradient;
 pub mod dense;
+pub mod heat_only;
 pub mod sparse_cholesky;
 pub mod sparse_lu;
 
 pub use block_tridiagonal::BlockTridiagonal;
 pub use conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
 pub use dense::DenseSystem;
+pub use heat_only::HeatOnly;
 pub use sparse_cholesky::SparseCholesky;
 pub use sparse_lu::SparseLu;
 
