@@ -86,15 +86,15 @@ mod tests {
         {
             let mut h = HeatOnly::<_, D> { inner: &mut small };
             h.reset(n * b);
-            for i in 0..n {
+            for (i, row) in a.iter().enumerate() {
                 for c in 0..D {
                     full.add(i * b + c, i * b + c, 1.0);
                     h.add(i * b + c, i * b + c, 1.0);
                 }
-                for j in 0..n {
-                    if a[i][j] != 0.0 {
-                        full.add(i * b + D, j * b + D, a[i][j]);
-                        h.add(i * b + D, j * b + D, a[i][j]);
+                for (j, &v) in row.iter().enumerate() {
+                    if v != 0.0 {
+                        full.add(i * b + D, j * b + D, v);
+                        h.add(i * b + D, j * b + D, v);
                     }
                 }
             }
