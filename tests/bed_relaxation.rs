@@ -248,7 +248,7 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
 }
 
 #[test]
-fn the_heat_at_fixed_contacts_is_solved_on_one_temperature_per_particle() {
+fn jammed_heated_increments_factorise_no_coupled_system() {
     // the 300-disc heated path above: a jammed increment alternates heat at
     // fixed contacts and relaxations (docs/beds.md, Pipeline 3). The heat
     // solves are on a scalar system (`HeatOnly`, src/linear/heat_only.rs):
@@ -278,6 +278,11 @@ fn the_heat_at_fixed_contacts_is_solved_on_one_temperature_per_particle() {
     }
     assert!(swept >= 3, "{swept} heat sweeps on the jammed increments");
     assert!(b.heat_lu.numeric_count > 0, "the heat sweeps did not use the scalar system");
+    // and the coupled Newton's steps went to GMRES on the blocks of
+    // mechanics and heat (`CoupledKrylov`), never to the coupled LU
+    let (steps, iterations, lu) = b.jac.krylov_counts();
+    assert!(steps >= 1 && iterations >= steps, "{steps} GMRES steps, {iterations} iterations");
+    assert_eq!(lu, 0, "the coupled system was factorised");
     // one unknown per particle against D + 1: 1/9 of the entries in 2D (the
     // two patterns' candidate pairs may differ by the rattlers' few)
     assert!(

@@ -158,7 +158,8 @@ pub fn load_path_with<const D: usize>(
             "jammed {}, rattlers {}, {} Newton, {} projection sweeps ({} of {} increments projected unjammed), \
              {} trust-region and {} FIRE iterations, {} factorisations, \
              {} CG steps ({} CG iterations, {} fallbacks to the Cholesky); \
-             Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; deposition {:.2} s CPU (not in the times)",
+             Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; \
+             coupled Newton steps: {} by GMRES ({} iterations), {} LU factorisations; deposition {:.2} s CPU (not in the times)",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
             newton,
@@ -176,6 +177,9 @@ pub fn load_path_with<const D: usize>(
             bed.mech_lu.numeric_cpu_s,
             bed.mech_lu.nnz(),
             factor_len,
+            bed.jac.krylov_counts().0,
+            bed.jac.krylov_counts().1,
+            bed.jac.krylov_counts().2,
             deposition_cpu
         ),
     )

@@ -1,22 +1,24 @@
-//! The linear system of a bed's Newton: faer's sparse LU on blocks of
-//! D + 1 unknowns per particle (displacement and temperature), chosen by
-//! dimension (a dense LU for other dimensions).
+//! The linear system of a bed's Newton: blocks of D + 1 unknowns per
+//! particle (displacement and temperature), solved by GMRES on the blocks
+//! of mechanics and heat (`CoupledKrylov`, with faer's sparse LU of the
+//! coupled system as its fallback), chosen by dimension (a dense LU for
+//! other dimensions).
 
-use crate::linear::{LinearSystem, SparseLu};
+use crate::linear::{CoupledKrylov, LinearSystem};
 
-/// The sparse LU of a bed: blocks of D + 1 unknowns.
+/// The Newton's system of a bed: blocks of D + 1 unknowns.
 #[derive(Debug, Clone)]
 pub enum BedLu {
-    D2(SparseLu<3>),
-    D3(SparseLu<4>),
+    D2(CoupledKrylov<3, 2>),
+    D3(CoupledKrylov<4, 3>),
     Other(crate::linear::DenseSystem),
 }
 
 impl BedLu {
     pub fn for_dimension(d: usize) -> Self {
         match d {
-            2 => BedLu::D2(SparseLu::new()),
-            3 => BedLu::D3(SparseLu::new()),
+            2 => BedLu::D2(CoupledKrylov::new()),
+            3 => BedLu::D3(CoupledKrylov::new()),
             _ => BedLu::Other(Default::default()),
         }
     }
@@ -27,12 +29,36 @@ impl BedLu {
             BedLu::Other(_) => {}
         }
     }
-    /// (symbolic, numeric) factorisations so far.
+    /// The unknowns of the next solve (the others' rows are identity).
+    pub(super) fn set_free(&mut self, free: &[bool]) {
+        match self {
+            BedLu::D2(s) => s.set_free(free),
+            BedLu::D3(s) => s.set_free(free),
+            BedLu::Other(_) => {}
+        }
+    }
+    /// (symbolic, numeric) factorisations of the coupled LU so far.
     pub fn counts(&self) -> (usize, usize) {
         match self {
-            BedLu::D2(s) => (s.symbolic_count, s.numeric_count),
-            BedLu::D3(s) => (s.symbolic_count, s.numeric_count),
+            BedLu::D2(s) => s.lu_counts(),
+            BedLu::D3(s) => s.lu_counts(),
             BedLu::Other(_) => (0, 0),
+        }
+    }
+    /// (steps by GMRES, their iterations, factorisations of the coupled LU) so far.
+    pub fn krylov_counts(&self) -> (usize, usize, usize) {
+        use std::sync::atomic::Ordering::Relaxed;
+        let of = |c: &crate::linear::coupled_krylov::KrylovCounts| {
+            (
+                c.solves.load(Relaxed),
+                c.iterations.load(Relaxed),
+                c.lu_factorisations.load(Relaxed),
+            )
+        };
+        match self {
+            BedLu::D2(s) => of(&s.counts),
+            BedLu::D3(s) => of(&s.counts),
+            BedLu::Other(_) => (0, 0, 0),
         }
     }
     pub fn nnz(&self) -> usize {

@@ -896,6 +896,7 @@ impl<const D: usize> Bed<D> {
                     newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws)
                 } else {
                     self.newton_pattern();
+                    self.jac.set_free(free);
                     newton::solve(
                         &self.system,
                         &mut self.state,

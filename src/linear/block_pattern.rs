@@ -260,6 +260,46 @@ impl<const B: usize> BlockMatrix<B> {
         }
     }
 
+    /// y = A x for any A (column by column, serial). Entries outside the
+    /// pattern must have been merged (`merge_extra`).
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        debug_assert!(self.extra.is_empty(), "merge_extra before mul_vec");
+        y[..self.n].iter_mut().for_each(|v| *v = 0.0);
+        for bj in 0..self.n / B {
+            let (s, e) = (self.block_col_ptr[bj], self.block_col_ptr[bj + 1]);
+            let deg = e - s;
+            for cj in 0..B {
+                let xj = x[bj * B + cj];
+                if xj == 0.0 {
+                    continue;
+                }
+                let vals = &self.values[s * B * B + cj * deg * B..s * B * B + (cj + 1) * deg * B];
+                for (k, &bi) in self.block_rows[s..e].iter().enumerate() {
+                    for ri in 0..B {
+                        y[bi * B + ri] += vals[k * B + ri] * xj;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every stored block: (block row, block column, `v[row][col]`).
+    pub fn for_each_block(&self, mut f: impl FnMut(usize, usize, &[[f64; B]; B])) {
+        let mut v = [[0.0; B]; B];
+        for bj in 0..self.n / B {
+            let (s, e) = (self.block_col_ptr[bj], self.block_col_ptr[bj + 1]);
+            let deg = e - s;
+            for (k, &bi) in self.block_rows[s..e].iter().enumerate() {
+                for (cj, col) in (0..B).map(|cj| (cj, s * B * B + cj * deg * B + k * B)) {
+                    for (ri, row) in v.iter_mut().enumerate() {
+                        row[cj] = self.values[col + ri];
+                    }
+                }
+                f(bi, bj, &v);
+            }
+        }
+    }
+
     /// The diagonal block of particle `i` (its B x B entries, `out[row][col]`).
     pub fn diagonal_block(&self, i: usize, out: &mut [[f64; B]; B]) {
         let (s, e) = (self.block_col_ptr[i], self.block_col_ptr[i + 1]);

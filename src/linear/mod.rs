@@ -7,13 +7,16 @@
 pub mod block_pattern;
 pub mod block_tridiagonal;
 pub mod conjugate_gradient;
+pub mod coupled_krylov;
 pub mod dense;
+pub mod gmres;
 pub mod heat_only;
 pub mod sparse_cholesky;
 pub mod sparse_lu;
 
 pub use block_tridiagonal::BlockTridiagonal;
 pub use conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
+pub use coupled_krylov::CoupledKrylov;
 pub use dense::DenseSystem;
 pub use heat_only::HeatOnly;
 pub use sparse_cholesky::SparseCholesky;

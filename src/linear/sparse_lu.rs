@@ -49,6 +49,19 @@ impl<const B: usize> SparseLu<B> {
         self.lu = None;
     }
 
+    /// The assembled matrix, entries met outside the pattern merged into it.
+    pub fn merged(&mut self) -> &BlockMatrix<B> {
+        if self.matrix.merge_extra() {
+            self.forget_pattern();
+        }
+        &self.matrix
+    }
+
+    /// The matrix as last merged (`merged`).
+    pub fn matrix(&self) -> &BlockMatrix<B> {
+        &self.matrix
+    }
+
     /// Stored entries (structural nonzeros of the matrix, not of the factors).
     pub fn nnz(&self) -> usize {
         self.matrix.nnz()
