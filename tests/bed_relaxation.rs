@@ -158,7 +158,13 @@ fn heated_monodisperse_bed_converges_through_jamming() {
     // 2077-like (R = 4 mm SS304, ballistic deposit) but 300 particles: compacted
     // with the top wall ramping to 493 K, coupled heat and mechanics; every
     // increment must converge, jammed ones to 1e-10 on forces and heat flows
-    // (before the heat was solved at fixed contacts this failed at first jamming)
+    // (before the heat was solved at fixed contacts this failed at first
+    // jamming). The heat sweeps' solves are on a scalar system (`HeatOnly`:
+    // on the coupled blocks of D + 1 faer's LU filled the displacement rows'
+    // structural zeros as the coupled system, 109 MB of factor at 2D 1e4)
+    // and the coupled Newton's steps go to GMRES on the blocks of mechanics
+    // and heat (`CoupledKrylov`), never to the coupled LU (docs/performance.md,
+    // "The jammed beds' memory")
     let (mut b, size) = bed(
         300,
         0.15,
@@ -168,13 +174,14 @@ fn heated_monodisperse_bed_converges_through_jamming() {
     );
     let bc = BoundaryCondition::TopHot;
     let steps = 13;
-    let mut jammed_steps = 0;
+    let (mut jammed_steps, mut swept) = (0, 0);
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
         let to: Vec<WallLoad> = bc.loads(&size, 0.13 * f, 293.0, 293.0 + 200.0 * f);
         let reps = b.advance(&to, 1, 8).unwrap_or_else(|e| panic!("step {k}: {e}"));
         for r in &reps {
             if r.jammed {
+                swept += r.coupling_sweeps;
                 assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
             }
         }
@@ -182,6 +189,19 @@ fn heated_monodisperse_bed_converges_through_jamming() {
             jammed_steps += 1;
         }
     }
+    assert!(swept >= 3, "{swept} heat sweeps on the jammed increments");
+    assert!(b.heat_lu.numeric_count > 0, "the heat sweeps did not use the scalar system");
+    // one unknown per particle against D + 1: 1/9 of the entries in 2D (the
+    // two patterns' candidate pairs may differ by the rattlers' few)
+    assert!(
+        3 * b.heat_lu.nnz() < b.jac.nnz(),
+        "scalar heat system {} entries against {}",
+        b.heat_lu.nnz(),
+        b.jac.nnz()
+    );
+    let (steps, iterations, lu) = b.jac.krylov_counts();
+    assert!(steps >= 1 && iterations >= steps, "{steps} GMRES steps, {iterations} iterations");
+    assert_eq!(lu, 0, "the coupled system was factorised");
     // this small deposit jams at ~9% (the 2077 one at ~17%: docs/beds.md)
     assert!(jammed_steps >= 3, "the bed jams within 13% ({jammed_steps} jammed steps)");
     let s = hotpress::analysis::summarize(&b);
@@ -245,50 +265,4 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
     let (fire_off, jammed_off, _) = run(false);
     assert_eq!(fire_off, 0, "jammed_fire None: the trust region alone");
     assert!(jammed_off >= 3, "{jammed_off} jammed steps with the trust region alone");
-}
-
-#[test]
-fn jammed_heated_increments_factorise_no_coupled_system() {
-    // the 300-disc heated path above: a jammed increment alternates heat at
-    // fixed contacts and relaxations (docs/beds.md, Pipeline 3). The heat
-    // solves are on a scalar system (`HeatOnly`, src/linear/heat_only.rs):
-    // on the blocks of D + 1 of the coupled Newton faer's LU filled the
-    // displacement rows' structural zeros as the coupled system (2D 1e4:
-    // 109 MB of factor, docs/performance.md "The jammed beds' memory").
-    // The increments still end at 1e-10 on forces and heat flows.
-    let (mut b, size) = bed(
-        300,
-        0.15,
-        SizeDistribution::Monodisperse { radius_m: 4e-3 },
-        BoundaryCondition::TopHot,
-        1,
-    );
-    let bc = BoundaryCondition::TopHot;
-    let mut swept = 0;
-    for k in 1..=13 {
-        let f = k as f64 / 13.0;
-        let to: Vec<WallLoad> = bc.loads(&size, 0.13 * f, 293.0, 293.0 + 200.0 * f);
-        let reps = b.advance(&to, 1, 8).unwrap_or_else(|e| panic!("step {k}: {e}"));
-        for r in &reps {
-            if r.jammed {
-                swept += r.coupling_sweeps;
-                assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
-            }
-        }
-    }
-    assert!(swept >= 3, "{swept} heat sweeps on the jammed increments");
-    assert!(b.heat_lu.numeric_count > 0, "the heat sweeps did not use the scalar system");
-    // and the coupled Newton's steps went to GMRES on the blocks of
-    // mechanics and heat (`CoupledKrylov`), never to the coupled LU
-    let (steps, iterations, lu) = b.jac.krylov_counts();
-    assert!(steps >= 1 && iterations >= steps, "{steps} GMRES steps, {iterations} iterations");
-    assert_eq!(lu, 0, "the coupled system was factorised");
-    // one unknown per particle against D + 1: 1/9 of the entries in 2D (the
-    // two patterns' candidate pairs may differ by the rattlers' few)
-    assert!(
-        3 * b.heat_lu.nnz() < b.jac.nnz(),
-        "scalar heat system {} entries against the coupled {}",
-        b.heat_lu.nnz(),
-        b.jac.nnz()
-    );
 }
