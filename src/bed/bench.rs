@@ -151,6 +151,7 @@ pub fn load_path_with<const D: usize>(
     }
     let t = t0.elapsed().as_secs_f64();
     let cpu = crate::bench::thread_cpu_s() - c0;
+    let krylov = bed.jac.krylov_counts();
     (
         t,
         cpu,
@@ -177,9 +178,9 @@ pub fn load_path_with<const D: usize>(
             bed.mech_lu.numeric_cpu_s,
             bed.mech_lu.nnz(),
             factor_len,
-            bed.jac.krylov_counts().0,
-            bed.jac.krylov_counts().1,
-            bed.jac.krylov_counts().2,
+            krylov.0,
+            krylov.1,
+            krylov.2,
             deposition_cpu
         ),
     )

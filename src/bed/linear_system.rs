@@ -37,14 +37,6 @@ impl BedLu {
             BedLu::Other(_) => {}
         }
     }
-    /// (symbolic, numeric) factorisations of the coupled LU so far.
-    pub fn counts(&self) -> (usize, usize) {
-        match self {
-            BedLu::D2(s) => s.lu_counts(),
-            BedLu::D3(s) => s.lu_counts(),
-            BedLu::Other(_) => (0, 0),
-        }
-    }
     /// (steps by GMRES, their iterations, factorisations of the coupled LU) so far.
     pub fn krylov_counts(&self) -> (usize, usize, usize) {
         use std::sync::atomic::Ordering::Relaxed;

@@ -163,7 +163,7 @@ pub struct Bed<const D: usize> {
     pub jac: BedLu,
     /// The heat at fixed contacts: one temperature per particle (`HeatOnly`).
     pub heat_lu: SparseLu<1>,
-    /// Whether `jac`'s pattern is that of the current candidate pairs.
+    /// Whether `jac`'s and `heat_lu`'s patterns are those of the current candidate pairs.
     jac_pattern_current: bool,
     /// The Hessian of the Hertz energy (blocks of D) for the trust region.
     pub mech_lu: SparseCholesky<D>,
@@ -419,12 +419,14 @@ impl<const D: usize> Bed<D> {
         self.jac_pattern_current = false;
     }
 
-    /// Sets the Newton's sparse pattern to the current candidate pairs if a
-    /// rebuild changed them since.
+    /// Sets the Newton's sparse patterns (the coupled system's and the
+    /// heat's alone) to the current candidate pairs if a rebuild changed
+    /// them since.
     fn newton_pattern(&mut self) {
         if !self.jac_pattern_current {
             let pairs: Vec<(usize, usize)> = self.system.pairs.iter().map(|p| (p.m, p.n)).collect();
             self.jac.set_pattern(self.system.n_particles(), &pairs);
+            self.heat_lu.set_pattern(self.system.n_particles(), pairs.iter().copied());
             self.jac_pattern_current = true;
         }
     }
@@ -670,7 +672,7 @@ impl<const D: usize> Bed<D> {
         // every displacement is fixed: a scalar system of the temperatures
         // (the blocks of D + 1 filled as the coupled system, `HeatOnly`)
         debug_assert!(free.iter().enumerate().all(|(r, &f)| !f || r % (D + 1) == D));
-        self.heat_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
+        self.newton_pattern();
         let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
         let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut lu, &mut self.ws);
         if r.converged {
@@ -890,12 +892,11 @@ impl<const D: usize> Bed<D> {
                     continue;
                 }
                 let heat_only = free.iter().enumerate().all(|(r, &f)| !f || r % b == D);
+                self.newton_pattern();
                 let r = if heat_only {
-                    self.heat_lu.set_pattern(n, self.system.pairs.iter().map(|p| (p.m, p.n)));
                     let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
                     newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws)
                 } else {
-                    self.newton_pattern();
                     self.jac.set_free(free);
                     newton::solve(
                         &self.system,

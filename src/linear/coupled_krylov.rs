@@ -46,6 +46,8 @@ pub struct CoupledKrylov<const B: usize, const D: usize> {
     direct: bool,
     /// The LU made during a `solve` when GMRES did not converge.
     fallback: Mutex<Option<SparseLu<B>>>,
+    /// The blocks' patterns are those of `full`.
+    blocks_current: bool,
     pub gmres: GmresOptions,
     pub counts: KrylovCounts,
 }
@@ -62,6 +64,7 @@ impl<const B: usize, const D: usize> Default for CoupledKrylov<B, D> {
             scale: Vec::new(),
             direct: false,
             fallback: Mutex::new(None),
+            blocks_current: false,
             // the Newton's tolerance is 1e-10 of the scaled residual; a step
             // to 1e-12 keeps its convergence quadratic to there
             gmres: GmresOptions {
@@ -86,6 +89,7 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
             scale: self.scale.clone(),
             direct: self.direct,
             fallback: Mutex::new(None),
+            blocks_current: self.blocks_current,
             gmres: self.gmres,
             counts: KrylovCounts {
                 solves: load(&self.counts.solves),
@@ -117,6 +121,7 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
         self.full.set_pattern(n_blocks, pairs.iter().copied());
         self.mech.set_pattern(n_blocks, pairs.iter().copied());
         self.heat.set_pattern(n_blocks, pairs.iter().copied());
+        self.blocks_current = true;
     }
 
     /// The unknowns of the next solve (`free[row]`); fixed rows are
@@ -124,11 +129,6 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
     pub fn set_free(&mut self, free: &[bool]) {
         self.free.clear();
         self.free.extend_from_slice(free);
-    }
-
-    /// (symbolic, numeric) factorisations of the coupled LU so far.
-    pub fn lu_counts(&self) -> (usize, usize) {
-        (self.full.symbolic_count, self.full.numeric_count)
     }
 
     pub fn nnz(&self) -> usize {
@@ -139,15 +139,18 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
     /// cannot be factorised.
     fn factorize_blocks(&mut self) -> bool {
         let nb = self.full.matrix().dim() / B;
-        // the pattern may have grown by entries outside it: the blocks follow
-        let mut pairs = Vec::new();
-        self.full.matrix().for_each_block(|bi, bj, _| {
-            if bi < bj {
-                pairs.push((bi, bj));
-            }
-        });
-        self.mech.set_pattern(nb, pairs.iter().copied());
-        self.heat.set_pattern(nb, pairs.iter().copied());
+        if !self.blocks_current {
+            // the pattern grew by entries outside it, or a new dimension: the blocks follow
+            let mut pairs = Vec::new();
+            self.full.matrix().for_each_block(|bi, bj, _| {
+                if bi < bj {
+                    pairs.push((bi, bj));
+                }
+            });
+            self.mech.set_pattern(nb, pairs.iter().copied());
+            self.heat.set_pattern(nb, pairs.iter().copied());
+            self.blocks_current = true;
+        }
         self.mech.reset(nb * D);
         self.heat.reset(nb);
         let (free, full) = (&self.free, self.full.matrix());
@@ -222,6 +225,9 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
 
 impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
     fn reset(&mut self, n: usize) {
+        if n != self.full.matrix().dim() {
+            self.blocks_current = false;
+        }
         self.full.reset(n);
         self.direct = false;
         *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
@@ -241,7 +247,9 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
     }
 
     fn factorize(&mut self) -> Result<(), usize> {
-        self.full.merged();
+        if self.full.merge() {
+            self.blocks_current = false;
+        }
         *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
         self.direct = !self.factorize_blocks();
         if self.direct {

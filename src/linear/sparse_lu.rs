@@ -49,15 +49,17 @@ impl<const B: usize> SparseLu<B> {
         self.lu = None;
     }
 
-    /// The assembled matrix, entries met outside the pattern merged into it.
-    pub fn merged(&mut self) -> &BlockMatrix<B> {
-        if self.matrix.merge_extra() {
+    /// Merges the entries met outside the pattern into it (as `factorize`
+    /// does); returns whether the pattern changed.
+    pub fn merge(&mut self) -> bool {
+        let changed = self.matrix.merge_extra();
+        if changed {
             self.forget_pattern();
         }
-        &self.matrix
+        changed
     }
 
-    /// The matrix as last merged (`merged`).
+    /// The matrix as last merged (`merge`).
     pub fn matrix(&self) -> &BlockMatrix<B> {
         &self.matrix
     }
