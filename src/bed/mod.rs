@@ -611,7 +611,11 @@ impl<const D: usize> Bed<D> {
                 let mut fire_iterations = 0;
                 if let (true, Some(opts)) = (loaded, self.jammed_fire) {
                     let free = vec![false; self.n_particles()];
-                    fire_iterations = self.fire_move(target, &opts, &free).iterations;
+                    let rep = self.fire_move(target, &opts, &free);
+                    fire_iterations = rep.iterations;
+                    if rep.converged && !rep.jammed {
+                        self.finish_unjammed_fire(target);
+                    }
                 }
                 self.rebuild(None);
                 let mut opts = self.trust_region;
@@ -707,6 +711,25 @@ impl<const D: usize> Bed<D> {
         }
         self.commit_move(&start, &pos, target);
         Some(rep)
+    }
+
+    /// FIRE found the bed unjammed (every overlap below its 1e-6 R): any
+    /// overlap-free arrangement is then the equilibrium, and the overlap
+    /// projection reaches one from there in a few sweeps, where the trust
+    /// region took ~100 factorised iterations to press 1e-6 R to its 1e-10 R
+    /// through the floppy modes (the bed2077 peer's 16% increment: 111).
+    /// Kept only when it converges; else FIRE's state goes to the trust region.
+    fn finish_unjammed_fire(&mut self, target: &[WallLoad]) {
+        let Some(opts) = self.projection else { return };
+        let radii = self.radii();
+        let start = self.positions();
+        let mut pos = start.clone();
+        let fixed = vec![false; pos.len()];
+        let rep = projection::project(&self.system, &mut pos, &radii, target, &fixed, &opts);
+        log::debug!("projection after an unjammed FIRE: {rep:?}");
+        if rep.converged {
+            self.commit_move(&start, &pos, target);
+        }
     }
 
     /// Commits a relaxation's move of the particles from absolute `start` to
