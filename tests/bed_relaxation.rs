@@ -3,7 +3,8 @@
 //! the energy, the minimum it reaches on a floppy deposit (gradient at
 //! tolerance, Hessian positive semi-definite, energy lowered), and a heated
 //! monodisperse bed compacted through jamming with every increment
-//! converged to 1e-10 on forces and heat.
+//! converged to 1e-10 on forces and heat; FIRE first on loaded increments,
+//! and a FIRE that ends unjammed finished by the overlap projection.
 
 use hotpress::bed::energy::{energy, gradient_hessian};
 use hotpress::bed::trust_region::TrustRegionOptions;
@@ -265,4 +266,38 @@ fn loaded_increments_are_relaxed_by_fire_then_finished_by_the_trust_region() {
     let (fire_off, jammed_off, _) = run(false);
     assert_eq!(fire_off, 0, "jammed_fire None: the trust region alone");
     assert!(jammed_off >= 3, "{jammed_off} jammed steps with the trust region alone");
+}
+
+#[test]
+fn a_fire_that_ends_unjammed_is_finished_by_the_projection() {
+    // the bed2077 peer's scene (18% in 9 increments): in the 14 -> 16% increment the
+    // projection stalls near jamming (the bed is within its stall test of
+    // jamming), FIRE relaxes the loaded increment and ends unjammed (every
+    // overlap within its 1e-6 R). The overlap projection must then finish
+    // it, so the trust region, which took 111 factorised iterations to
+    // press 1e-6 R to 1e-10 R through the floppy modes, takes none, and
+    // the increment still ends converged and overlap-free
+    let case = hotpress::peer::bed_case::BedCase::bed2077(0.18);
+    let scene = case.scene(f64::INFINITY).expect("the peer scene");
+    let (b, res) = hotpress::bed::run::run::<2>(&scene, |_, _| {}).expect("the path");
+    assert!(res.converged, "{:?}", res.error);
+    let mut finished = 0;
+    for (k, r) in res.steps.iter().flat_map(|s| &s.increments).enumerate() {
+        if r.fire.iterations > 0 && !r.jammed {
+            finished += 1;
+            let tr = r.trust_region.expect("the trust region checks the end state");
+            assert!(tr.converged, "increment {k}: {tr:?}");
+            assert_eq!(
+                tr.iterations, 0,
+                "increment {k}: the projection did not finish FIRE's state: {tr:?}"
+            );
+            // unjammed: no contact carries load, so overlaps are round-off
+            assert!(r.fire.max_overlap_rel <= 1e-9, "increment {k}: {:?}", r.fire);
+        }
+    }
+    assert!(
+        finished >= 1,
+        "no increment ended FIRE unjammed: the scene no longer exercises the finish"
+    );
+    assert!(b.jammed, "the peer bed jams by 18% (docs/peers.md)");
 }
