@@ -273,10 +273,11 @@ fn a_fire_that_ends_unjammed_is_finished_by_the_projection() {
     // the bed2077 peer's scene (18% in 9 increments): in the 14 -> 16% increment the
     // projection stalls near jamming (the bed is within its stall test of
     // jamming), FIRE relaxes the loaded increment and ends unjammed (every
-    // overlap within its 1e-6 R). The overlap projection must then finish
-    // it, so the trust region, which took 111 factorised iterations to
-    // press 1e-6 R to 1e-10 R through the floppy modes, takes none, and
-    // the increment still ends converged and overlap-free
+    // overlap within 1e-4 R, `FIRE_PROJECTION_HANDOFF`). The overlap
+    // projection must then finish it, so the trust region, which took 111
+    // factorised iterations to press FIRE's 1e-6 R to 1e-10 R through the
+    // floppy modes, takes none, and the increment still ends converged and
+    // overlap-free
     let case = hotpress::peer::bed_case::BedCase::bed2077(0.18);
     let scene = case.scene(f64::INFINITY).expect("the peer scene");
     let (b, res) = hotpress::bed::run::run::<2>(&scene, |_, _| {}).expect("the path");

@@ -108,6 +108,15 @@ const UNJAMMED_CONSISTENT: f64 = 1e4;
 /// 2285 iterations, against 2631 from the stalled projections).
 const PROJECTION_HANDOFF: f64 = 1e-2;
 
+/// FIRE before the trust region stops as unjammed once every overlap is
+/// below this times the radius, when the projection can finish from there
+/// (`Bed::fire_then_project`): FIRE crawls down the last decades of
+/// overlap of a bed on the verge of jamming (the bed2077 peer's 16%
+/// increment: 8.6e-4 -> 1e-4 R in 1647 iterations, -> 1e-6 R in 5205),
+/// the projection closes them in ~1000 sweeps of a third of the cost.
+/// Should the projection not converge, FIRE goes on to its own 1e-6 R.
+const FIRE_PROJECTION_HANDOFF: f64 = 1e-4;
+
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
 pub struct IncrementReport {
@@ -610,12 +619,7 @@ impl<const D: usize> Bed<D> {
                 // (docs/performance.md, "FIRE before the trust region")
                 let mut fire_iterations = 0;
                 if let (true, Some(opts)) = (loaded, self.jammed_fire) {
-                    let free = vec![false; self.n_particles()];
-                    let rep = self.fire_move(target, &opts, &free);
-                    fire_iterations = rep.iterations;
-                    if rep.converged && !rep.jammed {
-                        self.finish_unjammed_fire(target);
-                    }
+                    fire_iterations = self.fire_then_project(target, &opts);
                 }
                 self.rebuild(None);
                 let mut opts = self.trust_region;
@@ -713,14 +717,40 @@ impl<const D: usize> Bed<D> {
         Some(rep)
     }
 
-    /// FIRE found the bed unjammed (every overlap below its 1e-6 R): any
+    /// FIRE first on a loaded increment, its iterations returned. A FIRE
+    /// that ends unjammed is finished by the overlap projection
+    /// (`finish_unjammed_fire`); FIRE then stops at the looser
+    /// `FIRE_PROJECTION_HANDOFF`, and goes on to `opts`' own tolerance
+    /// only if the projection does not converge from there.
+    fn fire_then_project(&mut self, target: &[WallLoad], opts: &FireOptions) -> usize {
+        let free = vec![false; self.n_particles()];
+        let handoff = FireOptions {
+            overlap_tolerance: opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
+            ..*opts
+        };
+        let first = if self.projection.is_some() { handoff } else { *opts };
+        let rep = self.fire_move(target, &first, &free);
+        let mut iterations = rep.iterations;
+        let unjammed = rep.converged && !rep.jammed;
+        if unjammed && !self.finish_unjammed_fire(target) && first.overlap_tolerance > opts.overlap_tolerance {
+            let rep = self.fire_move(target, opts, &free);
+            iterations += rep.iterations;
+            if rep.converged && !rep.jammed {
+                self.finish_unjammed_fire(target);
+            }
+        }
+        iterations
+    }
+
+    /// FIRE found the bed unjammed (every overlap below its tolerance): any
     /// overlap-free arrangement is then the equilibrium, and the overlap
-    /// projection reaches one from there in a few sweeps, where the trust
-    /// region took ~100 factorised iterations to press 1e-6 R to its 1e-10 R
-    /// through the floppy modes (the bed2077 peer's 16% increment: 111).
-    /// Kept only when it converges; else FIRE's state goes to the trust region.
-    fn finish_unjammed_fire(&mut self, target: &[WallLoad]) {
-        let Some(opts) = self.projection else { return };
+    /// projection reaches one from there (~1000 sweeps from 1e-6 R and
+    /// from 1e-4 R alike on the bed2077 peer's 16% increment, ~60 ms),
+    /// where the trust region took 111 factorised iterations to press 1e-6
+    /// R to its 1e-10 R through the floppy modes. Kept, and true returned,
+    /// only when it converges; else FIRE's state stays.
+    fn finish_unjammed_fire(&mut self, target: &[WallLoad]) -> bool {
+        let Some(opts) = self.projection else { return false };
         let radii = self.radii();
         let start = self.positions();
         let mut pos = start.clone();
@@ -730,6 +760,7 @@ impl<const D: usize> Bed<D> {
         if rep.converged {
             self.commit_move(&start, &pos, target);
         }
+        rep.converged
     }
 
     /// Commits a relaxation's move of the particles from absolute `start` to
