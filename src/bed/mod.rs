@@ -705,16 +705,27 @@ impl<const D: usize> Bed<D> {
         if self.jammed || self.relaxation != Relaxation::TrustRegion || !self.driven.is_empty() {
             return None;
         }
+        Some(self.project_and_keep(target, &opts, |r| r.converged || r.max_overlap_rel <= PROJECTION_HANDOFF))
+    }
+
+    /// Runs the overlap projection from the current state at the current
+    /// radii and `target` walls, and commits its move if `keep` accepts
+    /// the report (else the state is left as it was).
+    fn project_and_keep(
+        &mut self,
+        target: &[WallLoad],
+        opts: &ProjectionOptions,
+        keep: impl Fn(&ProjectionReport) -> bool,
+    ) -> ProjectionReport {
         let radii = self.radii();
         let start = self.positions();
         let mut pos = start.clone();
         let fixed = vec![false; pos.len()];
-        let rep = projection::project(&self.system, &mut pos, &radii, target, &fixed, &opts);
-        if !rep.converged && rep.max_overlap_rel > PROJECTION_HANDOFF {
-            return Some(rep);
+        let rep = projection::project(&self.system, &mut pos, &radii, target, &fixed, opts);
+        if keep(&rep) {
+            self.commit_move(&start, &pos, target);
         }
-        self.commit_move(&start, &pos, target);
-        Some(rep)
+        rep
     }
 
     /// FIRE first on a loaded increment, its iterations returned. A FIRE
@@ -724,11 +735,14 @@ impl<const D: usize> Bed<D> {
     /// only if the projection does not converge from there.
     fn fire_then_project(&mut self, target: &[WallLoad], opts: &FireOptions) -> usize {
         let free = vec![false; self.n_particles()];
-        let handoff = FireOptions {
-            overlap_tolerance: opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
-            ..*opts
+        // the looser stop only where the projection can finish
+        let first = match self.projection {
+            Some(_) => FireOptions {
+                overlap_tolerance: opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
+                ..*opts
+            },
+            None => *opts,
         };
-        let first = if self.projection.is_some() { handoff } else { *opts };
         let rep = self.fire_move(target, &first, &free);
         let mut iterations = rep.iterations;
         let unjammed = rep.converged && !rep.jammed;
@@ -751,15 +765,8 @@ impl<const D: usize> Bed<D> {
     /// only when it converges; else FIRE's state stays.
     fn finish_unjammed_fire(&mut self, target: &[WallLoad]) -> bool {
         let Some(opts) = self.projection else { return false };
-        let radii = self.radii();
-        let start = self.positions();
-        let mut pos = start.clone();
-        let fixed = vec![false; pos.len()];
-        let rep = projection::project(&self.system, &mut pos, &radii, target, &fixed, &opts);
+        let rep = self.project_and_keep(target, &opts, |r| r.converged);
         log::debug!("projection after an unjammed FIRE: {rep:?}");
-        if rep.converged {
-            self.commit_move(&start, &pos, target);
-        }
         rep.converged
     }
 
