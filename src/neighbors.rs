@@ -2,8 +2,10 @@
 //! edge >= the largest possible contact distance (2 R_max + margin); a pair
 //! can only touch if its particles sit in the same or adjacent cells. The
 //! particles are sorted by cell once (counting sort), and each particle
-//! scans the 3^D cells around it, in parallel over particles (rayon) for
-//! large beds. The result is deterministic: pairs m < n, sorted.
+//! scans the 3^D cells around it as 3^(D-1) runs of that order (the three
+//! cells along the first axis are adjacent in it), in parallel over blocks
+//! of particles (rayon) for large beds. The result is deterministic: pairs
+//! m < n, sorted.
 
 use crate::system::Vector;
 use rayon::prelude::*;
@@ -54,59 +56,84 @@ pub fn candidate_pairs<const D: usize>(positions: &[Vector<D>], radii: &[f64], m
         f
     };
     let n_cells: usize = dims.iter().product();
-    let cells: Vec<usize> = positions.iter().map(|x| flat(&coord(x))).collect();
+    let coords: Vec<[usize; D]> = positions.iter().map(coord).collect();
     let mut start = vec![0usize; n_cells + 1];
-    for &c in &cells {
-        start[c + 1] += 1;
+    for k in &coords {
+        start[flat(k) + 1] += 1;
     }
     for i in 0..n_cells {
         start[i + 1] += start[i];
     }
     let mut fill = start.clone();
     let mut order = vec![0usize; n];
-    for (i, &c) in cells.iter().enumerate() {
+    for (i, k) in coords.iter().enumerate() {
+        let c = flat(k);
         order[fill[c]] = i;
         fill[c] += 1;
     }
-    let neighbours_of = |m: usize| -> Vec<(usize, usize)> {
-        let k = coord(&positions[m]);
-        let mut out = Vec::new();
-        let n_off = 3usize.pow(D as u32);
-        for off in 0..n_off {
-            let mut q = [0usize; D];
+    // the stencil: offsets -1, 0, +1 in every axis but the first; along
+    // the first (the fastest in `flat`) the three cells are one run of
+    // `order`
+    let stencil: Vec<[isize; D]> = (0..3usize.pow(D as u32 - 1))
+        .map(|off| {
+            let mut o = [0isize; D];
             let mut rem = off;
-            let mut ok = true;
-            for c in 0..D {
-                let d = (rem % 3) as isize - 1;
+            for c in o.iter_mut().skip(1) {
+                *c = (rem % 3) as isize - 1;
                 rem /= 3;
-                let v = k[c] as isize + d;
-                if v < 0 || v >= dims[c] as isize {
-                    ok = false;
-                    break;
-                }
-                q[c] = v as usize;
             }
-            if !ok {
-                continue;
-            }
-            let f = flat(&q);
-            for &nn in &order[start[f]..start[f + 1]] {
-                if nn <= m {
-                    continue;
+            o
+        })
+        .collect();
+    // appends the pairs (m, nn > m) of particles m in `range` to `out`, each
+    // particle's sorted; one vector per block of particles rather than one
+    // per particle
+    let pairs_of = |range: std::ops::Range<usize>, out: &mut Vec<(usize, usize)>| {
+        for m in range {
+            let k = coords[m];
+            let xm = positions[m];
+            let first = out.len();
+            'rows: for o in &stencil {
+                let mut q = k;
+                for c in 1..D {
+                    let v = k[c] as isize + o[c];
+                    if v < 0 || v >= dims[c] as isize {
+                        continue 'rows;
+                    }
+                    q[c] = v as usize;
                 }
-                let reach = radii[m] + radii[nn] + margin;
-                if (positions[nn] - positions[m]).norm_squared() < reach * reach {
-                    out.push((m, nn));
+                q[0] = k[0].saturating_sub(1);
+                let lo = start[flat(&q)];
+                q[0] = (k[0] + 1).min(dims[0] - 1);
+                let hi = start[flat(&q) + 1];
+                for &nn in &order[lo..hi] {
+                    if nn <= m {
+                        continue;
+                    }
+                    let reach = radii[m] + radii[nn] + margin;
+                    if (positions[nn] - xm).norm_squared() < reach * reach {
+                        out.push((m, nn));
+                    }
                 }
             }
+            out[first..].sort_unstable();
         }
-        out.sort_unstable();
-        out
     };
     if n >= PARALLEL_MIN {
-        (0..n).into_par_iter().flat_map_iter(neighbours_of).collect()
+        const BLOCK: usize = 4096;
+        let blocks: Vec<Vec<(usize, usize)>> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let mut out = Vec::with_capacity(4 * BLOCK);
+                pairs_of(b * BLOCK..((b + 1) * BLOCK).min(n), &mut out);
+                out
+            })
+            .collect();
+        blocks.concat()
     } else {
-        (0..n).flat_map(neighbours_of).collect()
+        let mut out = Vec::with_capacity(4 * n);
+        pairs_of(0..n, &mut out);
+        out
     }
 }
 
@@ -132,6 +159,27 @@ mod tests {
                     }
                 }
             }
+            assert_eq!(got, want);
+        }
+    }
+
+    #[test]
+    fn cell_list_equals_brute_force_in_2d_and_one_cell_wide() {
+        let mut rng = Pcg32::new(5);
+        // a bed, and a column one cell wide (the runs clipped at both ends)
+        for (n, w) in [(900usize, 1.0), (200, 0.05)] {
+            let pos: Vec<Vector<2>> = (0..n).map(|_| Vector::<2>::new(w * rng.uniform(), rng.uniform())).collect();
+            let radii: Vec<f64> = (0..n).map(|_| 0.005 + 0.015 * rng.uniform()).collect();
+            let got = candidate_pairs(&pos, &radii, 0.002);
+            let mut want = Vec::new();
+            for m in 0..n {
+                for k in m + 1..n {
+                    if (pos[k] - pos[m]).norm() < radii[m] + radii[k] + 0.002 {
+                        want.push((m, k));
+                    }
+                }
+            }
+            assert!(!want.is_empty());
             assert_eq!(got, want);
         }
     }
