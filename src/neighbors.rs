@@ -187,31 +187,58 @@ mod tests {
 
 /// Candidate pairs kept for particles that move (a Verlet list): built with
 /// a margin, and rebuilt once a particle has moved half of it since the
-/// last build, so that no pair can come into contact unlisted.
+/// last build, so that no pair can come into contact unlisted. With
+/// planes (walls: unit normal n into the bed, offset c, a particle clear
+/// of the plane when n.x - c >= r), the particles within the margin of
+/// each are kept the same way, so that a wall's contacts cost what they
+/// touch rather than a pass over the bed.
 #[derive(Debug, Clone)]
 pub struct MovingPairs<const D: usize> {
     pub pairs: Vec<(usize, usize)>,
     pub margin: f64,
+    /// Per plane, the particles within the margin of it, ascending.
+    pub near_planes: Vec<Vec<usize>>,
+    planes: Vec<(Vector<D>, f64)>,
     anchor: Vec<Vector<D>>,
 }
 
 impl<const D: usize> MovingPairs<D> {
     pub fn new(positions: &[Vector<D>], radii: &[f64], margin: f64) -> Self {
-        MovingPairs {
-            pairs: candidate_pairs(positions, radii, margin),
-            margin,
-            anchor: positions.to_vec(),
-        }
+        Self::with_planes(positions, radii, margin, Vec::new())
     }
 
-    /// Rebuilds the pairs if a particle has moved half the margin; returns
-    /// whether it did.
+    pub fn with_planes(positions: &[Vector<D>], radii: &[f64], margin: f64, planes: Vec<(Vector<D>, f64)>) -> Self {
+        let mut list = MovingPairs {
+            pairs: candidate_pairs(positions, radii, margin),
+            margin,
+            near_planes: Vec::new(),
+            planes,
+            anchor: positions.to_vec(),
+        };
+        list.near_planes = list.near(positions, radii);
+        list
+    }
+
+    fn near(&self, positions: &[Vector<D>], radii: &[f64]) -> Vec<Vec<usize>> {
+        self.planes
+            .iter()
+            .map(|(normal, offset)| {
+                (0..positions.len())
+                    .filter(|&i| normal.dot(&positions[i]) - offset < radii[i] + self.margin)
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Rebuilds the pairs (and the particles near the planes) if a particle
+    /// has moved half the margin; returns whether it did.
     pub fn refresh(&mut self, positions: &[Vector<D>], radii: &[f64]) -> bool {
         let limit = 0.25 * self.margin * self.margin;
         if !positions.iter().zip(&self.anchor).any(|(x, a)| (x - a).norm_squared() > limit) {
             return false;
         }
         self.pairs = candidate_pairs(positions, radii, self.margin);
+        self.near_planes = self.near(positions, radii);
         self.anchor.copy_from_slice(positions);
         true
     }

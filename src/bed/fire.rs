@@ -122,7 +122,14 @@ pub fn relax<const D: usize>(
 ) -> FireReport {
     let n = positions.len();
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let mut list = MovingPairs::new(positions, radii, 0.3 * r_min);
+    // the walls do not move during a relaxation: their planes are fixed
+    let planes: Vec<(Vector<D>, f64)> = sys
+        .walls
+        .iter()
+        .zip(loads)
+        .map(|(w, wl)| (w.normal, wl.displacement_m + w.offset_ref))
+        .collect();
+    let mut list = MovingPairs::with_planes(positions, radii, 0.3 * r_min, planes);
     // per-pair constants, rebuilt with the pairs
     let consts = |pairs: &[(usize, usize)]| -> Vec<(f64, f64)> {
         pairs
@@ -177,9 +184,9 @@ pub fn relax<const D: usize>(
             k_sum[k] += h.d_overlap;
             max_ov = max_ov.max(g / radii[m].min(radii[k]));
         }
-        for (w, wl) in sys.walls.iter().zip(loads) {
+        for (w, (wl, near)) in sys.walls.iter().zip(loads.iter().zip(&list.near_planes)) {
             let plane = wl.displacement_m + w.offset_ref;
-            for i in 0..n {
+            for &i in near {
                 if radii[i] < w.normal.dot(&positions[i]) - plane {
                     continue;
                 }
@@ -196,13 +203,15 @@ pub fn relax<const D: usize>(
                 max_ov = max_ov.max(delta / radii[i]);
             }
         }
-        let mut f_max = 0.0f64;
+        // max |f| from the squares: sqrt is monotonic and correctly rounded
+        let mut f_max2 = 0.0f64;
         for i in 0..n {
             if fixed[i] {
                 f[i] = Vector::<D>::zeros();
             }
-            f_max = f_max.max(f[i].norm());
+            f_max2 = f_max2.max(f[i].norm_squared());
         }
+        let f_max = f_max2.sqrt();
         let mean_f = if n_c > 0 { sum_f / n_c as f64 } else { 0.0 };
         report.iterations = it;
         report.max_overlap_rel = max_ov;
@@ -239,10 +248,15 @@ pub fn relax<const D: usize>(
         }
         dt_max = dt_stable.max(dt_max * 0.0 + dt_stable);
         // FIRE mixing
-        let p: f64 = (0..n).map(|i| f[i].dot(&v[i])).sum();
-        // the norms of the mass metric: |v|_M and |f|_M^-1
-        let vn = (0..n).map(|i| mass[i] * v[i].norm_squared()).sum::<f64>().sqrt();
-        let fnorm = (0..n).map(|i| f[i].norm_squared() / mass[i]).sum::<f64>().sqrt();
+        // P = f.v and the norms of the mass metric, |v|_M and |f|_M^-1, in
+        // one pass (each sum in particle order, as three passes would add)
+        let (mut p, mut vn2, mut fn2) = (-0.0f64, -0.0f64, -0.0f64);
+        for i in 0..n {
+            p += f[i].dot(&v[i]);
+            vn2 += mass[i] * v[i].norm_squared();
+            fn2 += f[i].norm_squared() / mass[i];
+        }
+        let (vn, fnorm) = (vn2.sqrt(), fn2.sqrt());
         if p > 0.0 {
             if fnorm > 0.0 {
                 for i in 0..n {

@@ -123,21 +123,10 @@ pub fn project<const D: usize>(
     let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
     let margin = 0.5 * r_min;
     let planes: Vec<f64> = sys.walls.iter().zip(loads).map(|(w, l)| w.offset_ref + l.displacement_m).collect();
-    // the particles within the margin of each wall, rebuilt with the pairs
-    let near_walls = |x: &[Vector<D>]| -> Vec<Vec<usize>> {
-        sys.walls
-            .iter()
-            .zip(&planes)
-            .map(|(w, &plane)| {
-                (0..n)
-                    .filter(|&i| !fixed[i] && w.normal.dot(&x[i]) - plane < radii[i] + margin)
-                    .collect()
-            })
-            .collect()
-    };
-    let mut list = MovingPairs::new(positions, radii, margin);
-    let mut at_walls = near_walls(positions);
+    let walls: Vec<(Vector<D>, f64)> = sys.walls.iter().zip(&planes).map(|(w, &p)| (w.normal, p)).collect();
+    let mut list = MovingPairs::with_planes(positions, radii, margin, walls);
     let max_sweeps = opts.sweep_cap(n, D);
+    let any_fixed = fixed.iter().any(|&f| f);
     let cap = opts.step_cap_rel * r_min;
     // the positions before the last sweep, for the momentum
     let mut before: Vec<Vector<D>> = positions.to_vec();
@@ -162,38 +151,18 @@ pub fn project<const D: usize>(
         // momentum moved them): a sweep that finds no overlap has then
         // seen every pair that could overlap
         if list.refresh(positions, radii) {
-            at_walls = near_walls(positions);
             rep.rebuilds += 1;
         }
-        let (mut worst, mut total) = (0.0f64, 0.0f64);
-        for &(m, k) in &list.pairs {
-            if fixed[m] && fixed[k] {
-                continue;
-            }
-            let d = positions[k] - positions[m];
-            let reach = radii[m] + radii[k];
-            let l2 = d.norm_squared();
-            if l2 >= reach * reach || l2 == 0.0 {
-                continue;
-            }
-            let len = l2.sqrt();
-            let overlap = reach - len;
-            worst = worst.max(overlap / radii[m].min(radii[k]));
-            total += overlap;
-            // capped: a deep overlap is undone over several sweeps instead
-            // of throwing a particle across its neighbours
-            let push = d * ((reach * (1.0 + opts.slack_rel) - len).min(cap) / len);
-            match (fixed[m], fixed[k]) {
-                (false, false) => {
-                    positions[m] -= push * 0.5;
-                    positions[k] += push * 0.5;
-                }
-                (true, _) => positions[k] += push,
-                (_, true) => positions[m] -= push,
-            }
-        }
-        for ((w, &plane), near) in sys.walls.iter().zip(&planes).zip(&at_walls) {
+        let (mut worst, mut total) = if any_fixed {
+            sweep_pairs::<D, true>(&list.pairs, positions, radii, fixed, opts.slack_rel, cap)
+        } else {
+            sweep_pairs::<D, false>(&list.pairs, positions, radii, fixed, opts.slack_rel, cap)
+        };
+        for ((w, &plane), near) in sys.walls.iter().zip(&planes).zip(&list.near_planes) {
             for &i in near {
+                if fixed[i] {
+                    continue;
+                }
                 let overlap = radii[i] - (w.normal.dot(&positions[i]) - plane);
                 if overlap <= 0.0 {
                     continue;
@@ -223,6 +192,50 @@ pub fn project<const D: usize>(
         }
     }
     rep
+}
+
+/// One Gauss-Seidel sweep over the candidate pairs: each overlapping pair
+/// pushed apart to touching plus `slack_rel`, half each (all of it onto the
+/// free one of a held particle), the push capped at `cap`; returns the
+/// largest overlap / smaller radius and the summed overlap found. `HELD`:
+/// some particle is held (`fixed`), else `fixed` is not read: the bed's
+/// projections hold none, and the checks were a tenth of a sweep.
+fn sweep_pairs<const D: usize, const HELD: bool>(
+    pairs: &[(usize, usize)],
+    positions: &mut [Vector<D>],
+    radii: &[f64],
+    fixed: &[bool],
+    slack_rel: f64,
+    cap: f64,
+) -> (f64, f64) {
+    let (mut worst, mut total) = (0.0f64, 0.0f64);
+    for &(m, k) in pairs {
+        if HELD && fixed[m] && fixed[k] {
+            continue;
+        }
+        let d = positions[k] - positions[m];
+        let reach = radii[m] + radii[k];
+        let l2 = d.norm_squared();
+        if l2 >= reach * reach || l2 == 0.0 {
+            continue;
+        }
+        let len = l2.sqrt();
+        let overlap = reach - len;
+        worst = worst.max(overlap / radii[m].min(radii[k]));
+        total += overlap;
+        // capped: a deep overlap is undone over several sweeps instead
+        // of throwing a particle across its neighbours
+        let push = d * ((reach * (1.0 + slack_rel) - len).min(cap) / len);
+        match (HELD && fixed[m], HELD && fixed[k]) {
+            (false, false) => {
+                positions[m] -= push * 0.5;
+                positions[k] += push * 0.5;
+            }
+            (true, _) => positions[k] += push,
+            (_, true) => positions[m] -= push,
+        }
+    }
+    (worst, total)
 }
 
 #[cfg(test)]
