@@ -294,6 +294,8 @@ fn a_fire_that_ends_unjammed_is_finished_by_the_projection() {
             );
             // unjammed: no contact carries load, so overlaps are round-off
             assert!(r.fire.max_overlap_rel <= 1e-9, "increment {k}: {:?}", r.fire);
+            let finish = r.fire_finish.expect("the finishing projection is reported");
+            assert!(finish.converged, "increment {k}: {finish:?}");
         }
     }
     assert!(
@@ -301,4 +303,40 @@ fn a_fire_that_ends_unjammed_is_finished_by_the_projection() {
         "no increment ended FIRE unjammed: the scene no longer exercises the finish"
     );
     assert!(b.jammed, "the peer bed jams by 18% (docs/peers.md)");
+}
+
+#[test]
+fn a_finish_that_stalls_within_the_unjammed_bound_hands_over_to_the_trust_region() {
+    // seed 8 of the peer scene: in the 10 -> 12% increment FIRE ends
+    // unjammed, and the finishing projection fits the bed to ~1e-8 R and no
+    // closer (the bed is on the verge of jamming there). Within 1e-6 R (what
+    // the increment counts as unjammed, `Bed::loaded`) its state must be
+    // kept and the trust region finish from it, rather than FIRE going on
+    // to 1e-6 R from its own 1e-4 R state (3329 more iterations, then 73 of
+    // the trust region, before the change). The increment must still end
+    // unjammed and overlap-free to the trust region's tolerance
+    let case = hotpress::peer::bed_case::BedCase::bed2077(0.18);
+    let toml = case.scene_toml(f64::INFINITY).replace("seed = 1\n", "seed = 8\n");
+    assert!(toml.contains("seed = 8"), "the scene's seed was not replaced");
+    let scene = hotpress::scene::Scene::from_toml(&toml, "seed 8 peer scene").expect("the scene");
+    let (_, res) = hotpress::bed::run::run::<2>(&scene, |_, _| {}).expect("the path");
+    assert!(res.converged, "{:?}", res.error);
+    let mut handed = 0;
+    for (k, r) in res.steps.iter().flat_map(|s| &s.increments).enumerate() {
+        // the last finish of the increment: one within the bound is the last
+        // (FIRE does not go on after it)
+        let Some(finish) = r.fire_finish else { continue };
+        if finish.converged || finish.max_overlap_rel > 1e-6 {
+            continue;
+        }
+        handed += 1;
+        assert!(finish.max_overlap_rel > 0.0, "increment {k}: {finish:?}");
+        assert!(!r.jammed, "increment {k}: {r:?}");
+        let tr = r.trust_region.expect("the trust region finishes");
+        assert!(tr.converged && tr.max_overlap_rel <= 1e-10, "increment {k}: {tr:?}");
+    }
+    assert!(
+        handed >= 1,
+        "no finish stalled within 1e-6 R: the scene no longer exercises the hand-over"
+    );
 }

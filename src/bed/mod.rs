@@ -137,6 +137,10 @@ pub struct IncrementReport {
     /// The overlap projection that began the increment (`Bed::projection`),
     /// when the bed was unjammed before it.
     pub projection: Option<ProjectionReport>,
+    /// The overlap projection that finished a FIRE which ended unjammed
+    /// (`Bed::finish_unjammed_fire`), the last one when there were several;
+    /// kept when converged or within 1e-6 R.
+    pub fire_finish: Option<ProjectionReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
     /// Whether the temperatures are a converged steady heat solution: false
@@ -206,6 +210,9 @@ pub struct Bed<const D: usize> {
     pub jumps: bool,
     /// The last converged increment's motion, for the extrapolated predictor.
     history: Option<History<D>>,
+    /// The projection that last finished an unjammed FIRE in this
+    /// increment (`finish_unjammed_fire`), for its report.
+    fire_finish: Option<ProjectionReport>,
 }
 
 impl<const D: usize> Bed<D> {
@@ -299,6 +306,7 @@ impl<const D: usize> Bed<D> {
             predictor: Predictor::Extrapolated,
             jumps: false,
             history: None,
+            fire_finish: None,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -762,12 +770,22 @@ impl<const D: usize> Bed<D> {
     /// from 1e-4 R alike on the bed2077 peer's 16% increment, ~60 ms),
     /// where the trust region took 111 factorised iterations to press 1e-6
     /// R to its 1e-10 R through the floppy modes. Kept, and true returned,
-    /// only when it converges; else FIRE's state stays.
+    /// when it converges or stalls with every overlap within what the
+    /// increment counts as unjammed (`UNJAMMED_CONSISTENT` times the trust
+    /// region's tolerance, 1e-6 R: `Bed::loaded`), the trust region then
+    /// finishing the tail; else FIRE's state stays. A bed on the verge of
+    /// jamming can fit to ~1e-8 R and no closer by the projection (seed 8
+    /// of the bed2077 peer scene, 10% -> 12%: 1e-4 -> 1.3e-8 R in 2200
+    /// sweeps, then 4.9e-9 R after 3000), and going back to FIRE to 1e-6 R
+    /// cost 3329 iterations and the trust region 73 more from there.
     fn finish_unjammed_fire(&mut self, target: &[WallLoad]) -> bool {
         let Some(opts) = self.projection else { return false };
-        let rep = self.project_and_keep(target, &opts, |r| r.converged);
+        let fits = UNJAMMED_CONSISTENT * self.trust_region.overlap_tolerance;
+        let done = |r: &ProjectionReport| r.converged || r.max_overlap_rel <= fits;
+        let rep = self.project_and_keep(target, &opts, done);
         log::debug!("projection after an unjammed FIRE: {rep:?}");
-        rep.converged
+        self.fire_finish = Some(rep);
+        done(&rep)
     }
 
     /// Commits a relaxation's move of the particles from absolute `start` to
@@ -883,6 +901,7 @@ impl<const D: usize> Bed<D> {
         }
         self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
+        self.fire_finish = None;
         let projection = self.project_unjammed(target);
         // loaded: jammed before, or jamming now (the projection stalled)
         let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
@@ -933,6 +952,7 @@ impl<const D: usize> Bed<D> {
                 retries,
                 trust_region: tr,
                 projection,
+                fire_finish: self.fire_finish,
                 coupling_sweeps: sweeps,
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)
