@@ -315,10 +315,11 @@ fn a_finish_that_stalls_within_the_unjammed_bound_hands_over_to_the_trust_region
     // to 1e-6 R from its own 1e-4 R state (3329 more iterations, then 73 of
     // the trust region, before the change). The increment must still end
     // unjammed and overlap-free to the trust region's tolerance
-    let case = hotpress::peer::bed_case::BedCase::bed2077(0.18);
-    let toml = case.scene_toml(f64::INFINITY).replace("seed = 1\n", "seed = 8\n");
-    assert!(toml.contains("seed = 8"), "the scene's seed was not replaced");
-    let scene = hotpress::scene::Scene::from_toml(&toml, "seed 8 peer scene").expect("the scene");
+    let case = hotpress::peer::bed_case::BedCase {
+        seed: 8,
+        ..hotpress::peer::bed_case::BedCase::bed2077(0.18)
+    };
+    let scene = case.scene(f64::INFINITY).expect("the seed 8 peer scene");
     let (_, res) = hotpress::bed::run::run::<2>(&scene, |_, _| {}).expect("the path");
     assert!(res.converged, "{:?}", res.error);
     let mut handed = 0;

@@ -26,6 +26,7 @@ fn tiny() -> BedCase {
         r_max_m: 5e-3,
         strain: 0.15,
         t_hot_k: 493.0,
+        seed: 1,
     }
 }
 

@@ -45,6 +45,10 @@ pub struct LiggghtsArgs {
     /// Stroke of the top wall of a bed, a fraction of the bed height (default 0.18 bed2077, 0.27 bed3d: a little past where each jams).
     #[arg(long)]
     pub strain: Option<f64>,
+    /// Seed of a bed's deposit (default 1, the deposit of issue 9's cases):
+    /// the spread of the comparison over deposits (docs/peers.md).
+    #[arg(long)]
+    pub seed: Option<u64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -69,6 +73,9 @@ pub fn run(args: PeerArgs) -> Result<()> {
     if max_steps == 0 || repeats == 0 {
         anyhow::bail!("invalid max-steps/repeats: must be at least 1");
     }
+    if a.seed.is_some() && !bed {
+        anyhow::bail!("invalid seed for {}: the chain cases are not deposited (--seed is for bed cases)", a.case.name());
+    }
     if a.strain.is_some() && !bed {
         anyhow::bail!(
             "invalid strain for {}: the chain cases have eps = 0.02 (--strain is for bed cases)",
@@ -87,7 +94,7 @@ pub fn run(args: PeerArgs) -> Result<()> {
             max_steps,
             ..BedRunOptions::default()
         };
-        let rep = peer::run_bed_case(a.case, &a.out, &modes, &opts, repeats, a.strain)?;
+        let rep = peer::run_bed_case(a.case, &a.out, &modes, &opts, repeats, a.strain, a.seed)?;
         print!("{}", peer::bed_report::markdown(&rep));
         return Ok(());
     }

@@ -46,6 +46,8 @@ pub struct BedCase {
     pub r_max_m: f64,
     pub strain: f64,
     pub t_hot_k: f64,
+    /// The deposit's seed (1 for the cases of issue 9).
+    pub seed: u64,
 }
 
 impl BedCase {
@@ -60,6 +62,7 @@ impl BedCase {
             r_max_m: 4e-3,
             strain,
             t_hot_k: 493.0,
+            seed: 1,
         }
     }
 
@@ -73,6 +76,7 @@ impl BedCase {
             r_max_m: 5e-3,
             strain,
             t_hot_k: 493.0,
+            seed: 1,
         }
     }
 
@@ -98,9 +102,9 @@ impl BedCase {
         let increments = ((self.strain / 0.02).ceil() as usize).max(1);
         format!(
             "dimension = {}\nmaterials = [\"ss304\"]\n[laws]\nexpansion = \"none\"\n[particles]\nkind = \"deposition\"\ncount = {}\n\
-             width_m = {widths}\nseed = 1\nsizes = {sizes}\n[walls.bottom]\nthermal = \"temperature\"\nh_w = {h}\n[walls.top]\n\
+             width_m = {widths}\nseed = {}\nsizes = {sizes}\n[walls.bottom]\nthermal = \"temperature\"\nh_w = {h}\n[walls.top]\n\
              thermal = \"temperature\"\nh_w = {h}\n[[load]]\nincrements = {increments}\ntop = {{ strain = {:e}, temperature_k = {:e} }}\n",
-            self.dimension, self.count, self.strain, self.t_hot_k
+            self.dimension, self.count, self.seed, self.strain, self.t_hot_k
         )
     }
 

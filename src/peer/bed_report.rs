@@ -103,6 +103,8 @@ pub struct BedCaseReport {
     pub dimension: usize,
     pub particles: usize,
     pub strain: f64,
+    /// The deposit's seed.
+    pub seed: u64,
     pub timestep_s: f64,
     pub tolerances: (f64, f64),
     pub liggghts: LiggghtsRun,
@@ -193,6 +195,7 @@ pub fn run_bed<const D: usize>(
         dimension: D,
         particles: start.n_particles(),
         strain: case.strain,
+        seed: case.seed,
         timestep_s: deck.stages.timestep_s,
         tolerances: (deck.stages.mech_tolerance, deck.stages.thermal_tolerance),
         liggghts: lg,
@@ -336,8 +339,8 @@ pub fn compare(d: usize, h: &BedState, l: &BedState, check: &LawCheck, span: f64
 pub fn markdown(r: &BedCaseReport) -> String {
     use std::fmt::Write as _;
     let mut s = format!(
-        "# {} ({}D, {} particles, stroke {}) vs LIGGGHTS 3.8\n\n",
-        r.case, r.dimension, r.particles, r.strain
+        "# {} ({}D, {} particles, deposit seed {}, stroke {}) vs LIGGGHTS 3.8\n\n",
+        r.case, r.dimension, r.particles, r.seed, r.strain
     );
     let l = &r.liggghts;
     for m in &r.modes {

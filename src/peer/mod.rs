@@ -254,15 +254,24 @@ pub fn run_bed_case(
     opts: &bed_case::BedRunOptions,
     repeats: usize,
     strain: Option<f64>,
+    seed: Option<u64>,
 ) -> Result<bed_report::BedCaseReport> {
     let eps = strain.unwrap_or_else(|| default_bed_strain(case));
     if !(eps > 0.0 && eps < 0.5) {
         bail!("invalid strain: {eps} (allowed: 0 < strain < 0.5)");
     }
     let dir = out.join(case.name());
+    let with_seed = |c: bed_case::BedCase| bed_case::BedCase {
+        seed: seed.unwrap_or(c.seed),
+        ..c
+    };
     let rep = match case {
-        PeerCase::Bed2077 => bed_report::run_bed::<2>(case.name(), &bed_case::BedCase::bed2077(eps), &dir, modes, opts, repeats)?,
-        PeerCase::Bed3d => bed_report::run_bed::<3>(case.name(), &bed_case::BedCase::bed3d(eps), &dir, modes, opts, repeats)?,
+        PeerCase::Bed2077 => {
+            bed_report::run_bed::<2>(case.name(), &with_seed(bed_case::BedCase::bed2077(eps)), &dir, modes, opts, repeats)?
+        }
+        PeerCase::Bed3d => {
+            bed_report::run_bed::<3>(case.name(), &with_seed(bed_case::BedCase::bed3d(eps)), &dir, modes, opts, repeats)?
+        }
         _ => bail!("case {} is a chain: run it with peer::run_case", case.name()),
     };
     std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&rep)?)?;
@@ -359,7 +368,7 @@ pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<
     let mut rows = Vec::new();
     for &c in cases {
         if c.is_bed() {
-            let rep = run_bed_case(c, out, &opts.modes, &bed_case::BedRunOptions::default(), 1, None)?;
+            let rep = run_bed_case(c, out, &opts.modes, &bed_case::BedRunOptions::default(), 1, None, None)?;
             rows.extend(bed_bench_rows(&rep));
             continue;
         }
