@@ -74,7 +74,10 @@ pub fn run(args: PeerArgs) -> Result<()> {
         anyhow::bail!("invalid max-steps/repeats: must be at least 1");
     }
     if a.seed.is_some() && !bed {
-        anyhow::bail!("invalid seed for {}: the chain cases are not deposited (--seed is for bed cases)", a.case.name());
+        anyhow::bail!(
+            "invalid seed for {}: the chain cases are not deposited (--seed is for bed cases)",
+            a.case.name()
+        );
     }
     if a.strain.is_some() && !bed {
         anyhow::bail!(

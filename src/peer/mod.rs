@@ -269,9 +269,7 @@ pub fn run_bed_case(
         PeerCase::Bed2077 => {
             bed_report::run_bed::<2>(case.name(), &with_seed(bed_case::BedCase::bed2077(eps)), &dir, modes, opts, repeats)?
         }
-        PeerCase::Bed3d => {
-            bed_report::run_bed::<3>(case.name(), &with_seed(bed_case::BedCase::bed3d(eps)), &dir, modes, opts, repeats)?
-        }
+        PeerCase::Bed3d => bed_report::run_bed::<3>(case.name(), &with_seed(bed_case::BedCase::bed3d(eps)), &dir, modes, opts, repeats)?,
         _ => bail!("case {} is a chain: run it with peer::run_case", case.name()),
     };
     std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&rep)?)?;
