@@ -13,6 +13,22 @@ use rayon::prelude::*;
 /// Below this many particles the serial loop is faster than rayon's fork/join.
 const PARALLEL_MIN: usize = 20_000;
 
+/// The contact of candidate pair (m, k) if it overlaps: the centre line
+/// d = x_k - x_m, its length and the overlap r_m + r_k - |d| (> 0). None
+/// for a pair apart or touching, and for coincident centres (no normal).
+/// The relaxations' hot loops share it (FIRE, the overlap projection).
+#[inline]
+pub fn overlap_of<const D: usize>(positions: &[Vector<D>], radii: &[f64], m: usize, k: usize) -> Option<(Vector<D>, f64, f64)> {
+    let d = positions[k] - positions[m];
+    let reach = radii[m] + radii[k];
+    let l2 = d.norm_squared();
+    if l2 >= reach * reach || l2 == 0.0 {
+        return None;
+    }
+    let len = l2.sqrt();
+    Some((d, len, reach - len))
+}
+
 /// Every pair (m < n) with |x_m - x_n| < r_m + r_n + margin, sorted.
 pub fn candidate_pairs<const D: usize>(positions: &[Vector<D>], radii: &[f64], margin: f64) -> Vec<(usize, usize)> {
     let n = positions.len();

@@ -7,7 +7,7 @@
 //! FIRE only has to get close; Newton then works on the relative geometry.
 
 use crate::laws::{hertz, wall};
-use crate::neighbors::MovingPairs;
+use crate::neighbors::{overlap_of, MovingPairs};
 use crate::system::{ParticleSystem, Vector, WallLoad};
 
 #[derive(Debug, Clone, Copy)]
@@ -165,14 +165,9 @@ pub fn relax<const D: usize>(
         let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
         k_sum.fill(0.0);
         for (&(m, k), &(es, rs)) in list.pairs.iter().zip(&pc) {
-            let d = positions[k] - positions[m];
-            let reach = radii[m] + radii[k];
-            let l2 = d.norm_squared();
-            if l2 >= reach * reach || l2 == 0.0 {
+            let Some((d, len, g)) = overlap_of(positions, radii, m, k) else {
                 continue;
-            }
-            let len = l2.sqrt();
-            let g = reach - len;
+            };
             let h = hertz::force(es, rs, g);
             let nrm = d / len;
             f[k] += nrm * h.force;

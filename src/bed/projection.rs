@@ -31,7 +31,7 @@
 //! falling, the projection says so (`converged: false`), and the energy
 //! minimisation and Newton take over from where it stopped.
 
-use crate::neighbors::MovingPairs;
+use crate::neighbors::{overlap_of, MovingPairs};
 use crate::system::{ParticleSystem, Vector, WallLoad};
 use serde::Serialize;
 
@@ -213,14 +213,10 @@ fn sweep_pairs<const D: usize, const HELD: bool>(
         if HELD && fixed[m] && fixed[k] {
             continue;
         }
-        let d = positions[k] - positions[m];
-        let reach = radii[m] + radii[k];
-        let l2 = d.norm_squared();
-        if l2 >= reach * reach || l2 == 0.0 {
+        let Some((d, len, overlap)) = overlap_of(positions, radii, m, k) else {
             continue;
-        }
-        let len = l2.sqrt();
-        let overlap = reach - len;
+        };
+        let reach = radii[m] + radii[k];
         worst = worst.max(overlap / radii[m].min(radii[k]));
         total += overlap;
         // capped: a deep overlap is undone over several sweeps instead
