@@ -187,3 +187,18 @@ fn liggghts_accepts_and_runs_the_tiny_bed_deck() {
     assert!(ratio > 1.25 && ratio < CONDUCTANCE_RATIO, "as-is / calibrated heat {ratio}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_seed_chooses_the_deposit_the_peer_runs() {
+    // `--seed`: another seed is another deposit of the same scene (so another
+    // deck), the same seed the same one
+    let pack = |seed: u64| {
+        let case = BedCase { seed, ..tiny() };
+        let (_, start, _) = bed_report::hotpress_bed::<2>(&case, f64::INFINITY, 1).unwrap();
+        start.positions()
+    };
+    let (one, again, other) = (pack(1), pack(1), pack(2));
+    assert_eq!(one, again, "a seed's deposit is reproducible");
+    assert_ne!(one, other, "seeds 1 and 2 gave the same deposit");
+    assert!(BedCase { seed: 7, ..tiny() }.scene_toml(f64::INFINITY).contains("\nseed = 7\n"));
+}
