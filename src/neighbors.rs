@@ -158,6 +158,15 @@ mod tests {
     use super::*;
     use crate::packing::rng::Pcg32;
 
+    /// Every pair (m < k) within reach, by checking them all.
+    fn brute_force<const D: usize>(pos: &[Vector<D>], radii: &[f64], margin: f64) -> Vec<(usize, usize)> {
+        let n = pos.len();
+        (0..n)
+            .flat_map(|m| (m + 1..n).map(move |k| (m, k)))
+            .filter(|&(m, k)| (pos[k] - pos[m]).norm() < radii[m] + radii[k] + margin)
+            .collect()
+    }
+
     #[test]
     fn cell_list_equals_brute_force() {
         let mut rng = Pcg32::new(3);
@@ -166,16 +175,7 @@ mod tests {
                 .map(|_| Vector::<3>::new(rng.uniform(), rng.uniform(), 0.3 * rng.uniform()))
                 .collect();
             let radii: Vec<f64> = (0..n).map(|_| 0.02 + 0.03 * rng.uniform()).collect();
-            let got = candidate_pairs(&pos, &radii, 0.01);
-            let mut want = Vec::new();
-            for m in 0..n {
-                for k in m + 1..n {
-                    if (pos[k] - pos[m]).norm() < radii[m] + radii[k] + 0.01 {
-                        want.push((m, k));
-                    }
-                }
-            }
-            assert_eq!(got, want);
+            assert_eq!(candidate_pairs(&pos, &radii, 0.01), brute_force(&pos, &radii, 0.01));
         }
     }
 
@@ -186,17 +186,9 @@ mod tests {
         for (n, w) in [(900usize, 1.0), (200, 0.05)] {
             let pos: Vec<Vector<2>> = (0..n).map(|_| Vector::<2>::new(w * rng.uniform(), rng.uniform())).collect();
             let radii: Vec<f64> = (0..n).map(|_| 0.005 + 0.015 * rng.uniform()).collect();
-            let got = candidate_pairs(&pos, &radii, 0.002);
-            let mut want = Vec::new();
-            for m in 0..n {
-                for k in m + 1..n {
-                    if (pos[k] - pos[m]).norm() < radii[m] + radii[k] + 0.002 {
-                        want.push((m, k));
-                    }
-                }
-            }
+            let want = brute_force(&pos, &radii, 0.002);
             assert!(!want.is_empty());
-            assert_eq!(got, want);
+            assert_eq!(candidate_pairs(&pos, &radii, 0.002), want);
         }
     }
 }
