@@ -1,30 +1,34 @@
 //! The bench's polydisperse load path (R 3-5 mm SS304, compacted `eps` in
 //! `steps` increments, top wall to 493 K) with the trust region's step
-//! solved by the Cholesky ("direct") or by CG first ("cg"), and loaded
+//! solved by the Cholesky ("direct") or by CG first, block-Jacobi ("cg")
+//! or incomplete-Cholesky ("ic") preconditioned, and loaded
 //! increments relaxed by FIRE first ("fire", the default) or by the trust
 //! region alone ("tr"): the figures of docs/performance.md, "The inexact
 //! step" and "FIRE before the trust region".
 //!
-//!     cargo run --release --example bed_step_solver -- D N direct|cg [eps steps cg_tolerance fire|tr fire_tolerance]
+//!     cargo run --release --example bed_step_solver -- D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
-use hotpress::bed::trust_region::TrustRegionOptions;
+use hotpress::bed::trust_region::{CgPreconditioner, TrustRegionOptions};
 use hotpress::bed::{Bed, IncrementReport};
 use hotpress::packing::SizeDistribution;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let usage = "usage: bed_step_solver D N direct|cg [eps steps cg_tolerance fire|tr fire_tolerance]";
+    let usage = "usage: bed_step_solver D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
     let mut tr = TrustRegionOptions {
         iterative_from_unknowns: match a.get(2).map(String::as_str) {
             Some("direct") => [usize::MAX; 2],
-            Some("cg") => [0; 2],
+            Some("cg") | Some("ic") => [0; 2],
             _ => panic!("{usage}"),
         },
         ..Default::default()
     };
+    if a[2] == "ic" {
+        tr.preconditioner = CgPreconditioner::IncompleteCholesky;
+    }
     let eps: f64 = a.get(3).map_or(0.12, |s| s.parse().expect(usage));
     let steps: usize = a.get(4).map_or(12, |s| s.parse().expect(usage));
     if let Some(t) = a.get(5) {

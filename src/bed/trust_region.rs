@@ -26,7 +26,7 @@ use super::energy::{energy_change, gradient_hessian, EnergyScales};
 use super::Bed;
 use crate::geometry::Increment;
 use crate::linear::block_pattern::BlockMatrix;
-use crate::linear::{BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
+use crate::linear::{BlockIncompleteCholesky, BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
 use crate::system::Vector;
 use serde::Serialize;
 
@@ -51,6 +51,8 @@ pub struct TrustRegionOptions {
     /// separators of N^(2/3)), one CG iteration ~N: the Cholesky was 78% of
     /// an iteration at 2000 spheres, 91% at 1e4 (docs/performance.md).
     pub iterative_from_unknowns: [usize; 2],
+    /// CG's preconditioner where CG goes first.
+    pub preconditioner: CgPreconditioner,
     /// The inner solve: converged at |r| <= rel_tolerance |grad U|; beyond
     /// max_iterations the iteration falls back to the Cholesky, and so do
     /// later iterations while lambda is no larger than where CG last failed.
@@ -64,6 +66,16 @@ pub struct TrustRegionOptions {
     /// replace a factorisation (`None`, the default: factorise; measured,
     /// it saved factorisations but not time).
     pub lagged: Option<CgOptions>,
+}
+
+/// What preconditions the trust region's CG steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum CgPreconditioner {
+    /// Each particle's own D x D block (no memory beyond the matrix's diagonal).
+    BlockJacobi,
+    /// Block IC(0) on the Hessian's own pattern (`linear/incomplete_cholesky.rs`):
+    /// as much memory as the lower half of the matrix, no fill.
+    IncompleteCholesky,
 }
 
 impl TrustRegionOptions {
@@ -90,6 +102,7 @@ impl Default for TrustRegionOptions {
             step_cap_rel: 0.05,
             extension: 1.5,
             iterative_from_unknowns: [usize::MAX, 3000],
+            preconditioner: CgPreconditioner::BlockJacobi,
             // 1e-1 took 4x the iterations of the exact step on 3D beds of
             // 1000-2000 spheres, 1e-2 1.8x, 1e-3 1.6x (docs/performance.md)
             cg: CgOptions {
@@ -120,6 +133,8 @@ pub struct TrustRegionReport {
     pub cg_iterations: usize,
     /// CG solves that did not converge and fell back to the Cholesky.
     pub cg_fallbacks: usize,
+    /// Incomplete factorisations restarted with a diagonal shift (`CgPreconditioner::IncompleteCholesky`).
+    pub ic_restarts: usize,
     /// Steps solved by CG preconditioned with an earlier factor
     /// (`TrustRegionOptions::lagged`; among `iterative_steps`).
     pub lagged_steps: usize,
@@ -150,6 +165,7 @@ impl TrustRegionReport {
             iterative_steps: self.iterative_steps + later.iterative_steps,
             cg_iterations: self.cg_iterations + later.cg_iterations,
             cg_fallbacks: self.cg_fallbacks + later.cg_fallbacks,
+            ic_restarts: self.ic_restarts + later.ic_restarts,
             lagged_steps: self.lagged_steps + later.lagged_steps,
             energy_decrease_j: self.energy_decrease_j + later.energy_decrease_j,
             ..*later
@@ -174,6 +190,7 @@ impl<const D: usize> Bed<D> {
         let mut step = vec![0.0; nd];
         let iterative = opts.iterative_for(D, nd);
         let mut cg = BlockJacobiCg::<D>::new();
+        let mut ic = BlockIncompleteCholesky::<D>::new();
         let mut rhs = vec![0.0; if iterative { nd } else { 0 }];
         let mut a_step = vec![0.0; rhs.len()];
         // CG did not converge at this damping: below it, factorise directly
@@ -242,7 +259,12 @@ impl<const D: usize> Bed<D> {
                     *b = -g;
                 }
                 let a = self.mech_lu.assembled();
-                let out = cg.solve(a, &rhs, &mut step, &opts.cg);
+                let out = match opts.preconditioner {
+                    CgPreconditioner::IncompleteCholesky if ic.factor(a) => {
+                        cg.solve_with(a, &rhs, &mut step, &opts.cg, |r, z| ic.apply(r, z))
+                    }
+                    _ => cg.solve(a, &rhs, &mut step, &opts.cg),
+                };
                 rep.cg_iterations += out.iterations();
                 match out {
                     CgOutcome::Converged { .. } => {
@@ -381,6 +403,7 @@ impl<const D: usize> Bed<D> {
                 rep.rejected_steps += 1;
             }
         }
+        rep.ic_restarts = ic.restarts;
         rep
     }
 }

@@ -30,7 +30,7 @@ pub struct BlockMatrix<const B: usize> {
     pub(super) block_col_ptr: Vec<usize>,
     pub(super) block_rows: Vec<usize>,
     symbolic: Option<SymbolicSparseColMat<usize>>,
-    values: Vec<f64>,
+    pub(super) values: Vec<f64>,
     /// Scalar entries outside the pattern, merged at the next factorisation.
     extra: HashMap<(usize, usize), f64>,
 }

@@ -11,6 +11,7 @@ pub mod coupled_krylov;
 pub mod dense;
 pub mod gmres;
 pub mod heat_only;
+pub mod incomplete_cholesky;
 pub mod sparse_cholesky;
 pub mod sparse_lu;
 
@@ -19,6 +20,7 @@ pub use conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
 pub use coupled_krylov::CoupledKrylov;
 pub use dense::DenseSystem;
 pub use heat_only::HeatOnly;
+pub use incomplete_cholesky::BlockIncompleteCholesky;
 pub use sparse_cholesky::SparseCholesky;
 pub use sparse_lu::SparseLu;
 
