@@ -7,6 +7,8 @@
 //! step" and "FIRE before the trust region".
 //!
 //!     cargo run --release --example bed_step_solver -- D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]
+//!
+//! With `HP_CG_MAX=k` CG may take k iterations before a fallback to the Cholesky (default 100).
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::{CgPreconditioner, TrustRegionOptions};
@@ -33,6 +35,10 @@ fn main() {
     let steps: usize = a.get(4).map_or(12, |s| s.parse().expect(usage));
     if let Some(t) = a.get(5) {
         tr.cg.rel_tolerance = t.parse().expect(usage);
+    }
+    // HP_CG_MAX=k: CG's iterations before a fallback to the Cholesky
+    if let Ok(k) = std::env::var("HP_CG_MAX") {
+        tr.cg.max_iterations = k.parse().expect("HP_CG_MAX: an iteration count");
     }
     let fire_first = match a.get(6).map(String::as_str) {
         None | Some("fire") => true,

@@ -1,8 +1,10 @@
 //! The trust region's inexact step (src/linear/conjugate_gradient.rs, used
 //! by src/bed/trust_region.rs on large 3D beds): the block-Jacobi CG kernel
 //! against a dense solve, its refusals, and whole relaxations of 3D beds
-//! with CG forced on against the direct Cholesky.
+//! with CG forced on (block-Jacobi and incomplete-Cholesky preconditioned)
+//! against the direct Cholesky.
 
+use hotpress::bed::trust_region::CgPreconditioner;
 use hotpress::bed::{boundary::BoundaryCondition, wall_names, Bed, BedSetup};
 use hotpress::linear::block_pattern::BlockMatrix;
 use hotpress::linear::{BlockJacobiCg, CgOptions, CgOutcome};
@@ -126,33 +128,82 @@ fn bed3(packing: Packing<3>) -> Bed<3> {
     .unwrap()
 }
 
+/// The Hertz energy of a bed's state and the extreme eigenvalues of its
+/// Hessian (dense: for small beds).
+fn energy_and_spectrum(b: &Bed<3>) -> (f64, f64, f64) {
+    use hotpress::bed::energy::{energy, gradient_hessian};
+    let n = 3 * b.n_particles();
+    let still = vec![hotpress::system::Vector::<3>::zeros(); b.n_particles()];
+    let e = energy(&b.system, &b.state.geometry, &b.state.temperatures_k, &b.loads, &still);
+    let mut g = vec![0.0; n];
+    let mut h = hotpress::linear::DenseSystem::default();
+    gradient_hessian::<3, _>(
+        &b.system,
+        &b.state.geometry,
+        &b.state.temperatures_k,
+        &b.loads,
+        &mut g,
+        Some(&mut h),
+    );
+    let sym = (&h.matrix + h.matrix.transpose()) * 0.5;
+    let ev = sym.symmetric_eigen().eigenvalues;
+    (e, ev.min(), ev.max())
+}
+
 #[test]
-fn fcc_lattice_relaxes_to_the_same_state_with_cg_steps() {
-    // a compressed fcc lattice is rigid: one energy minimum, which the
-    // direct and the inexact trust region must both reach
+fn fcc_lattice_relaxes_with_cg_steps_to_the_direct_state_or_below_it() {
+    // a compressed fcc lattice, relaxed by the direct trust region and with
+    // CG steps forced on. The symmetric start keeps the direct (and the
+    // block-Jacobi) steps on the lattice's symmetric states, and the one
+    // they end in is a saddle: its Hessian has a negative eigenvalue
+    // (-6e-4 of the largest). IC(0) is not symmetric under the lattice's
+    // symmetries (it follows the particle order), so its steps leave that
+    // manifold and end in a minimum of lower energy.
     let p = lattice::<3>(LatticeKind::Fcc, [3, 3, 3], 4e-3).unwrap();
     let size: Vec<f64> = p.box_size.iter().copied().collect();
     let to = BoundaryCondition::TopHot.loads(&size, 0.01, 293.0, 293.0);
-    let mut direct = bed3(p.clone());
-    direct.remove_rattlers = false;
-    let mut inexact = bed3(p);
-    inexact.remove_rattlers = false;
-    inexact.trust_region.iterative_from_unknowns = [0, 0];
-    let rd = direct.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
-    let ri = inexact.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
-    assert!(rd.converged && rd.jammed && ri.converged && ri.jammed, "{rd:?}\n{ri:?}");
-    assert_eq!(rd.iterative_steps, 0, "{rd:?}");
-    assert!(ri.iterative_steps > 0, "CG was not used: {ri:?}");
-    // both at a force residual of 1e-10 of the largest contact force and then
-    // polished by the same Newton: positions equal to ~1e-10 R
+    let relax = |iterative: bool, preconditioner: CgPreconditioner| {
+        let mut b = bed3(p.clone());
+        b.remove_rattlers = false;
+        if iterative {
+            b.trust_region.iterative_from_unknowns = [0, 0];
+        }
+        b.trust_region.preconditioner = preconditioner;
+        let t = b.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
+        assert!(t.converged && t.jammed, "{preconditioner:?}: {t:?}");
+        assert_eq!(t.iterative_steps > 0, iterative, "{t:?}");
+        if iterative {
+            // the lattice is small enough for CG to converge at every damping
+            assert_eq!(t.factorizations, 0, "{preconditioner:?}: {t:?}");
+        }
+        b
+    };
+    let direct = relax(false, CgPreconditioner::BlockJacobi);
+    let jacobi = relax(true, CgPreconditioner::BlockJacobi);
+    let ic = relax(true, CgPreconditioner::IncompleteCholesky);
+    // block Jacobi's steps keep the symmetry: the direct state, both at a
+    // force residual of 1e-10 of the largest contact force and then
+    // polished by the same Newton, so equal to ~1e-10 R
     let r = 4e-3;
     let dx = direct
         .positions()
         .iter()
-        .zip(inexact.positions())
+        .zip(jacobi.positions())
         .map(|(a, b)| (a - b).norm())
         .fold(0.0, f64::max);
-    assert!(dx < 1e-8 * r, "largest position difference {dx:e} m");
+    assert!(dx < 1e-8 * r, "block Jacobi: largest position difference {dx:e} m");
+    let (e_direct, lo_direct, hi_direct) = energy_and_spectrum(&direct);
+    let (e_ic, lo_ic, hi_ic) = energy_and_spectrum(&ic);
+    assert!(
+        lo_direct < -1e-5 * hi_direct,
+        "the symmetric state is a saddle: {lo_direct:e} of {hi_direct:e}"
+    );
+    // a minimum: the Hessian positive semi-definite to round-off of its largest eigenvalue
+    assert!(
+        lo_ic >= -1e-9 * hi_ic,
+        "IC's state is a minimum: smallest eigenvalue {lo_ic:e} of {hi_ic:e}"
+    );
+    assert!(e_ic < e_direct, "IC's minimum {e_ic:e} J lies below the saddle's {e_direct:e} J");
 }
 
 #[test]

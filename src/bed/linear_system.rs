@@ -37,6 +37,14 @@ impl BedLu {
             BedLu::Other(_) => {}
         }
     }
+    /// Precondition the coupled step's mechanics by IC(0) (`CoupledKrylov::incomplete_mechanics`).
+    pub(super) fn set_incomplete_mechanics(&mut self, on: bool) {
+        match self {
+            BedLu::D2(s) => s.incomplete_mechanics = on,
+            BedLu::D3(s) => s.incomplete_mechanics = on,
+            BedLu::Other(_) => {}
+        }
+    }
     /// (steps by GMRES, their iterations, factorisations of the coupled LU) so far.
     pub fn krylov_counts(&self) -> (usize, usize, usize) {
         use std::sync::atomic::Ordering::Relaxed;

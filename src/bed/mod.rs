@@ -979,6 +979,10 @@ impl<const D: usize> Bed<D> {
                     newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws)
                 } else {
                     self.jac.set_free(free);
+                    // where the trust region's steps are by IC-preconditioned CG, the coupled step's mechanics too
+                    let ic = self.trust_region.preconditioner == trust_region::CgPreconditioner::IncompleteCholesky
+                        && self.trust_region.iterative_for(D, self.n_particles() * D);
+                    self.jac.set_incomplete_mechanics(ic);
                     newton::solve(
                         &self.system,
                         &mut self.state,

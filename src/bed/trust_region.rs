@@ -102,7 +102,7 @@ impl Default for TrustRegionOptions {
             step_cap_rel: 0.05,
             extension: 1.5,
             iterative_from_unknowns: [usize::MAX, 3000],
-            preconditioner: CgPreconditioner::BlockJacobi,
+            preconditioner: CgPreconditioner::IncompleteCholesky,
             // 1e-1 took 4x the iterations of the exact step on 3D beds of
             // 1000-2000 spheres, 1e-2 1.8x, 1e-3 1.6x (docs/performance.md)
             cg: CgOptions {

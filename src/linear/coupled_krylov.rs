@@ -14,9 +14,16 @@
 //!
 //! The LU of the coupled system stays as the fallback: when the mechanical
 //! block is not positive definite, or GMRES does not converge.
+//!
+//! With `incomplete_mechanics` the mechanical block is preconditioned by its
+//! block IC(0) (`incomplete_cholesky.rs`) in place of the Cholesky: no
+//! factor beyond the matrix's own pattern, for the beds where the
+//! trust region's steps are by CG too (the memory of large 3D beds). GMRES
+//! then needs more iterations, so it keeps more vectors and is allowed more
+//! (`ic_gmres`).
 
 use super::gmres::{gmres, GmresOptions};
-use super::{LinearSystem, SparseCholesky, SparseLu};
+use super::{BlockIncompleteCholesky, LinearSystem, SparseCholesky, SparseLu};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -35,6 +42,8 @@ pub struct CoupledKrylov<const B: usize, const D: usize> {
     /// The Jacobian as assembled, and its LU when it is the fallback.
     full: SparseLu<B>,
     mech: SparseCholesky<D>,
+    /// The mechanical block's IC(0), when `incomplete_mechanics`.
+    mech_ic: BlockIncompleteCholesky<D>,
     heat: SparseLu<1>,
     /// Unknowns the Newton solves for (`set_free`); the others' rows are identity.
     free: Vec<bool>,
@@ -49,6 +58,10 @@ pub struct CoupledKrylov<const B: usize, const D: usize> {
     /// The blocks' patterns are those of `full`.
     blocks_current: bool,
     pub gmres: GmresOptions,
+    /// Precondition the mechanics by IC(0) instead of the Cholesky.
+    pub incomplete_mechanics: bool,
+    /// GMRES's options with the incomplete preconditioner.
+    pub ic_gmres: GmresOptions,
     pub counts: KrylovCounts,
 }
 
@@ -58,6 +71,7 @@ impl<const B: usize, const D: usize> Default for CoupledKrylov<B, D> {
         CoupledKrylov {
             full: SparseLu::new(),
             mech: SparseCholesky::new(),
+            mech_ic: BlockIncompleteCholesky::new(),
             heat: SparseLu::new(),
             free: Vec::new(),
             sign: -1.0,
@@ -72,6 +86,12 @@ impl<const B: usize, const D: usize> Default for CoupledKrylov<B, D> {
                 max_iterations: 100,
                 rel_tolerance: 1e-12,
             },
+            incomplete_mechanics: false,
+            ic_gmres: GmresOptions {
+                restart: 40,
+                max_iterations: 400,
+                rel_tolerance: 1e-12,
+            },
             counts: KrylovCounts::default(),
         }
     }
@@ -83,6 +103,7 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
         CoupledKrylov {
             full: self.full.clone(),
             mech: self.mech.clone(),
+            mech_ic: self.mech_ic.clone(),
             heat: self.heat.clone(),
             free: self.free.clone(),
             sign: self.sign,
@@ -91,6 +112,8 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
             fallback: Mutex::new(None),
             blocks_current: self.blocks_current,
             gmres: self.gmres,
+            incomplete_mechanics: self.incomplete_mechanics,
+            ic_gmres: self.ic_gmres,
             counts: KrylovCounts {
                 solves: load(&self.counts.solves),
                 iterations: load(&self.counts.iterations),
@@ -198,7 +221,12 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
                 }
             })
             .collect();
-        self.mech.factorize().is_ok() && self.heat.factorize().is_ok()
+        let mech_ok = if self.incomplete_mechanics {
+            self.mech_ic.factor(self.mech.assembled())
+        } else {
+            self.mech.factorize().is_ok()
+        };
+        mech_ok && self.heat.factorize().is_ok()
     }
 
     /// out = P^-1 v: the mechanics from its block, then the heat from its
@@ -206,7 +234,12 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
     fn precondition(&self, v: &[f64], out: &mut [f64]) {
         let nb = v.len() / B;
         let mut u: Vec<f64> = (0..nb * D).map(|k| v[(k / D) * B + k % D]).collect();
-        self.mech.solve(&mut u);
+        if self.incomplete_mechanics {
+            let rhs = u.clone();
+            self.mech_ic.apply(&rhs, &mut u);
+        } else {
+            self.mech.solve(&mut u);
+        }
         for (k, uk) in u.iter().enumerate() {
             out[(k / D) * B + k % D] = self.sign * uk;
         }
@@ -277,7 +310,8 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
         };
         let rhs: Vec<f64> = b.iter().zip(s).map(|(bi, si)| bi * si).collect();
         let mut x = vec![0.0; b.len()];
-        let out = gmres(&a, &m, &rhs, &mut x, &self.gmres);
+        let opts = if self.incomplete_mechanics { &self.ic_gmres } else { &self.gmres };
+        let out = gmres(&a, &m, &rhs, &mut x, opts);
         self.counts.solves.fetch_add(1, Ordering::Relaxed);
         self.counts.iterations.fetch_add(out.iterations, Ordering::Relaxed);
         if out.converged {
@@ -319,9 +353,10 @@ mod tests {
         const B: usize = 3;
         let nb = 12;
         let pairs: Vec<(usize, usize)> = (0..nb - 1).map(|i| (i, i + 1)).chain([(0, 5), (3, 9)]).collect();
-        for indefinite in [false, true] {
+        for (indefinite, incomplete) in [(false, false), (true, false), (false, true), (true, true)] {
             let mut seed = 7u64;
             let mut k = CoupledKrylov::<B, D>::new();
+            k.incomplete_mechanics = incomplete;
             k.set_pattern(nb, pairs.iter().copied());
             let mut dense = DenseSystem::default();
             let n = nb * B;
@@ -388,10 +423,19 @@ mod tests {
                 // GMRES to 1e-12 of the scaled residual on a system of
                 // condition ~1e3: the steps agree to ~1e-9 of their size
                 let size = y.iter().skip(r % B).step_by(B).fold(0.0f64, |m, v| m.max(v.abs()));
-                assert!((p - q).abs() <= 1e-8 * size, "row {r} (indefinite {indefinite}): {p} vs {q}");
+                assert!(
+                    (p - q).abs() <= 1e-8 * size,
+                    "row {r} (indefinite {indefinite}, IC {incomplete}): {p} vs {q}"
+                );
             }
             let lu = k.counts.lu_factorisations.load(Ordering::Relaxed);
-            if indefinite {
+            if incomplete {
+                // a shifted IC(0) exists for the indefinite block too, and GMRES
+                // needs no definiteness: the LU is only for a GMRES that stalls
+                if !indefinite {
+                    assert_eq!(lu, 0, "factorised the coupled system with IC(0) mechanics");
+                }
+            } else if indefinite {
                 assert_eq!(lu, 1, "an indefinite mechanical block falls back to the LU");
             } else {
                 assert_eq!(lu, 0, "factorised the coupled system");
