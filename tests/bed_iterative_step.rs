@@ -7,7 +7,7 @@
 use hotpress::bed::trust_region::CgPreconditioner;
 use hotpress::bed::{boundary::BoundaryCondition, wall_names, Bed, BedSetup};
 use hotpress::linear::block_pattern::BlockMatrix;
-use hotpress::linear::{BlockJacobiCg, CgOptions, CgOutcome};
+use hotpress::linear::{BlockCg, CgOptions, CgOutcome};
 use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
 use hotpress::packing::lattice::{lattice, LatticeKind};
 use hotpress::packing::rng::Pcg32;
@@ -72,7 +72,7 @@ fn conjugate_gradients_match_a_dense_solve() {
         rel_tolerance: 1e-12,
         max_iterations: 2000,
     };
-    let out = BlockJacobiCg::<3>::new().solve(&m, &b, &mut x, &opts);
+    let out = BlockCg::<3>::new().solve(&m, &b, &mut x, &opts);
     assert!(matches!(out, CgOutcome::Converged { .. }), "{out:?}");
     // |x - x*| <= cond * 1e-12 |x*|, cond(M^-1 A) well below 1e3 here
     let err = (DVector::from_column_slice(&x) - &exact).norm() / exact.norm();
@@ -105,7 +105,7 @@ fn conjugate_gradients_refuse_an_indefinite_matrix_and_stop_at_their_cap() {
         rel_tolerance: 1e-14,
         max_iterations: 1000,
     };
-    let out = BlockJacobiCg::<3>::new().solve(&m_neg, &b, &mut x, &tight);
+    let out = BlockCg::<3>::new().solve(&m_neg, &b, &mut x, &tight);
     assert!(matches!(out, CgOutcome::NotPositiveDefinite { .. }), "{out:?}");
     // a cap of 3 iterations cannot reach 1e-14 on a 180-unknown system
     let (m_pos, _) = spring_matrix(60, 200, 0.05, 7);
@@ -113,7 +113,7 @@ fn conjugate_gradients_refuse_an_indefinite_matrix_and_stop_at_their_cap() {
         rel_tolerance: 1e-14,
         max_iterations: 3,
     };
-    let out = BlockJacobiCg::<3>::new().solve(&m_pos, &b, &mut x, &capped);
+    let out = BlockCg::<3>::new().solve(&m_pos, &b, &mut x, &capped);
     assert_eq!(out, CgOutcome::NotConverged { iterations: 3 });
 }
 
@@ -251,7 +251,7 @@ fn an_earlier_factor_preconditions_the_next_damping_in_a_few_iterations() {
     let b: Vec<f64> = (0..m.dim()).map(|_| rng.uniform() - 0.5).collect();
     let mut lu = SparseCholesky::<3>::new();
     lu.set_pattern(nb, pairs.iter().copied());
-    let mut cg = BlockJacobiCg::<3>::new();
+    let mut cg = BlockCg::<3>::new();
     let opts = CgOptions {
         rel_tolerance: 1e-10,
         max_iterations: 18,

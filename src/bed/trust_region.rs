@@ -5,9 +5,10 @@
 //! Each iteration solves (H + lambda I) dx = -grad U with the sparse Hessian
 //! of `energy.rs` (sparse Cholesky, blocks of D, symbolic analysis reused
 //! while the candidate pairs stay the same; on large 3D beds first by
-//! block-Jacobi conjugate gradients to a relative residual, an inexact
-//! step, falling back to the Cholesky where they do not converge: see
-//! `TrustRegionOptions::iterative_from_unknowns`) and accepts the step when U
+//! conjugate gradients preconditioned by IC(0) (or block Jacobi) to a
+//! relative residual, an inexact step, falling back to the Cholesky where
+//! they do not converge: see `TrustRegionOptions::iterative_from_unknowns`
+//! and `preconditioner`) and accepts the step when U
 //! falls; lambda follows the ratio rho of actual to predicted decrease
 //! (Nielsen's rule: lambda *= max(1/3, 1 - (2 rho - 1)^3) on success, x2, x4,
 //! ... on failure). With lambda large the step is steepest descent of
@@ -26,7 +27,7 @@ use super::energy::{energy_change, gradient_hessian, EnergyScales};
 use super::Bed;
 use crate::geometry::Increment;
 use crate::linear::block_pattern::BlockMatrix;
-use crate::linear::{BlockIncompleteCholesky, BlockJacobiCg, CgOptions, CgOutcome, LinearSystem};
+use crate::linear::{BlockCg, BlockIncompleteCholesky, CgOptions, CgOutcome, LinearSystem};
 use crate::system::Vector;
 use serde::Serialize;
 
@@ -189,7 +190,7 @@ impl<const D: usize> Bed<D> {
         let mut grad = vec![0.0; nd];
         let mut step = vec![0.0; nd];
         let iterative = opts.iterative_for(D, nd);
-        let mut cg = BlockJacobiCg::<D>::new();
+        let mut cg = BlockCg::<D>::new();
         let mut ic = BlockIncompleteCholesky::<D>::new();
         let mut rhs = vec![0.0; if iterative { nd } else { 0 }];
         let mut a_step = vec![0.0; rhs.len()];

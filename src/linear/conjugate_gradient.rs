@@ -1,11 +1,12 @@
-//! Preconditioned conjugate gradients (block Jacobi) on a symmetric block
-//! matrix: the inexact step of the bed's trust region where a direct
-//! factorisation costs too much (3D beds: the Cholesky's flops grow as N^2,
-//! one matrix-vector product as N; docs/performance.md).
+//! Preconditioned conjugate gradients on a symmetric block matrix: the
+//! inexact step of the bed's trust region where a direct factorisation
+//! costs too much (3D beds: the Cholesky's flops grow as N^2, one
+//! matrix-vector product as N; docs/performance.md).
 //!
-//! The preconditioner is the inverse of each B x B diagonal block (one
-//! particle's own stiffness plus the damping), applied through its small
-//! Cholesky factor. The solve stops when |r| <= rel_tolerance |b| (2-norm),
+//! `solve` preconditions by block Jacobi: the inverse of each B x B
+//! diagonal block (one particle's own stiffness plus the damping), applied
+//! through its small Cholesky factor; `solve_with` takes any preconditioner
+//! (the trust region's default, IC(0): `incomplete_cholesky.rs`). The solve stops when |r| <= rel_tolerance |b| (2-norm),
 //! after `max_iterations`, or at a direction of non-positive curvature,
 //! which proves the matrix is not positive definite (the trust region then
 //! raises its damping, as for a failed Cholesky). The matrix must be
@@ -48,9 +49,10 @@ impl CgOutcome {
     }
 }
 
-/// Work vectors and the block-Jacobi factors of the last solve.
+/// CG on a block matrix: its work vectors, and the block-Jacobi factors
+/// of the last `solve` (`solve_with` takes another preconditioner).
 #[derive(Debug, Clone, Default)]
-pub struct BlockJacobiCg<const B: usize> {
+pub struct BlockCg<const B: usize> {
     /// Lower Cholesky factor of each diagonal block, row-major B x B.
     diag_l: Vec<f64>,
     r: Vec<f64>,
@@ -59,7 +61,7 @@ pub struct BlockJacobiCg<const B: usize> {
     q: Vec<f64>,
 }
 
-impl<const B: usize> BlockJacobiCg<B> {
+impl<const B: usize> BlockCg<B> {
     pub fn new() -> Self {
         Self::default()
     }

@@ -237,7 +237,7 @@ impl<const B: usize> BlockIncompleteCholesky<B> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linear::conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
+    use crate::linear::conjugate_gradient::{BlockCg, CgOptions, CgOutcome};
 
     /// A symmetric positive definite block matrix on the graph `pairs`:
     /// each pair a 2 x 2 spring block k (n n^T) + t (I - n n^T) with a
@@ -316,7 +316,7 @@ mod tests {
             rel_tolerance: 1e-8,
             max_iterations: 2000,
         };
-        let mut cg = BlockJacobiCg::<2>::new();
+        let mut cg = BlockCg::<2>::new();
         let mut x_jacobi = vec![0.0; 2 * n];
         let jacobi = cg.solve(&a, &b, &mut x_jacobi, &opts);
         let mut ic = BlockIncompleteCholesky::<2>::new();
@@ -375,7 +375,7 @@ mod tests {
             rel_tolerance: 1e-12,
             max_iterations: 50,
         };
-        let out = BlockJacobiCg::<2>::new().solve_with(&a, &b, &mut x, &opts, |r, z| ic.apply(r, z));
+        let out = BlockCg::<2>::new().solve_with(&a, &b, &mut x, &opts, |r, z| ic.apply(r, z));
         assert!(matches!(out, CgOutcome::Converged { .. }), "{out:?}");
         let ax = mul(&a, &x);
         for (p, q) in ax.iter().zip(&b) {

@@ -16,7 +16,7 @@ pub mod sparse_cholesky;
 pub mod sparse_lu;
 
 pub use block_tridiagonal::BlockTridiagonal;
-pub use conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
+pub use conjugate_gradient::{BlockCg, CgOptions, CgOutcome};
 pub use coupled_krylov::CoupledKrylov;
 pub use dense::DenseSystem;
 pub use heat_only::HeatOnly;

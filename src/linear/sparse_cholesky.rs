@@ -12,7 +12,7 @@
 //! faster on 2 cores at 1-3e4 unknowns, slower below ~3e6 entries).
 
 use super::block_pattern::BlockMatrix;
-use super::conjugate_gradient::{BlockJacobiCg, CgOptions, CgOutcome};
+use super::conjugate_gradient::{BlockCg, CgOptions, CgOutcome};
 use super::LinearSystem;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{LltError, LltRegularization};
@@ -115,7 +115,7 @@ impl<const B: usize> SparseCholesky<B> {
     /// other values on the same pattern (an earlier trust-region iteration:
     /// another damping, stiffnesses a step away). `None` when there is no
     /// such factor (none yet, a failed one, or the pattern changed since).
-    pub fn solve_lagged(&mut self, cg: &mut BlockJacobiCg<B>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> Option<CgOutcome> {
+    pub fn solve_lagged(&mut self, cg: &mut BlockCg<B>, b: &[f64], x: &mut [f64], opts: &CgOptions) -> Option<CgOutcome> {
         if self.matrix.merge_extra() {
             self.forget_pattern();
         }
