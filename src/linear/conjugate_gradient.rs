@@ -14,6 +14,7 @@
 //! vectors are kept in the solver between solves.
 
 use super::block_pattern::BlockMatrix;
+use super::small_block;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -141,23 +142,8 @@ impl<const B: usize> BlockCg<B> {
         let mut blk = [[0.0f64; B]; B];
         for i in 0..nb {
             a.diagonal_block(i, &mut blk);
-            let l = &mut self.diag_l[i * B * B..(i + 1) * B * B];
-            l.fill(0.0);
-            for r in 0..B {
-                for c in 0..=r {
-                    let mut s = blk[r][c];
-                    for k in 0..c {
-                        s -= l[r * B + k] * l[c * B + k];
-                    }
-                    if r == c {
-                        if s <= 0.0 || !s.is_finite() {
-                            return false;
-                        }
-                        l[r * B + r] = s.sqrt();
-                    } else {
-                        l[r * B + c] = s / l[c * B + c];
-                    }
-                }
+            if !small_block::cholesky(&blk, &mut self.diag_l[i * B * B..(i + 1) * B * B]) {
+                return false;
             }
         }
         true
@@ -168,21 +154,10 @@ impl<const B: usize> BlockCg<B> {
 /// Cholesky factor `diag_l` (row-major B x B), forward then backward substitution.
 fn block_jacobi<const B: usize>(diag_l: &[f64], r_all: &[f64], z_all: &mut [f64]) {
     for (i, l) in diag_l.chunks_exact(B * B).enumerate() {
-        let (r, z) = (&r_all[i * B..(i + 1) * B], &mut z_all[i * B..(i + 1) * B]);
-        for a in 0..B {
-            let mut s = r[a];
-            for k in 0..a {
-                s -= l[a * B + k] * z[k];
-            }
-            z[a] = s / l[a * B + a];
-        }
-        for a in (0..B).rev() {
-            let mut s = z[a];
-            for k in a + 1..B {
-                s -= l[k * B + a] * z[k];
-            }
-            z[a] = s / l[a * B + a];
-        }
+        let z = &mut z_all[i * B..(i + 1) * B];
+        z.copy_from_slice(&r_all[i * B..(i + 1) * B]);
+        small_block::solve_lower::<B>(l, z);
+        small_block::solve_upper::<B>(l, z);
     }
 }
 

@@ -19,6 +19,7 @@
 //! order), no reordering.
 
 use super::block_pattern::BlockMatrix;
+use super::small_block;
 
 /// Shifts tried after a breakdown at alpha = 0 (relative to the diagonal).
 const FIRST_SHIFT: f64 = 1e-3;
@@ -135,14 +136,10 @@ impl<const B: usize> BlockIncompleteCholesky<B> {
                 // L_ij = sum L_jj^-T: each row x of L_ij solves L_jj x^T = row^T
                 let ljj = &self.diag[j * bb..(j + 1) * bb];
                 let lij = &mut self.l[p * bb..(p + 1) * bb];
-                for r in 0..B {
-                    for c in 0..B {
-                        let mut v = sum[r][c];
-                        for t in 0..c {
-                            v -= ljj[c * B + t] * lij[r * B + t];
-                        }
-                        lij[r * B + c] = v / ljj[c * B + c];
-                    }
+                for (r, row) in sum.iter().enumerate() {
+                    let x = &mut lij[r * B..(r + 1) * B];
+                    x.copy_from_slice(row);
+                    small_block::solve_lower::<B>(ljj, x);
                 }
             }
             // the pivot block: A_ii (+ alpha diag) - sum_j L_ij L_ij^T
@@ -163,23 +160,8 @@ impl<const B: usize> BlockIncompleteCholesky<B> {
                     }
                 }
             }
-            let lii = &mut self.diag[i * bb..(i + 1) * bb];
-            lii.fill(0.0);
-            for r in 0..B {
-                for c in 0..=r {
-                    let mut v = d[r][c];
-                    for t in 0..c {
-                        v -= lii[r * B + t] * lii[c * B + t];
-                    }
-                    if r == c {
-                        if v <= 0.0 || !v.is_finite() {
-                            return false;
-                        }
-                        lii[r * B + r] = v.sqrt();
-                    } else {
-                        lii[r * B + c] = v / lii[c * B + c];
-                    }
-                }
+            if !small_block::cholesky(&d, &mut self.diag[i * bb..(i + 1) * bb]) {
+                return false;
             }
         }
         true
@@ -200,24 +182,12 @@ impl<const B: usize> BlockIncompleteCholesky<B> {
                     }
                 }
             }
-            let lii = &self.diag[i * bb..(i + 1) * bb];
-            for a in 0..B {
-                let mut v = t[a];
-                for c in 0..a {
-                    v -= lii[a * B + c] * z[i * B + c];
-                }
-                z[i * B + a] = v / lii[a * B + a];
-            }
+            let zi = &mut z[i * B..(i + 1) * B];
+            zi.copy_from_slice(&t);
+            small_block::solve_lower::<B>(&self.diag[i * bb..(i + 1) * bb], zi);
         }
         for i in (0..self.nb).rev() {
-            let lii = &self.diag[i * bb..(i + 1) * bb];
-            for a in (0..B).rev() {
-                let mut v = z[i * B + a];
-                for c in a + 1..B {
-                    v -= lii[c * B + a] * z[i * B + c];
-                }
-                z[i * B + a] = v / lii[a * B + a];
-            }
+            small_block::solve_upper::<B>(&self.diag[i * bb..(i + 1) * bb], &mut z[i * B..(i + 1) * B]);
             let mut zi = [0.0; B];
             zi.copy_from_slice(&z[i * B..(i + 1) * B]);
             for p in self.row_ptr[i]..self.row_ptr[i + 1] {

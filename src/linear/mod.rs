@@ -12,6 +12,7 @@ pub mod dense;
 pub mod gmres;
 pub mod heat_only;
 pub mod incomplete_cholesky;
+mod small_block;
 pub mod sparse_cholesky;
 pub mod sparse_lu;
 
