@@ -8,7 +8,8 @@
 //!
 //!     cargo run --release --example bed_step_solver -- D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]
 //!
-//! With `HP_CG_MAX=k` CG may take k iterations before a fallback to the Cholesky (default 100).
+//! With `HP_CG_MAX=k` CG may take k iterations before a fallback to the Cholesky (default 100);
+//! with `HP_TRUNCATED=1` an unconverged CG step is taken as it stands instead.
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::{CgPreconditioner, TrustRegionOptions};
@@ -36,6 +37,8 @@ fn main() {
     if let Some(t) = a.get(5) {
         tr.cg.rel_tolerance = t.parse().expect(usage);
     }
+    // HP_TRUNCATED=1: an unconverged CG step taken as it stands (no fallback)
+    tr.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();
     // HP_CG_MAX=k: CG's iterations before a fallback to the Cholesky
     if let Ok(k) = std::env::var("HP_CG_MAX") {
         tr.cg.max_iterations = k.parse().expect("HP_CG_MAX: an iteration count");

@@ -350,3 +350,24 @@ fn lagged_factor_steps_reach_the_same_jammed_state_with_fewer_factorisations() {
         .fold(0.0, f64::max);
     assert!(dx < 1e-8 * 3e-3, "largest position difference {dx:e} m");
 }
+
+#[test]
+fn truncated_cg_steps_relax_a_bed_without_a_factorisation() {
+    // CG capped at 5 iterations cannot reach 1e-2 on a compressed fcc
+    // lattice's damped Hessian near the rigid end: with truncated steps the
+    // trust region takes those iterates (each lowers the quadratic model)
+    // and must still converge, jammed, with no Cholesky at all
+    let p = lattice::<3>(LatticeKind::Fcc, [3, 3, 3], 4e-3).unwrap();
+    let size: Vec<f64> = p.box_size.iter().copied().collect();
+    let to = BoundaryCondition::TopHot.loads(&size, 0.01, 293.0, 293.0);
+    let mut b = bed3(p);
+    b.remove_rattlers = false;
+    b.trust_region.iterative_from_unknowns = [0, 0];
+    b.trust_region.truncated_cg = true;
+    b.trust_region.cg.max_iterations = 5;
+    let t = b.advance(&to, 1, 0).unwrap()[0].trust_region.expect("trust region");
+    assert!(t.converged && t.jammed, "{t:?}");
+    assert!(t.truncated_steps > 0, "no step was truncated: {t:?}");
+    assert_eq!((t.factorizations, t.cg_fallbacks), (0, 0), "{t:?}");
+    assert!(t.force_residual <= 1e-10, "{t:?}");
+}

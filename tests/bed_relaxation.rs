@@ -200,7 +200,7 @@ fn heated_monodisperse_bed_converges_through_jamming() {
         b.heat_lu.nnz(),
         b.jac.nnz()
     );
-    let (steps, iterations, lu) = b.jac.krylov_counts();
+    let (steps, iterations, lu, _) = b.jac.krylov_counts();
     assert!(steps >= 1 && iterations >= steps, "{steps} GMRES steps, {iterations} iterations");
     assert_eq!(lu, 0, "the coupled system was factorised");
     // this small deposit jams at ~9% (the 2077 one at ~17%: docs/beds.md)

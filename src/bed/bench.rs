@@ -115,7 +115,7 @@ pub fn load_path_with<const D: usize>(
     let mut newton = 0;
     let mut fire = 0;
     let (mut tr, mut fact) = (0usize, 0usize);
-    let (mut cg_steps, mut cg_its, mut cg_fallbacks) = (0usize, 0usize, 0usize);
+    let (mut cg_steps, mut cg_its, mut cg_fallbacks, mut cg_truncated) = (0usize, 0usize, 0usize, 0usize);
     let mut factor_len = 0usize;
     // overlap projections: sweeps, and how many ended unjammed of how many tried
     let (mut sweeps, mut projected, mut projections) = (0usize, 0usize, 0usize);
@@ -131,6 +131,7 @@ pub fn load_path_with<const D: usize>(
                     cg_steps += t.iterative_steps;
                     cg_its += t.cg_iterations;
                     cg_fallbacks += t.cg_fallbacks;
+                    cg_truncated += t.truncated_steps;
                 }
                 for p in r.iter().filter_map(|x| x.projection) {
                     sweeps += p.sweeps;
@@ -158,9 +159,9 @@ pub fn load_path_with<const D: usize>(
         format!(
             "jammed {}, rattlers {}, {} Newton, {} projection sweeps ({} of {} increments projected unjammed), \
              {} trust-region and {} FIRE iterations, {} factorisations, \
-             {} CG steps ({} CG iterations, {} fallbacks to the Cholesky); \
+             {} CG steps ({} CG iterations, {} fallbacks to the Cholesky{}); \
              Cholesky: {} symbolic ({:.2} s CPU), numeric {:.2} s CPU, nnz(H) {}, nnz(L) up to {}; \
-             coupled Newton steps: {} by GMRES ({} iterations), {} LU factorisations; deposition {:.2} s CPU (not in the times)",
+             coupled Newton steps: {} by GMRES ({} iterations), {} LU factorisations{}; deposition {:.2} s CPU (not in the times)",
             bed.jammed,
             bed.rattler.iter().filter(|&&r| r).count(),
             newton,
@@ -173,6 +174,11 @@ pub fn load_path_with<const D: usize>(
             cg_steps,
             cg_its,
             cg_fallbacks,
+            if cg_truncated > 0 {
+                format!(", {cg_truncated} truncated")
+            } else {
+                String::new()
+            },
             bed.mech_lu.symbolic_count,
             bed.mech_lu.symbolic_cpu_s,
             bed.mech_lu.numeric_cpu_s,
@@ -181,6 +187,11 @@ pub fn load_path_with<const D: usize>(
             krylov.0,
             krylov.1,
             krylov.2,
+            if krylov.3 > 0 {
+                format!(", {} mechanical Cholesky after IC(0)", krylov.3)
+            } else {
+                String::new()
+            },
             deposition_cpu
         ),
     )

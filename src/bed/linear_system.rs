@@ -45,20 +45,23 @@ impl BedLu {
             BedLu::Other(_) => {}
         }
     }
-    /// (steps by GMRES, their iterations, factorisations of the coupled LU) so far.
-    pub fn krylov_counts(&self) -> (usize, usize, usize) {
+    /// (steps by GMRES, their iterations, factorisations of the coupled LU,
+    /// Cholesky factorisations of the mechanical block after an IC(0)
+    /// GMRES did not converge) so far.
+    pub fn krylov_counts(&self) -> (usize, usize, usize, usize) {
         use std::sync::atomic::Ordering::Relaxed;
         let of = |c: &crate::linear::coupled_krylov::KrylovCounts| {
             (
                 c.solves.load(Relaxed),
                 c.iterations.load(Relaxed),
                 c.lu_factorisations.load(Relaxed),
+                c.mech_factorisations.load(Relaxed),
             )
         };
         match self {
             BedLu::D2(s) => of(&s.counts),
             BedLu::D3(s) => of(&s.counts),
-            BedLu::Other(_) => (0, 0, 0),
+            BedLu::Other(_) => (0, 0, 0, 0),
         }
     }
     pub fn nnz(&self) -> usize {

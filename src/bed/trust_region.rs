@@ -58,6 +58,9 @@ pub struct TrustRegionOptions {
     /// max_iterations the iteration falls back to the Cholesky, and so do
     /// later iterations while lambda is no larger than where CG last failed.
     pub cg: CgOptions,
+    /// An unconverged CG step is taken as it stands (truncated, Steihaug)
+    /// instead of falling back to the Cholesky.
+    pub truncated_cg: bool,
     /// Where CG first is on and block Jacobi does not converge: CG
     /// preconditioned by the Cholesky factor of an earlier iteration (the
     /// same pattern; another damping, stiffnesses a step away) before a new
@@ -104,6 +107,7 @@ impl Default for TrustRegionOptions {
             extension: 1.5,
             iterative_from_unknowns: [usize::MAX, 3000],
             preconditioner: CgPreconditioner::IncompleteCholesky,
+            truncated_cg: false,
             // 1e-1 took 4x the iterations of the exact step on 3D beds of
             // 1000-2000 spheres, 1e-2 1.8x, 1e-3 1.6x (docs/performance.md)
             cg: CgOptions {
@@ -134,6 +138,8 @@ pub struct TrustRegionReport {
     pub cg_iterations: usize,
     /// CG solves that did not converge and fell back to the Cholesky.
     pub cg_fallbacks: usize,
+    /// CG solves that did not converge and were taken truncated (`TrustRegionOptions::truncated_cg`).
+    pub truncated_steps: usize,
     /// Incomplete factorisations restarted with a diagonal shift (`CgPreconditioner::IncompleteCholesky`).
     pub ic_restarts: usize,
     /// Steps solved by CG preconditioned with an earlier factor
@@ -166,6 +172,7 @@ impl TrustRegionReport {
             iterative_steps: self.iterative_steps + later.iterative_steps,
             cg_iterations: self.cg_iterations + later.cg_iterations,
             cg_fallbacks: self.cg_fallbacks + later.cg_fallbacks,
+            truncated_steps: self.truncated_steps + later.truncated_steps,
             ic_restarts: self.ic_restarts + later.ic_restarts,
             lagged_steps: self.lagged_steps + later.lagged_steps,
             energy_decrease_j: self.energy_decrease_j + later.energy_decrease_j,
@@ -278,6 +285,13 @@ impl<const D: usize> Bed<D> {
                         nu *= 2.0;
                         rep.rejected_steps += 1;
                         continue;
+                    }
+                    CgOutcome::NotConverged { .. } if opts.truncated_cg => {
+                        // Steihaug: CG's last iterate from 0 lowers the quadratic model
+                        // (each iterate does, on a positive definite system); take it
+                        curvature = Some(step_curvature(a, &step, &mut a_step, lambda));
+                        rep.iterative_steps += 1;
+                        rep.truncated_steps += 1;
                     }
                     CgOutcome::NotConverged { .. } => {
                         rep.cg_fallbacks += 1;

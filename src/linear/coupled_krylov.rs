@@ -20,7 +20,9 @@
 //! factor beyond the matrix's own pattern, for the beds where the
 //! trust region's steps are by CG too (the memory of large 3D beds). GMRES
 //! then needs more iterations, so it keeps more vectors and is allowed more
-//! (`ic_gmres`).
+//! (`ic_gmres`); where it still does not converge, the step is tried again
+//! with the mechanical block's Cholesky (made then, for that matrix) before
+//! the coupled LU.
 
 use super::gmres::{gmres, GmresOptions};
 use super::{BlockIncompleteCholesky, LinearSystem, SparseCholesky, SparseLu};
@@ -36,6 +38,9 @@ pub struct KrylovCounts {
     /// Factorisations of the coupled system (the mechanical block not
     /// positive definite, or GMRES unconverged).
     pub lu_factorisations: AtomicUsize,
+    /// Cholesky factorisations of the mechanical block after GMRES with its
+    /// IC(0) did not converge (`incomplete_mechanics`).
+    pub mech_factorisations: AtomicUsize,
 }
 
 pub struct CoupledKrylov<const B: usize, const D: usize> {
@@ -55,6 +60,9 @@ pub struct CoupledKrylov<const B: usize, const D: usize> {
     direct: bool,
     /// The LU made during a `solve` when GMRES did not converge.
     fallback: Mutex<Option<SparseLu<B>>>,
+    /// The mechanical block's Cholesky made during a `solve` when GMRES with
+    /// its IC(0) did not converge: the step GMRES tries next, before the LU.
+    mech_fallback: Mutex<Option<SparseCholesky<D>>>,
     /// The blocks' patterns are those of `full`.
     blocks_current: bool,
     pub gmres: GmresOptions,
@@ -78,6 +86,7 @@ impl<const B: usize, const D: usize> Default for CoupledKrylov<B, D> {
             scale: Vec::new(),
             direct: false,
             fallback: Mutex::new(None),
+            mech_fallback: Mutex::new(None),
             blocks_current: false,
             // the Newton's tolerance is 1e-10 of the scaled residual; a step
             // to 1e-12 keeps its convergence quadratic to there
@@ -110,6 +119,7 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
             scale: self.scale.clone(),
             direct: self.direct,
             fallback: Mutex::new(None),
+            mech_fallback: Mutex::new(None),
             blocks_current: self.blocks_current,
             gmres: self.gmres,
             incomplete_mechanics: self.incomplete_mechanics,
@@ -118,6 +128,7 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
                 solves: load(&self.counts.solves),
                 iterations: load(&self.counts.iterations),
                 lu_factorisations: load(&self.counts.lu_factorisations),
+                mech_factorisations: load(&self.counts.mech_factorisations),
             },
         }
     }
@@ -231,14 +242,18 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
 
     /// out = P^-1 v: the mechanics from its block, then the heat from its
     /// block with the mechanics' coupling moved to the right-hand side.
-    fn precondition(&self, v: &[f64], out: &mut [f64]) {
+    /// `mech`: the mechanical block's Cholesky to use, or None for the
+    /// configured one (IC(0) when `incomplete_mechanics`).
+    fn precondition(&self, v: &[f64], out: &mut [f64], mech: Option<&SparseCholesky<D>>) {
         let nb = v.len() / B;
         let mut u: Vec<f64> = (0..nb * D).map(|k| v[(k / D) * B + k % D]).collect();
-        if self.incomplete_mechanics {
-            let rhs = u.clone();
-            self.mech_ic.apply(&rhs, &mut u);
-        } else {
-            self.mech.solve(&mut u);
+        match mech {
+            Some(m) => m.solve(&mut u),
+            None if self.incomplete_mechanics => {
+                let rhs = u.clone();
+                self.mech_ic.apply(&rhs, &mut u);
+            }
+            None => self.mech.solve(&mut u),
         }
         for (k, uk) in u.iter().enumerate() {
             out[(k / D) * B + k % D] = self.sign * uk;
@@ -264,6 +279,7 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
         self.full.reset(n);
         self.direct = false;
         *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+        *self.mech_fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
     }
 
     #[inline]
@@ -284,6 +300,7 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
             self.blocks_current = false;
         }
         *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+        *self.mech_fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
         self.direct = !self.factorize_blocks();
         if self.direct {
             self.counts.lu_factorisations.fetch_add(1, Ordering::Relaxed);
@@ -304,16 +321,36 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
                 *o *= si;
             }
         };
-        let m = |v: &[f64], out: &mut [f64]| {
-            let w: Vec<f64> = v.iter().zip(s).map(|(vi, si)| vi / si).collect();
-            self.precondition(&w, out);
-        };
         let rhs: Vec<f64> = b.iter().zip(s).map(|(bi, si)| bi * si).collect();
         let mut x = vec![0.0; b.len()];
+        let run = |mech: Option<&SparseCholesky<D>>, opts: &GmresOptions, x: &mut [f64]| {
+            let m = |v: &[f64], out: &mut [f64]| {
+                let w: Vec<f64> = v.iter().zip(s).map(|(vi, si)| vi / si).collect();
+                self.precondition(&w, out, mech);
+            };
+            let out = gmres(&a, &m, &rhs, x, opts);
+            self.counts.solves.fetch_add(1, Ordering::Relaxed);
+            self.counts.iterations.fetch_add(out.iterations, Ordering::Relaxed);
+            out
+        };
         let opts = if self.incomplete_mechanics { &self.ic_gmres } else { &self.gmres };
-        let out = gmres(&a, &m, &rhs, &mut x, opts);
-        self.counts.solves.fetch_add(1, Ordering::Relaxed);
-        self.counts.iterations.fetch_add(out.iterations, Ordering::Relaxed);
+        let mut out = run(None, opts, &mut x);
+        if !out.converged && self.incomplete_mechanics {
+            // IC(0) was not enough: the mechanical block's Cholesky next (a
+            // factor of the D-block Hessian, far smaller than the coupled LU's)
+            log::debug!("coupled step: GMRES with IC(0) {out:?}; with the mechanical Cholesky");
+            let mut chol = self.mech_fallback.lock().unwrap_or_else(|p| p.into_inner());
+            if chol.is_none() {
+                let mut m = self.mech.clone();
+                self.counts.mech_factorisations.fetch_add(1, Ordering::Relaxed);
+                if m.factorize().is_ok() {
+                    *chol = Some(m);
+                }
+            }
+            if let Some(m) = chol.as_ref() {
+                out = run(Some(m), &self.gmres, &mut x);
+            }
+        }
         if out.converged {
             b.copy_from_slice(&x);
             return;
@@ -353,10 +390,22 @@ mod tests {
         const B: usize = 3;
         let nb = 12;
         let pairs: Vec<(usize, usize)> = (0..nb - 1).map(|i| (i, i + 1)).chain([(0, 5), (3, 9)]).collect();
-        for (indefinite, incomplete) in [(false, false), (true, false), (false, true), (true, true)] {
+        // starved: GMRES with IC(0) allowed one iteration, so that the step
+        // must come from the next tier (the mechanical block's Cholesky)
+        let cases = [
+            (false, false, false),
+            (true, false, false),
+            (false, true, false),
+            (true, true, false),
+            (false, true, true),
+        ];
+        for (indefinite, incomplete, starved) in cases {
             let mut seed = 7u64;
             let mut k = CoupledKrylov::<B, D>::new();
             k.incomplete_mechanics = incomplete;
+            if starved {
+                k.ic_gmres.max_iterations = 1;
+            }
             k.set_pattern(nb, pairs.iter().copied());
             let mut dense = DenseSystem::default();
             let n = nb * B;
@@ -429,11 +478,18 @@ mod tests {
                 );
             }
             let lu = k.counts.lu_factorisations.load(Ordering::Relaxed);
-            if incomplete {
+            let mech = k.counts.mech_factorisations.load(Ordering::Relaxed);
+            if starved {
+                assert_eq!(
+                    (mech, lu),
+                    (1, 0),
+                    "the mechanical Cholesky's GMRES, not the LU, after IC(0) stalled"
+                );
+            } else if incomplete {
                 // a shifted IC(0) exists for the indefinite block too, and GMRES
                 // needs no definiteness: the LU is only for a GMRES that stalls
                 if !indefinite {
-                    assert_eq!(lu, 0, "factorised the coupled system with IC(0) mechanics");
+                    assert_eq!((mech, lu), (0, 0), "factorised with IC(0) mechanics");
                 }
             } else if indefinite {
                 assert_eq!(lu, 1, "an indefinite mechanical block falls back to the LU");
