@@ -16,6 +16,8 @@
 //! (`hotpress::parallel`), for paired runs with and without them.
 //! With `HP_JUMP=x` the first increment after one whose projection stalled
 //! (unjammed, near jamming) goes x of strain further in one step.
+//! With `HP_TRUNCATED=1` the trust region takes unconverged CG steps as
+//! they stand (`TrustRegionOptions::truncated_cg`).
 //! With `HP_LOG=debug` (or `trace`) the solver's log goes to stderr, each
 //! line stamped with the seconds since the start.
 
@@ -86,6 +88,8 @@ fn main() {
     })
     .expect("bed");
     bed.predictor = Predictor::Affine;
+    // HP_TRUNCATED=1: unconverged CG steps taken truncated (no Cholesky fallback)
+    bed.trust_region.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();
     let compare = std::env::var("HP_COMPARE_LAGGED").is_ok();
     if compare {
         bed.trust_region.lagged = None;
