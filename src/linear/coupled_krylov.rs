@@ -59,10 +59,10 @@ pub struct CoupledKrylov<const B: usize, const D: usize> {
     /// The last `factorize` fell back to the LU of `full`.
     direct: bool,
     /// The LU made during a `solve` when GMRES did not converge.
-    fallback: Mutex<Option<SparseLu<B>>>,
+    fallback: Fallback<SparseLu<B>>,
     /// The mechanical block's Cholesky made during a `solve` when GMRES with
     /// its IC(0) did not converge: the step GMRES tries next, before the LU.
-    mech_fallback: Mutex<Option<SparseCholesky<D>>>,
+    mech_fallback: Fallback<SparseCholesky<D>>,
     /// The blocks' patterns are those of `full`.
     blocks_current: bool,
     pub gmres: GmresOptions,
@@ -85,8 +85,8 @@ impl<const B: usize, const D: usize> Default for CoupledKrylov<B, D> {
             sign: -1.0,
             scale: Vec::new(),
             direct: false,
-            fallback: Mutex::new(None),
-            mech_fallback: Mutex::new(None),
+            fallback: Fallback::default(),
+            mech_fallback: Fallback::default(),
             blocks_current: false,
             // the Newton's tolerance is 1e-10 of the scaled residual; a step
             // to 1e-12 keeps its convergence quadratic to there
@@ -118,8 +118,8 @@ impl<const B: usize, const D: usize> Clone for CoupledKrylov<B, D> {
             sign: self.sign,
             scale: self.scale.clone(),
             direct: self.direct,
-            fallback: Mutex::new(None),
-            mech_fallback: Mutex::new(None),
+            fallback: Fallback::default(),
+            mech_fallback: Fallback::default(),
             blocks_current: self.blocks_current,
             gmres: self.gmres,
             incomplete_mechanics: self.incomplete_mechanics,
@@ -278,8 +278,8 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
         }
         self.full.reset(n);
         self.direct = false;
-        *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
-        *self.mech_fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+        self.fallback.clear();
+        self.mech_fallback.clear();
     }
 
     #[inline]
@@ -299,8 +299,8 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
         if self.full.merge() {
             self.blocks_current = false;
         }
-        *self.fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
-        *self.mech_fallback.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+        self.fallback.clear();
+        self.mech_fallback.clear();
         self.direct = !self.factorize_blocks();
         if self.direct {
             self.counts.lu_factorisations.fetch_add(1, Ordering::Relaxed);
@@ -339,34 +339,51 @@ impl<const B: usize, const D: usize> LinearSystem for CoupledKrylov<B, D> {
             // IC(0) was not enough: the mechanical block's Cholesky next (a
             // factor of the D-block Hessian, far smaller than the coupled LU's)
             log::debug!("coupled step: GMRES with IC(0) {out:?}; with the mechanical Cholesky");
-            let mut chol = self.mech_fallback.lock().unwrap_or_else(|p| p.into_inner());
-            if chol.is_none() {
-                let mut m = self.mech.clone();
-                self.counts.mech_factorisations.fetch_add(1, Ordering::Relaxed);
-                if m.factorize().is_ok() {
-                    *chol = Some(m);
+            self.mech_fallback.with(&self.mech, &self.counts.mech_factorisations, |chol| {
+                if let Some(m) = chol {
+                    out = run(Some(m), &self.gmres, &mut x);
                 }
-            }
-            if let Some(m) = chol.as_ref() {
-                out = run(Some(m), &self.gmres, &mut x);
-            }
+            });
         }
         if out.converged {
             b.copy_from_slice(&x);
             return;
         }
         log::debug!("coupled step: GMRES {out:?}; the coupled LU instead");
-        let mut lu = self.fallback.lock().unwrap_or_else(|p| p.into_inner());
-        if lu.is_none() {
-            let mut f = self.full.clone();
-            self.counts.lu_factorisations.fetch_add(1, Ordering::Relaxed);
-            if f.factorize().is_err() {
-                b.iter_mut().for_each(|v| *v = f64::NAN);
-                return;
-            }
-            *lu = Some(f);
-        }
-        lu.as_ref().expect("factorised").solve(b);
+        self.fallback.with(&self.full, &self.counts.lu_factorisations, |lu| match lu {
+            Some(lu) => lu.solve(b),
+            None => b.iter_mut().for_each(|v| *v = f64::NAN),
+        });
+    }
+}
+
+/// A factorisation made inside `solve` (which borrows the system shared)
+/// the first time a step needs it, kept for the other steps on the same
+/// matrix: `Some(None)` records that it failed, so it is not tried again.
+struct Fallback<T>(Mutex<Option<Option<T>>>);
+
+impl<T> Default for Fallback<T> {
+    fn default() -> Self {
+        Fallback(Mutex::new(None))
+    }
+}
+
+impl<T: LinearSystem + Clone> Fallback<T> {
+    /// Forgets it (a new matrix).
+    fn clear(&mut self) {
+        *self.0.get_mut().unwrap_or_else(|p| p.into_inner()) = None;
+    }
+
+    /// `f` of the factorisation of a copy of `of`, made (and counted) on
+    /// first use; None if it failed.
+    fn with<R>(&self, of: &T, count: &AtomicUsize, f: impl FnOnce(Option<&T>) -> R) -> R {
+        let mut slot = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        let made = slot.get_or_insert_with(|| {
+            count.fetch_add(1, Ordering::Relaxed);
+            let mut m = of.clone();
+            m.factorize().is_ok().then_some(m)
+        });
+        f(made.as_ref())
     }
 }
 
