@@ -19,6 +19,23 @@ pub struct FireOptions {
     pub max_iterations: usize,
     /// The largest time step (unit masses).
     pub time_step: FireTimeStep,
+    /// The contact law FIRE relaxes.
+    pub law: FireLaw,
+}
+
+/// The contact law of FIRE's forces. Both vanish at touching, so an
+/// unjammed bed's relaxed states (every overlap zero) are the same; only a
+/// jammed one's equilibrium is Hertz's alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FireLaw {
+    /// Hertz's (physics.md section 1): the bed's mechanics.
+    Hertz,
+    /// F = k g with k each contact's Hertz stiffness at an overlap of 1e-3
+    /// of its effective radius: a stiffness that does not vanish at
+    /// touching, so the last overlaps of a bed that fits relax
+    /// geometrically, where Hertz's (F ~ g^(3/2), stiffness ~ g^(1/2))
+    /// relax algebraically.
+    Harmonic,
 }
 
 /// FIRE's largest time step, from the stiffnesses of the current contacts.
@@ -77,6 +94,7 @@ impl FireOptions {
             overlap_tolerance: 1e-6,
             max_iterations: 1_000_000,
             time_step: FireTimeStep::StiffestParticle(1.2),
+            law: FireLaw::Hertz,
         }
     }
 }
@@ -88,6 +106,7 @@ impl Default for FireOptions {
             overlap_tolerance: 1e-6,
             max_iterations: 200_000,
             time_step: FireTimeStep::StiffestContact(0.3),
+            law: FireLaw::Hertz,
         }
     }
 }
@@ -109,6 +128,24 @@ pub struct FireReport {
 /// the same iterations within 5% on the 2D fixed increments of
 /// docs/performance.md ("FIRE with per-particle masses").
 const MASS_FLOOR: f64 = 1e-2;
+
+/// The force and stiffness of a contact of overlap `g` > 0 under `law`
+/// (E*, R*: the pair's Hertz constants).
+#[inline]
+fn law_force(law: FireLaw, e_star: f64, r_star: f64, g: f64) -> hertz::HertzForce {
+    match law {
+        FireLaw::Hertz => hertz::force(e_star, r_star, g),
+        FireLaw::Harmonic => {
+            // Hertz's stiffness 2 E* sqrt(R* g) at g = 1e-3 R*
+            let k = 2.0 * e_star * r_star * 1e-3f64.sqrt();
+            hertz::HertzForce {
+                force: k * g,
+                d_overlap: k,
+                d_radius: 0.0,
+            }
+        }
+    }
+}
 
 /// Relaxes `positions` (absolute, per particle) with walls at `loads`,
 /// radii `radii`; particles with `fixed[i]` do not move.
@@ -168,7 +205,7 @@ pub fn relax<const D: usize>(
             let Some((d, len, g)) = overlap_of(positions, radii, m, k) else {
                 continue;
             };
-            let h = hertz::force(es, rs, g);
+            let h = law_force(opts.law, es, rs, g);
             let nrm = d / len;
             f[k] += nrm * h.force;
             f[m] -= nrm * h.force;
@@ -189,7 +226,10 @@ pub fn relax<const D: usize>(
                 if delta <= 0.0 {
                     continue;
                 }
-                let h = wall::force(e_star[i], radii[i], delta);
+                let h = match opts.law {
+                    FireLaw::Hertz => wall::force(e_star[i], radii[i], delta),
+                    FireLaw::Harmonic => law_force(opts.law, e_star[i], radii[i], delta),
+                };
                 f[i] += w.normal * h.force;
                 sum_f += h.force;
                 n_c += 1;
@@ -291,4 +331,105 @@ pub fn relax<const D: usize>(
         }
     }
     report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::Material;
+    use crate::system::{Laws, Particle, Wall, WallThermal};
+
+    /// A row of 20 discs of radius 1 between the side walls of a box
+    /// 40 (1 + 1e-6) long: it fits with a slack of 2e-6 R a disc, and it
+    /// starts with the discs shifted along the row by up to 1e-3, some
+    /// pairs overlapping 2e-3 R, so that the row must share out its slack.
+    fn row() -> (ParticleSystem<2>, Vec<WallLoad>, Vec<Vector<2>>) {
+        let (n, length) = (20, 40.0 * (1.0 + 1e-6));
+        let x: Vec<Vector<2>> = (0..n)
+            .map(|i| {
+                let shift = if i % 2 == 0 { 1e-3 } else { -1e-3 };
+                let shift = if i == 0 || i == n - 1 {
+                    0.0
+                } else {
+                    shift * ((i * 7) % 5) as f64 / 4.0
+                };
+                Vector::<2>::new(length * (2 * i + 1) as f64 / (2 * n) as f64 + shift, 5.0)
+            })
+            .collect();
+        let particles = x
+            .iter()
+            .map(|&p| Particle {
+                position_ref: p,
+                radius_ref: 1.0,
+                material: 0,
+            })
+            .collect();
+        let mut walls = Vec::new();
+        for c in 0..2 {
+            for high in [false, true] {
+                let mut normal = Vector::<2>::zeros();
+                normal[c] = if high { -1.0 } else { 1.0 };
+                walls.push(Wall {
+                    name: format!("{c}{high}"),
+                    normal,
+                    offset_ref: if high { -[length, 10.0][c] } else { 0.0 },
+                    thermal: WallThermal::Insulated,
+                    candidates: Vec::new(),
+                });
+            }
+        }
+        let loads = vec![
+            WallLoad {
+                displacement_m: 0.0,
+                temperature_k: 293.0
+            };
+            4
+        ];
+        (
+            ParticleSystem::new(vec![Material::ss304()], particles, walls, Laws::default()),
+            loads,
+            x,
+        )
+    }
+
+    /// The harmonic law's reason to be: where the bed fits, its last
+    /// overlaps relax geometrically and Hertz's algebraically (a contact's
+    /// stiffness ~ overlap^(1/2) vanishes as it opens). Both end
+    /// overlap-free to the trust region's 1e-10 R, and the last four
+    /// decades (1e-6 -> 1e-10 R) take the harmonic FIRE at least a quarter
+    /// fewer iterations than Hertz's (70 against 125 when written). On this
+    /// uniform row the contacts soften together; a random bed's spread of
+    /// overlaps is where Hertz's crawls most (the 1e4 cube's increment:
+    /// 2.3x fewer iterations a decade, docs/performance.md).
+    #[test]
+    fn the_harmonic_law_relaxes_a_row_that_barely_fits_in_fewer_iterations() {
+        let (sys, loads, start) = row();
+        let radii = vec![1.0; start.len()];
+        let fixed = vec![false; start.len()];
+        let mut tail = Vec::new();
+        for law in [FireLaw::Hertz, FireLaw::Harmonic] {
+            let mut its = [0; 2];
+            for (k, tol) in [1e-6, 1e-10].into_iter().enumerate() {
+                let opts = FireOptions {
+                    overlap_tolerance: tol,
+                    law,
+                    ..FireOptions::before_trust_region()
+                };
+                let mut x = start.clone();
+                let rep = relax(&sys, &mut x, &radii, &loads, &fixed, &opts);
+                assert!(rep.converged && !rep.jammed && rep.max_overlap_rel <= tol, "{law:?}: {rep:?}");
+                for i in 1..x.len() {
+                    assert!((x[i] - x[i - 1]).norm() >= 2.0 * (1.0 - tol), "{law:?}: {i}");
+                }
+                its[k] = rep.iterations;
+            }
+            tail.push(its[1] - its[0]);
+        }
+        assert!(
+            4 * tail[1] < 3 * tail[0],
+            "1e-6 -> 1e-10 R: Hertz {} against harmonic {} iterations",
+            tail[0],
+            tail[1]
+        );
+    }
 }

@@ -55,7 +55,7 @@ use crate::neighbors::candidate_pairs;
 use crate::newton::{self, NewtonOptions, State, Workspace};
 use crate::packing::Packing;
 use crate::system::{Laws, Particle, ParticleSystem, Vector, Wall, WallLoad, WallThermal};
-use fire::{FireOptions, FireReport};
+use fire::{FireLaw, FireOptions, FireReport};
 pub use linear_system::BedLu;
 use predictor::{History, Predictor, EXTRAPOLATION_CAP_REL};
 use projection::{ProjectionOptions, ProjectionReport};
@@ -141,6 +141,9 @@ pub struct IncrementReport {
     /// (`Bed::finish_unjammed_fire`), the last one when there were several;
     /// kept when converged or within 1e-6 R.
     pub fire_finish: Option<ProjectionReport>,
+    /// The harmonic FIRE that went on where that projection did not
+    /// converge (`Bed::harmonic_finish`); its iterations are in `fire`'s.
+    pub fire_harmonic: Option<FireReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
     /// Whether the temperatures are a converged steady heat solution: false
@@ -213,6 +216,19 @@ pub struct Bed<const D: usize> {
     /// The projection that last finished an unjammed FIRE in this
     /// increment (`finish_unjammed_fire`), for its report.
     fire_finish: Option<ProjectionReport>,
+    /// Where FIRE before the trust region ends unjammed and the projection
+    /// cannot finish it (a bed that barely fits), FIRE goes on with the
+    /// harmonic law (`FireLaw::Harmonic`) to the trust region's overlap
+    /// tolerance: an unjammed bed's relaxed states are the same under any
+    /// law that vanishes at touching, and the harmonic one's last overlaps
+    /// relax geometrically, where Hertz's (stiffness ~ overlap^(1/2))
+    /// crawl. The 1e4 cube's 16.5 -> 17% increment: 352 s of CPU against
+    /// 765 s by Hertz's FIRE to 1e-6 R and 562 trust-region iterations
+    /// (docs/performance.md, "A harmonic finish for a bed that barely
+    /// fits"). Off: FIRE by Hertz's law to 1e-6 R, and the trust region.
+    pub harmonic_finish: bool,
+    /// The last harmonic finish of this increment, for its report.
+    fire_harmonic: Option<FireReport>,
 }
 
 impl<const D: usize> Bed<D> {
@@ -307,6 +323,8 @@ impl<const D: usize> Bed<D> {
             jumps: false,
             history: None,
             fire_finish: None,
+            harmonic_finish: true,
+            fire_harmonic: None,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -739,8 +757,11 @@ impl<const D: usize> Bed<D> {
     /// FIRE first on a loaded increment, its iterations returned. A FIRE
     /// that ends unjammed is finished by the overlap projection
     /// (`finish_unjammed_fire`); FIRE then stops at the looser
-    /// `FIRE_PROJECTION_HANDOFF`, and goes on to `opts`' own tolerance
-    /// only if the projection does not converge from there.
+    /// `FIRE_PROJECTION_HANDOFF`. Where the projection does not converge
+    /// from there (a bed that barely fits), FIRE goes on with the harmonic
+    /// law to the trust region's overlap tolerance (`harmonic_finish`),
+    /// and only if that does not end unjammed, with Hertz's to `opts`' own
+    /// tolerance, the trust region finishing.
     fn fire_then_project(&mut self, target: &[WallLoad], opts: &FireOptions) -> usize {
         let free = vec![false; self.n_particles()];
         // the looser stop only where the projection can finish
@@ -754,7 +775,24 @@ impl<const D: usize> Bed<D> {
         let rep = self.fire_move(target, &first, &free);
         let mut iterations = rep.iterations;
         let unjammed = rep.converged && !rep.jammed;
-        if unjammed && !self.finish_unjammed_fire(target) && first.overlap_tolerance > opts.overlap_tolerance {
+        if !unjammed || self.finish_unjammed_fire(target) {
+            return iterations;
+        }
+        if self.projection.is_some() && self.harmonic_finish {
+            let h = FireOptions {
+                law: FireLaw::Harmonic,
+                overlap_tolerance: self.trust_region.overlap_tolerance,
+                ..*opts
+            };
+            let rep = self.fire_move(target, &h, &free);
+            log::debug!("harmonic FIRE after an unjammed FIRE: {rep:?}");
+            iterations += rep.iterations;
+            self.fire_harmonic = Some(rep);
+            if rep.converged && !rep.jammed {
+                return iterations;
+            }
+        }
+        if first.overlap_tolerance > opts.overlap_tolerance {
             let rep = self.fire_move(target, opts, &free);
             iterations += rep.iterations;
             if rep.converged && !rep.jammed {
@@ -902,6 +940,7 @@ impl<const D: usize> Bed<D> {
         self.set_temperatures(&self.driven.temperatures(&self.state.temperatures_k, target));
         let radii = self.radii();
         self.fire_finish = None;
+        self.fire_harmonic = None;
         let projection = self.project_unjammed(target);
         // loaded: jammed before, or jamming now (the projection stalled)
         let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
@@ -953,6 +992,7 @@ impl<const D: usize> Bed<D> {
                 trust_region: tr,
                 projection,
                 fire_finish: self.fire_finish,
+                fire_harmonic: self.fire_harmonic,
                 coupling_sweeps: sweeps,
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)
