@@ -20,6 +20,9 @@
 //! they stand (`TrustRegionOptions::truncated_cg`).
 //! With `HP_LOG=debug` (or `trace`) the solver's log goes to stderr, each
 //! line stamped with the seconds since the start.
+//! With `HP_SEED=s` the deposit's seed is s (1 by default; the chapter 6
+//! report's cubes are seeds 1-3); with `HP_NO_HARMONIC=1` a FIRE that ends
+//! unjammed is not finished with the harmonic law (`Bed::harmonic_finish`).
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -74,7 +77,7 @@ fn main() {
         width_m: vec![side, side],
         sizes: SizeDistribution::Monodisperse { radius_m: R },
         material_fractions: vec![],
-        seed: 1,
+        seed: std::env::var("HP_SEED").map_or(1, |s| s.parse().expect("HP_SEED: an integer")),
     })
     .expect("deposit");
     let size: Vec<f64> = p.box_size.iter().copied().collect();
@@ -88,6 +91,7 @@ fn main() {
     })
     .expect("bed");
     bed.predictor = Predictor::Affine;
+    bed.harmonic_finish = std::env::var_os("HP_NO_HARMONIC").is_none();
     // HP_TRUNCATED=1: unconverged CG steps taken truncated (no Cholesky fallback)
     bed.trust_region.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();
     let compare = std::env::var("HP_COMPARE_LAGGED").is_ok();
