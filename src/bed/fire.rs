@@ -336,8 +336,6 @@ pub fn relax<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Material;
-    use crate::system::{Laws, Particle, Wall, WallThermal};
 
     /// A row of 20 discs of radius 1 between the side walls of a box
     /// 40 (1 + 1e-6) long: it fits with a slack of 2e-6 R a disc, and it
@@ -345,7 +343,7 @@ mod tests {
     /// pairs overlapping 2e-3 R, so that the row must share out its slack.
     fn row() -> (ParticleSystem<2>, Vec<WallLoad>, Vec<Vector<2>>) {
         let (n, length) = (20, 40.0 * (1.0 + 1e-6));
-        let x: Vec<Vector<2>> = (0..n)
+        let centres: Vec<[f64; 2]> = (0..n)
             .map(|i| {
                 let shift = if i % 2 == 0 { 1e-3 } else { -1e-3 };
                 let shift = if i == 0 || i == n - 1 {
@@ -353,43 +351,12 @@ mod tests {
                 } else {
                     shift * ((i * 7) % 5) as f64 / 4.0
                 };
-                Vector::<2>::new(length * (2 * i + 1) as f64 / (2 * n) as f64 + shift, 5.0)
+                [length * (2 * i + 1) as f64 / (2 * n) as f64 + shift, 5.0]
             })
             .collect();
-        let particles = x
-            .iter()
-            .map(|&p| Particle {
-                position_ref: p,
-                radius_ref: 1.0,
-                material: 0,
-            })
-            .collect();
-        let mut walls = Vec::new();
-        for c in 0..2 {
-            for high in [false, true] {
-                let mut normal = Vector::<2>::zeros();
-                normal[c] = if high { -1.0 } else { 1.0 };
-                walls.push(Wall {
-                    name: format!("{c}{high}"),
-                    normal,
-                    offset_ref: if high { -[length, 10.0][c] } else { 0.0 },
-                    thermal: WallThermal::Insulated,
-                    candidates: Vec::new(),
-                });
-            }
-        }
-        let loads = vec![
-            WallLoad {
-                displacement_m: 0.0,
-                temperature_k: 293.0
-            };
-            4
-        ];
-        (
-            ParticleSystem::new(vec![Material::ss304()], particles, walls, Laws::default()),
-            loads,
-            x,
-        )
+        let (sys, loads) = crate::bed::test_discs::discs_in_box(&centres, 1.0, [length, 10.0]);
+        let x = sys.particles.iter().map(|p| p.position_ref).collect();
+        (sys, loads, x)
     }
 
     /// The harmonic law's reason to be: where the bed fits, its last

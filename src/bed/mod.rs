@@ -43,6 +43,8 @@ pub mod predictor;
 pub mod projection;
 pub mod rattlers;
 pub mod run;
+#[cfg(test)]
+mod test_discs;
 pub mod trust_region;
 
 use crate::assembly::{self, ContactKind, ContactRecord};

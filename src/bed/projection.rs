@@ -237,44 +237,10 @@ fn sweep_pairs<const D: usize, const HELD: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::Material;
-    use crate::system::{Laws, Particle, Wall, WallThermal};
 
     /// Discs of radius `r` in a box [0, w] x [0, w] (bottom wall at y = 0).
     fn system(centres: &[[f64; 2]], r: f64, w: f64) -> (ParticleSystem<2>, Vec<WallLoad>) {
-        let particles = centres
-            .iter()
-            .map(|c| Particle {
-                position_ref: Vector::<2>::new(c[0], c[1]),
-                radius_ref: r,
-                material: 0,
-            })
-            .collect();
-        let mut walls = Vec::new();
-        for c in 0..2 {
-            for high in [false, true] {
-                let mut normal = Vector::<2>::zeros();
-                normal[c] = if high { -1.0 } else { 1.0 };
-                walls.push(Wall {
-                    name: format!("{c}{high}"),
-                    normal,
-                    offset_ref: if high { -w } else { 0.0 },
-                    thermal: WallThermal::Insulated,
-                    candidates: Vec::new(),
-                });
-            }
-        }
-        let loads = vec![
-            WallLoad {
-                displacement_m: 0.0,
-                temperature_k: 293.0
-            };
-            4
-        ];
-        (
-            ParticleSystem::new(vec![Material::ss304()], particles, walls, Laws::default()),
-            loads,
-        )
+        crate::bed::test_discs::discs_in_box(centres, r, [w, w])
     }
 
     fn positions(sys: &ParticleSystem<2>) -> Vec<Vector<2>> {
