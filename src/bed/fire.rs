@@ -129,21 +129,17 @@ pub struct FireReport {
 /// docs/performance.md ("FIRE with per-particle masses").
 const MASS_FLOOR: f64 = 1e-2;
 
-/// The force and stiffness of a contact of overlap `g` > 0 under `law`
-/// (E*, R*: the pair's Hertz constants).
+/// `FireLaw::Harmonic`'s force and stiffness at overlap `g` > 0, for a
+/// contact whose Hertz constants are E* and R* (a wall's: the plane modulus
+/// and the sphere's radius, as `wall::force`).
 #[inline]
-fn law_force(law: FireLaw, e_star: f64, r_star: f64, g: f64) -> hertz::HertzForce {
-    match law {
-        FireLaw::Hertz => hertz::force(e_star, r_star, g),
-        FireLaw::Harmonic => {
-            // Hertz's stiffness 2 E* sqrt(R* g) at g = 1e-3 R*
-            let k = 2.0 * e_star * r_star * 1e-3f64.sqrt();
-            hertz::HertzForce {
-                force: k * g,
-                d_overlap: k,
-                d_radius: 0.0,
-            }
-        }
+fn harmonic(e_star: f64, r_star: f64, g: f64) -> hertz::HertzForce {
+    // Hertz's stiffness 2 E* sqrt(R* g) at g = 1e-3 R*
+    let k = 2.0 * e_star * r_star * 1e-3f64.sqrt();
+    hertz::HertzForce {
+        force: k * g,
+        d_overlap: k,
+        d_radius: 0.0,
     }
 }
 
@@ -205,7 +201,10 @@ pub fn relax<const D: usize>(
             let Some((d, len, g)) = overlap_of(positions, radii, m, k) else {
                 continue;
             };
-            let h = law_force(opts.law, es, rs, g);
+            let h = match opts.law {
+                FireLaw::Hertz => hertz::force(es, rs, g),
+                FireLaw::Harmonic => harmonic(es, rs, g),
+            };
             let nrm = d / len;
             f[k] += nrm * h.force;
             f[m] -= nrm * h.force;
@@ -228,7 +227,7 @@ pub fn relax<const D: usize>(
                 }
                 let h = match opts.law {
                     FireLaw::Hertz => wall::force(e_star[i], radii[i], delta),
-                    FireLaw::Harmonic => law_force(opts.law, e_star[i], radii[i], delta),
+                    FireLaw::Harmonic => harmonic(e_star[i], radii[i], delta),
                 };
                 f[i] += w.normal * h.force;
                 sum_f += h.force;
