@@ -9,7 +9,11 @@
 //!     cargo run --release --example bed_step_solver -- D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]
 //!
 //! With `HP_CG_MAX=k` CG may take k iterations before a fallback to the Cholesky (default 100);
-//! with `HP_TRUNCATED=1` an unconverged CG step is taken as it stands instead.
+//! with `HP_TRUNCATED=1` an unconverged CG step is taken as it stands instead;
+//! with `HP_LOG=debug` (or `trace`) the solver's log goes to stderr, stamped
+//! with the seconds since the start; with `HP_SWEEP_FIRE=x` a heat sweep is
+//! relaxed FIRE first when it moves the radii by more than x of the largest
+//! overlap (`Bed::sweep_fire_change`; `inf`: never).
 
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::{CgPreconditioner, TrustRegionOptions};
@@ -18,6 +22,7 @@ use hotpress::packing::SizeDistribution;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
+    hotpress::bench::trace_log::from_env("HP_LOG");
     let usage = "usage: bed_step_solver D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);
@@ -59,8 +64,8 @@ fn main() {
             let t = x.trust_region.unwrap_or_default();
             let p = x.projection.unwrap_or_default();
             eprintln!(
-                "step {k}: jammed {}, {} sweeps (unjammed {}), {} FIRE and {} trust-region iterations, {} Newton; {cpu:.1} s CPU",
-                x.jammed, p.sweeps, p.converged, x.fire.iterations, t.iterations, x.newton_iterations
+                "step {k}: jammed {}, {} sweeps (unjammed {}), {} FIRE and {} trust-region iterations, {} heat sweeps ({} FIRE first), {} Newton; {cpu:.1} s CPU",
+                x.jammed, p.sweeps, p.converged, x.fire.iterations, t.iterations, x.coupling_sweeps, x.fire_sweeps, x.newton_iterations
             );
         }
     };
@@ -91,5 +96,8 @@ fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: b
     }
     if let (Some(f), Some(t)) = (bed.jammed_fire.as_mut(), fire_tolerance) {
         f.force_tolerance = t;
+    }
+    if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
+        bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
     }
 }

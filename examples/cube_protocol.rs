@@ -22,7 +22,10 @@
 //! line stamped with the seconds since the start.
 //! With `HP_SEED=s` the deposit's seed is s (1 by default; the chapter 6
 //! report's cubes are seeds 1-3); with `HP_NO_HARMONIC=1` a FIRE that ends
-//! unjammed is not finished with the harmonic law (`Bed::harmonic_finish`).
+//! unjammed is not finished with the harmonic law (`Bed::harmonic_finish`);
+//! with `HP_SWEEP_FIRE=x` a heat sweep is relaxed FIRE first when it moves
+//! the radii by more than x of the largest overlap (`Bed::sweep_fire_change`;
+//! `inf`: never).
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -37,19 +40,6 @@ use hotpress::system::Laws;
 
 const R: f64 = 4e-3;
 
-/// The solver's log on stderr with the wall seconds since the start.
-struct Stderr(std::time::Instant);
-
-impl log::Log for Stderr {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        eprintln!("{:9.3} {} {}: {}", self.0.elapsed().as_secs_f64(), r.target(), r.level(), r.args());
-    }
-    fn flush(&self) {}
-}
-
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: cube_protocol N tr|fire [t_hot past fire_tolerance fire_iterations]";
@@ -61,11 +51,7 @@ fn main() {
     };
     let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
     let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
-    if let Ok(level) = std::env::var("HP_LOG") {
-        let logger = Box::leak(Box::new(Stderr(std::time::Instant::now())));
-        log::set_logger(logger).expect("one logger");
-        log::set_max_level(level.parse().expect("HP_LOG: error, warn, info, debug or trace"));
-    }
+    hotpress::bench::trace_log::from_env("HP_LOG");
     // HP_SERIAL=1: the kernels off rayon's pool (parallel.rs), for paired runs
     if std::env::var_os("HP_SERIAL").is_some() {
         hotpress::parallel::set_enabled(false);
@@ -92,6 +78,9 @@ fn main() {
     .expect("bed");
     bed.predictor = Predictor::Affine;
     bed.harmonic_finish = std::env::var_os("HP_NO_HARMONIC").is_none();
+    if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
+        bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
+    }
     // HP_TRUNCATED=1: unconverged CG steps taken truncated (no Cholesky fallback)
     bed.trust_region.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();
     let compare = std::env::var("HP_COMPARE_LAGGED").is_ok();

@@ -148,6 +148,10 @@ pub struct IncrementReport {
     pub fire_harmonic: Option<FireReport>,
     /// Heat / mechanics sweeps before the coupled Newton (coupled path only).
     pub coupling_sweeps: usize,
+    /// Of those, the sweeps whose heat moved the radii far enough to be
+    /// relaxed FIRE first (`Bed::sweep_fire_change`); their FIRE
+    /// iterations are in `fire`'s.
+    pub fire_sweeps: usize,
     /// Whether the temperatures are a converged steady heat solution: false
     /// for an unjammed increment, which does no heat solve (its particles
     /// keep their temperatures, see `jammed`); a failed heat solve of a
@@ -201,6 +205,17 @@ pub struct Bed<const D: usize> {
     pub jammed_fire: Option<FireOptions>,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
+    /// A heat sweep (`settle`) that moves some radius by more than this
+    /// fraction of the largest overlap is relaxed FIRE first, as a loaded
+    /// increment is (`jammed_fire`): the first heat solve of a heated
+    /// bed's jamming increment expands its particles by more than their
+    /// overlaps (1.4x on the bench's 2D path of 2e4 discs), and the trust
+    /// region from there crawled through the rearrangements that follows
+    /// (2000 iterations, unconverged, in two sweeps running; 215 s of the
+    /// increment's 119 s with FIRE first: docs/performance.md, "FIRE
+    /// after a heat sweep"). Smaller moves stay with the trust region's
+    /// Newton steps (10-20 iterations). `INFINITY`: the trust region alone.
+    pub sweep_fire_change: f64,
     /// Whether the last increment ended jammed (load-bearing).
     pub jammed: bool,
     /// Take rattlers out of the solve (default). Off for lattices, whose
@@ -231,6 +246,8 @@ pub struct Bed<const D: usize> {
     pub harmonic_finish: bool,
     /// The last harmonic finish of this increment, for its report.
     fire_harmonic: Option<FireReport>,
+    /// This increment's heat sweeps relaxed FIRE first, for its report.
+    fire_sweeps: usize,
 }
 
 impl<const D: usize> Bed<D> {
@@ -318,6 +335,7 @@ impl<const D: usize> Bed<D> {
             trust_region: TrustRegionOptions::default(),
             projection: Some(ProjectionOptions::default()),
             max_coupling_sweeps: 6,
+            sweep_fire_change: 0.1,
             jammed: false,
             remove_rattlers: true,
             driven: Default::default(),
@@ -327,6 +345,7 @@ impl<const D: usize> Bed<D> {
             fire_finish: None,
             harmonic_finish: true,
             fire_harmonic: None,
+            fire_sweeps: 0,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -848,7 +867,9 @@ impl<const D: usize> Bed<D> {
     /// bridge. The heat solves are on one temperature per particle
     /// (`HeatOnly`). An unjammed bed does no heat solve (its contacts carry no
     /// load, so by Hertz their contact radii are zero and they conduct
-    /// nothing): the relaxation is the whole of its increment.
+    /// nothing): the relaxation is the whole of its increment. A sweep whose
+    /// heat moved the radii by more than `sweep_fire_change` of the largest
+    /// overlap is relaxed FIRE first, a load the bed must rearrange under.
     /// `jump`: the relaxation only (a jump's increment ends there unless unjammed).
     /// `loaded`: the predictor's state is expected to carry load (`relax`).
     fn settle(
@@ -882,10 +903,17 @@ impl<const D: usize> Bed<D> {
             }
             let change = self.radii().iter().zip(&before).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
             let r_min = before.iter().copied().fold(f64::INFINITY, f64::min);
-            if change <= 1e-3 * fire.max_overlap_rel * r_min {
+            let largest_overlap = fire.max_overlap_rel * r_min;
+            log::debug!(
+                "settle sweep {sweeps}: the radii moved {:.3e} of the largest overlap",
+                change / largest_overlap
+            );
+            if change <= 1e-3 * largest_overlap {
                 break;
             }
-            let (f2, t2) = self.relax(target, tighten, None, false);
+            let far = change > self.sweep_fire_change * largest_overlap;
+            self.fire_sweeps += usize::from(far && self.jammed_fire.is_some());
+            let (f2, t2) = self.relax(target, tighten, None, far);
             fire = FireReport {
                 iterations: fire.iterations + f2.iterations,
                 ..f2
@@ -943,6 +971,7 @@ impl<const D: usize> Bed<D> {
         let radii = self.radii();
         self.fire_finish = None;
         self.fire_harmonic = None;
+        self.fire_sweeps = 0;
         let projection = self.project_unjammed(target);
         // loaded: jammed before, or jamming now (the projection stalled)
         let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
@@ -996,6 +1025,7 @@ impl<const D: usize> Bed<D> {
                 fire_finish: self.fire_finish,
                 fire_harmonic: self.fire_harmonic,
                 coupling_sweeps: sweeps,
+                fire_sweeps: self.fire_sweeps,
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)
                 heat_converged: jammed,
