@@ -341,3 +341,62 @@ fn a_finish_that_stalls_within_the_unjammed_bound_hands_over_to_the_trust_region
         "no finish stalled within 1e-6 R: the scene no longer exercises the hand-over"
     );
 }
+
+#[test]
+fn a_heat_sweep_that_moves_the_radii_past_the_overlaps_is_relaxed_by_fire_first() {
+    // the 300-disc deposit pressed in 26 increments of 0.5% under a top wall
+    // held at 493 K from the start: until it jams nothing conducts (no
+    // loaded contact), so the jamming increment's first heat solve brings
+    // the whole 200 K at once and expands the discs by more than 0.1 of
+    // their largest overlap. That sweep must be relaxed FIRE first
+    // (`Bed::sweep_fire_change`, the default 0.1), and not with the
+    // threshold at infinity (the trust region alone, as before); both paths
+    // must end every jammed increment at 1e-10 of the forces and heat flows.
+    // The two paths are the same until that sweep, so the jamming increment
+    // is the same one, and FIRE's iterations there are more by the sweep's.
+    let run = |change: f64| {
+        let (mut b, size) = bed(
+            300,
+            0.15,
+            SizeDistribution::Monodisperse { radius_m: 4e-3 },
+            BoundaryCondition::TopHot,
+            1,
+        );
+        b.sweep_fire_change = change;
+        let bc = BoundaryCondition::TopHot;
+        let mut reports = vec![];
+        for k in 1..=26 {
+            let to: Vec<WallLoad> = bc.loads(&size, 0.005 * k as f64, 293.0, 493.0);
+            let reps = b
+                .advance(&to, 1, 8)
+                .unwrap_or_else(|e| panic!("step {k} (threshold {change}): {e}"));
+            for r in &reps {
+                if r.jammed {
+                    assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
+                }
+            }
+            reports.extend(reps);
+        }
+        reports
+    };
+    let fire_first = run(0.1);
+    let alone = run(f64::INFINITY);
+    let jamming = fire_first.iter().position(|r| r.jammed).expect("the bed jams within 13%");
+    assert_eq!(
+        alone.iter().position(|r| r.jammed),
+        Some(jamming),
+        "the paths differ before jamming"
+    );
+    let (a, b) = (&fire_first[jamming], &alone[jamming]);
+    assert!(a.fire_sweeps >= 1 && a.fire_sweeps <= a.coupling_sweeps, "jamming increment: {a:?}");
+    assert!(
+        alone.iter().all(|r| r.fire_sweeps == 0),
+        "a FIRE-first sweep with the threshold at infinity"
+    );
+    assert!(
+        a.fire.iterations > b.fire.iterations,
+        "FIRE iterations {} with the sweep relaxed FIRE first, {} without",
+        a.fire.iterations,
+        b.fire.iterations
+    );
+}
