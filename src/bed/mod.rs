@@ -210,11 +210,12 @@ pub struct Bed<const D: usize> {
     /// increment is (`jammed_fire`): the first heat solve of a heated
     /// bed's jamming increment expands its particles by more than their
     /// overlaps (1.4x on the bench's 2D path of 2e4 discs), and the trust
-    /// region from there crawled through the rearrangements that follows
-    /// (2000 iterations, unconverged, in two sweeps running; 215 s of the
-    /// increment's 119 s with FIRE first: docs/performance.md, "FIRE
-    /// after a heat sweep"). Smaller moves stay with the trust region's
-    /// Newton steps (10-20 iterations). `INFINITY`: the trust region alone.
+    /// region from there crawled through the rearrangement that follows
+    /// (to its cap of 2000 iterations, unconverged, in two sweeps running:
+    /// the increment 215 s of CPU, 119 s with FIRE first; docs/performance.md,
+    /// "FIRE after a heat sweep that moves the radii"). Smaller moves stay
+    /// with the trust region's Newton steps (10-20 iterations). `INFINITY`:
+    /// the trust region alone, as before 2026-12-25.
     pub sweep_fire_change: f64,
     /// Whether the last increment ended jammed (load-bearing).
     pub jammed: bool,
