@@ -26,6 +26,8 @@
 //! with `HP_SWEEP_FIRE=x` a heat sweep is relaxed FIRE first when it moves
 //! the radii by more than x of the largest overlap (`Bed::sweep_fire_change`;
 //! `inf`: never).
+//! With `HP_NO_ROUGH=1` a heated bed's jamming increment is relaxed in full
+//! before its first heat sweep (`Bed::rough_first_relaxation` off).
 
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
@@ -80,6 +82,9 @@ fn main() {
     bed.harmonic_finish = std::env::var_os("HP_NO_HARMONIC").is_none();
     if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
         bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
+    }
+    if std::env::var_os("HP_NO_ROUGH").is_some() {
+        bed.rough_first_relaxation = None;
     }
     // HP_TRUNCATED=1: unconverged CG steps taken truncated (no Cholesky fallback)
     bed.trust_region.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();

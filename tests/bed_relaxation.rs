@@ -343,18 +343,23 @@ fn a_finish_that_stalls_within_the_unjammed_bound_hands_over_to_the_trust_region
 }
 
 #[test]
-fn a_heat_sweep_that_moves_the_radii_past_the_overlaps_is_relaxed_by_fire_first() {
+fn a_heated_jamming_increment_is_relaxed_roughly_then_by_fire_after_each_far_heat_sweep() {
     // the 300-disc deposit pressed in 26 increments of 0.5% under a top wall
     // held at 493 K from the start: until it jams nothing conducts (no
     // loaded contact), so the jamming increment's first heat solve brings
     // the whole 200 K at once and expands the discs by more than 0.1 of
-    // their largest overlap. That sweep must be relaxed FIRE first
-    // (`Bed::sweep_fire_change`, the default 0.1), and not with the
-    // threshold at infinity (the trust region alone, as before); both paths
-    // must end every jammed increment at 1e-10 of the forces and heat flows.
-    // The two paths are the same until that sweep, so the jamming increment
-    // is the same one, and FIRE's iterations there are more by the sweep's.
-    let run = |change: f64| {
+    // their largest overlap. Three settings, every jammed increment of each
+    // ending at 1e-10 of the forces and heat flows:
+    // - the trust region alone after every heat sweep, the full relaxation
+    //   first (as before 2026-12-25): no FIRE-first sweep, no rough FIRE;
+    // - FIRE first after a sweep that moved the radii by more than 0.1 of
+    //   the largest overlap (`Bed::sweep_fire_change`): the jamming
+    //   increment's first sweep is one, so FIRE's iterations there are more
+    //   by that sweep's (the two paths are the same until it);
+    // - and the default, which also relaxes that increment by a rough FIRE
+    //   only before its first sweep (`Bed::rough_first_relaxation`): FIRE
+    //   stopped jammed above its own tolerance and within 100 times it.
+    let run = |setting: &dyn Fn(&mut Bed<2>)| {
         let (mut b, size) = bed(
             300,
             0.15,
@@ -362,14 +367,12 @@ fn a_heat_sweep_that_moves_the_radii_past_the_overlaps_is_relaxed_by_fire_first(
             BoundaryCondition::TopHot,
             1,
         );
-        b.sweep_fire_change = change;
+        setting(&mut b);
         let bc = BoundaryCondition::TopHot;
         let mut reports = vec![];
         for k in 1..=26 {
             let to: Vec<WallLoad> = bc.loads(&size, 0.005 * k as f64, 293.0, 493.0);
-            let reps = b
-                .advance(&to, 1, 8)
-                .unwrap_or_else(|e| panic!("step {k} (threshold {change}): {e}"));
+            let reps = b.advance(&to, 1, 8).unwrap_or_else(|e| panic!("step {k}: {e}"));
             for r in &reps {
                 if r.jammed {
                     assert!(r.force_residual <= 1e-10 && r.heat_residual <= 1e-10, "step {k}: {r:?}");
@@ -377,26 +380,48 @@ fn a_heat_sweep_that_moves_the_radii_past_the_overlaps_is_relaxed_by_fire_first(
             }
             reports.extend(reps);
         }
-        reports
+        (reports, b.jammed_fire.expect("FIRE goes first").force_tolerance)
     };
-    let fire_first = run(0.1);
-    let alone = run(f64::INFINITY);
-    let jamming = fire_first.iter().position(|r| r.jammed).expect("the bed jams within 13%");
-    assert_eq!(
-        alone.iter().position(|r| r.jammed),
-        Some(jamming),
-        "the paths differ before jamming"
+    let (alone, _) = run(&|b| {
+        b.sweep_fire_change = f64::INFINITY;
+        b.rough_first_relaxation = None;
+    });
+    let (fire_first, _) = run(&|b| {
+        b.sweep_fire_change = 0.1;
+        b.rough_first_relaxation = None;
+    });
+    let (default, tolerance) = run(&|b| assert_eq!(b.rough_first_relaxation, Some(100.0), "the default"));
+    let jamming = alone.iter().position(|r| r.jammed).expect("the bed jams within 13%");
+    for reps in [&fire_first, &default] {
+        assert_eq!(reps.iter().position(|r| r.jammed), Some(jamming), "the paths differ before jamming");
+    }
+    assert!(
+        alone.iter().all(|r| r.fire_sweeps == 0 && r.fire_rough.is_none()),
+        "a FIRE-first sweep or a rough FIRE with both off"
     );
     let (a, b) = (&fire_first[jamming], &alone[jamming]);
     assert!(a.fire_sweeps >= 1 && a.fire_sweeps <= a.coupling_sweeps, "jamming increment: {a:?}");
-    assert!(
-        alone.iter().all(|r| r.fire_sweeps == 0),
-        "a FIRE-first sweep with the threshold at infinity"
-    );
+    assert!(a.fire_rough.is_none());
     assert!(
         a.fire.iterations > b.fire.iterations,
         "FIRE iterations {} with the sweep relaxed FIRE first, {} without",
         a.fire.iterations,
         b.fire.iterations
     );
+    let r = default[jamming].fire_rough.expect("the jamming increment's rough FIRE");
+    assert!(r.converged && r.jammed, "{r:?}");
+    assert!(
+        r.force_residual > tolerance && r.force_residual <= 100.0 * tolerance,
+        "rough FIRE stopped at {:e} of the mean force (tolerance {tolerance:e})",
+        r.force_residual
+    );
+    assert!(default[jamming].coupling_sweeps >= 1);
+    // once jammed the heat has flowed: no rough FIRE after the jamming
+    // increment (before it, one whose projection stalled may have tried one
+    // that ended unjammed, and relaxed in full)
+    for (k, r) in default.iter().enumerate() {
+        if let Some(f) = r.fire_rough {
+            assert!(k == jamming || (k < jamming && !f.jammed), "increment {k}: {f:?}");
+        }
+    }
 }

@@ -152,6 +152,9 @@ pub struct IncrementReport {
     /// relaxed FIRE first (`Bed::sweep_fire_change`); their FIRE
     /// iterations are in `fire`'s.
     pub fire_sweeps: usize,
+    /// The rough first FIRE of a heated bed's jamming increment
+    /// (`Bed::rough_first_relaxation`); its iterations are in `fire`'s.
+    pub fire_rough: Option<FireReport>,
     /// Whether the temperatures are a converged steady heat solution: false
     /// for an unjammed increment, which does no heat solve (its particles
     /// keep their temperatures, see `jammed`); a failed heat solve of a
@@ -217,6 +220,17 @@ pub struct Bed<const D: usize> {
     /// with the trust region's Newton steps (10-20 iterations). `INFINITY`:
     /// the trust region alone, as before 2026-12-25.
     pub sweep_fire_change: f64,
+    /// A heated bed's jamming increment (the last one ended unjammed, so
+    /// no heat has flowed through the network it now forms) is first
+    /// relaxed by FIRE alone to this multiple of FIRE's force tolerance
+    /// (`relax_rough`): its first heat sweep moves the radii by more than
+    /// the overlaps, and the relaxation after it starts over from there,
+    /// so the first one need not be tight; the sweeps end with a full
+    /// relaxation as before. 100 (1e-2 of the mean contact force): the 2D
+    /// 2e4 discs' jamming increment 117 -> 58 s of CPU, eight heated 2077
+    /// beds 27.1 -> 21.0 s (docs/performance.md, "FIRE after a heat sweep
+    /// that moves the radii"). `None`: the full relaxation first.
+    pub rough_first_relaxation: Option<f64>,
     /// Whether the last increment ended jammed (load-bearing).
     pub jammed: bool,
     /// Take rattlers out of the solve (default). Off for lattices, whose
@@ -249,6 +263,8 @@ pub struct Bed<const D: usize> {
     fire_harmonic: Option<FireReport>,
     /// This increment's heat sweeps relaxed FIRE first, for its report.
     fire_sweeps: usize,
+    /// This increment's rough first FIRE (`relax_rough`), for its report.
+    fire_rough: Option<FireReport>,
 }
 
 impl<const D: usize> Bed<D> {
@@ -337,6 +353,7 @@ impl<const D: usize> Bed<D> {
             projection: Some(ProjectionOptions::default()),
             max_coupling_sweeps: 6,
             sweep_fire_change: 0.1,
+            rough_first_relaxation: Some(100.0),
             jammed: false,
             remove_rattlers: true,
             driven: Default::default(),
@@ -347,6 +364,7 @@ impl<const D: usize> Bed<D> {
             harmonic_finish: true,
             fire_harmonic: None,
             fire_sweeps: 0,
+            fire_rough: None,
         };
         bed.rebuild(None);
         Ok(bed)
@@ -688,6 +706,36 @@ impl<const D: usize> Bed<D> {
         }
     }
 
+    /// The first relaxation of a heated bed's jamming increment: FIRE alone,
+    /// to `factor` times its tolerance. The heat that first flows through
+    /// the new network moves the radii by more than its overlaps, and the
+    /// sweep after it relaxes again from there. `None` where it does not
+    /// apply (FIRE does not go first); the report as it ended otherwise, the
+    /// state left where FIRE took it.
+    fn relax_rough(&mut self, target: &[WallLoad], factor: f64) -> Option<FireReport> {
+        let opts = self.jammed_fire?;
+        if self.relaxation != Relaxation::TrustRegion || !self.driven.is_empty() {
+            return None;
+        }
+        // an unjammed end hands over at the projection's overlap, as in
+        // `fire_then_project`, which then finishes from there
+        let overlap_tolerance = match self.projection {
+            Some(_) => opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
+            None => opts.overlap_tolerance,
+        };
+        let rough = FireOptions {
+            force_tolerance: opts.force_tolerance * factor,
+            overlap_tolerance,
+            ..opts
+        };
+        let free = vec![false; self.n_particles()];
+        let rep = self.fire_move(target, &rough, &free);
+        self.rebuild(None);
+        log::debug!("rough FIRE before the first heat sweep: {rep:?}");
+        self.fire_rough = Some(rep);
+        Some(rep)
+    }
+
     /// Relaxes by FIRE from the current state at the current radii, the
     /// particles with `fixed[i]` held, and commits the move.
     fn fire_move(&mut self, target: &[WallLoad], opts: &FireOptions, fixed: &[bool]) -> FireReport {
@@ -870,7 +918,10 @@ impl<const D: usize> Bed<D> {
     /// load, so by Hertz their contact radii are zero and they conduct
     /// nothing): the relaxation is the whole of its increment. A sweep whose
     /// heat moved the radii by more than `sweep_fire_change` of the largest
-    /// overlap is relaxed FIRE first, a load the bed must rearrange under.
+    /// overlap is relaxed FIRE first, a load the bed must rearrange under;
+    /// on a heated bed's jamming increment the relaxation before the first
+    /// sweep is a rough FIRE only (`rough_first_relaxation`), and the first
+    /// sweep's relaxation is then FIRE first and full whatever the heat moved.
     /// `jump`: the relaxation only (a jump's increment ends there unless unjammed).
     /// `loaded`: the predictor's state is expected to carry load (`relax`).
     fn settle(
@@ -883,7 +934,29 @@ impl<const D: usize> Bed<D> {
     ) -> (FireReport, Option<TrustRegionReport>, usize) {
         let n = self.n_particles();
         let b = D + 1;
-        let (mut fire, mut tr) = self.relax(target, tighten, None, loaded);
+        // a heated bed's jamming increment: the heat has not flowed yet
+        let first_heat = path == SolvePath::Coupled && !jump && loaded && !self.jammed;
+        let rough = match self.rough_first_relaxation {
+            Some(factor) if first_heat => self.relax_rough(target, factor),
+            _ => None,
+        };
+        let (mut fire, mut tr, mut pending) = match rough {
+            Some(rep) if rep.converged && rep.jammed => (rep, None, true),
+            // not applicable, or FIRE ended unjammed or over its budget:
+            // the full relaxation from where it is
+            other => {
+                let (f, t) = self.relax(target, tighten, None, loaded);
+                let before = other.map_or(0, |r| r.iterations);
+                (
+                    FireReport {
+                        iterations: f.iterations + before,
+                        ..f
+                    },
+                    t,
+                    false,
+                )
+            }
+        };
         let mut sweeps = 0;
         while !jump && path == SolvePath::Coupled && self.loaded(&fire) && sweeps < self.max_coupling_sweeps {
             self.rebuild(None);
@@ -914,7 +987,8 @@ impl<const D: usize> Bed<D> {
             }
             let far = change > self.sweep_fire_change * largest_overlap;
             self.fire_sweeps += usize::from(far && self.jammed_fire.is_some());
-            let (f2, t2) = self.relax(target, tighten, None, far);
+            let (f2, t2) = self.relax(target, tighten, None, far || pending);
+            pending = false;
             fire = FireReport {
                 iterations: fire.iterations + f2.iterations,
                 ..f2
@@ -923,6 +997,14 @@ impl<const D: usize> Bed<D> {
                 (Some(a), Some(c)) => Some(a.then(&c)),
                 (_, c) => c,
             };
+        }
+        if pending {
+            let (f2, t2) = self.relax(target, tighten, None, true);
+            fire = FireReport {
+                iterations: fire.iterations + f2.iterations,
+                ..f2
+            };
+            tr = t2;
         }
         (fire, tr, sweeps)
     }
@@ -973,6 +1055,7 @@ impl<const D: usize> Bed<D> {
         self.fire_finish = None;
         self.fire_harmonic = None;
         self.fire_sweeps = 0;
+        self.fire_rough = None;
         let projection = self.project_unjammed(target);
         // loaded: jammed before, or jamming now (the projection stalled)
         let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
@@ -1027,6 +1110,7 @@ impl<const D: usize> Bed<D> {
                 fire_harmonic: self.fire_harmonic,
                 coupling_sweeps: sweeps,
                 fire_sweeps: self.fire_sweeps,
+                fire_rough: self.fire_rough,
                 // an unjammed increment solves no heat: its temperatures are
                 // not a steady solution (the reports skip the heat balance)
                 heat_converged: jammed,
