@@ -227,9 +227,11 @@ pub struct Bed<const D: usize> {
     /// the overlaps, and the relaxation after it starts over from there,
     /// so the first one need not be tight; the sweeps end with a full
     /// relaxation as before. 100 (1e-2 of the mean contact force): the 2D
-    /// 2e4 discs' jamming increment 117 -> 58 s of CPU, eight heated 2077
-    /// beds 27.1 -> 21.0 s (docs/performance.md, "FIRE after a heat sweep
-    /// that moves the radii"). `None`: the full relaxation first.
+    /// 2e4 discs' jamming increment 117 -> 58 s of CPU; sixteen heated
+    /// 2077 beds, with the FIRE-first sweeps, 81.5 -> 49.0 s against the
+    /// trust region alone, the top-wall force at 18% -1.5% +/- 1.5% off
+    /// (docs/performance.md, "FIRE after a heat sweep that moves the
+    /// radii"). `None`: the full relaxation first.
     pub rough_first_relaxation: Option<f64>,
     /// Whether the last increment ended jammed (load-bearing).
     pub jammed: bool,
