@@ -37,6 +37,7 @@ pub mod boundary;
 pub mod driven;
 pub mod energy;
 pub mod fire;
+pub mod lbfgs;
 pub mod linear_system;
 pub mod picture;
 pub mod predictor;
@@ -118,6 +119,15 @@ const PROJECTION_HANDOFF: f64 = 1e-2;
 /// the projection closes them in ~1000 sweeps of a third of the cost.
 /// Should the projection not converge, FIRE goes on to its own 1e-6 R.
 const FIRE_PROJECTION_HANDOFF: f64 = 1e-4;
+
+/// The minimiser of a loaded relaxation (`Bed::minimiser`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Minimiser {
+    /// FIRE (`fire.rs`).
+    Fire,
+    /// L-BFGS with a line search on the energy (`lbfgs.rs`).
+    Lbfgs,
+}
 
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
@@ -206,6 +216,9 @@ pub struct Bed<const D: usize> {
     /// options' iteration budget, then by the trust region from where FIRE
     /// left it (`relax`). `None`: the trust region alone.
     pub jammed_fire: Option<FireOptions>,
+    /// The minimiser of the loaded relaxations that `jammed_fire`'s
+    /// options drive (FIRE's harmonic finish stays FIRE's).
+    pub minimiser: Minimiser,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
     /// A heat sweep (`settle`) that moves some radius by more than this
@@ -350,6 +363,7 @@ impl<const D: usize> Bed<D> {
             },
             fire: FireOptions::default(),
             jammed_fire: Some(FireOptions::before_trust_region()),
+            minimiser: Minimiser::Fire,
             relaxation: Relaxation::TrustRegion,
             trust_region: TrustRegionOptions::default(),
             projection: Some(ProjectionOptions::default()),
@@ -744,8 +758,11 @@ impl<const D: usize> Bed<D> {
         let radii = self.radii();
         let start = self.positions();
         let mut pos = start.clone();
-        let rep = fire::relax(&self.system, &mut pos, &radii, target, fixed, opts);
-        log::debug!("FIRE: {rep:?}");
+        let rep = match (self.minimiser, opts.law) {
+            (Minimiser::Lbfgs, FireLaw::Hertz) => lbfgs::relax(&self.system, &mut pos, &radii, target, fixed, opts),
+            _ => fire::relax(&self.system, &mut pos, &radii, target, fixed, opts),
+        };
+        log::debug!("{:?}: {rep:?}", self.minimiser);
         self.commit_move(&start, &pos, target);
         rep
     }
