@@ -14,7 +14,6 @@
 //! with the seconds since the start; with `HP_SWEEP_FIRE=x` a heat sweep is
 //! relaxed FIRE first when it moves the radii by more than x of the largest
 //! overlap (`Bed::sweep_fire_change`; `inf`: never).
-//! With `HP_LBFGS=1` the loaded relaxations run L-BFGS (`Bed::minimiser`).
 //! With `HP_NO_ROUGH=1` a heated bed's jamming increment is relaxed in full
 //! before its first heat sweep (`Bed::rough_first_relaxation` off).
 
@@ -102,10 +101,6 @@ fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: b
     }
     if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
         bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
-    }
-    // HP_LBFGS=1: the loaded relaxations by L-BFGS in place of FIRE
-    if std::env::var_os("HP_LBFGS").is_some() {
-        bed.minimiser = hotpress::bed::Minimiser::Lbfgs;
     }
     if std::env::var_os("HP_NO_ROUGH").is_some() {
         bed.rough_first_relaxation = None;

@@ -1,6 +1,8 @@
 //! The peer's bed2077 scene (docs/peers.md), its increments one by one:
 //! where hotpress's time goes on the case LIGGGHTS is measured against.
 //!
+//! With `HP_LOG=debug` the solver's log goes to stderr.
+//!
 //!     cargo run --release --example peer_bed_trace -- [strain seed]
 use hotpress::peer::bed_case::BedCase;
 
@@ -13,18 +15,17 @@ fn main() {
     }
     let scene = case.scene(f64::INFINITY).expect("scene");
     let mut bed = scene.bed::<2>().expect("bed");
-    if std::env::var_os("HP_LBFGS").is_some() {
-        bed.minimiser = hotpress::bed::Minimiser::Lbfgs;
-    }
     let box_size = scene.packing::<2>().expect("packing").box_size;
     let path = scene.load_path::<2>(&box_size);
     let t0 = std::time::Instant::now();
+    // advance returns a load step's reports at its end: the time is the step's
     for (to, n) in path.iter() {
-        for r in bed.advance(to, *n, 8).expect("advance") {
-            let t = t0.elapsed().as_secs_f64();
+        let reports = bed.advance(to, *n, 8).expect("advance");
+        println!("load step: {} increments, {:.3} s", reports.len(), t0.elapsed().as_secs_f64());
+        for (k, r) in reports.iter().enumerate() {
             println!(
-                "{t:8.3} s  frac {:.4} jammed {} fire {:6} rough {:?} finish {:?} harmonic {:?} proj {:?} tr {:?} newton {} sweeps {}",
-                r.fraction,
+                "increment {:2}: jammed {} fire {:6} rough {:?} finish {:?} harmonic {:?} proj {:?} tr {:?} newton {} sweeps {}",
+                k + 1,
                 r.jammed,
                 r.fire.iterations,
                 r.fire_rough.as_ref().map(|f| f.iterations),

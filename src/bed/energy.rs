@@ -42,7 +42,7 @@ fn pair_coefficient(e_star: f64, r_m: f64, r_n: f64) -> f64 {
 
 /// c (g1^(5/2) - g0^(5/2)) without cancellation when g1 is close to g0.
 #[inline]
-pub(crate) fn energy_change_of(c: f64, g0: f64, g1: f64) -> f64 {
+fn energy_change_of(c: f64, g0: f64, g1: f64) -> f64 {
     match (g0 > 0.0, g1 > 0.0) {
         (false, false) => 0.0,
         (false, true) => c * g1 * g1 * g1.sqrt(),

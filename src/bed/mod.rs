@@ -37,7 +37,6 @@ pub mod boundary;
 pub mod driven;
 pub mod energy;
 pub mod fire;
-pub mod lbfgs;
 pub mod linear_system;
 pub mod picture;
 pub mod predictor;
@@ -119,15 +118,6 @@ const PROJECTION_HANDOFF: f64 = 1e-2;
 /// the projection closes them in ~1000 sweeps of a third of the cost.
 /// Should the projection not converge, FIRE goes on to its own 1e-6 R.
 const FIRE_PROJECTION_HANDOFF: f64 = 1e-4;
-
-/// The minimiser of a loaded relaxation (`Bed::minimiser`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Minimiser {
-    /// FIRE (`fire.rs`).
-    Fire,
-    /// L-BFGS with a line search on the energy (`lbfgs.rs`).
-    Lbfgs,
-}
 
 /// How one load increment was solved.
 #[derive(Debug, Clone, Serialize)]
@@ -216,9 +206,13 @@ pub struct Bed<const D: usize> {
     /// options' iteration budget, then by the trust region from where FIRE
     /// left it (`relax`). `None`: the trust region alone.
     pub jammed_fire: Option<FireOptions>,
-    /// The minimiser of the loaded relaxations that `jammed_fire`'s
-    /// options drive (FIRE's harmonic finish stays FIRE's).
-    pub minimiser: Minimiser,
+    /// The last increment's projection stalled, or was skipped for this
+    /// (a bed that jams within an increment or two): the next unjammed
+    /// increment goes to `jammed_fire` without projecting. On the bed2077
+    /// peer scene the 16 -> 18% projection stalled after 800 sweeps and
+    /// was undone (docs/performance.md, "Skipping the projection on the
+    /// verge of jamming").
+    on_the_verge: bool,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
     /// A heat sweep (`settle`) that moves some radius by more than this
@@ -363,7 +357,6 @@ impl<const D: usize> Bed<D> {
             },
             fire: FireOptions::default(),
             jammed_fire: Some(FireOptions::before_trust_region()),
-            minimiser: Minimiser::Fire,
             relaxation: Relaxation::TrustRegion,
             trust_region: TrustRegionOptions::default(),
             projection: Some(ProjectionOptions::default()),
@@ -371,6 +364,7 @@ impl<const D: usize> Bed<D> {
             sweep_fire_change: 0.1,
             rough_first_relaxation: Some(100.0),
             jammed: false,
+            on_the_verge: false,
             remove_rattlers: true,
             driven: Default::default(),
             predictor: Predictor::Extrapolated,
@@ -758,11 +752,8 @@ impl<const D: usize> Bed<D> {
         let radii = self.radii();
         let start = self.positions();
         let mut pos = start.clone();
-        let rep = match (self.minimiser, opts.law) {
-            (Minimiser::Lbfgs, FireLaw::Hertz) => lbfgs::relax(&self.system, &mut pos, &radii, target, fixed, opts),
-            _ => fire::relax(&self.system, &mut pos, &radii, target, fixed, opts),
-        };
-        log::debug!("{:?}: {rep:?}", self.minimiser);
+        let rep = fire::relax(&self.system, &mut pos, &radii, target, fixed, opts);
+        log::debug!("FIRE: {rep:?}");
         self.commit_move(&start, &pos, target);
         rep
     }
@@ -1075,9 +1066,13 @@ impl<const D: usize> Bed<D> {
         self.fire_harmonic = None;
         self.fire_sweeps = 0;
         self.fire_rough = None;
-        let projection = self.project_unjammed(target);
+        // a bed whose last increment's projection stalled is on the verge
+        // of jamming: this one's would stall too, and be undone
+        let skip = self.on_the_verge && !self.jammed && self.projection.is_some();
+        let projection = if skip { None } else { self.project_unjammed(target) };
+        let stalled = skip || projection.is_some_and(|p| !p.converged);
         // loaded: jammed before, or jamming now (the projection stalled)
-        let loaded = self.jammed || projection.is_some_and(|p| !p.converged);
+        let loaded = self.jammed || stalled;
         let (mut fire, mut tr, mut sweeps) = self.settle(target, path, 0, jump, loaded);
         if jump && (fire.jammed || !fire.converged) {
             return Ok(None);
@@ -1196,6 +1191,7 @@ impl<const D: usize> Bed<D> {
                 self.rattlers_without_neighbours = rattlers::assign_temperatures(&self.rattler, &neigh, &mut temps);
                 self.set_temperatures(&temps);
                 self.jammed = jammed;
+                self.on_the_verge = stalled;
                 self.history = Some(History::new(&start, &self.state.geometry.displacement, &affine, wall_step));
                 return Ok(Some(report));
             };
