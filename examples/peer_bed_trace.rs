@@ -1,7 +1,8 @@
 //! The peer's bed2077 scene (docs/peers.md), its increments one by one:
 //! where hotpress's time goes on the case LIGGGHTS is measured against.
 //!
-//! With `HP_LOG=debug` the solver's log goes to stderr.
+//! With `HP_LOG=debug` the solver's log goes to stderr; with
+//! `HP_NO_VERGE=1` `Bed::verge_skips_projection` is off.
 //!
 //!     cargo run --release --example peer_bed_trace -- [strain seed]
 use hotpress::peer::bed_case::BedCase;
@@ -15,6 +16,8 @@ fn main() {
     }
     let scene = case.scene(f64::INFINITY).expect("scene");
     let mut bed = scene.bed::<2>().expect("bed");
+    // HP_NO_VERGE=1: an increment after a stalled projection projects again
+    bed.verge_skips_projection = std::env::var_os("HP_NO_VERGE").is_none();
     let box_size = scene.packing::<2>().expect("packing").box_size;
     let path = scene.load_path::<2>(&box_size);
     let t0 = std::time::Instant::now();

@@ -306,6 +306,58 @@ fn a_fire_that_ends_unjammed_is_finished_by_the_projection() {
 }
 
 #[test]
+fn an_increment_after_a_stalled_projection_skips_it_for_the_same_state() {
+    // the bed2077 peer's scene again: the 14 -> 16% increment's projection
+    // stalls and FIRE ends it unjammed; the 16 -> 18% one's projection then
+    // stalled too (800 sweeps) and was undone, FIRE starting from the
+    // predictor as without it. With `verge_skips_projection` that increment
+    // must not project, and end at the same state: the undone projection
+    // changed nothing, so the positions agree to round-off (1e-12 R: the
+    // same operations in the same order give the same bits; the bound only
+    // allows for a reordered sum)
+    let case = hotpress::peer::bed_case::BedCase::bed2077(0.18);
+    let scene = case.scene(f64::INFINITY).expect("the peer scene");
+    let box_size = scene.packing::<2>().expect("packing").box_size;
+    let path = scene.load_path::<2>(&box_size);
+    let solve = |skip: bool| {
+        let mut bed = scene.bed::<2>().expect("the bed");
+        bed.verge_skips_projection = skip;
+        let mut reports = Vec::new();
+        for (to, n) in path.iter() {
+            reports.extend(bed.advance(to, *n, 8).expect("the path"));
+        }
+        (bed, reports)
+    };
+    let (with, r_with) = solve(true);
+    let (without, r_without) = solve(false);
+    assert_eq!(r_with.len(), r_without.len());
+    let mut skipped = 0;
+    for (k, (a, b)) in r_with.iter().zip(&r_without).enumerate() {
+        let stalled_before = k > 0 && r_with[k - 1].projection.is_some_and(|p| !p.converged);
+        if stalled_before && !r_with[k - 1].jammed {
+            skipped += 1;
+            assert!(a.projection.is_none(), "increment {k} projected: {:?}", a.projection);
+            let p = b.projection.expect("the rule off projects");
+            assert!(!p.converged, "increment {k}: the projection it skips would have fitted: {p:?}");
+            assert_eq!(a.fire.iterations, b.fire.iterations, "increment {k}");
+        } else {
+            assert_eq!(a.projection.map(|p| p.sweeps), b.projection.map(|p| p.sweeps), "increment {k}");
+        }
+        assert_eq!(a.jammed, b.jammed, "increment {k}");
+    }
+    assert!(skipped >= 1, "no projection was skipped: the scene no longer exercises the rule");
+    assert!(with.jammed && without.jammed);
+    let r = 4e-3;
+    let worst = with
+        .positions()
+        .iter()
+        .zip(&without.positions())
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0f64, f64::max);
+    assert!(worst <= 1e-12 * r, "the end states differ by {worst:e} m");
+}
+
+#[test]
 fn a_finish_that_stalls_within_the_unjammed_bound_hands_over_to_the_trust_region() {
     // seed 8 of the peer scene: in the 10 -> 12% increment FIRE ends
     // unjammed, and the finishing projection fits the bed to ~1e-8 R and no

@@ -206,12 +206,14 @@ pub struct Bed<const D: usize> {
     /// options' iteration budget, then by the trust region from where FIRE
     /// left it (`relax`). `None`: the trust region alone.
     pub jammed_fire: Option<FireOptions>,
-    /// The last increment's projection stalled, or was skipped for this
-    /// (a bed that jams within an increment or two): the next unjammed
-    /// increment goes to `jammed_fire` without projecting. On the bed2077
-    /// peer scene the 16 -> 18% projection stalled after 800 sweeps and
-    /// was undone (docs/performance.md, "Skipping the projection on the
-    /// verge of jamming").
+    /// An unjammed increment after one whose projection stalled (or was
+    /// skipped for this) goes to `jammed_fire` without projecting: a bed on
+    /// the verge of jamming stalls again, and the stalled projection is
+    /// undone, so the answer is the same. On the bed2077 peer scene the 16
+    /// -> 18% projection stalled after 800 sweeps (docs/performance.md,
+    /// "Skipping the projection on the verge of jamming").
+    pub verge_skips_projection: bool,
+    /// The last increment's projection stalled, or was skipped.
     on_the_verge: bool,
     /// Most heat / mechanics sweeps before the coupled Newton of a jammed increment.
     pub max_coupling_sweeps: usize,
@@ -364,6 +366,7 @@ impl<const D: usize> Bed<D> {
             sweep_fire_change: 0.1,
             rough_first_relaxation: Some(100.0),
             jammed: false,
+            verge_skips_projection: true,
             on_the_verge: false,
             remove_rattlers: true,
             driven: Default::default(),
@@ -1068,7 +1071,7 @@ impl<const D: usize> Bed<D> {
         self.fire_rough = None;
         // a bed whose last increment's projection stalled is on the verge
         // of jamming: this one's would stall too, and be undone
-        let skip = self.on_the_verge && !self.jammed && self.projection.is_some();
+        let skip = self.verge_skips_projection && self.on_the_verge && !self.jammed && self.projection.is_some();
         let projection = if skip { None } else { self.project_unjammed(target) };
         let stalled = skip || projection.is_some_and(|p| !p.converged);
         // loaded: jammed before, or jamming now (the projection stalled)
