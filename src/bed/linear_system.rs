@@ -22,6 +22,14 @@ impl BedLu {
             _ => BedLu::Other(Default::default()),
         }
     }
+    /// Frees the numeric factors (`CoupledKrylov::release_factors`).
+    pub(super) fn release_factors(&mut self) {
+        match self {
+            BedLu::D2(s) => s.release_factors(),
+            BedLu::D3(s) => s.release_factors(),
+            BedLu::Other(_) => {}
+        }
+    }
     pub(super) fn set_pattern(&mut self, n: usize, pairs: &[(usize, usize)]) {
         match self {
             BedLu::D2(s) => s.set_pattern(n, pairs.iter().copied()),

@@ -706,6 +706,10 @@ impl<const D: usize> Bed<D> {
                     opts.initial_damping = d.clamp(1e-12, opts.initial_damping);
                 }
                 let r = self.minimise_energy(&opts);
+                // one factor alive at a time (a lagged step would reuse this one)
+                if opts.lagged.is_none() {
+                    self.mech_lu.release_factor();
+                }
                 log::debug!("relax: FIRE {fire_iterations} iterations, then the trust region {r:?}");
                 let fire = FireReport {
                     iterations: fire_iterations,
@@ -792,6 +796,7 @@ impl<const D: usize> Bed<D> {
         self.newton_pattern();
         let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
         let r = newton::solve(&sys, &mut st, target, free, &self.newton, &mut lu, &mut self.ws);
+        self.heat_lu.release_factor();
         if r.converged {
             // the temperature steps as Newton committed them (a difference of
             // absolute temperatures would lose 6e-14 K of each)
@@ -1150,14 +1155,16 @@ impl<const D: usize> Bed<D> {
                 self.newton_pattern();
                 let r = if heat_only {
                     let mut lu = crate::linear::HeatOnly::<_, D> { inner: &mut self.heat_lu };
-                    newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws)
+                    let r = newton::solve(&self.system, &mut self.state, target, free, &self.newton, &mut lu, &mut self.ws);
+                    self.heat_lu.release_factor();
+                    r
                 } else {
                     self.jac.set_free(free);
                     // where the trust region's steps are by IC-preconditioned CG, the coupled step's mechanics too
                     let ic = self.trust_region.preconditioner == trust_region::CgPreconditioner::IncompleteCholesky
                         && self.trust_region.iterative_for(D, self.n_particles() * D);
                     self.jac.set_incomplete_mechanics(ic);
-                    newton::solve(
+                    let r = newton::solve(
                         &self.system,
                         &mut self.state,
                         target,
@@ -1165,7 +1172,9 @@ impl<const D: usize> Bed<D> {
                         &self.newton,
                         &mut self.jac,
                         &mut self.ws,
-                    )
+                    );
+                    self.jac.release_factors();
+                    r
                 };
                 report.newton_iterations += r.iterations;
                 log::debug!(

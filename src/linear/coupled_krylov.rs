@@ -169,6 +169,17 @@ impl<const B: usize, const D: usize> CoupledKrylov<B, D> {
         self.full.nnz()
     }
 
+    /// Frees the numeric factors (the blocks', the LU's, the fallbacks'),
+    /// keeping the patterns and symbolic factorisations: the next
+    /// `factorize` makes them again (`SparseCholesky::release_factor`).
+    pub fn release_factors(&mut self) {
+        self.full.release_factor();
+        self.mech.release_factor();
+        self.heat.release_factor();
+        self.fallback.clear();
+        self.mech_fallback.clear();
+    }
+
     /// The two diagonal blocks from the assembled Jacobian; false if either
     /// cannot be factorised.
     fn factorize_blocks(&mut self) -> bool {

@@ -159,6 +159,21 @@ impl<const B: usize> SparseCholesky<B> {
     }
 }
 
+impl<const B: usize> SparseCholesky<B> {
+    /// Frees the numeric factor and its workspace, keeping the ordering and
+    /// the symbolic factorisation: a bed's solvers hold a factor each
+    /// (the trust region's, the heat's, the coupled step's) and need one at
+    /// a time, so each lets go of its own when done; the next
+    /// `factorize` allocates it again (docs/performance.md, "Factors
+    /// released after use").
+    pub fn release_factor(&mut self) {
+        self.l_values = Vec::new();
+        self.scratch = Scratch::default();
+        self.llt_ok = false;
+        self.factor_ok = false;
+    }
+}
+
 impl<const B: usize> LinearSystem for SparseCholesky<B> {
     fn reset(&mut self, n: usize) {
         if self.matrix.reset(n) {
@@ -203,6 +218,8 @@ impl<const B: usize> LinearSystem for SparseCholesky<B> {
         }
         let c0 = crate::bench::thread_cpu_s();
         let s = self.symbolic_llt.as_ref().expect("symbolic factorisation");
+        // after `release_factor` (the symbolic kept)
+        self.l_values.resize(s.len_val(), 0.0);
         let parallel = crate::parallel::enabled() && s.len_val() >= self.parallel_from_len;
         let par = if parallel { Par::rayon(0) } else { Par::Seq };
         let mem = self.scratch.get(s.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
@@ -380,6 +397,14 @@ mod tests {
             // well conditioned (diagonal 8, off-diagonal sums < 4): round-off
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
         }
+        // the factor released and made again from the kept symbolic: the same bits
+        ch.release_factor();
+        assert_eq!(ch.factor_len(), ch.symbolic_llt.as_ref().unwrap().len_val());
+        ch.factorize().unwrap();
+        let mut x3 = b.clone();
+        ch.solve(&mut x3);
+        assert!(x1.iter().zip(&x3).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!((ch.symbolic_count, ch.numeric_count), (1, 2));
         // a negative diagonal entry makes it indefinite: an error, not a wrong answer
         ch.add(5, 5, -20.0);
         assert!(ch.factorize().is_err());

@@ -64,6 +64,12 @@ impl<const B: usize> SparseLu<B> {
         &self.matrix
     }
 
+    /// Frees the numeric factors, keeping the symbolic factorisation (as
+    /// `SparseCholesky::release_factor`).
+    pub fn release_factor(&mut self) {
+        self.lu = None;
+    }
+
     /// Stored entries (structural nonzeros of the matrix, not of the factors).
     pub fn nnz(&self) -> usize {
         self.matrix.nnz()
@@ -173,10 +179,19 @@ mod tests {
                 // diagonally dominant (condition ~ 10): both agree to round-off
                 assert!((a - b).abs() < 1e-12, "{a} vs {b}");
             }
+            if round == 1 {
+                // released and made again from the kept symbolic: the same bits
+                sp.release_factor();
+                sp.factorize().unwrap();
+                let mut x3 = b.clone();
+                sp.solve(&mut x3);
+                assert!(x1.iter().zip(&x3).all(|(a, b)| a.to_bits() == b.to_bits()));
+            }
         }
-        // rounds 0 and 1 share one symbolic analysis; round 2 changed the pattern
+        // rounds 0 and 1 share one symbolic analysis (and the refactorisation
+        // after the release); round 2 changed the pattern
         assert_eq!(sp.symbolic_count, 2);
-        assert_eq!(sp.numeric_count, 3);
+        assert_eq!(sp.numeric_count, 4);
     }
 
     #[test]
