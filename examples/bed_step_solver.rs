@@ -26,7 +26,7 @@ use hotpress::packing::SizeDistribution;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    hotpress::bench::trace_log::from_env("HP_LOG");
+    hotpress::trace_log::from_env("HP_LOG");
     let usage = "usage: bed_step_solver D N direct|cg|ic [eps steps cg_tolerance fire|tr fire_tolerance]";
     let d: usize = a.first().and_then(|s| s.parse().ok()).expect(usage);
     let n: usize = a.get(1).and_then(|s| s.parse().ok()).expect(usage);

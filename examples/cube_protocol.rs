@@ -55,7 +55,7 @@ fn main() {
     };
     let t_hot: f64 = a.get(2).map_or(293.0, |s| s.parse().expect(usage));
     let past: f64 = a.get(3).map_or(0.025, |s| s.parse().expect(usage));
-    hotpress::bench::trace_log::from_env("HP_LOG");
+    hotpress::trace_log::from_env("HP_LOG");
     // HP_SERIAL=1: the kernels off rayon's pool (parallel.rs), for paired runs
     if std::env::var_os("HP_SERIAL").is_some() {
         hotpress::parallel::set_enabled(false);

@@ -9,7 +9,7 @@ use hotpress::peer::bed_case::BedCase;
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    hotpress::bench::trace_log::from_env("HP_LOG");
+    hotpress::trace_log::from_env("HP_LOG");
     let mut case = BedCase::bed2077(a.first().map_or(0.18, |s| s.parse().expect("strain")));
     if let Some(s) = a.get(1) {
         case.seed = s.parse().expect("seed");

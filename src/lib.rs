@@ -34,5 +34,6 @@ pub mod plot;
 pub mod report;
 pub mod scene;
 pub mod system;
+pub mod trace_log;
 pub mod validity;
 pub mod vtk;

@@ -5,7 +5,6 @@
 pub mod chain;
 pub mod couple;
 pub mod memory;
-pub mod trace_log;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,6 +1,7 @@
-//! The solver's `log` messages on stderr for the scratch examples, each line
-//! stamped with the wall seconds since the logger was installed: a long run
-//! traced at `debug` shows where its increments spend their time.
+//! The solver's `log` messages on stderr, each line stamped with the wall
+//! seconds since the logger was installed: a long run traced at `debug`
+//! shows where its increments spend their time (`hotpress bed --log`, and
+//! the scratch examples' `HP_LOG`).
 
 use std::time::Instant;
 
@@ -16,6 +17,17 @@ impl log::Log for Stamped {
     fn flush(&self) {}
 }
 
+/// Installs the stamped logger at `level`; false (and nothing changed) if
+/// the process already has a logger.
+pub fn install(level: log::LevelFilter) -> bool {
+    let logger = Box::leak(Box::new(Stamped(Instant::now())));
+    if log::set_logger(logger).is_err() {
+        return false;
+    }
+    log::set_max_level(level);
+    true
+}
+
 /// Installs the stamped logger at the level the environment variable `var`
 /// names (error, warn, info, debug or trace); nothing if it is unset.
 /// Panics on a level it cannot read or a second logger: it is for examples.
@@ -24,7 +36,5 @@ pub fn from_env(var: &str) {
     let level: log::LevelFilter = level
         .parse()
         .unwrap_or_else(|_| panic!("{var}: error, warn, info, debug or trace, got {level:?}"));
-    let logger = Box::leak(Box::new(Stamped(Instant::now())));
-    log::set_logger(logger).expect("one logger");
-    log::set_max_level(level);
+    assert!(install(level), "one logger");
 }
