@@ -34,7 +34,7 @@ fn main() {
                 r.fire_rough.as_ref().map(|f| f.iterations),
                 r.fire_finish.as_ref().map(|p| p.sweeps),
                 r.fire_harmonic.as_ref().map(|f| f.iterations),
-                r.projection.as_ref().map(|p| p.sweeps),
+                r.projection.as_ref().map(|p| (p.sweeps, p.max_overlap_rel)),
                 r.trust_region.as_ref().map(|t| t.iterations),
                 r.newton_iterations,
                 r.coupling_sweeps
