@@ -11,14 +11,11 @@
 //! With `HP_CG_MAX=k` CG may take k iterations before a fallback to the Cholesky (default 100);
 //! with `HP_TRUNCATED=1` an unconverged CG step is taken as it stands instead;
 //! with `HP_LOG=debug` (or `trace`) the solver's log goes to stderr, stamped
-//! with the seconds since the start; with `HP_SWEEP_FIRE=x` a heat sweep is
-//! relaxed FIRE first when it moves the radii by more than x of the largest
-//! overlap (`Bed::sweep_fire_change`; `inf`: never).
-//! With `HP_NO_VERGE=1` an increment after one whose projection stalled
-//! projects again (`Bed::verge_skips_projection` off).
-//! With `HP_NO_ROUGH=1` a heated bed's jamming increment is relaxed in full
-//! before its first heat sweep (`Bed::rough_first_relaxation` off).
+//! with the seconds since the start. `HP_SWEEP_FIRE`, `HP_NO_VERGE` and
+//! `HP_NO_ROUGH` as in examples/common/bed_switches.rs.
 
+#[path = "common/bed_switches.rs"]
+mod bed_switches;
 use hotpress::bed::bench::{load_path_with, poly_box_width, PathSpec};
 use hotpress::bed::trust_region::{CgPreconditioner, TrustRegionOptions};
 use hotpress::bed::{Bed, IncrementReport};
@@ -101,13 +98,5 @@ fn tune<const D: usize>(bed: &mut Bed<D>, tr: &TrustRegionOptions, fire_first: b
     if let (Some(f), Some(t)) = (bed.jammed_fire.as_mut(), fire_tolerance) {
         f.force_tolerance = t;
     }
-    if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
-        bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
-    }
-    if std::env::var_os("HP_NO_VERGE").is_some() {
-        bed.verge_skips_projection = false;
-    }
-    if std::env::var_os("HP_NO_ROUGH").is_some() {
-        bed.rough_first_relaxation = None;
-    }
+    bed_switches::apply(bed);
 }

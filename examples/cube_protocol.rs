@@ -22,15 +22,12 @@
 //! line stamped with the seconds since the start.
 //! With `HP_SEED=s` the deposit's seed is s (1 by default; the chapter 6
 //! report's cubes are seeds 1-3); with `HP_NO_HARMONIC=1` a FIRE that ends
-//! unjammed is not finished with the harmonic law (`Bed::harmonic_finish`);
-//! with `HP_SWEEP_FIRE=x` a heat sweep is relaxed FIRE first when it moves
-//! the radii by more than x of the largest overlap (`Bed::sweep_fire_change`;
-//! `inf`: never).
-//! With `HP_NO_VERGE=1` an increment after one whose projection stalled
-//! projects again (`Bed::verge_skips_projection` off).
-//! With `HP_NO_ROUGH=1` a heated bed's jamming increment is relaxed in full
-//! before its first heat sweep (`Bed::rough_first_relaxation` off).
+//! unjammed is not finished with the harmonic law (`Bed::harmonic_finish`).
+//! `HP_SWEEP_FIRE`, `HP_NO_VERGE` and `HP_NO_ROUGH` as in
+//! examples/common/bed_switches.rs.
 
+#[path = "common/bed_switches.rs"]
+mod bed_switches;
 use hotpress::analysis::summarize;
 use hotpress::bed::boundary::BoundaryCondition;
 use hotpress::bed::predictor::Predictor;
@@ -82,15 +79,7 @@ fn main() {
     .expect("bed");
     bed.predictor = Predictor::Affine;
     bed.harmonic_finish = std::env::var_os("HP_NO_HARMONIC").is_none();
-    if let Ok(x) = std::env::var("HP_SWEEP_FIRE") {
-        bed.sweep_fire_change = x.parse().expect("HP_SWEEP_FIRE: a fraction, or inf");
-    }
-    if std::env::var_os("HP_NO_VERGE").is_some() {
-        bed.verge_skips_projection = false;
-    }
-    if std::env::var_os("HP_NO_ROUGH").is_some() {
-        bed.rough_first_relaxation = None;
-    }
+    bed_switches::apply(&mut bed);
     // HP_TRUNCATED=1: unconverged CG steps taken truncated (no Cholesky fallback)
     bed.trust_region.truncated_cg = std::env::var_os("HP_TRUNCATED").is_some();
     let compare = std::env::var("HP_COMPARE_LAGGED").is_ok();

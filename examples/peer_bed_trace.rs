@@ -1,10 +1,12 @@
 //! The peer's bed2077 scene (docs/peers.md), its increments one by one:
 //! where hotpress's time goes on the case LIGGGHTS is measured against.
 //!
-//! With `HP_LOG=debug` the solver's log goes to stderr; with
-//! `HP_NO_VERGE=1` `Bed::verge_skips_projection` is off.
+//! With `HP_LOG=debug` the solver's log goes to stderr; `HP_SWEEP_FIRE`,
+//! `HP_NO_VERGE` and `HP_NO_ROUGH` as in examples/common/bed_switches.rs.
 //!
 //!     cargo run --release --example peer_bed_trace -- [strain seed]
+#[path = "common/bed_switches.rs"]
+mod bed_switches;
 use hotpress::peer::bed_case::BedCase;
 
 fn main() {
@@ -16,8 +18,7 @@ fn main() {
     }
     let scene = case.scene(f64::INFINITY).expect("scene");
     let mut bed = scene.bed::<2>().expect("bed");
-    // HP_NO_VERGE=1: an increment after a stalled projection projects again
-    bed.verge_skips_projection = std::env::var_os("HP_NO_VERGE").is_none();
+    bed_switches::apply(&mut bed);
     let box_size = scene.packing::<2>().expect("packing").box_size;
     let path = scene.load_path::<2>(&box_size);
     let t0 = std::time::Instant::now();

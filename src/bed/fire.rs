@@ -122,6 +122,16 @@ pub struct FireReport {
     pub converged: bool,
 }
 
+impl FireReport {
+    /// `later`'s end, with the iterations of both (a relaxation in stages).
+    pub fn followed_by(self, later: FireReport) -> FireReport {
+        FireReport {
+            iterations: self.iterations + later.iterations,
+            ..later
+        }
+    }
+}
+
 /// The smallest mass of `FireTimeStep::ParticleMasses`, relative to the
 /// largest: a particle with no or only grazing contacts would otherwise
 /// take unbounded steps (the step cap still holds it). 1e-3 and 1e-1 gave

@@ -211,7 +211,7 @@ pub struct Bed<const D: usize> {
     /// the verge of jamming stalls again, and the stalled projection is
     /// undone, so the answer is the same. On the bed2077 peer scene the 16
     /// -> 18% projection stalled after 800 sweeps (docs/performance.md,
-    /// "Skipping the projection on the verge of jamming").
+    /// "L-BFGS in place of FIRE, and no projection on the verge of jamming").
     pub verge_skips_projection: bool,
     /// The last increment's projection stalled, or was skipped.
     on_the_verge: bool,
@@ -736,14 +736,9 @@ impl<const D: usize> Bed<D> {
         }
         // an unjammed end hands over at the projection's overlap, as in
         // `fire_then_project`, which then finishes from there
-        let overlap_tolerance = match self.projection {
-            Some(_) => opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
-            None => opts.overlap_tolerance,
-        };
         let rough = FireOptions {
             force_tolerance: opts.force_tolerance * factor,
-            overlap_tolerance,
-            ..opts
+            ..self.handing_over(&opts)
         };
         let free = vec![false; self.n_particles()];
         let rep = self.fire_move(target, &rough, &free);
@@ -842,6 +837,18 @@ impl<const D: usize> Bed<D> {
         rep
     }
 
+    /// `opts` stopping as unjammed at `FIRE_PROJECTION_HANDOFF` where the
+    /// projection can finish an unjammed FIRE (the looser stop only there).
+    fn handing_over(&self, opts: &FireOptions) -> FireOptions {
+        match self.projection {
+            Some(_) => FireOptions {
+                overlap_tolerance: opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
+                ..*opts
+            },
+            None => *opts,
+        }
+    }
+
     /// FIRE first on a loaded increment, its iterations returned. A FIRE
     /// that ends unjammed is finished by the overlap projection
     /// (`finish_unjammed_fire`); FIRE then stops at the looser
@@ -852,14 +859,7 @@ impl<const D: usize> Bed<D> {
     /// tolerance, the trust region finishing.
     fn fire_then_project(&mut self, target: &[WallLoad], opts: &FireOptions) -> usize {
         let free = vec![false; self.n_particles()];
-        // the looser stop only where the projection can finish
-        let first = match self.projection {
-            Some(_) => FireOptions {
-                overlap_tolerance: opts.overlap_tolerance.max(FIRE_PROJECTION_HANDOFF),
-                ..*opts
-            },
-            None => *opts,
-        };
+        let first = self.handing_over(opts);
         let rep = self.fire_move(target, &first, &free);
         let mut iterations = rep.iterations;
         let unjammed = rep.converged && !rep.jammed;
@@ -964,15 +964,7 @@ impl<const D: usize> Bed<D> {
             // the full relaxation from where it is
             other => {
                 let (f, t) = self.relax(target, tighten, None, loaded);
-                let before = other.map_or(0, |r| r.iterations);
-                (
-                    FireReport {
-                        iterations: f.iterations + before,
-                        ..f
-                    },
-                    t,
-                    false,
-                )
+                (other.map_or(f, |r| r.followed_by(f)), t, false)
             }
         };
         let mut sweeps = 0;
@@ -1007,10 +999,7 @@ impl<const D: usize> Bed<D> {
             self.fire_sweeps += usize::from(far && self.jammed_fire.is_some());
             let (f2, t2) = self.relax(target, tighten, None, far || pending);
             pending = false;
-            fire = FireReport {
-                iterations: fire.iterations + f2.iterations,
-                ..f2
-            };
+            fire = fire.followed_by(f2);
             tr = match (tr, t2) {
                 (Some(a), Some(c)) => Some(a.then(&c)),
                 (_, c) => c,
@@ -1018,10 +1007,7 @@ impl<const D: usize> Bed<D> {
         }
         if pending {
             let (f2, t2) = self.relax(target, tighten, None, true);
-            fire = FireReport {
-                iterations: fire.iterations + f2.iterations,
-                ..f2
-            };
+            fire = fire.followed_by(f2);
             tr = t2;
         }
         (fire, tr, sweeps)
