@@ -7,7 +7,7 @@
 //! FIRE only has to get close; Newton then works on the relative geometry.
 
 use crate::laws::{hertz, wall};
-use crate::neighbors::{overlap_of, MovingPairs};
+use crate::neighbors::MovingPairs;
 use crate::system::{ParticleSystem, Vector, WallLoad};
 
 #[derive(Debug, Clone, Copy)]
@@ -153,6 +153,109 @@ fn harmonic(e_star: f64, r_star: f64, g: f64) -> hertz::HertzForce {
     }
 }
 
+/// A candidate pair's constants, made with the pair list: its Hertz
+/// constants E* and R*, its contact distance r_m + r_k and 1 / min(r_m, r_k)
+/// (the overlap's scale, a product in the loop instead of a division).
+#[derive(Debug, Clone, Copy)]
+struct PairConst {
+    e_star: f64,
+    r_star: f64,
+    reach: f64,
+    inv_r_min: f64,
+}
+
+/// What FIRE's stopping tests and step rules take from the contacts of
+/// one force evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+struct ContactSums {
+    /// Summed contact force and the contacts counted.
+    sum_f: f64,
+    n_c: usize,
+    /// The stiffest contact.
+    k_max: f64,
+    /// Largest overlap / smaller radius.
+    max_ov: f64,
+}
+
+/// Pairs evaluated together by `pair_forces`.
+const LANES: usize = 4;
+
+/// The pair contacts' forces added into `f`, their stiffnesses into
+/// `k_sum`, for Hertz's law (`HERTZ`) or the harmonic one. The pairs go in
+/// groups of `LANES`: the square roots and divisions of a group (each a
+/// long latency, two square roots and two divisions a contact) are
+/// independent, in fixed-size arrays the compiler turns into packed
+/// instructions, and only the sums and the scatter into `f` are done pair
+/// by pair, in the pairs' order: the same floating-point operations, in
+/// the same order, as one pair at a time (`overlap_of`, `hertz::force`),
+/// so the iterations are the same to the bit. A pair apart (or at
+/// coincident centres) is computed on and left out of the sums.
+fn pair_forces<const D: usize, const HERTZ: bool>(
+    pairs: &[(usize, usize)],
+    consts: &[PairConst],
+    positions: &[Vector<D>],
+    f: &mut [Vector<D>],
+    k_sum: &mut [f64],
+    sums: &mut ContactSums,
+) {
+    for (group, pc) in pairs.chunks(LANES).zip(consts.chunks(LANES)) {
+        let mut d = [Vector::<D>::zeros(); LANES];
+        // a lane past the group's end: apart (l2 1 against reach 0)
+        let (mut l2, mut reach) = ([1.0f64; LANES], [0.0f64; LANES]);
+        let (mut e_star, mut r_star) = ([0.0f64; LANES], [0.0f64; LANES]);
+        for (j, (&(m, k), c)) in group.iter().zip(pc).enumerate() {
+            d[j] = positions[k] - positions[m];
+            l2[j] = d[j].norm_squared();
+            reach[j] = c.reach;
+            e_star[j] = c.e_star;
+            r_star[j] = c.r_star;
+        }
+        let mut len = [0.0f64; LANES];
+        let mut g = [0.0f64; LANES];
+        for j in 0..LANES {
+            len[j] = l2[j].sqrt();
+            g[j] = reach[j] - len[j];
+        }
+        // force and stiffness (hertz::force; harmonic)
+        let (mut force, mut stiff) = ([0.0f64; LANES], [0.0f64; LANES]);
+        if HERTZ {
+            for j in 0..LANES {
+                let s = (r_star[j] * g[j].max(0.0)).sqrt();
+                force[j] = 4.0 / 3.0 * e_star[j] * s * g[j];
+                stiff[j] = 2.0 * e_star[j] * s;
+            }
+        } else {
+            for j in 0..LANES {
+                let h = harmonic(e_star[j], r_star[j], g[j]);
+                force[j] = h.force;
+                stiff[j] = h.d_overlap;
+            }
+        }
+        // the normal d / len, component by component
+        let mut nrm = [Vector::<D>::zeros(); LANES];
+        for j in 0..LANES {
+            for c in 0..D {
+                nrm[j][c] = d[j][c] / len[j];
+            }
+        }
+        for (j, (&(m, k), c)) in group.iter().zip(pc).enumerate() {
+            if l2[j] >= reach[j] * reach[j] || l2[j] == 0.0 {
+                continue;
+            }
+            // hertz::force gives nothing at g <= 0 (sqrt rounding at touching)
+            let (fj, kj) = if HERTZ && g[j] <= 0.0 { (0.0, 0.0) } else { (force[j], stiff[j]) };
+            f[k] += nrm[j] * fj;
+            f[m] -= nrm[j] * fj;
+            sums.sum_f += fj;
+            sums.n_c += 1;
+            sums.k_max = sums.k_max.max(kj);
+            k_sum[m] += kj;
+            k_sum[k] += kj;
+            sums.max_ov = sums.max_ov.max(g[j] * c.inv_r_min);
+        }
+    }
+}
+
 /// Relaxes `positions` (absolute, per particle) with walls at `loads`,
 /// radii `radii`; particles with `fixed[i]` do not move.
 pub fn relax<const D: usize>(
@@ -174,14 +277,14 @@ pub fn relax<const D: usize>(
         .collect();
     let mut list = MovingPairs::with_planes(positions, radii, 0.3 * r_min, planes);
     // per-pair constants, rebuilt with the pairs
-    let consts = |pairs: &[(usize, usize)]| -> Vec<(f64, f64)> {
+    let consts = |pairs: &[(usize, usize)]| -> Vec<PairConst> {
         pairs
             .iter()
-            .map(|&(m, k)| {
-                (
-                    crate::material::pair_modulus(sys.material_of(m), sys.material_of(k)),
-                    radii[m] * radii[k] / (radii[m] + radii[k]),
-                )
+            .map(|&(m, k)| PairConst {
+                e_star: crate::material::pair_modulus(sys.material_of(m), sys.material_of(k)),
+                r_star: radii[m] * radii[k] / (radii[m] + radii[k]),
+                reach: radii[m] + radii[k],
+                inv_r_min: 1.0 / radii[m].min(radii[k]),
             })
             .collect()
     };
@@ -193,6 +296,7 @@ pub fn relax<const D: usize>(
     let mut f = vec![Vector::<D>::zeros(); n];
     // 1 for every particle, except with `FireTimeStep::ParticleMasses`
     let mut mass = vec![1.0f64; n];
+    let unit_mass = !matches!(opts.time_step, FireTimeStep::ParticleMasses(_));
     let (f_inc, f_dec, alpha0, f_alpha, n_min) = (1.1, 0.5, 0.1, 0.99, 5usize);
     let mut alpha = alpha0;
     let mut since_neg = 0usize;
@@ -205,26 +309,18 @@ pub fn relax<const D: usize>(
         for x in f.iter_mut() {
             *x = Vector::<D>::zeros();
         }
-        let (mut sum_f, mut n_c, mut k_max, mut max_ov) = (0.0, 0usize, 0.0f64, 0.0f64);
         k_sum.fill(0.0);
-        for (&(m, k), &(es, rs)) in list.pairs.iter().zip(&pc) {
-            let Some((d, len, g)) = overlap_of(positions, radii, m, k) else {
-                continue;
-            };
-            let h = match opts.law {
-                FireLaw::Hertz => hertz::force(es, rs, g),
-                FireLaw::Harmonic => harmonic(es, rs, g),
-            };
-            let nrm = d / len;
-            f[k] += nrm * h.force;
-            f[m] -= nrm * h.force;
-            sum_f += h.force;
-            n_c += 1;
-            k_max = k_max.max(h.d_overlap);
-            k_sum[m] += h.d_overlap;
-            k_sum[k] += h.d_overlap;
-            max_ov = max_ov.max(g / radii[m].min(radii[k]));
+        let mut sums = ContactSums::default();
+        match opts.law {
+            FireLaw::Hertz => pair_forces::<D, true>(&list.pairs, &pc, positions, &mut f, &mut k_sum, &mut sums),
+            FireLaw::Harmonic => pair_forces::<D, false>(&list.pairs, &pc, positions, &mut f, &mut k_sum, &mut sums),
         }
+        let ContactSums {
+            mut sum_f,
+            mut n_c,
+            mut k_max,
+            mut max_ov,
+        } = sums;
         for (w, (wl, near)) in sys.walls.iter().zip(loads.iter().zip(&list.near_planes)) {
             let plane = wl.displacement_m + w.offset_ref;
             for &i in near {
@@ -295,16 +391,32 @@ pub fn relax<const D: usize>(
         // P = f.v and the norms of the mass metric, |v|_M and |f|_M^-1, in
         // one pass (each sum in particle order, as three passes would add)
         let (mut p, mut vn2, mut fn2) = (-0.0f64, -0.0f64, -0.0f64);
-        for i in 0..n {
-            p += f[i].dot(&v[i]);
-            vn2 += mass[i] * v[i].norm_squared();
-            fn2 += f[i].norm_squared() / mass[i];
+        if unit_mass {
+            // x / 1 and 1 x are exact: the sums below without the masses
+            for i in 0..n {
+                p += f[i].dot(&v[i]);
+                vn2 += v[i].norm_squared();
+                fn2 += f[i].norm_squared();
+            }
+        } else {
+            for i in 0..n {
+                p += f[i].dot(&v[i]);
+                vn2 += mass[i] * v[i].norm_squared();
+                fn2 += f[i].norm_squared() / mass[i];
+            }
         }
         let (vn, fnorm) = (vn2.sqrt(), fn2.sqrt());
         if p > 0.0 {
             if fnorm > 0.0 {
-                for i in 0..n {
-                    v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / (fnorm * mass[i]));
+                if unit_mass {
+                    let mix = alpha * vn / fnorm;
+                    for i in 0..n {
+                        v[i] = v[i] * (1.0 - alpha) + f[i] * mix;
+                    }
+                } else {
+                    for i in 0..n {
+                        v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / (fnorm * mass[i]));
+                    }
                 }
             }
             since_neg += 1;
@@ -321,17 +433,22 @@ pub fn relax<const D: usize>(
             }
         }
         dt = dt.min(dt_max);
-        // semi-implicit Euler, the step capped so no particle jumps a contact
+        // semi-implicit Euler, the step capped so no particle jumps a contact;
+        // the length's square root only near the cap (a step just under it
+        // in |dx|^2 by round-off is taken to the exact test)
+        let near_cap = step_cap * step_cap * (1.0 - 1e-12);
         for i in 0..n {
             if fixed[i] {
                 continue;
             }
             v[i] += f[i] * (dt / mass[i]);
             let mut dx = v[i] * dt;
-            let l = dx.norm();
-            if l > step_cap {
-                dx *= step_cap / l;
-                v[i] *= step_cap / l;
+            if dx.norm_squared() > near_cap {
+                let l = dx.norm();
+                if l > step_cap {
+                    dx *= step_cap / l;
+                    v[i] *= step_cap / l;
+                }
             }
             positions[i] += dx;
         }
@@ -345,6 +462,80 @@ pub fn relax<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::neighbors::overlap_of;
+
+    /// 23 discs at pseudo-random places in a 6 x 6 patch, radii 0.5-1 and
+    /// every pair a candidate: most apart, 45 overlapping, one pair at
+    /// coincident centres; 253 pairs, not a multiple of `LANES`.
+    fn patch() -> (Vec<Vector<2>>, Vec<f64>, Vec<(usize, usize)>) {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut x: Vec<Vector<2>> = (0..22).map(|_| Vector::<2>::new(6.0 * next(), 6.0 * next())).collect();
+        x.push(x[3]);
+        let r: Vec<f64> = (0..x.len()).map(|_| 0.5 + 0.5 * next()).collect();
+        let pairs = (0..x.len()).flat_map(|m| (m + 1..x.len()).map(move |k| (m, k))).collect();
+        (x, r, pairs)
+    }
+
+    /// The grouped kernel is the one-pair-at-a-time loop it replaced
+    /// (overlap_of, hertz::force / harmonic) to the bit: forces,
+    /// stiffness sums, the summed force, the count and the stiffest
+    /// contact; the largest overlap, a product by 1 / min r instead of a
+    /// quotient, to 1 ulp.
+    #[test]
+    fn the_grouped_pair_forces_are_the_pairwise_loop_to_the_bit() {
+        let (x, r, pairs) = patch();
+        let e = 1.0e11;
+        let pc: Vec<PairConst> = pairs
+            .iter()
+            .map(|&(m, k)| PairConst {
+                e_star: e,
+                r_star: r[m] * r[k] / (r[m] + r[k]),
+                reach: r[m] + r[k],
+                inv_r_min: 1.0 / r[m].min(r[k]),
+            })
+            .collect();
+        for hertz_law in [true, false] {
+            let n = x.len();
+            let (mut f, mut ks, mut sums) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
+            if hertz_law {
+                pair_forces::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums);
+            } else {
+                pair_forces::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums);
+            }
+            let (mut f0, mut ks0, mut s0) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
+            for (&(m, k), c) in pairs.iter().zip(&pc) {
+                let Some((d, len, g)) = overlap_of(&x, &r, m, k) else { continue };
+                let h = if hertz_law {
+                    hertz::force(c.e_star, c.r_star, g)
+                } else {
+                    harmonic(c.e_star, c.r_star, g)
+                };
+                let nrm = d / len;
+                f0[k] += nrm * h.force;
+                f0[m] -= nrm * h.force;
+                s0.sum_f += h.force;
+                s0.n_c += 1;
+                s0.k_max = s0.k_max.max(h.d_overlap);
+                ks0[m] += h.d_overlap;
+                ks0[k] += h.d_overlap;
+                s0.max_ov = s0.max_ov.max(g / r[m].min(r[k]));
+            }
+            assert!(s0.n_c > 20 && s0.n_c < pairs.len() - 20, "a patch of both kinds: {}", s0.n_c);
+            assert_eq!(f, f0, "hertz {hertz_law}");
+            assert_eq!(ks, ks0, "hertz {hertz_law}");
+            assert_eq!((sums.sum_f, sums.n_c, sums.k_max), (s0.sum_f, s0.n_c, s0.k_max));
+            assert!(
+                (sums.max_ov - s0.max_ov).abs() <= f64::EPSILON * s0.max_ov,
+                "{} {}",
+                sums.max_ov,
+                s0.max_ov
+            );
+        }
+    }
 
     /// A row of 20 discs of radius 1 between the side walls of a box
     /// 40 (1 + 1e-6) long: it fits with a slack of 2e-6 R a disc, and it

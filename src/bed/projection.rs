@@ -31,7 +31,7 @@
 //! falling, the projection says so (`converged: false`), and the energy
 //! minimisation and Newton take over from where it stopped.
 
-use crate::neighbors::{overlap_of, MovingPairs};
+use crate::neighbors::MovingPairs;
 use crate::system::{ParticleSystem, Vector, WallLoad};
 use serde::Serialize;
 
@@ -125,6 +125,7 @@ pub fn project<const D: usize>(
     let planes: Vec<f64> = sys.walls.iter().zip(loads).map(|(w, l)| w.offset_ref + l.displacement_m).collect();
     let walls: Vec<(Vector<D>, f64)> = sys.walls.iter().zip(&planes).map(|(w, &p)| (w.normal, p)).collect();
     let mut list = MovingPairs::with_planes(positions, radii, margin, walls);
+    let mut reach = pair_reach(&list.pairs, radii, opts.slack_rel);
     let max_sweeps = opts.sweep_cap(n, D);
     let any_fixed = fixed.iter().any(|&f| f);
     let cap = opts.step_cap_rel * r_min;
@@ -152,11 +153,12 @@ pub fn project<const D: usize>(
         // seen every pair that could overlap
         if list.refresh(positions, radii) {
             rep.rebuilds += 1;
+            reach = pair_reach(&list.pairs, radii, opts.slack_rel);
         }
         let (mut worst, mut total) = if any_fixed {
-            sweep_pairs::<D, true>(&list.pairs, positions, radii, fixed, opts.slack_rel, cap)
+            sweep_pairs::<D, true>(&list.pairs, &reach, positions, fixed, cap)
         } else {
-            sweep_pairs::<D, false>(&list.pairs, positions, radii, fixed, opts.slack_rel, cap)
+            sweep_pairs::<D, false>(&list.pairs, &reach, positions, fixed, cap)
         };
         for ((w, &plane), near) in sys.walls.iter().zip(&planes).zip(&list.near_planes) {
             for &i in near {
@@ -194,34 +196,64 @@ pub fn project<const D: usize>(
     rep
 }
 
+/// A candidate pair's contact distance r_m + r_k, the distance a push
+/// leaves it at (that times 1 + `slack_rel`) and 1 / min(r_m, r_k), made
+/// with the pair list: the sweep's loads and divisions by the radii were
+/// on the chain of dependent operations that runs through a particle's
+/// consecutive pairs.
+#[derive(Debug, Clone, Copy)]
+struct PairReach {
+    reach: f64,
+    pushed_to: f64,
+    inv_r_min: f64,
+}
+
+fn pair_reach(pairs: &[(usize, usize)], radii: &[f64], slack_rel: f64) -> Vec<PairReach> {
+    pairs
+        .iter()
+        .map(|&(m, k)| {
+            let reach = radii[m] + radii[k];
+            PairReach {
+                reach,
+                pushed_to: reach * (1.0 + slack_rel),
+                inv_r_min: 1.0 / radii[m].min(radii[k]),
+            }
+        })
+        .collect()
+}
+
 /// One Gauss-Seidel sweep over the candidate pairs: each overlapping pair
-/// pushed apart to touching plus `slack_rel`, half each (all of it onto the
-/// free one of a held particle), the push capped at `cap`; returns the
-/// largest overlap / smaller radius and the summed overlap found. `HELD`:
-/// some particle is held (`fixed`), else `fixed` is not read: the bed's
-/// projections hold none, and the checks were a tenth of a sweep.
+/// pushed apart to touching plus the slack (`PairReach::pushed_to`), half
+/// each (all of it onto the free one of a held particle), the push capped
+/// at `cap`; returns the largest overlap / smaller radius and the summed
+/// overlap found. `HELD`: some particle is held (`fixed`), else `fixed` is
+/// not read: the bed's projections hold none, and the checks were a tenth
+/// of a sweep.
 fn sweep_pairs<const D: usize, const HELD: bool>(
     pairs: &[(usize, usize)],
+    reach: &[PairReach],
     positions: &mut [Vector<D>],
-    radii: &[f64],
     fixed: &[bool],
-    slack_rel: f64,
     cap: f64,
 ) -> (f64, f64) {
     let (mut worst, mut total) = (0.0f64, 0.0f64);
-    for &(m, k) in pairs {
+    for (&(m, k), c) in pairs.iter().zip(reach) {
         if HELD && fixed[m] && fixed[k] {
             continue;
         }
-        let Some((d, len, overlap)) = overlap_of(positions, radii, m, k) else {
+        // overlap_of, with the pair's reach
+        let d = positions[k] - positions[m];
+        let l2 = d.norm_squared();
+        if l2 >= c.reach * c.reach || l2 == 0.0 {
             continue;
-        };
-        let reach = radii[m] + radii[k];
-        worst = worst.max(overlap / radii[m].min(radii[k]));
+        }
+        let len = l2.sqrt();
+        let overlap = c.reach - len;
+        worst = worst.max(overlap * c.inv_r_min);
         total += overlap;
         // capped: a deep overlap is undone over several sweeps instead
         // of throwing a particle across its neighbours
-        let push = d * ((reach * (1.0 + slack_rel) - len).min(cap) / len);
+        let push = d * ((c.pushed_to - len).min(cap) / len);
         match (HELD && fixed[m], HELD && fixed[k]) {
             (false, false) => {
                 positions[m] -= push * 0.5;
@@ -237,6 +269,44 @@ fn sweep_pairs<const D: usize, const HELD: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::neighbors::overlap_of;
+
+    /// The sweep with each pair's reach made with the list is the sweep
+    /// that read the radii (overlap_of, the slack's product) to the bit:
+    /// positions and the summed overlap; the largest overlap, a product
+    /// by 1 / min r instead of a quotient, to 1 ulp. Twenty discs in a
+    /// row pressed to 0.9 of their length, every pair a candidate.
+    #[test]
+    fn a_sweep_is_the_one_that_read_the_radii_to_the_bit() {
+        let n = 20;
+        let r: Vec<f64> = (0..n).map(|i| 0.6 + 0.02 * ((i * 7) % 11) as f64).collect();
+        let mut x: Vec<Vector<2>> = Vec::new();
+        let mut at = 0.0;
+        for (i, ri) in r.iter().enumerate() {
+            at += if i == 0 { *ri } else { 0.9 * (r[i - 1] + ri) };
+            x.push(Vector::<2>::new(at, 0.01 * ((i * 3) % 5) as f64));
+        }
+        let pairs: Vec<(usize, usize)> = (0..n).flat_map(|m| (m + 1..n).map(move |k| (m, k))).collect();
+        let (slack, cap) = (1e-9, 0.05);
+        let mut y = x.clone();
+        let (worst, total) = sweep_pairs::<2, false>(&pairs, &pair_reach(&pairs, &r, slack), &mut y, &[], cap);
+        let (mut worst0, mut total0) = (0.0f64, 0.0f64);
+        for &(m, k) in &pairs {
+            let Some((d, len, overlap)) = overlap_of(&x, &r, m, k) else {
+                continue;
+            };
+            let reach = r[m] + r[k];
+            worst0 = worst0.max(overlap / r[m].min(r[k]));
+            total0 += overlap;
+            let push = d * ((reach * (1.0 + slack) - len).min(cap) / len);
+            x[m] -= push * 0.5;
+            x[k] += push * 0.5;
+        }
+        assert!(total0 > 0.0);
+        assert_eq!(y, x);
+        assert_eq!(total, total0);
+        assert!((worst - worst0).abs() <= f64::EPSILON * worst0, "{worst} {worst0}");
+    }
 
     /// Discs of radius `r` in a box [0, w] x [0, w] (bottom wall at y = 0).
     fn system(centres: &[[f64; 2]], r: f64, w: f64) -> (ParticleSystem<2>, Vec<WallLoad>) {
