@@ -27,6 +27,11 @@
 //! for the 6% increment of a 2D bed of 1e5 discs where this takes 1350
 //! (docs/performance.md, "Momentum in place of over-relaxation").
 //!
+//! A sweep goes over the pairs in an order that keeps each particle's
+//! pairs in sequence but rarely puts two pairs of one particle next to
+//! each other (`independent_order`): the same pushes to the bit, without
+//! one long chain of dependent operations through a particle's pairs.
+//!
 //! A jammed bed has no overlap-free arrangement: its summed overlap stops
 //! falling, the projection says so (`converged: false`), and the energy
 //! minimisation and Newton take over from where it stopped.
@@ -125,7 +130,8 @@ pub fn project<const D: usize>(
     let planes: Vec<f64> = sys.walls.iter().zip(loads).map(|(w, l)| w.offset_ref + l.displacement_m).collect();
     let walls: Vec<(Vector<D>, f64)> = sys.walls.iter().zip(&planes).map(|(w, &p)| (w.normal, p)).collect();
     let mut list = MovingPairs::with_planes(positions, radii, margin, walls);
-    let mut reach = pair_reach(&list.pairs, radii, opts.slack_rel);
+    let mut order = independent_order(&list.pairs, n);
+    let mut reach = pair_reach(&order, radii, opts.slack_rel);
     let max_sweeps = opts.sweep_cap(n, D);
     let any_fixed = fixed.iter().any(|&f| f);
     let cap = opts.step_cap_rel * r_min;
@@ -153,12 +159,13 @@ pub fn project<const D: usize>(
         // seen every pair that could overlap
         if list.refresh(positions, radii) {
             rep.rebuilds += 1;
-            reach = pair_reach(&list.pairs, radii, opts.slack_rel);
+            order = independent_order(&list.pairs, n);
+            reach = pair_reach(&order, radii, opts.slack_rel);
         }
         let (mut worst, mut total) = if any_fixed {
-            sweep_pairs::<D, true>(&list.pairs, &reach, positions, fixed, cap)
+            sweep_pairs::<D, true>(&order, &reach, positions, fixed, cap)
         } else {
-            sweep_pairs::<D, false>(&list.pairs, &reach, positions, fixed, cap)
+            sweep_pairs::<D, false>(&order, &reach, positions, fixed, cap)
         };
         for ((w, &plane), near) in sys.walls.iter().zip(&planes).zip(&list.near_planes) {
             for &i in near {
@@ -194,6 +201,64 @@ pub fn project<const D: usize>(
         }
     }
     rep
+}
+
+/// `pairs` (of `n` particles) reordered so that a pair rarely follows one
+/// that shares a particle with it, each particle's own pairs kept in the
+/// order they had. A sweep's push of a pair reads the positions the pushes
+/// before it left, so in the sorted order a particle's consecutive pairs
+/// (m, k1), (m, k2), ... make one chain of dependent square roots and
+/// divisions, and the sweep ran at that chain's latency. Any order that
+/// keeps each particle's pairs in sequence gives each push the same
+/// inputs, so the same positions to the bit (only the summed overlap is
+/// added in another order). Made by list scheduling: a pair is ready when
+/// it is next in both of its particles' lists; ready pairs go first in,
+/// first out, so one that a pair just released waits behind the others
+/// ready, typically pairs far away in the bed.
+fn independent_order(pairs: &[(usize, usize)], n: usize) -> Vec<(usize, usize)> {
+    // each particle's pairs (their indices, ascending): compressed rows
+    let mut start = vec![0usize; n + 1];
+    for &(m, k) in pairs {
+        start[m + 1] += 1;
+        start[k + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut next = start.clone();
+    let mut slots = vec![0usize; 2 * pairs.len()];
+    for (p, &(m, k)) in pairs.iter().enumerate() {
+        for i in [m, k] {
+            slots[next[i]] = p;
+            next[i] += 1;
+        }
+    }
+    // each particle's first pair not yet ordered
+    let mut head = start[..n].to_vec();
+    let at_head = |head: &[usize], i: usize, p: usize| head[i] < start[i + 1] && slots[head[i]] == p;
+    let mut ready: std::collections::VecDeque<usize> = pairs
+        .iter()
+        .enumerate()
+        .filter(|&(p, &(m, k))| at_head(&head, m, p) && at_head(&head, k, p))
+        .map(|(p, _)| p)
+        .collect();
+    let mut out = Vec::with_capacity(pairs.len());
+    while let Some(p) = ready.pop_front() {
+        let (m, k) = pairs[p];
+        out.push((m, k));
+        for i in [m, k] {
+            head[i] += 1;
+            if head[i] < start[i + 1] {
+                let q = slots[head[i]];
+                let (a, b) = pairs[q];
+                if at_head(&head, a, q) && at_head(&head, b, q) {
+                    ready.push_back(q);
+                }
+            }
+        }
+    }
+    debug_assert_eq!(out.len(), pairs.len());
+    out
 }
 
 /// A candidate pair's contact distance r_m + r_k, the distance a push
@@ -271,11 +336,63 @@ mod tests {
     use super::*;
     use crate::neighbors::overlap_of;
 
+    /// The candidate pairs of a 40 x 40 square lattice of touching discs
+    /// (right, up and diagonal neighbours), sorted as the list makes them.
+    fn lattice_pairs() -> (usize, Vec<(usize, usize)>) {
+        let w = 40;
+        let mut pairs = Vec::new();
+        for i in 0..w * w {
+            let (x, y) = (i % w, i / w);
+            let mut near = vec![];
+            if x + 1 < w {
+                near.push(i + 1);
+            }
+            if y + 1 < w {
+                near.extend([i + w].into_iter().chain((x + 1 < w).then_some(i + w + 1)));
+                if x > 0 {
+                    near.push(i + w - 1);
+                }
+            }
+            near.sort();
+            pairs.extend(near.into_iter().map(|k| (i, k)));
+        }
+        (w * w, pairs)
+    }
+
+    /// The reordered pairs are the same pairs, each particle's in its
+    /// sorted sequence (what makes the sweep the same to the bit), and
+    /// few follow a pair they share a particle with, where in the sorted
+    /// order most do.
+    #[test]
+    fn the_independent_order_keeps_each_particles_sequence_and_breaks_the_chains() {
+        let (n, pairs) = lattice_pairs();
+        let order = independent_order(&pairs, n);
+        let mut a = order.clone();
+        a.sort();
+        assert_eq!(a, pairs);
+        let seq = |list: &[(usize, usize)], i: usize| -> Vec<(usize, usize)> {
+            list.iter().copied().filter(|&(m, k)| m == i || k == i).collect()
+        };
+        for i in 0..n {
+            assert_eq!(seq(&order, i), seq(&pairs, i), "particle {i}");
+        }
+        let chained = |list: &[(usize, usize)]| {
+            list.windows(2)
+                .filter(|w| w[0].0 == w[1].0 || w[0].0 == w[1].1 || w[0].1 == w[1].0 || w[0].1 == w[1].1)
+                .count() as f64
+                / (list.len() - 1) as f64
+        };
+        let (before, after) = (chained(&pairs), chained(&order));
+        // 0.75 and 0.001 when written
+        assert!(before > 0.7 && after < 0.05, "sorted {before:.3}, reordered {after:.3}");
+    }
+
     /// The sweep with each pair's reach made with the list is the sweep
     /// that read the radii (overlap_of, the slack's product) to the bit:
     /// positions and the summed overlap; the largest overlap, a product
-    /// by 1 / min r instead of a quotient, to 1 ulp. Twenty discs in a
-    /// row pressed to 0.9 of their length, every pair a candidate.
+    /// by 1 / min r instead of a quotient, to 1 ulp; and in the
+    /// independent order, the same positions. Twenty discs in a row
+    /// pressed to 0.9 of their length, every pair a candidate.
     #[test]
     fn a_sweep_is_the_one_that_read_the_radii_to_the_bit() {
         let n = 20;
@@ -288,7 +405,7 @@ mod tests {
         }
         let pairs: Vec<(usize, usize)> = (0..n).flat_map(|m| (m + 1..n).map(move |k| (m, k))).collect();
         let (slack, cap) = (1e-9, 0.05);
-        let mut y = x.clone();
+        let (mut y, start) = (x.clone(), x.clone());
         let (worst, total) = sweep_pairs::<2, false>(&pairs, &pair_reach(&pairs, &r, slack), &mut y, &[], cap);
         let (mut worst0, mut total0) = (0.0f64, 0.0f64);
         for &(m, k) in &pairs {
@@ -306,6 +423,13 @@ mod tests {
         assert_eq!(y, x);
         assert_eq!(total, total0);
         assert!((worst - worst0).abs() <= f64::EPSILON * worst0, "{worst} {worst0}");
+        // in the independent order: the same positions, the sum reordered
+        let order = independent_order(&pairs, n);
+        let mut z = start;
+        let (worst2, total2) = sweep_pairs::<2, false>(&order, &pair_reach(&order, &r, slack), &mut z, &[], cap);
+        assert_eq!(z, x);
+        assert_eq!(worst2, worst);
+        assert!((total2 - total).abs() <= 1e-14 * total, "{total2} {total}");
     }
 
     /// Discs of radius `r` in a box [0, w] x [0, w] (bottom wall at y = 0).
