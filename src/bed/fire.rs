@@ -189,8 +189,104 @@ const LANES: usize = 4;
 /// by pair, in the pairs' order: the same floating-point operations, in
 /// the same order, as one pair at a time (`overlap_of`, `hertz::force`),
 /// so the iterations are the same to the bit. A pair apart (or at
-/// coincident centres) is computed on and left out of the sums.
+/// coincident centres) is computed on and left out of the sums. On a CPU
+/// with AVX2 Hertz's groups go through `pair_forces_avx2` (5% of the
+/// bed2077 peer scene's CPU), elsewhere through the portable
+/// `pair_forces_in`.
 fn pair_forces<const D: usize, const HERTZ: bool>(
+    pairs: &[(usize, usize)],
+    consts: &[PairConst],
+    positions: &[Vector<D>],
+    f: &mut [Vector<D>],
+    k_sum: &mut [f64],
+    sums: &mut ContactSums,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above)
+        unsafe { pair_forces_avx2::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums) };
+        return;
+    }
+    pair_forces_in::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums);
+}
+
+/// `pair_forces` for Hertz's law with AVX2 where the CPU has it: the
+/// lanes' square roots and divisions four to an instruction, the same
+/// IEEE operations in the same order as `pair_forces_in` (no fused
+/// multiply-adds), so the same bits; the pairs past the last full group
+/// by `pair_forces_in`, after the groups, as in order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn pair_forces_avx2<const D: usize, const HERTZ: bool>(
+    pairs: &[(usize, usize)],
+    consts: &[PairConst],
+    positions: &[Vector<D>],
+    f: &mut [Vector<D>],
+    k_sum: &mut [f64],
+    sums: &mut ContactSums,
+) {
+    use std::arch::x86_64::*;
+    if !HERTZ {
+        pair_forces_in::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums);
+        return;
+    }
+    let full = pairs.len() / 4 * 4;
+    let (four_thirds, two, zero) = (_mm256_set1_pd(4.0 / 3.0), _mm256_set1_pd(2.0), _mm256_setzero_pd());
+    for (group, pc) in pairs[..full].chunks_exact(4).zip(consts[..full].chunks_exact(4)) {
+        let mut dc = [[0.0f64; 4]; D];
+        let mut l2 = [0.0f64; 4];
+        for j in 0..4 {
+            let (m, k) = group[j];
+            let d = positions[k] - positions[m];
+            for c in 0..D {
+                dc[c][j] = d[c];
+            }
+            l2[j] = d.norm_squared();
+        }
+        let lanes = |x: [f64; 4]| _mm256_loadu_pd(x.as_ptr());
+        let reach = lanes([pc[0].reach, pc[1].reach, pc[2].reach, pc[3].reach]);
+        let e_star = lanes([pc[0].e_star, pc[1].e_star, pc[2].e_star, pc[3].e_star]);
+        let r_star = lanes([pc[0].r_star, pc[1].r_star, pc[2].r_star, pc[3].r_star]);
+        let len = _mm256_sqrt_pd(lanes(l2));
+        let g = _mm256_sub_pd(reach, len);
+        // hertz::force: s = sqrt(R* g), F = 4/3 E* s g, dF/dg = 2 E* s
+        let s = _mm256_sqrt_pd(_mm256_mul_pd(r_star, _mm256_max_pd(g, zero)));
+        let force = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(four_thirds, e_star), s), g);
+        let stiff = _mm256_mul_pd(_mm256_mul_pd(two, e_star), s);
+        let (mut ga, mut fa, mut ka) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
+        _mm256_storeu_pd(ga.as_mut_ptr(), g);
+        _mm256_storeu_pd(fa.as_mut_ptr(), force);
+        _mm256_storeu_pd(ka.as_mut_ptr(), stiff);
+        let mut nrm = [Vector::<D>::zeros(); 4];
+        for (c, dcc) in dc.iter().enumerate() {
+            let mut q = [0.0f64; 4];
+            _mm256_storeu_pd(q.as_mut_ptr(), _mm256_div_pd(lanes(*dcc), len));
+            for j in 0..4 {
+                nrm[j][c] = q[j];
+            }
+        }
+        for j in 0..4 {
+            let (m, k) = group[j];
+            let reach_j = pc[j].reach;
+            if l2[j] >= reach_j * reach_j || l2[j] == 0.0 {
+                continue;
+            }
+            let (fj, kj) = if ga[j] <= 0.0 { (0.0, 0.0) } else { (fa[j], ka[j]) };
+            f[k] += nrm[j] * fj;
+            f[m] -= nrm[j] * fj;
+            sums.sum_f += fj;
+            sums.n_c += 1;
+            sums.k_max = sums.k_max.max(kj);
+            k_sum[m] += kj;
+            k_sum[k] += kj;
+            sums.max_ov = sums.max_ov.max(ga[j] * pc[j].inv_r_min);
+        }
+    }
+    pair_forces_in::<D, HERTZ>(&pairs[full..], &consts[full..], positions, f, k_sum, sums);
+}
+
+#[inline(always)]
+fn pair_forces_in<const D: usize, const HERTZ: bool>(
     pairs: &[(usize, usize)],
     consts: &[PairConst],
     positions: &[Vector<D>],
@@ -480,7 +576,7 @@ mod tests {
         (x, r, pairs)
     }
 
-    /// The grouped kernel is the one-pair-at-a-time loop it replaced
+    /// The grouped kernel (with AVX2 and without) is the one-pair-at-a-time loop it replaced
     /// (overlap_of, hertz::force / harmonic) to the bit: forces,
     /// stiffness sums, the summed force, the count and the stiffest
     /// contact; the largest overlap, a product by 1 / min r instead of a
@@ -498,13 +594,15 @@ mod tests {
                 inv_r_min: 1.0 / r[m].min(r[k]),
             })
             .collect();
-        for hertz_law in [true, false] {
+        // the dispatcher (AVX2 where the CPU has it) and the portable kernel
+        for (hertz_law, portable) in [(true, false), (true, true), (false, false), (false, true)] {
             let n = x.len();
             let (mut f, mut ks, mut sums) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
-            if hertz_law {
-                pair_forces::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums);
-            } else {
-                pair_forces::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums);
+            match (hertz_law, portable) {
+                (true, false) => pair_forces::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
+                (true, true) => pair_forces_in::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
+                (false, false) => pair_forces::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
+                (false, true) => pair_forces_in::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
             }
             let (mut f0, mut ks0, mut s0) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
             for (&(m, k), c) in pairs.iter().zip(&pc) {
@@ -525,8 +623,8 @@ mod tests {
                 s0.max_ov = s0.max_ov.max(g / r[m].min(r[k]));
             }
             assert!(s0.n_c > 20 && s0.n_c < pairs.len() - 20, "a patch of both kinds: {}", s0.n_c);
-            assert_eq!(f, f0, "hertz {hertz_law}");
-            assert_eq!(ks, ks0, "hertz {hertz_law}");
+            assert_eq!(f, f0, "hertz {hertz_law}, portable {portable}");
+            assert_eq!(ks, ks0, "hertz {hertz_law}, portable {portable}");
             assert_eq!((sums.sum_f, sums.n_c, sums.k_max), (s0.sum_f, s0.n_c, s0.k_max));
             assert!(
                 (sums.max_ov - s0.max_ov).abs() <= f64::EPSILON * s0.max_ov,
