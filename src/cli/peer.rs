@@ -39,7 +39,7 @@ pub struct LiggghtsArgs {
     /// Stop the thermal stage at max |q_i| / Q below this (Q: heat through; default 1e-5).
     #[arg(long)]
     pub thermal_tolerance: Option<f64>,
-    /// hotpress repeats for its median (default 5 for chains, 1 for beds).
+    /// hotpress repeats for its median (default 5).
     #[arg(long)]
     pub repeats: Option<usize>,
     /// Stroke of the top wall of a bed, a fraction of the bed height (default 0.18 bed2077, 0.27 bed3d: a little past where each jams).
@@ -64,7 +64,7 @@ pub fn run(args: PeerArgs) -> Result<()> {
     let mech_tolerance = a.mech_tolerance.unwrap_or(if bed { 1e-5 } else { 1e-6 });
     let thermal_tolerance = a.thermal_tolerance.unwrap_or(1e-5);
     let max_steps = a.max_steps.unwrap_or(if bed { 1_000_000 } else { 20_000_000 });
-    let repeats = a.repeats.unwrap_or(if bed { 1 } else { 5 });
+    let repeats = a.repeats.unwrap_or(if bed { hotpress::peer::BED_HOTPRESS_REPEATS } else { 5 });
     for (name, v) in [("mech-tolerance", mech_tolerance), ("thermal-tolerance", thermal_tolerance)] {
         if !(v > 0.0 && v < 1.0) {
             anyhow::bail!("invalid {name}: {v} (allowed: 0 < tolerance < 1)");

@@ -359,6 +359,13 @@ pub fn markdown(r: &CaseReport) -> String {
     s
 }
 
+/// hotpress's runs of a bed case for its median time. A bed's path takes
+/// ~0.6 s since the FIRE and projection kernels of 2026-12-25, and one run
+/// of it on the shared VM took 0.63-0.98 s for the same 3828 FIRE
+/// iterations; five runs cost seconds beside LIGGGHTS's minute and their
+/// median held at 0.603 s with one of them at 0.884 s (docs/peers.md).
+pub const BED_HOTPRESS_REPEATS: usize = 5;
+
 /// Rows for the performance ledger (`hotpress bench`): one per mode of each
 /// case, hotpress's timing with LIGGGHTS's time to the same static state as
 /// the baseline. Runs LIGGGHTS (installing it if missing): minutes for chain1000.
@@ -366,7 +373,15 @@ pub fn bench_rows(cases: &[PeerCase], out: &Path, opts: &PeerOptions) -> Result<
     let mut rows = Vec::new();
     for &c in cases {
         if c.is_bed() {
-            let rep = run_bed_case(c, out, &opts.modes, &bed_case::BedRunOptions::default(), 1, None, None)?;
+            let rep = run_bed_case(
+                c,
+                out,
+                &opts.modes,
+                &bed_case::BedRunOptions::default(),
+                BED_HOTPRESS_REPEATS,
+                None,
+                None,
+            )?;
             rows.extend(bed_bench_rows(&rep));
             continue;
         }
