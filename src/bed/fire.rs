@@ -177,11 +177,34 @@ struct ContactSums {
     max_ov: f64,
 }
 
+/// What the pair forces add into: each particle's force and summed
+/// stiffness, and the contact sums.
+struct Accumulators<'a, const D: usize> {
+    f: &'a mut [Vector<D>],
+    k_sum: &'a mut [f64],
+    sums: ContactSums,
+}
+
+impl<const D: usize> Accumulators<'_, D> {
+    /// Contact (m, k): normal `nrm` from m to k, its force and stiffness,
+    /// its overlap / min r.
+    #[inline(always)]
+    fn add(&mut self, m: usize, k: usize, nrm: &Vector<D>, force: f64, stiff: f64, overlap_rel: f64) {
+        self.f[k] += nrm * force;
+        self.f[m] -= nrm * force;
+        self.sums.sum_f += force;
+        self.sums.n_c += 1;
+        self.sums.k_max = self.sums.k_max.max(stiff);
+        self.k_sum[m] += stiff;
+        self.k_sum[k] += stiff;
+        self.sums.max_ov = self.sums.max_ov.max(overlap_rel);
+    }
+}
+
 /// Pairs evaluated together by `pair_forces`.
 const LANES: usize = 4;
 
-/// The pair contacts' forces added into `f`, their stiffnesses into
-/// `k_sum`, for Hertz's law (`HERTZ`) or the harmonic one. The pairs go in
+/// The pair contacts' forces and stiffnesses added into `acc`, for Hertz's law (`HERTZ`) or the harmonic one. The pairs go in
 /// groups of `LANES`: the square roots and divisions of a group (each a
 /// long latency, two square roots and two divisions a contact) are
 /// independent, in fixed-size arrays the compiler turns into packed
@@ -197,17 +220,15 @@ fn pair_forces<const D: usize, const HERTZ: bool>(
     pairs: &[(usize, usize)],
     consts: &[PairConst],
     positions: &[Vector<D>],
-    f: &mut [Vector<D>],
-    k_sum: &mut [f64],
-    sums: &mut ContactSums,
+    acc: &mut Accumulators<D>,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above)
-        unsafe { pair_forces_avx2::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums) };
+        unsafe { pair_forces_avx2::<D, HERTZ>(pairs, consts, positions, acc) };
         return;
     }
-    pair_forces_in::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums);
+    pair_forces_in::<D, HERTZ>(pairs, consts, positions, acc);
 }
 
 /// `pair_forces` for Hertz's law with AVX2 where the CPU has it: the
@@ -221,13 +242,11 @@ unsafe fn pair_forces_avx2<const D: usize, const HERTZ: bool>(
     pairs: &[(usize, usize)],
     consts: &[PairConst],
     positions: &[Vector<D>],
-    f: &mut [Vector<D>],
-    k_sum: &mut [f64],
-    sums: &mut ContactSums,
+    acc: &mut Accumulators<D>,
 ) {
     use std::arch::x86_64::*;
     if !HERTZ {
-        pair_forces_in::<D, HERTZ>(pairs, consts, positions, f, k_sum, sums);
+        pair_forces_in::<D, HERTZ>(pairs, consts, positions, acc);
         return;
     }
     let full = pairs.len() / 4 * 4;
@@ -272,17 +291,10 @@ unsafe fn pair_forces_avx2<const D: usize, const HERTZ: bool>(
                 continue;
             }
             let (fj, kj) = if ga[j] <= 0.0 { (0.0, 0.0) } else { (fa[j], ka[j]) };
-            f[k] += nrm[j] * fj;
-            f[m] -= nrm[j] * fj;
-            sums.sum_f += fj;
-            sums.n_c += 1;
-            sums.k_max = sums.k_max.max(kj);
-            k_sum[m] += kj;
-            k_sum[k] += kj;
-            sums.max_ov = sums.max_ov.max(ga[j] * pc[j].inv_r_min);
+            acc.add(m, k, &nrm[j], fj, kj, ga[j] * pc[j].inv_r_min);
         }
     }
-    pair_forces_in::<D, HERTZ>(&pairs[full..], &consts[full..], positions, f, k_sum, sums);
+    pair_forces_in::<D, HERTZ>(&pairs[full..], &consts[full..], positions, acc);
 }
 
 #[inline(always)]
@@ -290,9 +302,7 @@ fn pair_forces_in<const D: usize, const HERTZ: bool>(
     pairs: &[(usize, usize)],
     consts: &[PairConst],
     positions: &[Vector<D>],
-    f: &mut [Vector<D>],
-    k_sum: &mut [f64],
-    sums: &mut ContactSums,
+    acc: &mut Accumulators<D>,
 ) {
     for (group, pc) in pairs.chunks(LANES).zip(consts.chunks(LANES)) {
         let mut d = [Vector::<D>::zeros(); LANES];
@@ -340,14 +350,7 @@ fn pair_forces_in<const D: usize, const HERTZ: bool>(
             }
             // hertz::force gives nothing at g <= 0 (sqrt rounding at touching)
             let (fj, kj) = if HERTZ && g[j] <= 0.0 { (0.0, 0.0) } else { (force[j], stiff[j]) };
-            f[k] += nrm[j] * fj;
-            f[m] -= nrm[j] * fj;
-            sums.sum_f += fj;
-            sums.n_c += 1;
-            sums.k_max = sums.k_max.max(kj);
-            k_sum[m] += kj;
-            k_sum[k] += kj;
-            sums.max_ov = sums.max_ov.max(g[j] * c.inv_r_min);
+            acc.add(m, k, &nrm[j], fj, kj, g[j] * c.inv_r_min);
         }
     }
 }
@@ -406,11 +409,16 @@ pub fn relax<const D: usize>(
             *x = Vector::<D>::zeros();
         }
         k_sum.fill(0.0);
-        let mut sums = ContactSums::default();
+        let mut acc = Accumulators {
+            f: &mut f,
+            k_sum: &mut k_sum,
+            sums: ContactSums::default(),
+        };
         match opts.law {
-            FireLaw::Hertz => pair_forces::<D, true>(&list.pairs, &pc, positions, &mut f, &mut k_sum, &mut sums),
-            FireLaw::Harmonic => pair_forces::<D, false>(&list.pairs, &pc, positions, &mut f, &mut k_sum, &mut sums),
+            FireLaw::Hertz => pair_forces::<D, true>(&list.pairs, &pc, positions, &mut acc),
+            FireLaw::Harmonic => pair_forces::<D, false>(&list.pairs, &pc, positions, &mut acc),
         }
+        let sums = acc.sums;
         let ContactSums {
             mut sum_f,
             mut n_c,
@@ -597,13 +605,19 @@ mod tests {
         // the dispatcher (AVX2 where the CPU has it) and the portable kernel
         for (hertz_law, portable) in [(true, false), (true, true), (false, false), (false, true)] {
             let n = x.len();
-            let (mut f, mut ks, mut sums) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
+            let (mut f, mut ks) = (vec![Vector::<2>::zeros(); n], vec![0.0; n]);
+            let mut acc = Accumulators {
+                f: &mut f,
+                k_sum: &mut ks,
+                sums: ContactSums::default(),
+            };
             match (hertz_law, portable) {
-                (true, false) => pair_forces::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
-                (true, true) => pair_forces_in::<2, true>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
-                (false, false) => pair_forces::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
-                (false, true) => pair_forces_in::<2, false>(&pairs, &pc, &x, &mut f, &mut ks, &mut sums),
+                (true, false) => pair_forces::<2, true>(&pairs, &pc, &x, &mut acc),
+                (true, true) => pair_forces_in::<2, true>(&pairs, &pc, &x, &mut acc),
+                (false, false) => pair_forces::<2, false>(&pairs, &pc, &x, &mut acc),
+                (false, true) => pair_forces_in::<2, false>(&pairs, &pc, &x, &mut acc),
             }
+            let sums = acc.sums;
             let (mut f0, mut ks0, mut s0) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
             for (&(m, k), c) in pairs.iter().zip(&pc) {
                 let Some((d, len, g)) = overlap_of(&x, &r, m, k) else { continue };
