@@ -238,18 +238,16 @@ impl<const D: usize> MovingPairs<D> {
             .collect()
     }
 
-    /// Whether particle `i` at `x` has moved half the margin since the last
-    /// rebuild, when the list must be rebuilt: tested by the loop that
-    /// moves the particles, as it goes, rather than in a pass of its own.
-    #[inline]
-    pub fn moved_past(&self, i: usize, x: &Vector<D>) -> bool {
-        (x - self.anchor[i]).norm_squared() > 0.25 * self.margin * self.margin
-    }
-
-    /// Rebuilds the pairs and the particles near the planes at `positions`.
-    pub fn rebuild(&mut self, positions: &[Vector<D>], radii: &[f64]) {
+    /// Rebuilds the pairs (and the particles near the planes) if a particle
+    /// has moved half the margin; returns whether it did.
+    pub fn refresh(&mut self, positions: &[Vector<D>], radii: &[f64]) -> bool {
+        let limit = 0.25 * self.margin * self.margin;
+        if !positions.iter().zip(&self.anchor).any(|(x, a)| (x - a).norm_squared() > limit) {
+            return false;
+        }
         self.pairs = candidate_pairs(positions, radii, self.margin);
         self.near_planes = self.near(positions, radii);
         self.anchor.copy_from_slice(positions);
+        true
     }
 }

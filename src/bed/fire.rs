@@ -404,8 +404,11 @@ pub fn relax<const D: usize>(
     let mut dt_max = 0.0;
     let step_cap = 0.02 * r_min;
     for it in 0..=opts.max_iterations {
-        // forces and the scales (`f` and `k_sum` zero: allocated so, and
-        // zeroed by the update pass below once it has used them)
+        // forces and the scales
+        for x in f.iter_mut() {
+            *x = Vector::<D>::zeros();
+        }
+        k_sum.fill(0.0);
         let mut acc = Accumulators {
             f: &mut f,
             k_sum: &mut k_sum,
@@ -444,27 +447,14 @@ pub fn relax<const D: usize>(
                 max_ov = max_ov.max(delta / radii[i]);
             }
         }
-        // max |f| from the squares (sqrt is monotonic and correctly
-        // rounded), the stiffest particle and P = f.v in one pass, and with
-        // unit masses the norms |v| and |f| (each sum in particle order, as
-        // passes of their own would add)
-        let (mut f_max2, mut k_top) = (0.0f64, 0.0f64);
-        let (mut p, mut vn2, mut fn2) = (-0.0f64, -0.0f64, -0.0f64);
+        // max |f| from the squares: sqrt is monotonic and correctly rounded
+        let mut f_max2 = 0.0f64;
         for i in 0..n {
             if fixed[i] {
                 f[i] = Vector::<D>::zeros();
             }
-            let f2 = f[i].norm_squared();
-            f_max2 = f_max2.max(f2);
-            k_top = k_top.max(k_sum[i]);
-            p += f[i].dot(&v[i]);
-            if unit_mass {
-                // x / 1 and 1 x are exact: the sums without the masses
-                vn2 += v[i].norm_squared();
-                fn2 += f2;
-            }
+            f_max2 = f_max2.max(f[i].norm_squared());
         }
-        let k_top = k_top.max(f64::MIN_POSITIVE);
         let f_max = f_max2.sqrt();
         let mean_f = if n_c > 0 { sum_f / n_c as f64 } else { 0.0 };
         report.iterations = it;
@@ -484,13 +474,15 @@ pub fn relax<const D: usize>(
             break;
         }
         // the stable explicit step is 2/sqrt(lambda_max of M^-1 K)
+        // only the rules that use it pay for this pass (not StiffestContact's driven beds)
+        let k_top = || k_sum.iter().copied().fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
         let dt_stable = match opts.time_step {
             FireTimeStep::StiffestContact(c) => c / k_max.max(f64::MIN_POSITIVE).sqrt(),
-            FireTimeStep::StiffestParticle(c) => c / k_top.sqrt(),
+            FireTimeStep::StiffestParticle(c) => c / k_top().sqrt(),
             FireTimeStep::ParticleMasses(c) => c,
         };
         if let FireTimeStep::ParticleMasses(_) = opts.time_step {
-            let floor = MASS_FLOOR * k_top;
+            let floor = MASS_FLOOR * k_top();
             for (m, k) in mass.iter_mut().zip(&k_sum) {
                 *m = k.max(floor);
             }
@@ -499,21 +491,38 @@ pub fn relax<const D: usize>(
             dt = 0.2 * dt_stable;
         }
         dt_max = dt_stable.max(dt_max * 0.0 + dt_stable);
-        // FIRE mixing: the norms of the mass metric, |v|_M and |f|_M^-1
-        // (with unit masses summed in the pass above)
-        if !unit_mass {
+        // FIRE mixing
+        // P = f.v and the norms of the mass metric, |v|_M and |f|_M^-1, in
+        // one pass (each sum in particle order, as three passes would add)
+        let (mut p, mut vn2, mut fn2) = (-0.0f64, -0.0f64, -0.0f64);
+        if unit_mass {
+            // x / 1 and 1 x are exact: the sums below without the masses
             for i in 0..n {
+                p += f[i].dot(&v[i]);
+                vn2 += v[i].norm_squared();
+                fn2 += f[i].norm_squared();
+            }
+        } else {
+            for i in 0..n {
+                p += f[i].dot(&v[i]);
                 vn2 += mass[i] * v[i].norm_squared();
                 fn2 += f[i].norm_squared() / mass[i];
             }
         }
         let (vn, fnorm) = (vn2.sqrt(), fn2.sqrt());
-        // v <- (1 - alpha) v + alpha |v| f / |f| (in the update pass, with
-        // this alpha), or v <- 0 where the power turned
-        let (mixing, keep, mix) = (p > 0.0 && fnorm > 0.0, 1.0 - alpha, alpha * vn);
-        let mix_unit = mix / fnorm;
-        let stop = p <= 0.0;
         if p > 0.0 {
+            if fnorm > 0.0 {
+                if unit_mass {
+                    let mix = alpha * vn / fnorm;
+                    for i in 0..n {
+                        v[i] = v[i] * (1.0 - alpha) + f[i] * mix;
+                    }
+                } else {
+                    for i in 0..n {
+                        v[i] = v[i] * (1.0 - alpha) + f[i] * (alpha * vn / (fnorm * mass[i]));
+                    }
+                }
+            }
             since_neg += 1;
             if since_neg > n_min {
                 dt = (dt * f_inc).min(dt_max);
@@ -523,40 +532,31 @@ pub fn relax<const D: usize>(
             since_neg = 0;
             dt *= f_dec;
             alpha = alpha0;
+            for x in v.iter_mut() {
+                *x = Vector::<D>::zeros();
+            }
         }
         dt = dt.min(dt_max);
-        // the update pass: the mixing, then semi-implicit Euler, the step
-        // capped so no particle jumps a contact (the length's square root
-        // only near the cap: a step just under it in |dx|^2 by round-off is
-        // taken to the exact test); the pair list's staleness tested and
-        // the force sums zeroed for the next iteration as it goes
+        // semi-implicit Euler, the step capped so no particle jumps a contact;
+        // the length's square root only near the cap (a step just under it
+        // in |dx|^2 by round-off is taken to the exact test)
         let near_cap = step_cap * step_cap * (1.0 - 1e-12);
-        let mut stale = false;
         for i in 0..n {
-            if mixing {
-                let m = if unit_mass { mix_unit } else { mix / (fnorm * mass[i]) };
-                v[i] = v[i] * keep + f[i] * m;
-            } else if stop {
-                v[i] = Vector::<D>::zeros();
+            if fixed[i] {
+                continue;
             }
-            if !fixed[i] {
-                v[i] += f[i] * (dt / mass[i]);
-                let mut dx = v[i] * dt;
-                if dx.norm_squared() > near_cap {
-                    let l = dx.norm();
-                    if l > step_cap {
-                        dx *= step_cap / l;
-                        v[i] *= step_cap / l;
-                    }
+            v[i] += f[i] * (dt / mass[i]);
+            let mut dx = v[i] * dt;
+            if dx.norm_squared() > near_cap {
+                let l = dx.norm();
+                if l > step_cap {
+                    dx *= step_cap / l;
+                    v[i] *= step_cap / l;
                 }
-                positions[i] += dx;
             }
-            stale |= list.moved_past(i, &positions[i]);
-            f[i] = Vector::<D>::zeros();
-            k_sum[i] = 0.0;
+            positions[i] += dx;
         }
-        if stale {
-            list.rebuild(positions, radii);
+        if list.refresh(positions, radii) {
             pc = consts(&list.pairs);
         }
     }

@@ -148,20 +148,16 @@ pub fn project<const D: usize>(
         } else {
             (run as f64 - 1.0) / (run as f64 + 2.0)
         };
-        // the candidates for the positions this sweep starts from (the
-        // momentum moved them): a sweep that finds no overlap has then
-        // seen every pair that could overlap; the list's staleness tested
-        // in the same pass
-        let mut stale = false;
-        for (i, (x, b)) in positions.iter_mut().zip(before.iter_mut()).enumerate() {
+        for (x, b) in positions.iter_mut().zip(before.iter_mut()) {
             let now = *x;
             *x += (now - *b) * beta;
             *b = now;
-            stale |= list.moved_past(i, x);
         }
         run += 1;
-        if stale {
-            list.rebuild(positions, radii);
+        // the candidates for the positions this sweep starts from (the
+        // momentum moved them): a sweep that finds no overlap has then
+        // seen every pair that could overlap
+        if list.refresh(positions, radii) {
             rep.rebuilds += 1;
             order = independent_order(&list.pairs, n);
             reach = pair_reach(&order, radii, opts.slack_rel);
