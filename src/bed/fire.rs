@@ -568,16 +568,17 @@ mod tests {
     use super::*;
     use crate::neighbors::overlap_of;
 
-    /// 23 discs at pseudo-random places in a 6 x 6 patch, radii 0.5-1 and
-    /// every pair a candidate: most apart, 45 overlapping, one pair at
-    /// coincident centres; 253 pairs, not a multiple of `LANES`.
-    fn patch() -> (Vec<Vector<2>>, Vec<f64>, Vec<(usize, usize)>) {
+    /// 23 discs (spheres) at pseudo-random places in a patch `side` across,
+    /// radii 0.5-1 and every pair a candidate: most apart, some tens
+    /// overlapping (45 of the 2D patch 6 across), one pair at coincident
+    /// centres; 253 pairs, not a multiple of `LANES`.
+    fn patch<const D: usize>(side: f64) -> (Vec<Vector<D>>, Vec<f64>, Vec<(usize, usize)>) {
         let mut seed = 12345u64;
         let mut next = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut x: Vec<Vector<2>> = (0..22).map(|_| Vector::<2>::new(6.0 * next(), 6.0 * next())).collect();
+        let mut x: Vec<Vector<D>> = (0..22).map(|_| Vector::<D>::from_fn(|_, _| side * next())).collect();
         x.push(x[3]);
         let r: Vec<f64> = (0..x.len()).map(|_| 0.5 + 0.5 * next()).collect();
         let pairs = (0..x.len()).flat_map(|m| (m + 1..x.len()).map(move |k| (m, k))).collect();
@@ -588,10 +589,15 @@ mod tests {
     /// (overlap_of, hertz::force / harmonic) to the bit: forces,
     /// stiffness sums, the summed force, the count and the stiffest
     /// contact; the largest overlap, a product by 1 / min r instead of a
-    /// quotient, to 1 ulp.
+    /// quotient, to 1 ulp. In 2D and 3D.
     #[test]
     fn the_grouped_pair_forces_are_the_pairwise_loop_to_the_bit() {
-        let (x, r, pairs) = patch();
+        grouped_against_pairwise::<2>(6.0);
+        grouped_against_pairwise::<3>(4.0);
+    }
+
+    fn grouped_against_pairwise<const D: usize>(side: f64) {
+        let (x, r, pairs) = patch::<D>(side);
         let e = 1.0e11;
         let pc: Vec<PairConst> = pairs
             .iter()
@@ -605,20 +611,20 @@ mod tests {
         // the dispatcher (AVX2 where the CPU has it) and the portable kernel
         for (hertz_law, portable) in [(true, false), (true, true), (false, false), (false, true)] {
             let n = x.len();
-            let (mut f, mut ks) = (vec![Vector::<2>::zeros(); n], vec![0.0; n]);
+            let (mut f, mut ks) = (vec![Vector::<D>::zeros(); n], vec![0.0; n]);
             let mut acc = Accumulators {
                 f: &mut f,
                 k_sum: &mut ks,
                 sums: ContactSums::default(),
             };
             match (hertz_law, portable) {
-                (true, false) => pair_forces::<2, true>(&pairs, &pc, &x, &mut acc),
-                (true, true) => pair_forces_in::<2, true>(&pairs, &pc, &x, &mut acc),
-                (false, false) => pair_forces::<2, false>(&pairs, &pc, &x, &mut acc),
-                (false, true) => pair_forces_in::<2, false>(&pairs, &pc, &x, &mut acc),
+                (true, false) => pair_forces::<D, true>(&pairs, &pc, &x, &mut acc),
+                (true, true) => pair_forces_in::<D, true>(&pairs, &pc, &x, &mut acc),
+                (false, false) => pair_forces::<D, false>(&pairs, &pc, &x, &mut acc),
+                (false, true) => pair_forces_in::<D, false>(&pairs, &pc, &x, &mut acc),
             }
             let sums = acc.sums;
-            let (mut f0, mut ks0, mut s0) = (vec![Vector::<2>::zeros(); n], vec![0.0; n], ContactSums::default());
+            let (mut f0, mut ks0, mut s0) = (vec![Vector::<D>::zeros(); n], vec![0.0; n], ContactSums::default());
             for (&(m, k), c) in pairs.iter().zip(&pc) {
                 let Some((d, len, g)) = overlap_of(&x, &r, m, k) else { continue };
                 let h = if hertz_law {
