@@ -9,24 +9,12 @@
 //!
 //!     cargo run --release --example fire_cost -- D N [eps iterations]
 
-use hotpress::bed::bench::{bench_bed, poly_box_width};
+use hotpress::bed::bench::{bench_bed, poly_deposit};
 use hotpress::bed::boundary::BoundaryCondition;
 use hotpress::bed::fire::{relax, FireOptions};
-use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
-use hotpress::packing::SizeDistribution;
 
 fn run<const D: usize>(n: usize, eps: f64, iterations: usize) {
-    let p = deposit::<D>(&DepositionSpec {
-        count: n,
-        width_m: vec![poly_box_width(D, n); D - 1],
-        sizes: SizeDistribution::Uniform {
-            min_radius_m: 3e-3,
-            max_radius_m: 5e-3,
-        },
-        material_fractions: vec![],
-        seed: 1,
-    })
-    .expect("deposit");
+    let p = poly_deposit::<D>(n).expect("deposit");
     let (bed, size) = bench_bed::<D>(p).expect("bed");
     let loads = BoundaryCondition::TopHot.loads(&size, eps, 293.0, 293.0);
     let mut pos = bed.positions();

@@ -11,11 +11,9 @@
 //!
 //!     cargo run --release --example fire_increment -- D N eps0 [eps0 ...]
 
-use hotpress::bed::bench::{bench_bed, poly_box_width};
+use hotpress::bed::bench::{bench_bed, poly_deposit};
 use hotpress::bed::boundary::BoundaryCondition;
 use hotpress::bed::fire::{relax, FireOptions, FireTimeStep};
-use hotpress::packing::ballistic_deposition::{deposit, DepositionSpec};
-use hotpress::packing::SizeDistribution;
 
 const RULES: [(&str, FireTimeStep); 3] = [
     ("1.2/sqrt(max sum k)", FireTimeStep::StiffestParticle(1.2)),
@@ -24,17 +22,7 @@ const RULES: [(&str, FireTimeStep); 3] = [
 ];
 
 fn run<const D: usize>(n: usize, eps0: f64, totals: &mut [(usize, f64)]) {
-    let p = deposit::<D>(&DepositionSpec {
-        count: n,
-        width_m: vec![poly_box_width(D, n); D - 1],
-        sizes: SizeDistribution::Uniform {
-            min_radius_m: 3e-3,
-            max_radius_m: 5e-3,
-        },
-        material_fractions: vec![],
-        seed: 1,
-    })
-    .expect("deposit");
+    let p = poly_deposit::<D>(n).expect("deposit");
     let bc = BoundaryCondition::TopHot;
     let (mut bed, size) = bench_bed::<D>(p).expect("bed");
     bed.jammed_fire = None;

@@ -208,6 +208,22 @@ pub fn poly_box_width(d: usize, n: usize) -> f64 {
     }
 }
 
+/// The bench's polydisperse deposit of `n` particles (R uniform 3-5 mm,
+/// seed 1) in its box (`poly_box_width`), as the examples that study FIRE
+/// on fixed increments start from.
+pub fn poly_deposit<const D: usize>(n: usize) -> crate::error::Result<crate::packing::Packing<D>> {
+    deposit::<D>(&DepositionSpec {
+        count: n,
+        width_m: vec![poly_box_width(D, n); D - 1],
+        sizes: SizeDistribution::Uniform {
+            min_radius_m: 3e-3,
+            max_radius_m: 5e-3,
+        },
+        material_fractions: vec![],
+        seed: 1,
+    })
+}
+
 /// The bed benchmark rows: the chapter 6 primary bed (2077 SS304 discs,
 /// R = 4 mm, 0.4 m box) along its thermo-mechanical path (8% in 8
 /// increments with the top wall ramping to 493 K, and on to 18% in 18,
