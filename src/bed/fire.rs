@@ -204,10 +204,11 @@ impl<const D: usize> Accumulators<'_, D> {
 /// Pairs evaluated together by `pair_forces`.
 const LANES: usize = 4;
 
-/// The pair contacts' forces and stiffnesses added into `acc`, for Hertz's law (`HERTZ`) or the harmonic one. The pairs go in
-/// groups of `LANES`: the square roots and divisions of a group (each a
-/// long latency, two square roots and two divisions a contact) are
-/// independent, in fixed-size arrays the compiler turns into packed
+/// The pair contacts' forces and stiffnesses added into `acc`, for
+/// Hertz's law (`HERTZ`) or the harmonic one. The pairs go in groups of
+/// `LANES`: the square roots and divisions of a group (each a long
+/// latency: two square roots a contact, and a division per component of
+/// its normal) are independent, in fixed-size arrays the compiler turns into packed
 /// instructions, and only the sums and the scatter into `f` are done pair
 /// by pair, in the pairs' order: the same floating-point operations, in
 /// the same order, as one pair at a time (`overlap_of`, `hertz::force`),
@@ -418,13 +419,12 @@ pub fn relax<const D: usize>(
             FireLaw::Hertz => pair_forces::<D, true>(&list.pairs, &pc, positions, &mut acc),
             FireLaw::Harmonic => pair_forces::<D, false>(&list.pairs, &pc, positions, &mut acc),
         }
-        let sums = acc.sums;
         let ContactSums {
             mut sum_f,
             mut n_c,
             mut k_max,
             mut max_ov,
-        } = sums;
+        } = acc.sums;
         for (w, (wl, near)) in sys.walls.iter().zip(loads.iter().zip(&list.near_planes)) {
             let plane = wl.displacement_m + w.offset_ref;
             for &i in near {
@@ -568,19 +568,15 @@ mod tests {
     use super::*;
     use crate::neighbors::overlap_of;
 
-    /// 23 discs (spheres) at pseudo-random places in a patch `side` across,
-    /// radii 0.5-1 and every pair a candidate: most apart, some tens
-    /// overlapping (45 of the 2D patch 6 across), one pair at coincident
-    /// centres; 253 pairs, not a multiple of `LANES`.
+    /// 23 discs (spheres) at seeded random places in a patch `side`
+    /// across, radii 0.5-1 and every pair a candidate: most apart, some
+    /// tens overlapping (39 in 2D 6 across, 54 in 3D 4 across), one pair
+    /// at coincident centres; 253 pairs, not a multiple of `LANES`.
     fn patch<const D: usize>(side: f64) -> (Vec<Vector<D>>, Vec<f64>, Vec<(usize, usize)>) {
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut x: Vec<Vector<D>> = (0..22).map(|_| Vector::<D>::from_fn(|_, _| side * next())).collect();
+        let mut rng = crate::packing::rng::Pcg32::new(12345);
+        let mut x: Vec<Vector<D>> = (0..22).map(|_| Vector::<D>::from_fn(|_, _| side * rng.uniform())).collect();
         x.push(x[3]);
-        let r: Vec<f64> = (0..x.len()).map(|_| 0.5 + 0.5 * next()).collect();
+        let r: Vec<f64> = (0..x.len()).map(|_| 0.5 + 0.5 * rng.uniform()).collect();
         let pairs = (0..x.len()).flat_map(|m| (m + 1..x.len()).map(move |k| (m, k))).collect();
         (x, r, pairs)
     }
